@@ -1,0 +1,28 @@
+// Each subcommand registers its options with the app and the action to run
+// once parsing succeeded.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace glint {
+
+class CommandRegistry {
+ public:
+  void add(CLI::App* command, std::function<int()> action) { commands_.push_back({command, std::move(action)}); }
+  // Runs the chosen subcommand and turns exceptions into one-line messages and exit codes.
+  int run();
+
+ private:
+  struct Entry {
+    CLI::App* command;
+    std::function<int()> action;
+  };
+  std::vector<Entry> commands_;
+};
+
+void register_render_command(CLI::App& app, CommandRegistry& registry);
+
+}  // namespace glint

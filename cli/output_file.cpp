@@ -1,0 +1,45 @@
+#include "cli/output_file.h"
+
+#include <filesystem>
+#include <system_error>
+#include <unistd.h>
+
+#include "cli/scene_input.h"
+#include "runtime/render.h"
+
+namespace glint {
+
+namespace fs = std::filesystem;
+
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
+  if (output.empty()) throw UsageError("the output file name is empty");
+  std::error_code error;
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    if (fs::exists(output, error) && fs::equivalent(output, input, error))
+      throw UsageError("refusing to write '" + output + "': it is one of the inputs");
+  }
+  fs::path parent = fs::path(output).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, error))
+    throw UsageError("cannot write '" + output + "': folder '" + parent.string() + "' does not exist");
+  if (fs::is_directory(output, error)) throw UsageError("cannot write '" + output + "': it is a folder");
+}
+
+void write_png_replacing(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
+  std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  try {
+    write_png(temporary, width, height, rgba);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) {
+    fs::remove(temporary, error);
+    throw UsageError("cannot write '" + path + "': " + error.message());
+  }
+}
+
+}  // namespace glint

@@ -1,0 +1,57 @@
+// glint render: draws a scene with the interpreter and writes a PNG.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/output_file.h"
+#include "cli/scene_input.h"
+
+namespace glint {
+
+namespace {
+
+struct RenderCommand {
+  SceneOptions scene;
+  std::string output = "glint.png";
+  bool quiet = false;
+
+  int run() {
+    auto started = std::chrono::steady_clock::now();
+    LoadedScene loaded = load_scene_input(scene);
+    check_output_path(output, loaded.inputs);
+    print_diagnostics(loaded.diagnostics);
+    if (!loaded.ok()) return 1;
+
+    auto compiled = std::chrono::steady_clock::now();
+    RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(scene));
+    auto drawn = std::chrono::steady_clock::now();
+    for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
+    if (result.error.failed()) {
+      std::cerr << format_execution_error(result.error, loaded) << "\n";
+      return 1;
+    }
+    write_png_replacing(output, result.frame.width, result.frame.height, result.frame.rgba8());
+    if (!quiet) {
+      using ms = std::chrono::duration<double, std::milli>;
+      std::cerr << "wrote " << output << " (" << result.frame.width << "x" << result.frame.height << ", "
+                << result.statistics.fragments_shaded << " fragments; compile "
+                << ms(compiled - started).count() << " ms, draw " << ms(drawn - compiled).count() << " ms)\n";
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+void register_render_command(CLI::App& app, CommandRegistry& registry) {
+  auto command = std::make_shared<RenderCommand>();
+  CLI::App* render_app = app.add_subcommand("render", "draw a scene with the interpreter and write a PNG");
+  add_scene_options(*render_app, command->scene);
+  render_app->add_option("-o,--output", command->output, "PNG file to write")->capture_default_str();
+  render_app->add_flag("-q,--quiet", command->quiet, "print nothing but warnings and errors");
+  registry.add(render_app, [command] { return command->run(); });
+}
+
+}  // namespace glint

@@ -1,0 +1,188 @@
+// compile_pair: glslang parses and checks each stage (the prelude as its own
+// string, so the student's lines are never shifted), then the AST is lowered
+// and the two stages' interfaces are checked against each other.
+#include <mutex>
+#include <sstream>
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+
+#include "frontend/diagnostics.h"
+#include "frontend/frontend.h"
+#include "frontend/lowering.h"
+#include "frontend/prelude.h"
+
+namespace glint {
+
+namespace {
+
+void initialize_glslang() {
+  static std::once_flag once;
+  std::call_once(once, [] { glslang::InitializeProcess(); });
+}
+
+// The number of the #version directive the text starts with (after blanks
+// and comments), or 0. Such a directive must stay the first thing glslang reads.
+int leading_version(const std::string& text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    if (std::isspace(static_cast<unsigned char>(text[i]))) {
+      ++i;
+    } else if (text.compare(i, 2, "//") == 0) {
+      i = text.find('\n', i);
+      if (i == std::string::npos) return 0;
+    } else if (text.compare(i, 2, "/*") == 0) {
+      i = text.find("*/", i + 2);
+      if (i == std::string::npos) return 0;
+      i += 2;
+    } else {
+      break;
+    }
+  }
+  if (i >= text.size() || text[i] != '#') return 0;
+  ++i;
+  while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+  if (text.compare(i, 7, "version") != 0) return 0;
+  i += 7;
+  while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+  int version = 0;
+  while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) version = version * 10 + (text[i++] - '0');
+  return version == 0 ? 100 : version;
+}
+
+std::string source_line(const ShaderSource& source, uint32_t line) {
+  if (line < source.first_line) return "";
+  std::istringstream lines(source.text);
+  std::string text;
+  for (uint32_t i = source.first_line; std::getline(lines, text); ++i) {
+    if (i == line) return text;
+  }
+  return "";
+}
+
+void append(std::vector<Diagnostic>& to, std::vector<Diagnostic> from) {
+  to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+}
+
+bool has_error(const std::vector<Diagnostic>& diagnostics) {
+  for (const Diagnostic& diagnostic : diagnostics) {
+    if (diagnostic.severity == Diagnostic::Severity::Error) return true;
+  }
+  return false;
+}
+
+// One stage through glslang and the lowering. Returns false on any error.
+bool compile_stage(const ShaderSource& source, Stage stage, const MaterialOptions& options, Program& program,
+                   std::vector<Diagnostic>& diagnostics) {
+  initialize_glslang();
+  std::string prelude = prelude_text(stage, options);
+  EShLanguage language = stage == Stage::Vertex ? EShLangVertex : EShLangFragment;
+  glslang::TShader shader(language);
+  std::vector<const char*> strings;
+  std::vector<int> lengths;
+  int student_string = 0;
+  int version = leading_version(source.text);
+  std::string preamble;
+  if (!prelude.empty() && version != 0) {
+    // #version must come first: the prelude then goes in glslang's preamble,
+    // which it reads before string 0 without numbering it among the strings.
+    // GLSL ES 3.00 has no attribute/varying; map them the way three.js does
+    // for WebGL 2 programs, so the prelude's declarations still compile.
+    if (version >= 300) {
+      preamble = stage == Stage::Vertex ? "#define attribute in\n#define varying out\n" : "#define varying in\n";
+    }
+    preamble += prelude;
+    shader.setPreamble(preamble.c_str());
+  } else if (!prelude.empty()) {
+    strings.push_back(prelude.c_str());
+    lengths.push_back(static_cast<int>(prelude.size()));
+    student_string = 1;
+  }
+  strings.push_back(source.text.c_str());
+  lengths.push_back(static_cast<int>(source.text.size()));
+  shader.setStringsWithLengths(strings.data(), lengths.data(), static_cast<int>(strings.size()));
+  shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientNone, 100);
+
+  const EShMessages messages = EShMsgDefault;
+  // WebGL 1 without WEBGL_draw_buffers has one draw buffer, so gl_FragData has one element.
+  TBuiltInResource resources = *GetDefaultResources();
+  resources.maxDrawBuffers = 1;
+  bool parsed = shader.parse(&resources, 100, ENoProfile, false, false, messages);
+  std::vector<Diagnostic> stage_diagnostics;
+  std::string log = shader.getInfoLog();
+  if (!log.empty()) stage_diagnostics = parse_glslang_log(log, source, stage, student_string);
+  if (!parsed) {
+    // glslang failed, so there must be an error even if its log was not understood.
+    if (!has_error(stage_diagnostics)) {
+      Diagnostic diagnostic;
+      diagnostic.file = source.file;
+      diagnostic.message = std::string(stage_name(stage)) + " shader does not compile: " + log;
+      stage_diagnostics.push_back(diagnostic);
+    }
+    add_hints(stage_diagnostics, source, stage);
+    append(diagnostics, std::move(stage_diagnostics));
+    return false;
+  }
+  glslang::TProgram linker;
+  linker.addShader(&shader);
+  if (!linker.link(messages)) {
+    append(stage_diagnostics, parse_glslang_log(linker.getInfoLog(), source, stage, student_string));
+    if (!has_error(stage_diagnostics)) {
+      Diagnostic diagnostic;
+      diagnostic.file = source.file;
+      diagnostic.message = std::string(stage_name(stage)) + " shader does not link: " + linker.getInfoLog();
+      stage_diagnostics.push_back(diagnostic);
+    }
+    add_hints(stage_diagnostics, source, stage);
+    append(diagnostics, std::move(stage_diagnostics));
+    return false;
+  }
+  append(diagnostics, std::move(stage_diagnostics));
+
+  LoweringInput input;
+  input.intermediate = linker.getIntermediate(language);
+  input.stage = stage;
+  input.source = &source;
+  input.student_string = student_string;
+  input.prelude = prelude;
+  try {
+    program = lower_shader(input);
+  } catch (const LoweringError& error) {
+    Diagnostic diagnostic;
+    diagnostic.file = source.file;
+    diagnostic.message = error.what();
+    if (error.where.string == student_string && error.where.line > 0) {
+      diagnostic.line = static_cast<uint32_t>(error.where.line) + source.first_line - 1;
+      diagnostic.column = error.where.column > 0 ? static_cast<uint32_t>(error.where.column) : 0;
+      if (error.where.line == 1 && diagnostic.column > 0) diagnostic.column += source.first_column - 1;
+      diagnostic.source_line = source_line(source, diagnostic.line);
+    } else if (error.where.line > 0) {
+      diagnostic.message += " (in the three.js prelude, line " + std::to_string(error.where.line) + ")";
+    }
+    diagnostics.push_back(diagnostic);
+    return false;
+  } catch (const std::exception& error) {
+    // Never a crash: whatever went wrong is reported against the whole shader.
+    Diagnostic diagnostic;
+    diagnostic.file = source.file;
+    diagnostic.message = std::string("internal error while lowering the ") + stage_name(stage) +
+                         " shader: " + error.what();
+    diagnostics.push_back(diagnostic);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CompiledPair::ok() const { return !has_error(diagnostics); }
+
+CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& options) {
+  CompiledPair result;
+  bool vertex_ok = compile_stage(sources.vertex, Stage::Vertex, options, result.vertex, result.diagnostics);
+  bool fragment_ok = compile_stage(sources.fragment, Stage::Fragment, options, result.fragment, result.diagnostics);
+  if (vertex_ok && fragment_ok) append(result.diagnostics, check_interface(result.vertex, result.fragment, sources));
+  return result;
+}
+
+}  // namespace glint

@@ -1,0 +1,70 @@
+// frontend/: shader sources (files, HTML pages, three.js materials) to
+// checked Programs, with diagnostics in the student's own line numbers.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "interp/program.h"
+
+namespace glint {
+
+// One shader's text and where it came from. `first_line` is the line of the
+// file on which `text` begins (a script block's lines are the page's lines).
+struct ShaderSource {
+  std::string file;        // as the user named it, e.g. "phong.html" or "shader.vert"
+  std::string text;        // the shader as written (BOM and CRLF already normalized)
+  uint32_t first_line = 1;
+  uint32_t first_column = 1;  // column of text[0] on first_line
+  std::string id;          // script id, when from a page
+};
+
+struct ShaderPair {
+  ShaderSource vertex, fragment;
+};
+
+struct Diagnostic {
+  enum class Severity { Error, Warning, Note };
+  Severity severity = Severity::Error;
+  std::string file;
+  uint32_t line = 0, column = 0;  // the student's; 0 when the whole shader is meant
+  std::string message;
+  std::string hint;               // what to change; empty when there is nothing to add
+  std::string source_line;        // the offending line, for the caret display
+};
+
+// "file:line:col: error: message", then the source line with a caret, then "hint: …".
+std::string format_diagnostic(const Diagnostic& diagnostic);
+
+// Thrown when input cannot be read at all (missing file, no script blocks,
+// ambiguous page); `what()` is one line. Exit code 2.
+class SourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a .vert/.frag file.
+ShaderSource load_shader_file(const std::string& path);
+// "page.html" or "page.html#vertId,fragId". With no ids the page must hold
+// exactly one vertex and one fragment block; otherwise the error lists the ids.
+ShaderPair load_page(const std::string& page_with_ids);
+// One script block of a page by its id; the error lists the ids when none matches.
+ShaderSource load_page_block(const std::string& page, const std::string& id);
+
+struct MaterialOptions {
+  bool raw = false;            // RawShaderMaterial: no prelude
+  bool vertex_colors = false;  // adds #define USE_COLOR and attribute vec3 color
+};
+
+struct CompiledPair {
+  Program vertex, fragment;
+  std::vector<Diagnostic> diagnostics;  // errors and warnings, in the student's lines
+  bool ok() const;                      // no error diagnostics
+};
+
+// Parses, type-checks (glslang, ES 100 unless the source says #version 300 es),
+// lowers both stages and checks their interface against each other.
+CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& options);
+
+}  // namespace glint

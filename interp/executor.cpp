@@ -1,0 +1,186 @@
+// Executor set-up: checking a Program once so that run() can trust it, and
+// linking its control structure so that run() never searches for a jump.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "interp/executor.h"
+
+namespace glint {
+
+namespace {
+
+struct OpenConstruct {
+  enum class Kind : uint8_t { If, Loop, Call };
+  Kind kind;
+  uint32_t begin_pc;
+  uint32_t else_pc;  // If only; kNoPc until an Else is seen
+};
+
+}  // namespace
+
+Executor::Executor(const Program& program)
+    : program_(program), registers_(static_cast<size_t>(program.register_count()) * kBatchLanes) {
+  check_program();
+  for (const Constant& constant : program_.constants) {
+    Scalar value;
+    value.u = constant.bits;
+    broadcast(constant.reg, value);
+  }
+}
+
+void Executor::broadcast(uint32_t reg, Scalar value) {
+  if (reg >= program_.register_count()) {
+    throw ProgramError("broadcast to register r" + std::to_string(reg) + " of a program with " +
+                       std::to_string(program_.register_count()) + " registers");
+  }
+  Scalar* destination = lanes(reg);
+  std::fill(destination, destination + kBatchLanes, value);
+}
+
+// Everything run() relies on without checking again: operands name real
+// registers, indexed accesses stay inside the register file for any index,
+// and every begin has its end.
+void Executor::check_program() {
+  const std::vector<Instruction>& code = program_.code;
+  const uint64_t register_count = program_.register_count();
+  links_.assign(code.size(), ControlLink{});
+  std::vector<OpenConstruct> open;
+  size_t deepest = 0;
+  // Constants are loaded once per Executor, so no instruction may write them.
+  std::vector<bool> is_constant(register_count, false);
+  for (const Constant& constant : program_.constants) {
+    if (constant.reg >= register_count) {
+      throw ProgramError("invalid program: constant in register r" + std::to_string(constant.reg) +
+                         " but there are " + std::to_string(register_count) + " registers");
+    }
+    is_constant[constant.reg] = true;
+  }
+
+  for (size_t pc = 0; pc < code.size(); ++pc) {
+    const Instruction& instruction = code[pc];
+    const uint32_t here = static_cast<uint32_t>(pc);
+    auto fail = [&](const std::string& why) {
+      std::string op_name = static_cast<size_t>(instruction.op) < static_cast<size_t>(Op::Count)
+                                ? op_mnemonic(instruction.op)
+                                : "op " + std::to_string(static_cast<unsigned>(instruction.op));
+      throw ProgramError("invalid program at pc " + std::to_string(pc) + " (" + op_name + "): " + why);
+    };
+    auto check_register = [&](uint32_t reg, const char* operand) {
+      if (reg >= register_count) {
+        fail(std::string("operand ") + operand + " is " +
+             (reg == kNoRegister ? std::string("missing") : std::string("r").append(std::to_string(reg))) + " but there are " +
+             std::to_string(register_count) + " registers");
+      }
+    };
+    auto innermost_open_loop = [&]() -> const OpenConstruct* {
+      for (auto it = open.rbegin(); it != open.rend(); ++it) {
+        if (it->kind == OpenConstruct::Kind::Loop) return &*it;
+        if (it->kind == OpenConstruct::Kind::Call) return nullptr;  // break cannot leave a function
+      }
+      return nullptr;
+    };
+    auto expect_top = [&](OpenConstruct::Kind kind, const char* what) -> OpenConstruct& {
+      if (open.empty() || open.back().kind != kind) fail(std::string("no open ") + what + " to match");
+      return open.back();
+    };
+
+    if (static_cast<size_t>(instruction.op) >= static_cast<size_t>(Op::Count)) fail("unknown op");
+    const Op op = instruction.op;
+
+    if (op_group(op) != OpGroup::Control) {
+      check_register(instruction.dst, "dst");
+      const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+      const char* names[] = {"a", "b", "c", "d"};
+      const int source_count = op_source_count(op);
+      for (int i = 0; i < source_count; ++i) check_register(sources[i], names[i]);
+      if (op == Op::LoadIndexed || op == Op::StoreIndexed) {
+        // c is the element count as a plain number here, imm the stride.
+        if (instruction.c == 0 || instruction.c == kNoRegister) fail("element count c must be at least 1");
+        if (instruction.imm < 1) fail("stride imm must be at least 1");
+        uint64_t base = op == Op::LoadIndexed ? instruction.a : instruction.dst;
+        uint64_t last = base + (static_cast<uint64_t>(instruction.c) - 1) * static_cast<uint64_t>(instruction.imm);
+        if (last >= register_count) {
+          fail("array of " + std::to_string(instruction.c) + " elements at r" + std::to_string(base) +
+               " ends past the last register");
+        }
+      }
+      if (op == Op::StoreIndexed) {
+        for (uint64_t element = 0; element < instruction.c; ++element) {
+          uint64_t reg = instruction.dst + element * static_cast<uint64_t>(instruction.imm);
+          if (is_constant[reg]) fail("stores into constant register r" + std::to_string(reg));
+        }
+      } else if (is_constant[instruction.dst]) {
+        fail("writes constant register r" + std::to_string(instruction.dst));
+      }
+      continue;
+    }
+
+    switch (op) {
+      case Op::IfBegin:
+        check_register(instruction.a, "a");
+        open.push_back({OpenConstruct::Kind::If, here, kNoPc});
+        break;
+      case Op::Else: {
+        OpenConstruct& construct = expect_top(OpenConstruct::Kind::If, "if");
+        if (construct.else_pc != kNoPc) fail("a second else for the if at pc " + std::to_string(construct.begin_pc));
+        construct.else_pc = here;
+        links_[construct.begin_pc].jump = here;
+        break;
+      }
+      case Op::EndIf: {
+        OpenConstruct& construct = expect_top(OpenConstruct::Kind::If, "if");
+        links_[construct.else_pc != kNoPc ? construct.else_pc : construct.begin_pc].jump = here;
+        open.pop_back();
+        break;
+      }
+      case Op::LoopBegin: open.push_back({OpenConstruct::Kind::Loop, here, kNoPc}); break;
+      case Op::LoopContinue: {
+        OpenConstruct& construct = expect_top(OpenConstruct::Kind::Loop, "loop");
+        if (links_[construct.begin_pc].continue_point != kNoPc) fail("a second continue point in one loop");
+        links_[construct.begin_pc].continue_point = here;
+        break;
+      }
+      case Op::LoopEnd: {
+        OpenConstruct& construct = expect_top(OpenConstruct::Kind::Loop, "loop");
+        links_[construct.begin_pc].jump = here;
+        links_[pc].jump = construct.begin_pc;
+        open.pop_back();
+        break;
+      }
+      case Op::BreakIfFalse:
+        check_register(instruction.a, "a");
+        [[fallthrough]];
+      case Op::Break:
+      case Op::Continue:
+        if (innermost_open_loop() == nullptr) fail("not inside a loop");
+        break;
+      case Op::CallBegin: open.push_back({OpenConstruct::Kind::Call, here, kNoPc}); break;
+      case Op::CallEnd: {
+        OpenConstruct& construct = expect_top(OpenConstruct::Kind::Call, "call");
+        links_[construct.begin_pc].jump = here;
+        open.pop_back();
+        break;
+      }
+      case Op::Nop:
+      case Op::Return:
+      case Op::Discard:
+      case Op::Statement: break;
+      default: fail("control op the executor does not know");
+    }
+    deepest = std::max(deepest, open.size());
+  }
+  if (!open.empty()) {
+    throw ProgramError("invalid program: the " + std::string(op_mnemonic(code[open.back().begin_pc].op)) +
+                       " at pc " + std::to_string(open.back().begin_pc) + " is never closed");
+  }
+  frames_.assign(deepest, Frame{});
+}
+
+SourceLocation Executor::location_of(uint32_t pc) const {
+  if (pc >= program_.code.size()) return {};
+  uint32_t index = program_.code[pc].location;
+  return index < program_.locations.size() ? program_.locations[index] : SourceLocation{};
+}
+
+}  // namespace glint

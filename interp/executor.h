@@ -1,0 +1,139 @@
+// The batch executor: runs one Program over up to kBatchLanes invocations at
+// once, structure-of-arrays, with lane masks for divergent control flow.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "interp/program.h"
+
+namespace glint {
+
+constexpr int kBatchLanes = 64;
+using LaneMask = uint64_t;  // bit i = lane i
+
+// One register's lanes hold these 32 bits each.
+union Scalar {
+  float f;
+  int32_t i;
+  uint32_t u;
+};
+
+enum class DerivativeMode : uint8_t {
+  Fine,    // each row / column of the quad takes its own difference
+  Coarse,  // the whole quad uses the difference of its top row / left column
+};
+
+struct ExecutionOptions {
+  // Instructions one batch may dispatch before execution stops with an error.
+  uint64_t step_budget = 50'000'000;
+  DerivativeMode derivatives = DerivativeMode::Fine;
+};
+
+// Why a run stopped early; empty `message` when it ran to the end.
+struct ExecutionError {
+  std::string message;     // e.g. "step budget of 50000000 exceeded in a loop"
+  SourceLocation where;    // the loop (or op) it stopped in
+  std::string file;        // program.files[where.file], so the message can name it
+  Stage stage = Stage::Vertex;
+  bool failed() const { return !message.empty(); }
+};
+
+// Called for each executed instruction when tracing; lane values can be read
+// through the executor. Kept as an interface so the hot path pays one branch.
+class ExecutionObserver {
+ public:
+  virtual ~ExecutionObserver() = default;
+  // Called after `program.code[pc]` ran with `active` lanes enabled.
+  virtual void after_instruction(uint32_t pc, LaneMask active) = 0;
+};
+
+// Thrown by the Executor's constructor when a Program is malformed (a register
+// out of range, unbalanced control structure); `what()` is one line naming the pc.
+class ProgramError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Executor {
+ public:
+  // Checks the program (throws ProgramError) and loads its constants into
+  // every lane. The Program must outlive the Executor.
+  explicit Executor(const Program& program);
+
+  const Program& program() const { return program_; }
+
+  // The kBatchLanes values of a register. Inputs (attributes, varyings,
+  // gl_FragCoord, …) are written here before run(); outputs read after.
+  Scalar* lanes(uint32_t reg) { return &registers_[static_cast<size_t>(reg) * kBatchLanes]; }
+  const Scalar* lanes(uint32_t reg) const { return &registers_[static_cast<size_t>(reg) * kBatchLanes]; }
+
+  // Writes the same value to every lane, e.g. a uniform. Stays across runs.
+  void broadcast(uint32_t reg, Scalar value);
+
+  // Runs the program on the lanes in `lanes_present`. For fragments, lanes
+  // 4k..4k+3 are one 2×2 quad ordered (x,y) (x+1,y) (x,y+1) (x+1,y+1);
+  // helper lanes are present (they compute derivatives) and the caller
+  // ignores their outputs. Lanes outside `lanes_present` may be overwritten
+  // with unspecified values (uniform code runs unmasked over the whole batch).
+  ExecutionError run(LaneMask lanes_present, const ExecutionOptions& options,
+                     ExecutionObserver* observer = nullptr);
+
+  // Lanes that executed `discard` in the last run.
+  LaneMask discarded() const { return discarded_; }
+  // Instructions dispatched by the last run.
+  uint64_t steps() const { return steps_; }
+
+ private:
+  static constexpr uint32_t kNoPc = 0xffffffffu;
+
+  // Where a control op's structure continues, found once at construction so
+  // the run never searches: IfBegin -> its Else or EndIf, Else -> EndIf,
+  // LoopBegin -> LoopEnd (and its LoopContinue), CallBegin -> CallEnd.
+  struct ControlLink {
+    uint32_t jump = kNoPc;
+    uint32_t continue_point = kNoPc;
+  };
+
+  // One open if, loop or inlined call. Lanes a frame took out of `active_`
+  // (then-branch lanes, lanes that broke, continued or returned) are held in
+  // its masks until its end puts them back.
+  struct Frame {
+    enum class Kind : uint8_t { If, Loop, Call };
+    Kind kind = Kind::If;
+    bool in_else = false;
+    uint32_t begin_pc = 0;
+    LaneMask entry = 0;      // lanes active when the frame opened
+    LaneMask held = 0;       // If: lanes that took the then-branch; Loop: broke; Call: returned
+    LaneMask continued = 0;  // Loop only: lanes waiting at LoopContinue
+  };
+
+  void check_program();
+  template <bool kObserve>
+  ExecutionError run_code(const ExecutionOptions& options, ExecutionObserver* observer);
+  void set_active(LaneMask active);
+  LaneMask lanes_where_true(uint32_t reg) const;
+  Frame* innermost(Frame::Kind kind, bool stop_at_call);
+  uint32_t rejoin_pc(uint32_t pc) const;
+  ExecutionError budget_error(uint32_t pc, uint64_t budget) const;
+  SourceLocation location_of(uint32_t pc) const;
+
+  const Program& program_;
+  std::vector<Scalar> registers_;
+  LaneMask discarded_ = 0;
+  uint64_t steps_ = 0;
+
+  std::vector<ControlLink> links_;
+  std::vector<Frame> frames_;  // sized to the deepest nesting, so run() never allocates
+  size_t frame_count_ = 0;
+  LaneMask present_ = 0;
+  LaneMask active_ = 0;
+  // Lanes out of action for now: held by some frame, returned from main, or discarded.
+  LaneMask suspended_ = 0;
+  bool all_active_ = true;  // active_ == present_: ops write without masking
+  alignas(64) uint32_t active_bits_[kBatchLanes] = {};  // ~0u for active lanes, for blending
+};
+
+}  // namespace glint

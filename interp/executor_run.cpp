@@ -1,0 +1,269 @@
+// The executor's run loop: one dispatch per instruction for the whole batch,
+// structured control flow with lane masks, and the step budget.
+//
+// Masks: `active_` are the lanes executing now. A lane taken out by an if's
+// condition, break, continue or return is held by that construct's frame and
+// also marked in `suspended_`; the construct's end gives it back. Lanes that
+// discarded or returned from main stay in `suspended_` for good. So whenever
+// a construct ends, "entry & ~suspended_" are exactly the lanes that go on.
+// When no lane is active the run jumps straight to the next point where some
+// could rejoin (an else, an endif, a continue point, a loop's end, a call's end).
+#include <string>
+
+#include "interp/executor.h"
+#include "interp/lane_kernels.h"
+
+// A control op missing from the switch below is a build error, not a silent no-op.
+#pragma GCC diagnostic error "-Wswitch"
+
+namespace glint {
+
+ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& options,
+                             ExecutionObserver* observer) {
+  discarded_ = 0;
+  steps_ = 0;
+  frame_count_ = 0;
+  suspended_ = 0;
+  present_ = lanes_present;
+  active_ = lanes_present;
+  all_active_ = true;
+  if (lanes_present == 0) return {};
+  return observer != nullptr ? run_code<true>(options, observer) : run_code<false>(options, nullptr);
+}
+
+namespace {
+
+// Bit `lane % 32` of a 32-bit half mask. Testing against a table instead of
+// shifting by the lane number lets both mask loops below vectorize on SSE2,
+// which has no per-lane variable shift.
+constexpr auto kHalfLaneBits = [] {
+  struct Table {
+    uint32_t bits[32];
+  } table{};
+  for (int lane = 0; lane < 32; ++lane) table.bits[lane] = 1u << lane;
+  return table;
+}();
+
+}  // namespace
+
+void Executor::set_active(LaneMask active) {
+  active_ = active;
+  all_active_ = active == present_;
+  if (!all_active_) {
+    const uint32_t low = static_cast<uint32_t>(active), high = static_cast<uint32_t>(active >> 32);
+    for (int lane = 0; lane < 32; ++lane) {
+      active_bits_[lane] = (low & kHalfLaneBits.bits[lane]) != 0 ? ~0u : 0u;
+      active_bits_[lane + 32] = (high & kHalfLaneBits.bits[lane]) != 0 ? ~0u : 0u;
+    }
+  }
+}
+
+LaneMask Executor::lanes_where_true(uint32_t reg) const {
+  const Scalar* values = lanes(reg);
+  uint32_t low = 0, high = 0;
+  for (int lane = 0; lane < 32; ++lane) {
+    low |= values[lane].i != 0 ? kHalfLaneBits.bits[lane] : 0u;
+    high |= values[lane + 32].i != 0 ? kHalfLaneBits.bits[lane] : 0u;
+  }
+  return (static_cast<LaneMask>(high) << 32) | low;
+}
+
+// The innermost open frame of `kind`; with stop_at_call, none beyond the
+// current inlined function (a break never leaves its function).
+Executor::Frame* Executor::innermost(Frame::Kind kind, bool stop_at_call) {
+  for (size_t i = frame_count_; i > 0; --i) {
+    Frame& frame = frames_[i - 1];
+    if (frame.kind == kind) return &frame;
+    if (stop_at_call && frame.kind == Frame::Kind::Call) return nullptr;
+  }
+  return nullptr;
+}
+
+// Where to go on from `pc` when no lane is active: the next point of the
+// innermost construct at which held lanes may come back.
+uint32_t Executor::rejoin_pc(uint32_t pc) const {
+  if (frame_count_ == 0) return static_cast<uint32_t>(program_.code.size());
+  const Frame& frame = frames_[frame_count_ - 1];
+  const ControlLink& link = links_[frame.begin_pc];
+  switch (frame.kind) {
+    case Frame::Kind::If:
+      // Before the else, its link is the Else (whose lanes may run) or the EndIf.
+      return frame.in_else ? links_[link.jump].jump : link.jump;
+    case Frame::Kind::Loop:
+      if (frame.continued != 0 && link.continue_point != kNoPc && link.continue_point > pc) {
+        return link.continue_point;
+      }
+      return link.jump;
+    case Frame::Kind::Call: return link.jump;
+  }
+  return static_cast<uint32_t>(program_.code.size());
+}
+
+ExecutionError Executor::budget_error(uint32_t pc, uint64_t budget) const {
+  ExecutionError error;
+  uint32_t loop_pc = kNoPc;
+  for (size_t i = frame_count_; i > 0; --i) {
+    if (frames_[i - 1].kind == Frame::Kind::Loop) {
+      loop_pc = frames_[i - 1].begin_pc;
+      break;
+    }
+  }
+  error.where = location_of(loop_pc != kNoPc ? loop_pc : pc);
+  error.stage = program_.stage;
+  if (error.where.file < program_.files.size()) error.file = program_.files[error.where.file];
+  std::string line = error.where.line != 0 ? "line " + std::to_string(error.where.line) : "an unknown line";
+  error.message = "step budget of " + std::to_string(budget) + " instructions exceeded; ";
+  error.message += loop_pc != kNoPc ? "the loop at " + line + " may never end" : "stopped at " + line;
+  return error;
+}
+
+template <bool kObserve>
+ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObserver* observer) {
+  const Instruction* const code = program_.code.data();
+  const uint32_t end = static_cast<uint32_t>(program_.code.size());
+  const uint64_t budget = options.step_budget;
+  uint64_t steps = 0;
+  lanes::LaneContext context{registers_.data(), active_bits_, true, options.derivatives};
+
+  uint32_t pc = 0;
+  while (pc < end) {
+    if (++steps > budget) {
+      steps_ = steps - 1;
+      return budget_error(pc, budget);
+    }
+    const Instruction& instruction = code[pc];
+    const LaneMask ran_with = active_;
+    uint32_t next = pc + 1;
+
+    switch (instruction.op) {
+      case Op::Nop:
+      case Op::Statement: break;
+
+      case Op::IfBegin: {
+        Frame& frame = frames_[frame_count_++];
+        frame = Frame{Frame::Kind::If, false, pc, active_, active_ & lanes_where_true(instruction.a), 0};
+        set_active(frame.held);
+        if (active_ == 0) next = links_[pc].jump;
+        break;
+      }
+      case Op::Else: {
+        Frame& frame = frames_[frame_count_ - 1];
+        frame.in_else = true;
+        set_active(frame.entry & ~frame.held & ~suspended_);
+        if (active_ == 0) next = links_[pc].jump;
+        break;
+      }
+      case Op::EndIf: {
+        const LaneMask going_on = frames_[frame_count_ - 1].entry & ~suspended_;
+        --frame_count_;
+        set_active(going_on);
+        if (active_ == 0) next = rejoin_pc(pc);
+        break;
+      }
+
+      case Op::LoopBegin:
+        frames_[frame_count_++] = Frame{Frame::Kind::Loop, false, pc, active_, 0, 0};
+        break;
+      case Op::BreakIfFalse: {
+        const LaneMask staying = active_ & lanes_where_true(instruction.a);
+        const LaneMask leaving = active_ & ~staying;
+        if (leaving != 0) {
+          innermost(Frame::Kind::Loop, true)->held |= leaving;
+          suspended_ |= leaving;
+          set_active(staying);
+          if (active_ == 0) next = rejoin_pc(pc);
+        }
+        break;
+      }
+      case Op::Break:
+      case Op::Continue: {
+        Frame* loop = innermost(Frame::Kind::Loop, true);
+        (instruction.op == Op::Break ? loop->held : loop->continued) |= active_;
+        suspended_ |= active_;
+        set_active(0);
+        next = rejoin_pc(pc);
+        break;
+      }
+      case Op::LoopContinue: {
+        Frame& frame = frames_[frame_count_ - 1];
+        const LaneMask rejoining = frame.continued;
+        frame.continued = 0;
+        suspended_ &= ~rejoining;
+        if (rejoining != 0) set_active(active_ | rejoining);
+        break;
+      }
+      case Op::LoopEnd: {
+        Frame& frame = frames_[frame_count_ - 1];
+        // Continued lanes rejoin here too when the loop has no continue point.
+        const LaneMask again = active_ | frame.continued;
+        suspended_ &= ~frame.continued;
+        frame.continued = 0;
+        if (again != 0) {
+          if (again != active_) set_active(again);
+          next = frame.begin_pc + 1;
+        } else {
+          suspended_ &= ~frame.held;
+          const LaneMask going_on = frame.entry & ~suspended_;
+          --frame_count_;
+          set_active(going_on);
+          if (active_ == 0) next = rejoin_pc(pc);
+        }
+        break;
+      }
+
+      case Op::CallBegin:
+        frames_[frame_count_++] = Frame{Frame::Kind::Call, false, pc, active_, 0, 0};
+        break;
+      case Op::Return: {
+        // A return in main (no call open) ends its lanes for the rest of the run.
+        if (Frame* call = innermost(Frame::Kind::Call, false)) call->held |= active_;
+        suspended_ |= active_;
+        set_active(0);
+        next = rejoin_pc(pc);
+        break;
+      }
+      case Op::CallEnd: {
+        const LaneMask returned = frames_[frame_count_ - 1].held;
+        --frame_count_;
+        suspended_ &= ~returned;
+        set_active(active_ | returned);
+        if (active_ == 0) next = rejoin_pc(pc);
+        break;
+      }
+      case Op::Discard:
+        discarded_ |= active_;
+        suspended_ |= active_;
+        set_active(0);
+        next = rejoin_pc(pc);
+        break;
+
+#define GLINT_DATA_CASE(name)                                  \
+  case Op::name:                                               \
+    context.all_active = all_active_;                          \
+    lanes::execute_data<Op::name>(context, instruction);       \
+    break;
+#define GLINT_CASE_OF_GROUP_Control(name)
+#define GLINT_CASE_OF_GROUP_Move(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Float(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Int(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Bool(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Convert(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Index(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Texture(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Derivative(name) GLINT_DATA_CASE(name)
+#define GLINT_OP(name, mnemonic, sources, group) GLINT_CASE_OF_GROUP_##group(name)
+#include "interp/ops.def"
+#undef GLINT_OP
+#undef GLINT_DATA_CASE
+
+      case Op::Count: break;  // check_program() rejects it
+    }
+
+    if constexpr (kObserve) observer->after_instruction(pc, ran_with);
+    pc = next;
+  }
+  steps_ = steps;
+  return {};
+}
+
+}  // namespace glint

@@ -1,0 +1,109 @@
+// The IR's tables and type layout. Op facts are expanded from interp/ops.def
+// so that they cannot drift from the enum.
+#include "interp/program.h"
+
+#include <string>
+
+namespace glint {
+
+namespace {
+
+struct OpFacts {
+  const char* mnemonic;
+  int source_count;
+  OpGroup group;
+};
+
+constexpr OpFacts kOpFacts[] = {
+#define GLINT_OP(name, mnemonic, sources, group) {mnemonic, sources, OpGroup::group},
+#include "interp/ops.def"
+#undef GLINT_OP
+};
+
+static_assert(sizeof(kOpFacts) / sizeof(kOpFacts[0]) == static_cast<size_t>(Op::Count),
+              "every op in ops.def has one row of facts");
+
+bool is_known_op(Op op) { return static_cast<size_t>(op) < static_cast<size_t>(Op::Count); }
+
+const Variable* find_by_name(const std::vector<Variable>& variables, const std::string& name) {
+  for (const Variable& variable : variables) {
+    if (variable.name == name) return &variable;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const char* op_mnemonic(Op op) { return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].mnemonic : "?"; }
+
+int op_source_count(Op op) { return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].source_count : 0; }
+
+OpGroup op_group(Op op) {
+  return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].group : OpGroup::Control;
+}
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::Vertex: return "vertex";
+    case Stage::Fragment: return "fragment";
+  }
+  return "?";
+}
+
+uint32_t Type::element_register_count() const {
+  switch (base) {
+    case Base::Void: return 0;
+    case Base::Struct: {
+      uint32_t total = 0;
+      for (const Field& field : fields) total += field.type.register_count();
+      return total;
+    }
+    case Base::Sampler2D:
+    case Base::SamplerCube:
+      // A sampler is one register holding its texture unit.
+      return 1;
+    case Base::Float:
+    case Base::Int:
+    case Base::Bool:
+      break;
+  }
+  uint32_t columns = is_matrix() ? matrix_columns : 1u;
+  return columns * vector_size;
+}
+
+uint32_t Type::register_count() const {
+  return element_register_count() * (is_array() ? array_size : 1u);
+}
+
+std::string Type::glsl_name() const {
+  std::string name;
+  std::string size = std::to_string(vector_size);
+  switch (base) {
+    case Base::Void: name = "void"; break;
+    case Base::Sampler2D: name = "sampler2D"; break;
+    case Base::SamplerCube: name = "samplerCube"; break;
+    case Base::Struct: name = struct_name; break;
+    case Base::Float:
+      if (is_matrix()) {
+        name = matrix_columns == vector_size ? "mat" + size
+                                             : "mat" + std::to_string(matrix_columns) + "x" + size;
+      } else {
+        name = vector_size == 1 ? "float" : "vec" + size;
+      }
+      break;
+    case Base::Int: name = vector_size == 1 ? "int" : "ivec" + size; break;
+    case Base::Bool: name = vector_size == 1 ? "bool" : "bvec" + size; break;
+  }
+  if (is_array()) name += "[" + std::to_string(array_size) + "]";
+  return name;
+}
+
+const Variable* Program::find_uniform(const std::string& name) const { return find_by_name(uniforms, name); }
+
+const Variable* Program::find_attribute(const std::string& name) const {
+  return find_by_name(attributes, name);
+}
+
+const Variable* Program::find_varying(const std::string& name) const { return find_by_name(varyings, name); }
+
+}  // namespace glint

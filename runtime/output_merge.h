@@ -1,0 +1,46 @@
+// Output merge: depth test and write, colour clamp, blending and colour
+// write into the Framebuffer, with three.js r92's GL state.
+#pragma once
+
+#include <cstdint>
+
+#include "runtime/render.h"
+#include "runtime/scene.h"
+
+namespace glint {
+
+struct MergeState {
+  bool depth_test = true;   // DEPTH_TEST with LEQUAL
+  bool depth_write = true;  // depthMask
+  bool blend = false;       // three.js NormalBlending
+  bool color_write = true;  // colorMask
+};
+
+// r92's WebGLRenderer.setMaterial: depthTest, depthWrite, colorWrite, and
+// NormalBlending when `transparent`.
+MergeState merge_state(const Material& material);
+
+class OutputMerge {
+ public:
+  OutputMerge(Framebuffer& frame, const MergeState& state);
+
+  const MergeState& state() const { return state_; }
+
+  // GL ES 2.0 §4.1.5: the LEQUAL test; always passes when testing is off.
+  bool depth_passes(int x, int y, float depth) const;
+  // Writes depth where GL would: only with the depth test enabled (§4.1.5:
+  // a disabled test also disables depth writes) and depthMask set.
+  void write_depth(int x, int y, float depth);
+  // Clamps, blends and writes one fragment's colour at GL window (x, y).
+  void write_color(int x, int y, const float color[4]);
+
+ private:
+  size_t pixel_index(int x, int y) const {
+    return static_cast<size_t>(frame_.height - 1 - y) * static_cast<size_t>(frame_.width) + static_cast<size_t>(x);
+  }
+
+  Framebuffer& frame_;
+  MergeState state_;
+};
+
+}  // namespace glint

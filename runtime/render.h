@@ -1,0 +1,68 @@
+// Draws a Scene with the interpreter: vertex stage → clipper → setup →
+// rasterizer → fragment stage → output merge, into a Framebuffer.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "interp/executor.h"
+#include "interp/program.h"
+#include "runtime/scene.h"
+
+namespace glint {
+
+// What a frame holds after drawing. Row 0 is the image's TOP row (as in a
+// PNG); gl_FragCoord's y = 0 is the bottom row, as in GL.
+struct Framebuffer {
+  int width = 0, height = 0;
+  std::vector<float> color;     // RGBA per pixel, the fragment's value clamped to [0,1], before 8-bit quantization
+  std::vector<float> depth;     // window-space depth in [0,1], 1 = cleared
+  std::vector<uint8_t> covered; // 1 where any fragment was written
+  std::vector<uint8_t> rgba8() const;  // the image as 8-bit RGBA, top row first
+};
+
+// The programs a mesh is drawn with; both must outlive the render call.
+struct MeshPrograms {
+  const Program* vertex = nullptr;
+  const Program* fragment = nullptr;
+};
+
+struct RenderOptions {
+  int width = 500, height = 500;
+  ExecutionOptions execution;
+  int threads = 1;
+};
+
+// Counters of the work a frame did, so tests can see what was pruned.
+struct RenderStatistics {
+  uint64_t vertices_shaded = 0;
+  uint64_t triangles_in = 0, triangles_culled = 0, triangles_clipped = 0;
+  uint64_t fragments_shaded = 0;     // non-helper fragment invocations
+  uint64_t helper_invocations = 0;
+  uint64_t fragments_discarded = 0;
+  uint64_t fragments_depth_failed = 0;
+  uint64_t varying_components_interpolated = 0;
+};
+
+struct RenderResult {
+  Framebuffer frame;
+  RenderStatistics statistics;
+  std::vector<std::string> warnings;  // e.g. "uniform 'shininess' is not set by the material; it reads 0"
+  ExecutionError error;               // set when a shader stopped (step budget); the frame is then incomplete
+};
+
+// Largest width or height accepted; bigger sizes are refused before allocating.
+constexpr int kMaxFramebufferSide = 16384;
+
+// Draws every visible mesh of `scene` through `camera`. `programs[i]` are the
+// programs of `scene.meshes[i]`.
+RenderResult render(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
+                    const RenderOptions& options);
+
+// Writes 8-bit RGBA to a PNG file; throws std::runtime_error with a one-line reason.
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba);
+// Reads a PNG file as 8-bit RGBA; throws std::runtime_error with a one-line reason.
+std::vector<uint8_t> read_png(const std::string& path, int& width, int& height);
+
+}  // namespace glint

@@ -1,0 +1,122 @@
+// A three.js scene as glint draws it: what r92's scene.toJSON() describes,
+// after the renderer's own conversions (legacy Geometry drawn non-indexed,
+// world matrices composed, the first camera chosen).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+namespace glint {
+
+// One vertex attribute, as a flat float array of item_size components.
+struct VertexAttribute {
+  std::string name;      // "position", "normal", "uv", "color", or a BufferGeometry's own
+  int item_size = 3;     // 1..4
+  std::vector<float> data;  // count * item_size floats (normalized integer types already converted)
+};
+
+enum class PrimitiveKind : uint8_t { Triangles, Lines, LineStrip, LineLoop, Points };
+
+struct Geometry {
+  std::string uuid;
+  std::string type;          // "TorusKnotGeometry", "BufferGeometry", …
+  std::vector<VertexAttribute> attributes;
+  std::vector<uint32_t> index;  // empty: vertices are drawn in order
+  uint32_t vertex_count = 0;    // vertices per attribute
+
+  const VertexAttribute* find(const std::string& name) const;
+};
+
+enum class Side : uint8_t { Front = 0, Back = 1, Double = 2 };
+
+struct Material {
+  std::string uuid;
+  std::string name;
+  std::string type;       // "ShaderMaterial", "RawShaderMaterial", or another three.js material
+  bool raw = false;       // RawShaderMaterial: no prelude
+  bool vertex_colors = false;
+  std::string vertex_shader;    // as the JSON holds it
+  std::string fragment_shader;
+  nlohmann::json uniforms = nlohmann::json::object();  // r92's form; read by declared GLSL type
+  Side side = Side::Front;
+  bool depth_test = true;
+  bool depth_write = true;
+  bool transparent = false;
+  float opacity = 1.0f;
+  bool color_write = true;
+};
+
+struct Camera {
+  std::string uuid;
+  std::string name;
+  bool perspective = true;
+  // PerspectiveCamera
+  float fov = 50.0f, aspect = 1.0f;
+  // OrthographicCamera
+  float left = -1, right = 1, top = 1, bottom = -1;
+  float near = 0.1f, far = 2000.0f, zoom = 1.0f;
+  glm::mat4 world{1.0f};        // matrixWorld
+  glm::mat4 projection{1.0f};   // projectionMatrix as three.js computes it
+  // The same two in float64, as three.js holds them on JS numbers; uniforms
+  // are computed from these when they agree with the float32 fields.
+  glm::dmat4 world_exact{1.0};
+  glm::dmat4 projection_exact{1.0};
+};
+
+struct Light {
+  std::string uuid;
+  std::string name;
+  std::string type;             // "PointLight", "DirectionalLight", …
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+  glm::mat4 world{1.0f};
+  glm::vec3 position() const { return glm::vec3(world[3]); }
+};
+
+struct Mesh {
+  std::string uuid;
+  std::string name;
+  std::string type = "Mesh";    // "Mesh", "Points", "Line", "LineSegments", "LineLoop"
+  PrimitiveKind primitive = PrimitiveKind::Triangles;
+  glm::mat4 world{1.0f};        // matrixWorld
+  glm::dmat4 world_exact{1.0};  // matrixWorld in float64 (see Camera::world_exact)
+  std::shared_ptr<const Geometry> geometry;
+  std::shared_ptr<const Material> material;
+  bool visible = true;
+};
+
+struct Scene {
+  std::vector<std::shared_ptr<Geometry>> geometries;
+  std::vector<std::shared_ptr<Material>> materials;
+  std::vector<Mesh> meshes;     // in three.js's draw order (opaque before transparent)
+  std::vector<Camera> cameras;  // in tree order; the first is the default
+  std::vector<Light> lights;
+  glm::vec3 background{0.0f};   // clear colour
+  std::string source;           // file it came from, for messages
+};
+
+// Thrown for any input the loader cannot make sense of; `what()` is one line.
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads three.js Object Format 4 (r92's scene.toJSON()). Throws SceneError.
+Scene load_scene_file(const std::string& path);
+Scene load_scene_json(const nlohmann::json& root, const std::string& source_name);
+
+// The lecture's scene (lecture/README.md): TorusKnotGeometry(1, 0.3, 100, 20)
+// with white vertex colours, PerspectiveCamera(45, 1, 1, 1000) at (0,0,5), a
+// PointLight at (5,5,5) passed as `light_position`, and the knot rotated by
+// x = y = 0.01 * frame. The material holds the given shader sources.
+Scene lecture_scene(int frame, const std::string& vertex_shader, const std::string& fragment_shader);
+
+// Picks a camera by name or by index ("0", "1", …); throws SceneError listing the cameras.
+const Camera& choose_camera(const Scene& scene, const std::string& name_or_index);
+
+}  // namespace glint

@@ -1,0 +1,162 @@
+// Vertex stage: attribute binding, batched execution, output capture.
+#include "runtime/vertex_stage.h"
+
+#include <algorithm>
+
+namespace glint {
+
+namespace {
+
+// GLSL ES 1.00 §7.3 / GL ES 2.0 §2.7: components an attribute array does not
+// supply, and a disabled attribute array, read from (0,0,0,1).
+constexpr float kAttributeDefault[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+
+// Where one attribute register of the Program reads from.
+struct AttributeBinding {
+  uint32_t reg = kNoRegister;
+  const VertexAttribute* source = nullptr;  // nullptr: constant default
+  int component = 0;                        // component within the source item
+  float constant = 0.0f;                    // value when the source lacks the component
+};
+
+std::vector<AttributeBinding> bind_attributes(const Program& vertex, const Geometry& geometry,
+                                              std::vector<std::string>& warnings) {
+  std::vector<AttributeBinding> bindings;
+  for (const Variable& attribute : vertex.attributes) {
+    if (attribute.first_register == kNoRegister) continue;  // pruned: the shader never reads it
+    const VertexAttribute* source = geometry.find(attribute.name);
+    if (source == nullptr) {
+      warnings.push_back("attribute '" + attribute.name + "' is not in the geometry; it reads (0,0,0,1)");
+    } else if (source->item_size < 1 || source->item_size > 4) {
+      warnings.push_back("attribute '" + attribute.name + "' has item size " + std::to_string(source->item_size) +
+                         "; it reads (0,0,0,1)");
+      source = nullptr;
+    } else if (source->data.size() < static_cast<size_t>(geometry.vertex_count) * source->item_size) {
+      warnings.push_back("attribute '" + attribute.name + "' holds fewer values than the geometry's " +
+                         std::to_string(geometry.vertex_count) + " vertices; missing ones read 0");
+    }
+    // A matrix attribute takes one attribute slot per column; glint binds
+    // only the first from the geometry, the others read the default.
+    const uint32_t registers = attribute.type.register_count();
+    const uint32_t rows = std::max<uint32_t>(1, attribute.type.vector_size);
+    for (uint32_t r = 0; r < registers; ++r) {
+      AttributeBinding binding;
+      binding.reg = attribute.first_register + r;
+      binding.component = static_cast<int>(r % rows);
+      binding.constant = kAttributeDefault[binding.component % 4];
+      if (source != nullptr && r < rows && binding.component < source->item_size) binding.source = source;
+      bindings.push_back(binding);
+    }
+  }
+  return bindings;
+}
+
+float attribute_value(const AttributeBinding& binding, uint32_t vertex) {
+  if (binding.source == nullptr) return binding.constant;
+  const size_t at = static_cast<size_t>(vertex) * binding.source->item_size + binding.component;
+  return at < binding.source->data.size() ? binding.source->data[at] : 0.0f;
+}
+
+}  // namespace
+
+VaryingLayout link_varyings(const Program& vertex, const Program& fragment, std::vector<std::string>& warnings) {
+  VaryingLayout layout;
+  for (const Variable& input : fragment.varyings) {
+    // A varying the fragment Program never reads is neither copied nor interpolated.
+    if (input.first_register == kNoRegister) continue;
+    VaryingLink link;
+    link.name = input.name;
+    link.fragment_register = input.first_register;
+    link.components = input.type.register_count();
+    link.offset = layout.components;
+    const Variable* output = vertex.find_varying(input.name);
+    if (output == nullptr || output->first_register == kNoRegister) {
+      warnings.push_back("varying '" + input.name + "' is read by the fragment shader but never written by the "
+                         "vertex shader; it reads 0");
+    } else {
+      link.vertex_register = output->first_register;
+      link.components = std::min(link.components, output->type.register_count());
+    }
+    layout.components += link.components;
+    layout.links.push_back(link);
+  }
+  return layout;
+}
+
+ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
+                                const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
+                                const ExecutionOptions& options, ShadedVertices& shaded,
+                                std::vector<std::string>& warnings) {
+  shaded.components = layout.components;
+  shaded.positions.clear();
+  shaded.varyings.clear();
+  shaded.slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
+
+  // Indexed geometry shades each vertex its indices name once (as a
+  // post-transform cache would); non-indexed geometry shades every vertex.
+  std::vector<uint32_t> vertices;
+  if (geometry.index.empty()) {
+    vertices.resize(geometry.vertex_count);
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices[v] = v;
+  } else {
+    bool out_of_range = false;
+    for (uint32_t index : geometry.index) {
+      if (index >= geometry.vertex_count) {
+        out_of_range = true;
+        continue;
+      }
+      if (shaded.slot_of_vertex[index] != kNotShaded) continue;
+      shaded.slot_of_vertex[index] = 0;  // marked; numbered below in vertex order
+    }
+    if (out_of_range) warnings.push_back("geometry index refers past its " + std::to_string(geometry.vertex_count) +
+                                         " vertices; those triangles are skipped");
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
+      if (shaded.slot_of_vertex[v] != kNotShaded) vertices.push_back(v);
+    }
+  }
+  for (uint32_t slot = 0; slot < vertices.size(); ++slot) shaded.slot_of_vertex[vertices[slot]] = slot;
+
+  shaded.positions.assign(vertices.size(), glm::vec4(0.0f));
+  shaded.varyings.assign(vertices.size() * layout.components, 0.0f);
+  if (vertices.empty()) return {};
+
+  if (vertex.builtins.position == kNoRegister) {
+    warnings.push_back("the vertex shader never writes gl_Position; nothing is drawn");
+  }
+
+  const std::vector<AttributeBinding> bindings = bind_attributes(vertex, geometry, warnings);
+  Executor executor(vertex);
+  for (const UniformAssignment& uniform : uniforms) {
+    if (uniform.reg != kNoRegister) executor.broadcast(uniform.reg, uniform.value);
+  }
+
+  for (size_t first = 0; first < vertices.size(); first += kBatchLanes) {
+    const int count = static_cast<int>(std::min<size_t>(kBatchLanes, vertices.size() - first));
+    for (const AttributeBinding& binding : bindings) {
+      Scalar* lanes = executor.lanes(binding.reg);
+      for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices[first + lane]);
+    }
+    const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+    ExecutionError error = executor.run(present, options);
+    if (error.failed()) return error;
+
+    if (vertex.builtins.position != kNoRegister) {
+      for (int c = 0; c < 4; ++c) {
+        const Scalar* lanes = executor.lanes(vertex.builtins.position + c);
+        for (int lane = 0; lane < count; ++lane) shaded.positions[first + lane][c] = lanes[lane].f;
+      }
+    }
+    for (const VaryingLink& link : layout.links) {
+      if (link.vertex_register == kNoRegister) continue;
+      for (uint32_t c = 0; c < link.components; ++c) {
+        const Scalar* lanes = executor.lanes(link.vertex_register + c);
+        for (int lane = 0; lane < count; ++lane) {
+          shaded.varyings[(first + lane) * layout.components + link.offset + c] = lanes[lane].f;
+        }
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace glint

@@ -1,0 +1,59 @@
+// Vertex stage: runs the vertex Program over a Geometry's vertices in
+// batches of kBatchLanes, and keeps gl_Position and the varyings the
+// fragment Program reads.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "interp/executor.h"
+#include "interp/program.h"
+#include "runtime/scene.h"
+#include "runtime/uniforms.h"
+
+namespace glint {
+
+// One varying that crosses from the vertex to the fragment Program.
+struct VaryingLink {
+  std::string name;
+  uint32_t vertex_register = kNoRegister;    // first register in the vertex Program; kNoRegister: never written
+  uint32_t fragment_register = kNoRegister;  // first register in the fragment Program
+  uint32_t components = 0;                   // float registers carried
+  uint32_t offset = 0;                       // where its components start in a vertex's varying block
+};
+
+// The varyings carried per vertex: only those the fragment Program reads.
+struct VaryingLayout {
+  std::vector<VaryingLink> links;
+  uint32_t components = 0;  // floats per vertex
+};
+
+// Matches the fragment Program's read varyings to the vertex Program's by
+// name. A varying the vertex Program never writes reads 0, with a warning.
+VaryingLayout link_varyings(const Program& vertex, const Program& fragment, std::vector<std::string>& warnings);
+
+// Marks a vertex the draw does not use.
+constexpr uint32_t kNotShaded = 0xffffffffu;
+
+// The vertex stage's results, indexed by shaded slot.
+struct ShadedVertices {
+  std::vector<glm::vec4> positions;  // gl_Position (clip space)
+  std::vector<float> varyings;       // layout.components floats per slot
+  uint32_t components = 0;
+  std::vector<uint32_t> slot_of_vertex;  // geometry vertex -> slot, or kNotShaded
+
+  const float* varyings_of(uint32_t slot) const { return varyings.data() + static_cast<size_t>(slot) * components; }
+};
+
+// Shades every vertex the geometry's triangles use, each once. Attributes
+// bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
+// Returns the executor's error when a batch stops early (step budget).
+ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
+                                const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
+                                const ExecutionOptions& options, ShadedVertices& shaded,
+                                std::vector<std::string>& warnings);
+
+}  // namespace glint

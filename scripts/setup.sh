@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs glint's build dependencies from Debian 12 packages, then configures and builds.
+# Usage: scripts/setup.sh [build-dir]   (run as root on a fresh machine, or with the packages present)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-"$here/build"}
+
+packages=(
+  build-essential cmake pkg-config
+  glslang-dev glslang-tools libglm-dev nlohmann-json3-dev libcli11-dev libpng-dev libgtest-dev
+  libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: missing packages: ${missing[*]} (run as root, or install them)" >&2
+    exit 2
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$(nproc)"

@@ -1,0 +1,198 @@
+// Runs the real glint binary as a user would, and checks exit codes, messages
+// and output files.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "runtime/render.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Outcome run_glint(const std::string& arguments) {
+  std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + " 2>&1";
+  Outcome run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer;
+  size_t count;
+  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
+  int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder = fs::temp_directory_path() / ("glint_cli_test_" + std::to_string(::getpid()) + "_" +
+                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(folder);
+  }
+  void TearDown() override { fs::remove_all(folder); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    fs::path path = folder / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path.string();
+  }
+  std::string path(const std::string& name) const { return (folder / name).string(); }
+
+  fs::path folder;
+};
+
+std::string samples(const std::string& name) { return std::string(GLINT_SOURCE_DIR) + "/samples/" + name; }
+
+size_t line_count(const std::string& text) {
+  size_t lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines;
+}
+
+TEST_F(CliTest, RendersTheLectureSceneToAPng) {
+  Outcome run = run_glint("render -o " + path("lecture.png"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba = glint::read_png(path("lecture.png"), width, height);
+  EXPECT_EQ(width, 500);
+  EXPECT_EQ(height, 500);
+  // The knot sits in the middle on a black background.
+  size_t centre = (250 * 500 + 250) * 4, corner = 0;
+  EXPECT_EQ(rgba[corner], 0);
+  EXPECT_EQ(rgba[corner + 3], 255);
+  size_t lit = 0;
+  for (size_t i = 0; i < rgba.size(); i += 4) lit += rgba[i] > 0;
+  EXPECT_GT(lit, 500u * 500u / 20) << "too few pixels of the knot are lit";
+  EXPECT_LT(lit, 500u * 500u / 2);
+  (void)centre;
+}
+
+TEST_F(CliTest, SizeAndFrameChangeTheImage) {
+  ASSERT_EQ(run_glint("render --size 64x48 --frame 0 -o " + path("a.png")).exit_code, 0);
+  ASSERT_EQ(run_glint("render --size 64x48 --frame 30 -o " + path("b.png")).exit_code, 0);
+  int width = 0, height = 0;
+  auto a = glint::read_png(path("a.png"), width, height);
+  EXPECT_EQ(width, 64);
+  EXPECT_EQ(height, 48);
+  auto b = glint::read_png(path("b.png"), width, height);
+  EXPECT_NE(a, b);
+}
+
+TEST_F(CliTest, RendersEverySamplePage) {
+  for (const char* spec : {"w06_task1_gouraud.html#gouraud_lambert.vert,gouraud_lambert.frag",
+                           "w06_task1_gouraud.html#gouraud_phong.vert,gouraud_phong.frag",
+                           "w06_task2_phong.html#phong.vert,phong_lambert.frag",
+                           "w06_task2_phong.html#phong.vert,phong_phong.frag"}) {
+    Outcome run = run_glint("render --size 100x100 " + samples(spec) + " -o " + path("page.png"));
+    EXPECT_EQ(run.exit_code, 0) << spec << "\n" << run.output;
+  }
+}
+
+TEST_F(CliTest, RendersTheSampleScene) {
+  Outcome run = run_glint("render " + samples("scenes/shapes_blinn_phong.json") + " --size 120x90 -o " + path("s.png"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  int width = 0, height = 0;
+  auto rgba = glint::read_png(path("s.png"), width, height);
+  EXPECT_EQ(width, 120);
+  EXPECT_EQ(height, 90);
+}
+
+TEST_F(CliTest, PageWithSeveralPairsListsTheIds) {
+  Outcome run = run_glint("render " + samples("w06_task2_phong.html") + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("phong_lambert.frag"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("phong_phong.frag"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("x.png")));
+}
+
+TEST_F(CliTest, MissingFileIsUsageError) {
+  Outcome run = run_glint("render " + path("nowhere.json") + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("nowhere.json"), std::string::npos) << run.output;
+  EXPECT_LE(line_count(run.output), 2u) << run.output;
+}
+
+TEST_F(CliTest, MalformedAndTruncatedJsonAreUsageErrors) {
+  std::string truncated = write("truncated.json", R"({"metadata":{"version":4.5,"type":"Object"},"geometries":[{"uu)");
+  Outcome run = run_glint("render " + truncated + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_LE(line_count(run.output), 2u) << run.output;
+  std::string not_json = write("garbage.json", "this is not json at all");
+  run = run_glint("render " + not_json + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+}
+
+TEST_F(CliTest, UnknownGeometryTypeIsReported) {
+  std::string scene = write("unknown.json", R"({"metadata":{"version":4.5,"type":"Object"},
+    "geometries":[{"uuid":"G","type":"TeapotGeometry"}],
+    "materials":[{"uuid":"M","type":"ShaderMaterial","vertexShader":"void main(){gl_Position=vec4(position,1.0);}",
+                  "fragmentShader":"void main(){gl_FragColor=vec4(1.0);}"}],
+    "object":{"uuid":"S","type":"Scene","matrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],"children":[
+      {"uuid":"C","type":"PerspectiveCamera","matrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,5,1],"fov":45,"aspect":1,"near":1,"far":100},
+      {"uuid":"X","type":"Mesh","matrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1],"geometry":"G","material":"M"}]}})");
+  Outcome run = run_glint("render " + scene + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("TeapotGeometry"), std::string::npos) << run.output;
+}
+
+TEST_F(CliTest, AbsurdSizeIsRefusedBeforeAllocating) {
+  Outcome run = run_glint("render --size 100000x100000 -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--size"), std::string::npos) << run.output;
+  EXPECT_EQ(run_glint("render --size 0x10 -o " + path("x.png")).exit_code, 2);
+  EXPECT_EQ(run_glint("render --size banana -o " + path("x.png")).exit_code, 2);
+}
+
+TEST_F(CliTest, NonCompilingShaderExitsOneWithTheStudentsLine) {
+  std::string vertex = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");
+  std::string fragment = write("ok.frag", "void main()\n{\n    gl_FragColor = vec4( 1.0 );\n}\n");
+  Outcome run = run_glint("render --vertex " + vertex + " --fragment " + fragment + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("bad.vert:3:"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("x.png")));
+}
+
+TEST_F(CliTest, EndlessLoopStopsWithItsLine) {
+  std::string vertex = write("v.vert", "void main()\n{\n    gl_Position = projectionMatrix * modelViewMatrix * vec4( position, 1.0 );\n}\n");
+  std::string fragment = write("loop.frag",
+                               "uniform vec3 light_position;\n"
+                               "void main()\n{\n    float x = 0.0;\n"
+                               "    while ( light_position.x > 0.0 )\n    {\n        x += 1.0;\n    }\n"
+                               "    gl_FragColor = vec4( x );\n}\n");
+  Outcome run = run_glint("render --size 32x32 --step-budget 200000 --vertex " + vertex + " --fragment " + fragment +
+                      " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("loop.frag:5"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("x.png")));
+}
+
+TEST_F(CliTest, NeverOverwritesAnInput) {
+  std::string vertex = write("v.vert", "void main(){ gl_Position = vec4( position, 1.0 ); }\n");
+  std::string fragment = write("f.frag", "void main(){ gl_FragColor = vec4( 1.0 ); }\n");
+  Outcome run = run_glint("render --vertex " + vertex + " --fragment " + fragment + " -o " + fragment);
+  EXPECT_EQ(run.exit_code, 2);
+  std::ifstream kept(fragment);
+  std::stringstream text;
+  text << kept.rdbuf();
+  EXPECT_EQ(text.str(), "void main(){ gl_FragColor = vec4( 1.0 ); }\n");
+}
+
+TEST_F(CliTest, BadUsageExitsTwo) {
+  EXPECT_EQ(run_glint("").exit_code, 2);
+  EXPECT_EQ(run_glint("render --no-such-flag").exit_code, 2);
+  EXPECT_EQ(run_glint("render --vertex only.vert").exit_code, 2);
+}
+
+}  // namespace

@@ -1,0 +1,273 @@
+// Triangle setup and rasterization: the fill convention, snapping, facing,
+// quads and plane equations, without running any shader.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "runtime/rasterizer.h"
+#include "runtime/setup.h"
+
+namespace glint {
+namespace {
+
+// Counts how often each GL window pixel is covered, and checks each quad.
+class CountingSink : public QuadSink {
+ public:
+  CountingSink(int width, int height) : width_(width), height_(height), hits_(width * height, 0) {}
+
+  void quad(const Quad& quad) override {
+    ++quads_;
+    EXPECT_NE(quad.coverage, 0) << "a quad without covered pixels was emitted";
+    for (int lane = 0; lane < 4; ++lane) {
+      if ((quad.coverage & (1u << lane)) == 0) continue;
+      const int x = quad_lane_x(quad, lane), y = quad_lane_y(quad, lane);
+      ASSERT_TRUE(x >= 0 && x < width_ && y >= 0 && y < height_) << "covered pixel outside: " << x << "," << y;
+      ++hits_[y * width_ + x];
+    }
+  }
+  int hits(int x, int y) const { return hits_[y * width_ + x]; }
+  int total() const {
+    int sum = 0;
+    for (int h : hits_) sum += h;
+    return sum;
+  }
+  int quads() const { return quads_; }
+
+ private:
+  int width_, height_;
+  std::vector<int> hits_;
+  int quads_ = 0;
+};
+
+// A window vertex from GL window coordinates (y up).
+WindowVertex gl_window(float x, float y, int height, float z = 0.5f) {
+  WindowVertex vertex;
+  vertex.x = x;
+  vertex.y = static_cast<float>(height) - y;
+  vertex.z = z;
+  vertex.inverse_w = 1.0f;
+  return vertex;
+}
+
+const FaceState kNoCulling{false, false};
+
+// Sets up and rasterizes one triangle; returns its setup outcome.
+SetupOutcome draw(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c, int width, int height,
+                  CountingSink& sink, const FaceState& faces = kNoCulling, SetupTriangle* out = nullptr) {
+  TriangleSetup setup(width, height, 0);
+  SetupTriangle triangle;
+  const SetupOutcome outcome = setup.setup(a, b, c, faces, triangle);
+  if (outcome == SetupOutcome::Drawn) rasterize_triangle(triangle, height, PixelRegion{0, width - 1, 0, height - 1}, sink);
+  if (out != nullptr) *out = triangle;
+  return outcome;
+}
+
+TEST(Rasterizer, TwoTrianglesSharingTheDiagonalCoverEveryPixelOnce) {
+  for (const auto& size : {glm::ivec2(37, 23), glm::ivec2(16, 16), glm::ivec2(1, 1), glm::ivec2(5, 64)}) {
+    const int width = size.x, height = size.y;
+    Viewport viewport{width, height};
+    const WindowVertex corners[4] = {
+        viewport.to_window({-1, -1, 0, 1}, true), viewport.to_window({1, -1, 0, 1}, true),
+        viewport.to_window({1, 1, 0, 1}, true), viewport.to_window({-1, 1, 0, 1}, true)};
+    CountingSink sink(width, height);
+    EXPECT_EQ(draw(corners[0], corners[1], corners[2], width, height, sink), SetupOutcome::Drawn);
+    EXPECT_EQ(draw(corners[0], corners[2], corners[3], width, height, sink), SetupOutcome::Drawn);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) ASSERT_EQ(sink.hits(x, y), 1) << width << "x" << height << " at " << x << "," << y;
+    }
+  }
+}
+
+TEST(Rasterizer, FansThroughPixelCentresCoverEveryPixelOnce) {
+  // Interior points on pixel centres, half pixels and random places make
+  // edges run exactly through sample points, where only the fill
+  // convention decides.
+  const int width = 29, height = 18;
+  std::mt19937 random(12345);
+  std::uniform_real_distribution<float> unit(0.05f, 0.95f);
+  std::vector<glm::vec2> centres = {{10.5f, 7.5f}, {10.0f, 7.0f}, {14.5f, 9.0f}, {3.5f, 15.5f}};
+  for (int i = 0; i < 20; ++i) centres.push_back({unit(random) * width, unit(random) * height});
+  for (const glm::vec2& centre : centres) {
+    const glm::vec2 corners[4] = {{0, 0}, {float(width), 0}, {float(width), float(height)}, {0, float(height)}};
+    CountingSink sink(width, height);
+    for (int k = 0; k < 4; ++k) {
+      const glm::vec2& a = corners[k];
+      const glm::vec2& b = corners[(k + 1) % 4];
+      draw(gl_window(centre.x, centre.y, height), gl_window(a.x, a.y, height), gl_window(b.x, b.y, height), width,
+           height, sink);
+    }
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        ASSERT_EQ(sink.hits(x, y), 1) << "centre " << centre.x << "," << centre.y << " pixel " << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(Rasterizer, HalfPixelRectangleKeepsLeftAndBottomEdges) {
+  // Edges at x = 2.5, 7.5 and y = 3.5, 9.5 pass through pixel centres. Mesa
+  // (llvmpipe with bottom_edge_rule for a y-flipped window framebuffer)
+  // keeps the left and the bottom edge in GL window coordinates.
+  const int width = 16, height = 16;
+  for (bool clockwise : {false, true}) {
+    CountingSink sink(width, height);
+    const WindowVertex p00 = gl_window(2.5f, 3.5f, height), p10 = gl_window(7.5f, 3.5f, height);
+    const WindowVertex p11 = gl_window(7.5f, 9.5f, height), p01 = gl_window(2.5f, 9.5f, height);
+    if (clockwise) {
+      draw(p00, p11, p10, width, height, sink);
+      draw(p00, p01, p11, width, height, sink);
+    } else {
+      draw(p00, p10, p11, width, height, sink);
+      draw(p00, p11, p01, width, height, sink);
+    }
+    EXPECT_EQ(sink.total(), 5 * 6);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const bool expected = x >= 2 && x <= 6 && y >= 3 && y <= 8;
+        ASSERT_EQ(sink.hits(x, y), expected ? 1 : 0) << "pixel " << x << "," << y << (clockwise ? " (cw)" : "");
+      }
+    }
+  }
+}
+
+TEST(Rasterizer, QuadLanesAreGlWindowPixels) {
+  // A tiny triangle around the centre of pixel (5, 6) only.
+  const int width = 12, height = 10;
+  CountingSink sink(width, height);
+  class Recorder : public QuadSink {
+   public:
+    void quad(const Quad& quad) override { quads.push_back(quad); }
+    std::vector<Quad> quads;
+  } recorder;
+  TriangleSetup setup(width, height, 0);
+  SetupTriangle triangle;
+  ASSERT_EQ(setup.setup(gl_window(5.2f, 6.2f, height), gl_window(5.8f, 6.2f, height), gl_window(5.5f, 6.9f, height),
+                        kNoCulling, triangle),
+            SetupOutcome::Drawn);
+  EXPECT_EQ(rasterize_triangle(triangle, height, {0, width - 1, 0, height - 1}, recorder), 1u);
+  ASSERT_EQ(recorder.quads.size(), 1u);
+  EXPECT_EQ(recorder.quads[0].x, 4);
+  EXPECT_EQ(recorder.quads[0].y, 6);
+  EXPECT_EQ(recorder.quads[0].coverage, 1u << 1);  // lane 1 = (x+1, y)
+
+  // On an odd height, quads pair rows counted from the top, so the bottom
+  // GL row is the upper row of a quad whose lower row is y = -1.
+  const int odd_height = 7;
+  TriangleSetup odd_setup(width, odd_height, 0);
+  recorder.quads.clear();
+  ASSERT_EQ(odd_setup.setup(gl_window(2.2f, 0.2f, odd_height), gl_window(2.8f, 0.2f, odd_height),
+                            gl_window(2.5f, 0.9f, odd_height), kNoCulling, triangle),
+            SetupOutcome::Drawn);
+  rasterize_triangle(triangle, odd_height, {0, width - 1, 0, odd_height - 1}, recorder);
+  ASSERT_EQ(recorder.quads.size(), 1u);
+  EXPECT_EQ(recorder.quads[0].y, -1);
+  EXPECT_EQ(recorder.quads[0].coverage, 1u << 2);  // lane 2 = (x, y+1) = (2, 0)
+}
+
+TEST(Rasterizer, ScissorIsTheFramebuffer) {
+  // A triangle reaching far outside covers exactly the pixels inside.
+  const int width = 8, height = 6;
+  CountingSink sink(width, height);
+  draw(gl_window(-50, -50, height), gl_window(100, -50, height), gl_window(-50, 100, height), width, height, sink);
+  EXPECT_EQ(sink.total(), width * height);
+}
+
+TEST(Setup, SnapRoundsToNearestEvenSubpixel) {
+  // After the half-pixel offset, 1/512 is half a sub-pixel step.
+  EXPECT_EQ(snap_to_subpixel(0.5f), 0);
+  EXPECT_EQ(snap_to_subpixel(0.5f + 1.0f / 512.0f), 0);
+  EXPECT_EQ(snap_to_subpixel(0.5f + 3.0f / 512.0f), 2);
+  EXPECT_EQ(snap_to_subpixel(1.5f), 256);
+  EXPECT_EQ(snap_to_subpixel(0.0f), -128);
+}
+
+TEST(Setup, FacingFollowsWindingAndFrontFace) {
+  const int width = 10, height = 10;
+  const WindowVertex a = gl_window(1, 1, height), b = gl_window(8, 1, height), c = gl_window(1, 8, height);
+  CountingSink sink(width, height);
+  SetupTriangle triangle;
+  // Counter-clockwise in GL window coordinates is front by default.
+  ASSERT_EQ(draw(a, b, c, width, height, sink, face_state(Side::Front, false), &triangle), SetupOutcome::Drawn);
+  EXPECT_TRUE(triangle.front_facing);
+  EXPECT_EQ(draw(a, c, b, width, height, sink, face_state(Side::Front, false)), SetupOutcome::Culled);
+  // A mirrored world matrix makes clockwise the front (three.js frontFaceCW).
+  EXPECT_EQ(draw(a, b, c, width, height, sink, face_state(Side::Front, true)), SetupOutcome::Culled);
+  ASSERT_EQ(draw(a, c, b, width, height, sink, face_state(Side::Front, true), &triangle), SetupOutcome::Drawn);
+  EXPECT_TRUE(triangle.front_facing);
+  // BackSide: three.js sets frontFace CW and culls BACK, so the drawn
+  // (clockwise) faces report gl_FrontFacing = true.
+  EXPECT_EQ(draw(a, b, c, width, height, sink, face_state(Side::Back, false)), SetupOutcome::Culled);
+  ASSERT_EQ(draw(a, c, b, width, height, sink, face_state(Side::Back, false), &triangle), SetupOutcome::Drawn);
+  EXPECT_TRUE(triangle.front_facing);
+  // DoubleSide draws both; the clockwise one is a back face.
+  ASSERT_EQ(draw(a, c, b, width, height, sink, face_state(Side::Double, false), &triangle), SetupOutcome::Drawn);
+  EXPECT_FALSE(triangle.front_facing);
+}
+
+TEST(Setup, ZeroAreaAfterSnappingIsDropped) {
+  const int width = 10, height = 10;
+  CountingSink sink(width, height);
+  EXPECT_EQ(draw(gl_window(1, 1, height), gl_window(5, 5, height), gl_window(9, 9, height), width, height, sink),
+            SetupOutcome::Degenerate);
+  // Distinct in float, equal on the 1/256 grid.
+  EXPECT_EQ(draw(gl_window(1, 1, height), gl_window(8, 1.0005f, height), gl_window(8, 1, height), width, height, sink),
+            SetupOutcome::Degenerate);
+  EXPECT_EQ(sink.total(), 0);
+}
+
+TEST(Setup, PlaneEquationsSamplePixelCentres) {
+  // Depth rises by 0.01 per pixel to the right and 0.02 per pixel upwards.
+  const int width = 20, height = 20;
+  auto depth_at = [](float x, float y) { return 0.1f + 0.01f * x + 0.02f * y; };
+  const glm::vec2 p[3] = {{1.0f, 2.0f}, {18.0f, 3.0f}, {4.0f, 17.0f}};
+  WindowVertex v[3];
+  float varying_values[3][2];
+  for (int i = 0; i < 3; ++i) {
+    v[i] = gl_window(p[i].x, p[i].y, height, depth_at(p[i].x, p[i].y));
+    // A perspective weight: the varying / w planes must still give back the
+    // varying exactly where it is linear in 1/w-weighted space.
+    v[i].inverse_w = 0.5f + 0.1f * static_cast<float>(i);
+    varying_values[i][0] = 3.0f;
+    varying_values[i][1] = static_cast<float>(i);
+    v[i].varyings = varying_values[i];
+  }
+  TriangleSetup setup(width, height, 2);
+  SetupTriangle triangle;
+  ASSERT_EQ(setup.setup(v[0], v[1], v[2], kNoCulling, triangle), SetupOutcome::Drawn);
+  ASSERT_EQ(triangle.varyings.size(), 2u);
+  for (int y = 3; y < 10; ++y) {
+    for (int x = 3; x < 10; ++x) {
+      const int row = height - 1 - y;
+      EXPECT_NEAR(triangle.depth.at(x, row), depth_at(x + 0.5f, y + 0.5f), 1e-5f) << x << "," << y;
+      // A constant varying stays constant after the perspective divide.
+      const float inverse_w = triangle.inverse_w.at(x, row);
+      EXPECT_NEAR(triangle.varyings[0].at(x, row) / inverse_w, 3.0f, 1e-5f);
+    }
+  }
+  // The second varying is perspective-correct: with screen-space
+  // barycentrics l, it is sum(l a / w) / sum(l / w).
+  for (const glm::ivec2 pixel : {glm::ivec2(4, 5), glm::ivec2(8, 8), glm::ivec2(12, 4)}) {
+    const glm::vec2 centre(pixel.x + 0.5f, pixel.y + 0.5f);
+    const float area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
+    const float l1 = ((centre.x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (centre.y - p[0].y)) / area;
+    const float l2 = ((p[1].x - p[0].x) * (centre.y - p[0].y) - (centre.x - p[0].x) * (p[1].y - p[0].y)) / area;
+    const float l[3] = {1.0f - l1 - l2, l1, l2};
+    float numerator = 0, denominator = 0;
+    for (int i = 0; i < 3; ++i) {
+      numerator += l[i] * varying_values[i][1] * v[i].inverse_w;
+      denominator += l[i] * v[i].inverse_w;
+    }
+    const int row = height - 1 - pixel.y;
+    EXPECT_NEAR(triangle.varyings[1].at(pixel.x, row) / triangle.inverse_w.at(pixel.x, row), numerator / denominator,
+                1e-5f)
+        << pixel.x << "," << pixel.y;
+    EXPECT_NEAR(triangle.inverse_w.at(pixel.x, row), denominator, 1e-6f);
+  }
+}
+
+}  // namespace
+}  // namespace glint

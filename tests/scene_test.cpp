@@ -1,0 +1,315 @@
+// Loading three.js Object Format 4 scenes: the shared example, glint's own
+// scenes in tests/data/scenes, the lecture scene, and bad input.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "runtime/scene.h"
+
+namespace glint {
+namespace {
+
+const std::string kExample = std::string(GLINT_SHARED_DIR) + "/threejs-r92/example_scene_gouraud_lambert.json";
+const std::string kOwnScene = std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/cameras_groups_buffers.json";
+
+const Mesh& mesh_named(const Scene& scene, const std::string& name) {
+  for (const Mesh& mesh : scene.meshes) {
+    if (mesh.name == name) return mesh;
+  }
+  ADD_FAILURE() << "no mesh named " << name;
+  return scene.meshes.front();
+}
+
+// The SceneError message for `text`, or "" when it loaded.
+std::string error_for(const std::string& text) {
+  try {
+    load_scene_json(nlohmann::json::parse(text), "test.json");
+  } catch (const SceneError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// A minimal scene with one mesh, its geometry and material replaceable.
+std::string one_mesh_scene(const std::string& geometry, const std::string& mesh_fields = "") {
+  return R"({"metadata": {"type": "Object"}, "geometries": [)" + geometry +
+         R"(], "materials": [{"uuid": "MAT", "type": "ShaderMaterial"}],
+      "object": {"uuid": "ROOT", "type": "Scene", "children": [
+        {"uuid": "MESH-1", "name": "the mesh", "type": "Mesh", "geometry": "GEO", "material": "MAT")" +
+         mesh_fields + "}]}}";
+}
+
+TEST(SceneExample, LoadsTheLectureTorusKnotScene) {
+  const Scene scene = load_scene_file(kExample);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  ASSERT_EQ(scene.cameras.size(), 1u);
+  ASSERT_EQ(scene.lights.size(), 1u);
+  const Mesh& mesh = scene.meshes[0];
+  EXPECT_EQ(mesh.geometry->type, "TorusKnotGeometry");
+  // Legacy geometry: non-indexed, three vertices for each of 100 * 20 * 2 faces, with white colours.
+  EXPECT_TRUE(mesh.geometry->index.empty());
+  EXPECT_EQ(mesh.geometry->vertex_count, 12000u);
+  const VertexAttribute* color = mesh.geometry->find("color");
+  ASSERT_NE(color, nullptr);
+  EXPECT_EQ(color->data.size(), 36000u);
+  EXPECT_EQ(color->data[0], 1.0f);
+  EXPECT_EQ(mesh.material->type, "ShaderMaterial");
+  EXPECT_TRUE(mesh.material->vertex_colors);
+  EXPECT_FALSE(mesh.material->raw);
+  EXPECT_EQ(mesh.material->uniforms["light_position"]["value"]["x"], 5);
+  EXPECT_NE(mesh.material->vertex_shader.find("LambertianReflection"), std::string::npos);
+  // The mesh's matrix as the file has it (element 0 of the column-major array).
+  EXPECT_DOUBLE_EQ(mesh.world_exact[0][0], 0.8253356149096784);
+  EXPECT_DOUBLE_EQ(mesh.world_exact[1][0], -2.7755575615628914e-17);
+  EXPECT_DOUBLE_EQ(mesh.world_exact[2][1], -0.46601954298361314);
+
+  const Camera& camera = scene.cameras[0];
+  EXPECT_TRUE(camera.perspective);
+  EXPECT_EQ(camera.fov, 45.0f);
+  EXPECT_EQ(camera.world[3][2], 5.0f);
+  // PerspectiveCamera(45, 1, 1, 1000): y scale is 1 / tan(22.5°), depth terms from near and far.
+  EXPECT_NEAR(camera.projection[1][1], 1.0 / std::tan(22.5 * M_PI / 180.0), 1e-6);
+  EXPECT_NEAR(camera.projection[2][2], -1001.0 / 999.0, 1e-6);
+  EXPECT_NEAR(camera.projection[3][2], -2000.0 / 999.0, 1e-6);
+  EXPECT_EQ(camera.projection[2][3], -1.0f);
+  EXPECT_EQ(scene.lights[0].type, "PointLight");
+  EXPECT_EQ(scene.lights[0].position(), glm::vec3(5.0f));
+}
+
+TEST(SceneLecture, MatchesTheBrowsersMatrixAtFrameSixty) {
+  // The example file was written by the lecture page at rotation 0.6 = 60 frames:
+  // the built scene must reproduce the browser's float64 matrix bit for bit.
+  const Scene file = load_scene_file(kExample);
+  const Scene built = lecture_scene(60, "void main() {}", "void main() {}");
+  ASSERT_EQ(built.meshes.size(), 1u);
+  for (int column = 0; column < 4; ++column) {
+    for (int row = 0; row < 4; ++row) {
+      EXPECT_EQ(built.meshes[0].world_exact[column][row], file.meshes[0].world_exact[column][row])
+          << "element " << column * 4 + row;
+    }
+  }
+  EXPECT_EQ(built.meshes[0].material->vertex_shader, "void main() {}");
+  EXPECT_TRUE(built.meshes[0].material->vertex_colors);
+  EXPECT_EQ(built.meshes[0].material->uniforms["light_position"]["value"]["z"], 5);
+  EXPECT_EQ(built.meshes[0].geometry->vertex_count, file.meshes[0].geometry->vertex_count);
+  EXPECT_EQ(built.cameras[0].projection, file.cameras[0].projection);
+  EXPECT_EQ(built.cameras[0].world, file.cameras[0].world);
+}
+
+TEST(SceneLecture, FrameZeroIsUnrotated) {
+  const Scene scene = lecture_scene(0, "", "");
+  EXPECT_EQ(scene.meshes[0].world, glm::mat4(1.0f));
+  EXPECT_EQ(scene.lights[0].position(), glm::vec3(5.0f));
+  EXPECT_EQ(scene.background, glm::vec3(0.0f));
+}
+
+TEST(SceneOwn, ComposesNestedGroups) {
+  const Scene scene = load_scene_file(kOwnScene);
+  // T(1,0,0) * S(2) * T(0,1,0): the mesh's origin lands at (1, 2, 0) and it is scaled by 2.
+  const Mesh& mesh = mesh_named(scene, "triangles");
+  EXPECT_EQ(glm::vec3(mesh.world[3]), glm::vec3(1.0f, 2.0f, 0.0f));
+  EXPECT_EQ(mesh.world[0][0], 2.0f);
+  EXPECT_EQ(mesh.world[1][1], 2.0f);
+  // Points under an unknown object type (Sprite) keep the sprite's matrix.
+  const Mesh& points = mesh_named(scene, "points under a sprite");
+  EXPECT_EQ(points.primitive, PrimitiveKind::Points);
+  EXPECT_EQ(points.world[3][2], 1.0f);
+  EXPECT_NEAR(scene.background.r, 0x33 / 255.0, 1e-7);
+  EXPECT_NEAR(scene.background.g, 0x66 / 255.0, 1e-7);
+  EXPECT_NEAR(scene.background.b, 1.0, 1e-7);
+}
+
+TEST(SceneOwn, ReadsBufferGeometryAttributesAndIndex) {
+  const Scene scene = load_scene_file(kOwnScene);
+  const Geometry& geometry = *mesh_named(scene, "triangles").geometry;
+  EXPECT_EQ(geometry.vertex_count, 4u);
+  EXPECT_EQ(geometry.index, (std::vector<uint32_t>{0, 1, 2, 2, 1, 3}));
+  const VertexAttribute* color = geometry.find("color");
+  ASSERT_NE(color, nullptr);
+  // Normalized Uint8: c / 255.
+  EXPECT_EQ(color->data[0], 1.0f);
+  EXPECT_EQ(color->data[1], 0.0f);
+  EXPECT_FLOAT_EQ(color->data[9], 0.2f);
+  EXPECT_FLOAT_EQ(color->data[10], 0.4f);
+  // Normalized Int16 as GLES 2.0 converts it: (2c + 1) / 65535; 100000 wraps to -31072 first.
+  const VertexAttribute* offset = geometry.find("offset");
+  ASSERT_NE(offset, nullptr);
+  EXPECT_FLOAT_EQ(offset->data[0], 1.0f);
+  EXPECT_FLOAT_EQ(offset->data[1], -1.0f);
+  EXPECT_FLOAT_EQ(offset->data[2], 1.0f / 65535.0f);
+  EXPECT_FLOAT_EQ(offset->data[3], static_cast<float>((2.0 * -31072 + 1) / 65535.0));
+  // Integer attributes that are not normalized keep their values.
+  const VertexAttribute* weight = geometry.find("weight");
+  ASSERT_NE(weight, nullptr);
+  EXPECT_EQ(weight->item_size, 2);
+  EXPECT_EQ(weight->data[7], 8.0f);
+  EXPECT_EQ(geometry.find("uv"), nullptr);
+}
+
+TEST(SceneOwn, HonoursDrawRange) {
+  const std::string attributes =
+      R"("attributes": {"position": {"itemSize": 3, "type": "Float32Array", "array": [0,0,0, 1,0,0, 0,1,0, 1,1,0, 2,2,0]}})";
+  const Scene indexed = load_scene_json(
+      nlohmann::json::parse(one_mesh_scene(R"({"uuid": "GEO", "type": "BufferGeometry", "data": {)" + attributes +
+                                           R"(, "index": {"type": "Uint16Array", "array": [0,1,2, 2,1,3, 3,1,4]},
+                                              "drawRange": {"start": 3, "count": 3}}})")),
+      "indexed.json");
+  EXPECT_EQ(indexed.meshes[0].geometry->index, (std::vector<uint32_t>{2, 1, 3}));
+  const Scene plain = load_scene_json(
+      nlohmann::json::parse(one_mesh_scene(R"({"uuid": "GEO", "type": "BufferGeometry", "drawRange": {"start": 1, "count": 3},
+                                              "data": {)" + attributes + "}}")),
+      "plain.json");
+  const Geometry& geometry = *plain.meshes[0].geometry;
+  EXPECT_EQ(geometry.vertex_count, 3u);
+  EXPECT_EQ(geometry.find("position")->data, (std::vector<float>{1, 0, 0, 0, 1, 0, 1, 1, 0}));
+}
+
+TEST(SceneOwn, ReadsBothCamerasAndChoosesByNameOrIndex) {
+  const Scene scene = load_scene_file(kOwnScene);
+  ASSERT_EQ(scene.cameras.size(), 2u);
+  const Camera& main = choose_camera(scene, "main");
+  EXPECT_TRUE(main.perspective);
+  // fov 60, zoom 2, aspect 2: top = near * tan(30°) / 2, so y scale = 2 / tan(30°) and x scale half that.
+  EXPECT_NEAR(main.projection[1][1], 2.0 / std::tan(M_PI / 6), 1e-5);
+  EXPECT_NEAR(main.projection[0][0], 1.0 / std::tan(M_PI / 6), 1e-5);
+  const Camera& top = choose_camera(scene, "1");
+  EXPECT_EQ(&top, &choose_camera(scene, "top"));
+  EXPECT_FALSE(top.perspective);
+  // Ortho (-2, 2, 1, -1) at zoom 2 spans x in [-1, 1] and y in [-0.5, 0.5].
+  EXPECT_FLOAT_EQ(top.projection[0][0], 1.0f);
+  EXPECT_FLOAT_EQ(top.projection[1][1], 2.0f);
+  EXPECT_FLOAT_EQ(top.projection[2][2], static_cast<float>(-2.0 / (50 - 0.1)));
+  EXPECT_FLOAT_EQ(top.projection[3][2], static_cast<float>(-(50 + 0.1) / (50 - 0.1)));
+  EXPECT_EQ(top.world[3][1], 20.0f);
+  try {
+    choose_camera(scene, "side");
+    ADD_FAILURE() << "an unknown camera was accepted";
+  } catch (const SceneError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("'main'"), std::string::npos) << message;
+    EXPECT_NE(message.find("'top'"), std::string::npos) << message;
+  }
+  EXPECT_THROW(choose_camera(scene, "2"), SceneError);
+}
+
+TEST(SceneOwn, OrdersMeshesAsTheR92RenderList) {
+  const Scene scene = load_scene_file(kOwnScene);
+  std::vector<std::string> names;
+  for (const Mesh& mesh : scene.meshes) names.push_back(mesh.name);
+  // Opaque: one program (the ShaderMaterial), front to back from the first
+  // camera, then the Lambert material's program; transparent back to front.
+  // Hidden meshes (by themselves, a parent, or their material) are left out.
+  EXPECT_EQ(names, (std::vector<std::string>{"near sphere", "points under a sprite", "triangles", "far sphere",
+                                             "multi", "far glass", "near glass"}));
+}
+
+TEST(SceneOwn, ReadsMaterialState) {
+  const Scene scene = load_scene_file(kOwnScene);
+  const Material& glass = *mesh_named(scene, "near glass").material;
+  EXPECT_TRUE(glass.transparent);
+  EXPECT_EQ(glass.opacity, 0.5f);
+  EXPECT_EQ(glass.side, Side::Double);
+  EXPECT_FALSE(glass.depth_write);
+  EXPECT_TRUE(glass.depth_test);
+  // A multi-material mesh is drawn with its first material.
+  const Material& multi = *mesh_named(scene, "multi").material;
+  EXPECT_EQ(multi.type, "MeshLambertMaterial");
+  EXPECT_TRUE(multi.vertex_shader.empty());
+  EXPECT_EQ(scene.lights[0].type, "DirectionalLight");
+  EXPECT_EQ(scene.lights[0].color, glm::vec3(1.0f, 0.0f, 0.0f));
+  EXPECT_EQ(scene.lights[0].intensity, 0.5f);
+}
+
+TEST(SceneBad, TruncatedAndMissingFilesThrow) {
+  EXPECT_THROW(load_scene_file(std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/truncated.json"), SceneError);
+  EXPECT_THROW(load_scene_file(std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/no_such_file.json"), SceneError);
+  try {
+    load_scene_file(std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/truncated.json");
+  } catch (const SceneError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("truncated.json"), std::string::npos);
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
+}
+
+TEST(SceneBad, EachProblemNamesTheObject) {
+  const std::string knot = R"({"uuid": "GEO", "type": "TorusKnotGeometry", "radius": 1, "tube": 0.3})";
+  EXPECT_EQ(error_for(one_mesh_scene(knot)), "");
+
+  // A mesh that refers to a geometry the file lacks.
+  std::string message = error_for(one_mesh_scene(R"({"uuid": "OTHER", "type": "BoxGeometry"})"));
+  EXPECT_NE(message.find("MESH-1"), std::string::npos) << message;
+  EXPECT_NE(message.find("GEO"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(R"({"uuid": "GEO", "type": "TeapotGeometry"})"));
+  EXPECT_NE(message.find("TeapotGeometry"), std::string::npos) << message;
+
+  // Absurd segment counts are refused before anything is allocated.
+  message = error_for(one_mesh_scene(R"({"uuid": "GEO", "type": "SphereGeometry", "widthSegments": 1e9,
+                                        "heightSegments": 1e9})"));
+  EXPECT_NE(message.find("GEO"), std::string::npos) << message;
+  EXPECT_NE(message.find("vertices"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(R"({"uuid": "GEO", "type": "TorusGeometry", "radius": "big"})"));
+  EXPECT_NE(message.find("'radius'"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(knot, R"(, "matrix": [1, 0, 0])"));
+  EXPECT_NE(message.find("the mesh"), std::string::npos) << message;
+  EXPECT_NE(message.find("matrix"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(knot, R"(, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,"x",1])"));
+  EXPECT_NE(message.find("matrix"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(knot, R"(, "material": "NOPE")"));
+  EXPECT_NE(message.find("NOPE"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(
+      R"({"uuid": "GEO", "type": "BufferGeometry", "data": {"attributes": {"position": {"itemSize": 7, "type": "Float32Array", "array": [1]}}}})"));
+  EXPECT_NE(message.find("itemSize"), std::string::npos) << message;
+
+  message = error_for(one_mesh_scene(
+      R"({"uuid": "GEO", "type": "BufferGeometry", "data": {"attributes": {"normal": {"itemSize": 3, "array": [1, 2, 3]}}}})"));
+  EXPECT_NE(message.find("position"), std::string::npos) << message;
+
+  message = error_for(R"({"geometries": [], "materials": [{"uuid": "MAT", "type": "ShaderMaterial", "side": 5}],
+                          "object": {"type": "Scene"}})");
+  EXPECT_NE(message.find("MAT"), std::string::npos) << message;
+  EXPECT_NE(message.find("side"), std::string::npos) << message;
+
+  EXPECT_NE(error_for(R"([1, 2, 3])"), "");
+  EXPECT_NE(error_for(R"({"geometries": {}, "object": {"type": "Scene"}})"), "");
+  EXPECT_NE(error_for(R"({"metadata": {"type": "Object"}})"), "");
+  EXPECT_NE(error_for(R"({"object": {"type": "Scene", "children": [5]}})"), "");
+  EXPECT_NE(error_for(R"({"object": {"type": "Scene", "children": [{"type": "PerspectiveCamera", "fov": "wide"}]}})"),
+            "");
+}
+
+TEST(SceneBad, NonFiniteNumbersAreRefused) {
+  // JSON has no NaN; a literal too large for a double is the nearest a file can come.
+  std::string message;
+  try {
+    load_scene_json(nlohmann::json::parse(one_mesh_scene(R"({"uuid": "GEO", "type": "TorusKnotGeometry"})",
+                                                         R"(, "matrix": [1e999,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])")),
+                    "inf.json");
+  } catch (const SceneError& error) {
+    message = error.what();
+  } catch (const nlohmann::json::exception&) {
+    message = "rejected by the JSON parser";
+  }
+  EXPECT_NE(message, "");
+}
+
+TEST(SceneBad, DeepTreesAreRefusedNotCrashed) {
+  std::string text = R"({"object": )";
+  const int depth = 2000;
+  for (int i = 0; i < depth; ++i) text += R"({"type": "Group", "children": [)";
+  text += R"({"type": "Group"})";
+  for (int i = 0; i < depth; ++i) text += "]}";
+  text += "}";
+  EXPECT_NE(error_for(text), "");
+}
+
+}  // namespace
+}  // namespace glint
