@@ -220,7 +220,28 @@ LValue Lowerer::lower_lvalue(glslang::TIntermTyped* node) {
     }
     return target;
   }
-  if (base.dynamic) fail("assigning through two run-time indices is not supported yet", node);
+  if (base.dynamic) {
+    // m[i][j] = x: both indices fold into one flat register index counted
+    // from the indexed element's first component, i * stride + j * size.
+    for (size_t i = 1; i < base.offsets.size(); ++i) {
+      if (base.offsets[i] != base.offsets[0] + i) fail("assigning through an index of a swizzle is not supported", node);
+    }
+    Value inner = copy_to_temporary(lower_expression(binary->getRight()));
+    Type element = element_type(base.type);
+    const uint32_t element_size = element.register_count();
+    uint32_t outer = scalar(Op::IntMultiply, ScalarKind::Int, base.index, int_constant(static_cast<int32_t>(base.stride)));
+    uint32_t within = scalar(Op::IntMultiply, ScalarKind::Int, inner.registers[0],
+                             int_constant(static_cast<int32_t>(element_size)));
+    LValue target;
+    target.type = element;
+    target.dynamic = true;
+    target.base = base.base + base.offsets[0];
+    target.index = scalar(Op::IntAdd, ScalarKind::Int, outer, within);
+    target.stride = 1;
+    target.count = base.stride * base.count - base.offsets[0];
+    for (uint32_t i = 0; i < element_size; ++i) target.offsets.push_back(i);
+    return target;
+  }
   for (size_t i = 1; i < base.registers.size(); ++i) {
     if (base.registers[i] != base.registers[0] + i) fail("assigning through an index of a swizzle is not supported", node);
   }

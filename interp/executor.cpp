@@ -105,6 +105,14 @@ void Executor::check_program() {
                " ends past the last register");
         }
       }
+      if (op_group(op) == OpGroup::Texture) {
+        // Four results and two or three coordinates in consecutive registers.
+        check_register(instruction.dst + 3, "dst + 3");
+        check_register(instruction.b + (op == Op::TextureCube ? 2 : 1), "b (last coordinate)");
+        for (uint32_t component = 1; component < 4; ++component) {
+          if (is_constant[instruction.dst + component]) fail("writes constant register r" + std::to_string(instruction.dst + component));
+        }
+      }
       if (op == Op::StoreIndexed) {
         for (uint64_t element = 0; element < instruction.c; ++element) {
           uint64_t reg = instruction.dst + element * static_cast<uint64_t>(instruction.imm);

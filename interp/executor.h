@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,10 +27,17 @@ enum class DerivativeMode : uint8_t {
   Coarse,  // the whole quad uses the difference of its top row / left column
 };
 
+// Bound textures, defined in interp/texture.h; a sampler register holds an
+// index into the list (its texture unit).
+struct TextureUnit;
+using TextureUnits = std::vector<std::shared_ptr<const TextureUnit>>;
+
 struct ExecutionOptions {
   // Instructions one batch may dispatch before execution stops with an error.
   uint64_t step_budget = 50'000'000;
   DerivativeMode derivatives = DerivativeMode::Fine;
+  // Texture units the program's samplers read; a missing unit samples as (0, 0, 0, 1).
+  TextureUnits textures;
 };
 
 // Why a run stopped early; empty `message` when it ran to the end.

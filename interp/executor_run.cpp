@@ -12,6 +12,7 @@
 
 #include "interp/executor.h"
 #include "interp/lane_kernels.h"
+#include "interp/texture.h"
 
 // A control op missing from the switch below is a build error, not a silent no-op.
 #pragma GCC diagnostic error "-Wswitch"
@@ -249,7 +250,11 @@ ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObse
 #define GLINT_CASE_OF_GROUP_Bool(name) GLINT_DATA_CASE(name)
 #define GLINT_CASE_OF_GROUP_Convert(name) GLINT_DATA_CASE(name)
 #define GLINT_CASE_OF_GROUP_Index(name) GLINT_DATA_CASE(name)
-#define GLINT_CASE_OF_GROUP_Texture(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Texture(name)                                                         \
+  case Op::name:                                                                                 \
+    execute_texture_instruction(registers_.data(), active_bits_, all_active_, instruction, options.textures, \
+                                program_.stage);                                                 \
+    break;
 #define GLINT_CASE_OF_GROUP_Derivative(name) GLINT_DATA_CASE(name)
 #define GLINT_OP(name, mnemonic, sources, group) GLINT_CASE_OF_GROUP_##group(name)
 #include "interp/ops.def"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "runtime/render.h"
+#include "runtime/texture.h"
 
 namespace glint {
 
@@ -68,6 +69,33 @@ std::vector<uint8_t> read_png(const std::string& path, int& width, int& height) 
   const std::string message = image.message;
   png_image_free(&image);
   std::fclose(file);
+  if (!finished) throw std::runtime_error(where + message);
+  width = static_cast<int>(image.width);
+  height = static_cast<int>(image.height);
+  return rgba;
+}
+
+std::vector<uint8_t> read_png_memory(const std::vector<uint8_t>& bytes, int& width, int& height) {
+  const std::string where = "cannot read the embedded PNG: ";
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw std::runtime_error(where + message);
+  }
+  if (image.width < 1 || image.height < 1 || image.width > static_cast<png_uint_32>(kMaxFramebufferSide) ||
+      image.height > static_cast<png_uint_32>(kMaxFramebufferSide)) {
+    const std::string size = std::to_string(image.width) + "x" + std::to_string(image.height);
+    png_image_free(&image);
+    throw std::runtime_error(where + "size " + size + " is outside 1.." + std::to_string(kMaxFramebufferSide));
+  }
+  image.format = PNG_FORMAT_RGBA;
+  std::vector<uint8_t> rgba(PNG_IMAGE_SIZE(image));
+  const int finished = png_image_finish_read(&image, nullptr, rgba.data(), 0, nullptr);
+  const std::string message = image.message;
+  png_image_free(&image);
   if (!finished) throw std::runtime_error(where + message);
   width = static_cast<int>(image.width);
   height = static_cast<int>(image.height);

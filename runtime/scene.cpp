@@ -4,6 +4,7 @@
 // order r92's WebGLRenderList sorts them.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -11,6 +12,7 @@
 
 #include "runtime/geometry.h"
 #include "runtime/scene.h"
+#include "runtime/texture.h"
 
 namespace glint {
 
@@ -153,6 +155,9 @@ class SceneLoader {
     }
     load_geometries(root);
     load_materials(root);
+    const std::string directory = std::filesystem::path(scene_.source).parent_path().string();
+    scene_.textures = load_textures_json(root, directory, scene_.warnings);
+    attach_textures(scene_.textures, scene_.materials);
     auto object = root.find("object");
     if (object == root.end() || !object->is_object()) throw SceneError("the file has no 'object' (the scene tree)");
     visit(*object, nullptr, true, 0);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,8 @@ struct Geometry {
 
 enum class Side : uint8_t { Front = 0, Back = 1, Double = 2 };
 
+struct Texture;  // runtime/texture.h
+
 struct Material {
   std::string uuid;
   std::string name;
@@ -49,6 +52,8 @@ struct Material {
   bool transparent = false;
   float opacity = 1.0f;
   bool color_write = true;
+  // Textures its sampler uniforms name (uniform name -> texture), set by the loader.
+  std::map<std::string, std::shared_ptr<Texture>> textures;
 };
 
 struct Camera {
@@ -96,6 +101,8 @@ struct Scene {
   std::vector<Mesh> meshes;     // in three.js's draw order (opaque before transparent)
   std::vector<Camera> cameras;  // in tree order; the first is the default
   std::vector<Light> lights;
+  std::vector<std::shared_ptr<Texture>> textures;  // the file's `textures`, decoded
+  std::vector<std::string> warnings;               // what loading could not do as three.js does
   glm::vec3 background{0.0f};   // clear colour
   std::string source;           // file it came from, for messages
 };

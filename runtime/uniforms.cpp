@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "runtime/geometry.h"
+#include "runtime/texture.h"
 #include "runtime/uniforms.h"
 
 namespace glint {
@@ -272,6 +273,7 @@ std::vector<UniformAssignment> resolve_uniforms(const Program& program, const Ma
                                                 const MeshTransforms& transforms,
                                                 std::vector<std::string>& warnings) {
   std::vector<UniformAssignment> assignments;
+  std::map<std::string, int> units = sampler_units(program);
   for (const Variable& uniform : program.uniforms) {
     if (uniform.first_register == kNoRegister) continue;
     const std::string& name = uniform.name;
@@ -310,6 +312,10 @@ std::vector<UniformAssignment> resolve_uniforms(const Program& program, const Ma
       }
     }
 
+    if (uniform.type.is_sampler()) {
+      // A sampler's register holds its texture unit, one per array element.
+      for (size_t i = 0; i < values.size(); ++i) values[i].i = units[name] + static_cast<int32_t>(i);
+    }
     for (size_t i = 0; i < values.size(); ++i) {
       assignments.push_back({uniform.first_register + static_cast<uint32_t>(i), values[i]});
     }

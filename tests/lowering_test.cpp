@@ -288,17 +288,17 @@ TEST(Lowering, StatementsAreMarked) {
 TEST(Lowering, UnsupportedConstructsAreDiagnosticsOnTheirLine) {
   CompiledPair compiled = compile(kVertex,
                                   "precision mediump float;\n"
-                                  "uniform sampler2D map;\n"
+                                  "uniform int which;\n"
                                   "void main() {\n"
-                                  "  vec4 c = texture2D(map, vec2(0.5));\n"
-                                  "  gl_FragColor = c;\n"
+                                  "  vec3 v = vec3(1.0); v.zyx[which] = 2.0;\n"
+                                  "  gl_FragColor = vec4(v, 1.0);\n"
                                   "}\n",
                                   true);
   ASSERT_FALSE(compiled.ok());
   ASSERT_FALSE(compiled.diagnostics.empty());
   const Diagnostic& diagnostic = compiled.diagnostics.back();
   EXPECT_EQ(diagnostic.line, 4u);
-  EXPECT_NE(diagnostic.message.find("texture2D"), std::string::npos) << diagnostic.message;
+  EXPECT_NE(diagnostic.message.find("swizzle"), std::string::npos) << diagnostic.message;
   EXPECT_EQ(diagnostic.file, "test.frag");
 }
 

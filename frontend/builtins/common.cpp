@@ -46,7 +46,20 @@ bool lower_common(Lowerer& lowerer, const BuiltinCall& call, Value& result) {
       op = Op::Abs;
       break;
     case glslang::EOpSign:
-      if (is_int) lowerer.fail("sign() of an int is not supported yet", call.node);
+      if (is_int) {
+        // GLSL ES 3.00 §8.3: sign(x) is 1, 0 or -1, from two comparisons and selects.
+        Value zero = lowerer.splat(lowerer.int_constant(0), ScalarKind::Int, 1);
+        Value positive = lowerer.componentwise(Op::IntGreater, ScalarKind::Bool, {arguments[0], zero});
+        Value negative = lowerer.componentwise(Op::IntLess, ScalarKind::Bool, {arguments[0], zero});
+        result.type = arguments[0].type;
+        for (size_t i = 0; i < positive.registers.size(); ++i) {
+          uint32_t below = lowerer.scalar(Op::Select, ScalarKind::Int, negative.registers[i], lowerer.int_constant(-1),
+                                          lowerer.int_constant(0));
+          result.registers.push_back(
+              lowerer.scalar(Op::Select, ScalarKind::Int, positive.registers[i], lowerer.int_constant(1), below));
+        }
+        return true;
+      }
       op = Op::Sign;
       break;
     case glslang::EOpTrunc: {
