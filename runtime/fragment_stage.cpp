@@ -50,6 +50,7 @@ void FragmentStage::quad(const Quad& quad) {
     pending.depth[lane] = std::clamp(triangle.depth.at(columns[lane], rows[lane]), 0.0f, 1.0f);
   }
 
+  pending.probe_record = probe_ ? probe_->begin_fragment(quad, source_triangle_, pending.depth, early_depth_) : -1;
   if (early_depth_) {
     for (int lane = 0; lane < 4; ++lane) {
       if ((pending.quad.coverage & (1u << lane)) == 0) continue;
@@ -57,6 +58,9 @@ void FragmentStage::quad(const Quad& quad) {
       if (!merge_.depth_passes(x, y, pending.depth[lane])) {
         pending.quad.coverage &= static_cast<uint8_t>(~(1u << lane));
         ++statistics_.fragments_depth_failed;
+        if (pending.probe_record >= 0 && (probe_->x() == x && probe_->y() == y)) {
+          probe_->depth_tested(pending.probe_record, false);
+        }
       } else {
         merge_.write_depth(x, y, pending.depth[lane]);
       }
@@ -89,6 +93,8 @@ void FragmentStage::quad(const Quad& quad) {
     }
   }
   statistics_.varying_components_interpolated += 4ull * layout_.components;
+  if (pending.probe_record >= 0) probe_->capture_start(pending.probe_record, executor_, base, pending.quad.coverage,
+                                                       options_);
 
   ++pending_count_;
   if (pending_count_ == kQuadsPerBatch) flush();
@@ -116,6 +122,8 @@ const ExecutionError& FragmentStage::flush() {
     for (int lane = 0; lane < 4; ++lane) {
       if ((pending.quad.coverage & (1u << lane)) == 0) continue;  // a helper: its outputs are ignored
       const int slot = k * 4 + lane;
+      const bool probed = pending.probe_record >= 0 && lane == probe_->fragments()[pending.probe_record].lane;
+      if (probed) probe_->shaded(pending.probe_record, executor_, k * 4, color_register_);
       if ((discarded >> slot) & 1u) {
         ++statistics_.fragments_discarded;
         continue;
@@ -124,6 +132,7 @@ const ExecutionError& FragmentStage::flush() {
       if (!early_depth_) {
         if (!merge_.depth_passes(x, y, pending.depth[lane])) {
           ++statistics_.fragments_depth_failed;
+          if (probed) probe_->depth_tested(pending.probe_record, false);
           continue;
         }
         merge_.write_depth(x, y, pending.depth[lane]);
@@ -133,6 +142,7 @@ const ExecutionError& FragmentStage::flush() {
         for (int c = 0; c < 4; ++c) color[c] = executor_.lanes(color_register_ + c)[slot].f;
       }
       merge_.write_color(x, y, color);
+      if (probed) probe_->written(pending.probe_record);
     }
   }
   pending_count_ = 0;

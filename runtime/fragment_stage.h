@@ -9,6 +9,7 @@
 #include "interp/executor.h"
 #include "interp/program.h"
 #include "runtime/output_merge.h"
+#include "runtime/pixel_history.h"
 #include "runtime/rasterizer.h"
 #include "runtime/render.h"
 #include "runtime/setup.h"
@@ -30,7 +31,13 @@ class FragmentStage : public QuadSink {
 
   // The triangle whose quads follow; it need only live until the next call,
   // since each quad's inputs are interpolated as it arrives.
-  void begin_triangle(const SetupTriangle& triangle) { triangle_ = &triangle; }
+  // `source_triangle` is the geometry's triangle number, for a PixelProbe.
+  void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0) {
+    triangle_ = &triangle;
+    source_triangle_ = source_triangle;
+  }
+  // Fragments at the probe's pixel are recorded (glint trace); may be null.
+  void set_probe(PixelProbe* probe) { probe_ = probe; }
   void quad(const Quad& quad) override;
   // Shades the quads still waiting. Returns the first error of the draw.
   const ExecutionError& flush();
@@ -45,6 +52,7 @@ class FragmentStage : public QuadSink {
   struct PendingQuad {
     Quad quad;
     float depth[4];
+    int probe_record = -1;  // index in probe_'s fragments, or -1
   };
 
   const Program& program_;
@@ -57,6 +65,8 @@ class FragmentStage : public QuadSink {
   bool early_depth_ = false;
   uint32_t color_register_ = kNoRegister;  // gl_FragColor, else gl_FragData[0]
   const SetupTriangle* triangle_ = nullptr;
+  uint32_t source_triangle_ = 0;
+  PixelProbe* probe_ = nullptr;
   PendingQuad pending_[kQuadsPerBatch];
   int pending_count_ = 0;
   ExecutionError error_;

@@ -13,8 +13,10 @@
 #include "runtime/clipper.h"
 #include "runtime/fragment_stage.h"
 #include "runtime/output_merge.h"
+#include "runtime/pixel_history.h"
 #include "runtime/rasterizer.h"
 #include "runtime/setup.h"
+#include "runtime/texture.h"
 #include "runtime/uniforms.h"
 #include "runtime/vertex_stage.h"
 
@@ -123,9 +125,14 @@ class Draw {
       warnings.push_back("the fragment shader writes neither gl_FragColor nor gl_FragData; colour is not written");
     }
 
+    // Each stage numbers its own sampler units (runtime/texture.h).
+    ExecutionOptions vertex_execution = options_.execution, fragment_execution = options_.execution;
+    vertex_execution.textures = bind_textures(vertex, material, warnings);
+    fragment_execution.textures = bind_textures(fragment, material, warnings);
+
     ShadedVertices shaded;
     ExecutionError error =
-        run_vertex_stage(vertex, geometry, vertex_uniforms, layout, options_.execution, shaded, warnings);
+        run_vertex_stage(vertex, geometry, vertex_uniforms, layout, vertex_execution, shaded, warnings);
     result_.statistics.vertices_shaded += shaded.positions.size();
     if (error.failed()) return error;
 
@@ -137,8 +144,9 @@ class Draw {
     std::vector<RenderStatistics> statistics(regions.size());
     std::vector<std::unique_ptr<FragmentStage>> stages;
     for (size_t b = 0; b < regions.size(); ++b) {
-      stages.push_back(std::make_unique<FragmentStage>(fragment, layout, fragment_uniforms, options_.execution, merge,
+      stages.push_back(std::make_unique<FragmentStage>(fragment, layout, fragment_uniforms, fragment_execution, merge,
                                                        statistics[b], width, height));
+      stages.back()->set_probe(options_.probe);
     }
     std::vector<ExecutionError> errors(regions.size());
     if (regions.size() == 1) {
@@ -222,7 +230,7 @@ class Draw {
         const SetupOutcome set_up = setup.setup(a, b, c, faces, triangle);
         if (set_up == SetupOutcome::Culled) culled = true;
         if (set_up != SetupOutcome::Drawn) continue;
-        fragments.begin_triangle(triangle);
+        fragments.begin_triangle(triangle, static_cast<uint32_t>(t));
         rasterize_triangle(triangle, height, region, fragments);
       }
       if (culled) ++counted.triangles_culled;
@@ -273,6 +281,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const std::vector<
                                 ", which glint does not rasterize yet; it is not drawn");
       continue;
     }
+    if (options.probe != nullptr) options.probe->begin_mesh(i);
     Draw draw(mesh, camera, *mesh_programs, options, result);
     ExecutionError error = draw.run();
     if (error.failed()) {

@@ -28,10 +28,13 @@ struct MeshPrograms {
   const Program* fragment = nullptr;
 };
 
+class PixelProbe;  // runtime/pixel_history.h
+
 struct RenderOptions {
   int width = 500, height = 500;
   ExecutionOptions execution;
   int threads = 1;
+  PixelProbe* probe = nullptr;  // records the fragments of one pixel (glint trace); may be null
 };
 
 // Counters of the work a frame did, so tests can see what was pruned.

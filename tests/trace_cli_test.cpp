@@ -1,0 +1,289 @@
+// Runs `glint trace` on every sample (each shader pair of samples/*.html and
+// each samples/scenes/*.json) and checks that the traced fragment's final
+// gl_FragColor is the colour render() computed for that pixel, before and
+// after 8-bit quantization, on interior, silhouette-edge and corner pixels.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "frontend/frontend.h"
+#include "runtime/render.h"
+#include "runtime/scene.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using namespace glint;
+
+constexpr int kWidth = 161, kHeight = 121;  // odd on purpose: quads straddle the last row and column
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+Outcome run_glint(const std::string& arguments, bool with_stderr) {
+  std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  Outcome run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer;
+  size_t count;
+  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
+  int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+// One sample as glint's command line names it, and as the library draws it.
+struct Sample {
+  std::string argument;  // e.g. "samples/w06_task2_phong.html#phong.vert,phong_phong.frag"
+  Scene scene;
+  std::vector<std::unique_ptr<CompiledPair>> compiled;
+  std::vector<MeshPrograms> programs;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Each fragment block of a page with the vertex block before it: the pairs the lecture's pages use.
+std::vector<std::string> page_pairs(const std::string& page) {
+  const std::string text = read_text(page);
+  const std::regex block(R"(type=\"x-shader/x-(vertex|fragment)\"\s+id=\"([^\"]+)\")");
+  std::vector<std::string> pairs;
+  std::string vertex;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), block); it != std::sregex_iterator(); ++it) {
+    if ((*it)[1] == "vertex") {
+      vertex = (*it)[2];
+    } else if (!vertex.empty()) {
+      pairs.push_back(page + "#" + vertex + "," + std::string((*it)[2]));
+    }
+  }
+  return pairs;
+}
+
+void compile_meshes(Sample& sample, const ShaderPair* override_pair) {
+  for (const Mesh& mesh : sample.scene.meshes) {
+    MeshPrograms programs;
+    if (mesh.material && mesh.visible) {
+      ShaderPair pair;
+      if (override_pair != nullptr) {
+        pair = *override_pair;
+      } else {
+        pair.vertex.file = "vertexShader";
+        pair.vertex.text = mesh.material->vertex_shader;
+        pair.fragment.file = "fragmentShader";
+        pair.fragment.text = mesh.material->fragment_shader;
+      }
+      MaterialOptions options;
+      options.raw = mesh.material->raw;
+      options.vertex_colors = mesh.material->vertex_colors;
+      auto compiled = std::make_unique<CompiledPair>(compile_pair(pair, options));
+      if (compiled->ok()) programs = {&compiled->vertex, &compiled->fragment};
+      sample.compiled.push_back(std::move(compiled));
+    }
+    sample.programs.push_back(programs);
+  }
+}
+
+std::vector<std::unique_ptr<Sample>> all_samples() {
+  std::vector<std::unique_ptr<Sample>> samples;
+  const fs::path folder = fs::path(GLINT_SOURCE_DIR) / "samples";
+  std::vector<fs::path> pages, scenes;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() == ".html") pages.push_back(entry.path());
+  }
+  for (const auto& entry : fs::directory_iterator(folder / "scenes")) {
+    if (entry.path().extension() == ".json") scenes.push_back(entry.path());
+  }
+  std::sort(pages.begin(), pages.end());
+  std::sort(scenes.begin(), scenes.end());
+  for (const fs::path& page : pages) {
+    for (const std::string& pair_argument : page_pairs(page.string())) {
+      auto sample = std::make_unique<Sample>();
+      sample->argument = pair_argument;
+      const ShaderPair pair = load_page(pair_argument);
+      sample->scene = lecture_scene(0, pair.vertex.text, pair.fragment.text);
+      compile_meshes(*sample, &pair);
+      samples.push_back(std::move(sample));
+    }
+  }
+  for (const fs::path& scene : scenes) {
+    auto sample = std::make_unique<Sample>();
+    sample->argument = scene.string();
+    sample->scene = load_scene_file(scene.string());
+    compile_meshes(*sample, nullptr);
+    samples.push_back(std::move(sample));
+  }
+  return samples;
+}
+
+// Pixels worth tracing: corners, a covered pixel near the middle, and
+// covered pixels on a silhouette (an uncovered neighbour), where quads have helpers.
+std::vector<std::pair<int, int>> chosen_pixels(const Framebuffer& frame) {
+  std::vector<std::pair<int, int>> pixels = {{0, 0}, {frame.width - 1, frame.height - 1}};
+  auto covered = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < frame.width && y < frame.height &&
+           frame.covered[static_cast<size_t>(y) * frame.width + x] != 0;
+  };
+  int middle_distance = 1 << 30;
+  std::pair<int, int> middle{-1, -1};
+  std::vector<std::pair<int, int>> edges;
+  for (int y = 0; y < frame.height; ++y) {
+    for (int x = 0; x < frame.width; ++x) {
+      if (!covered(x, y)) continue;
+      const int distance = std::abs(x - frame.width / 2) + std::abs(y - frame.height / 2);
+      if (distance < middle_distance) {
+        middle_distance = distance;
+        middle = {x, y};
+      }
+      if (!covered(x - 1, y) || !covered(x + 1, y) || !covered(x, y - 1) || !covered(x, y + 1)) edges.push_back({x, y});
+    }
+  }
+  if (middle.first >= 0) pixels.push_back(middle);
+  // Spread over the silhouette: the first, one a third of the way, two thirds and the last.
+  for (size_t k = 0; k < 4 && !edges.empty(); ++k) pixels.push_back(edges[(edges.size() - 1) * k / 3]);
+  return pixels;
+}
+
+float stored(const json& value) { return static_cast<float>(value.get<double>()); }
+
+float clamp_unit(float value) { return value >= 0.0f ? (value <= 1.0f ? value : 1.0f) : 0.0f; }
+
+TEST(TraceCli, FinalColourIsTheRenderedColourOnEverySample) {
+  const std::vector<std::unique_ptr<Sample>> samples = all_samples();
+  ASSERT_GE(samples.size(), 5u) << "four page pairs and a scene";
+  const fs::path folder = fs::temp_directory_path() / ("glint_trace_cli_test_" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  const std::string size = " --size " + std::to_string(kWidth) + "x" + std::to_string(kHeight);
+  size_t traced = 0;
+  for (size_t s = 0; s < samples.size(); ++s) {
+    const Sample& sample = *samples[s];
+    SCOPED_TRACE(sample.argument);
+    RenderOptions options;
+    options.width = kWidth;
+    options.height = kHeight;
+    const RenderResult rendered = render(sample.scene, sample.scene.cameras.front(), sample.programs, options);
+    ASSERT_FALSE(rendered.error.failed()) << rendered.error.message;
+    const std::string png = (folder / ("sample" + std::to_string(s) + ".png")).string();
+    Outcome render_run = run_glint("render -q '" + sample.argument + "'" + size + " -o " + png, true);
+    ASSERT_EQ(render_run.exit_code, 0) << render_run.output;
+    int width = 0, height = 0;
+    const std::vector<uint8_t> image = read_png(png, width, height);
+    ASSERT_EQ(width, kWidth);
+
+    for (const auto& [x, y] : chosen_pixels(rendered.frame)) {
+      SCOPED_TRACE("pixel " + std::to_string(x) + "," + std::to_string(y));
+      Outcome run = run_glint("trace '" + sample.argument + "'" + size + " --json --pixel " + std::to_string(x) +
+                                  "," + std::to_string(y),
+                              false);
+      ASSERT_EQ(run.exit_code, 0) << run.output;
+      const json trace = json::parse(run.output);
+      const size_t pixel = static_cast<size_t>(y) * kWidth + x;
+      const float* expected = &rendered.frame.color[pixel * 4];
+      ASSERT_TRUE(trace.contains("pixel"));
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(stored(trace["pixel"]["framebuffer"][c]), expected[c]) << "component " << c;
+      if (!rendered.frame.covered[pixel]) {
+        EXPECT_TRUE(trace["pixel"]["visible_layer"].is_null());
+        EXPECT_TRUE(trace["steps"].empty());
+        continue;
+      }
+      ASSERT_FALSE(trace["pixel"]["visible_layer"].is_null());
+      ASSERT_FALSE(trace["steps"].empty());
+      EXPECT_GT(trace["steps"][0]["line"].get<int>(), 0);
+      const json& color = trace["outputs"]["gl_FragColor"];
+      ASSERT_EQ(color.size(), 4u);
+      const size_t mesh = trace["mesh"].get<size_t>();
+      ASSERT_LT(mesh, sample.scene.meshes.size());
+      if (sample.scene.meshes[mesh].material->transparent) continue;  // blended: the image mixes fragments
+      for (int c = 0; c < 4; ++c) {
+        const float traced_value = clamp_unit(stored(color[c]));
+        EXPECT_EQ(traced_value, expected[c]) << "component " << c;
+        EXPECT_EQ(static_cast<int>(std::nearbyint(traced_value * 255.0f)), image[pixel * 4 + c]) << "component " << c;
+      }
+      ++traced;
+    }
+  }
+  EXPECT_GE(traced, samples.size() * 3) << "most chosen pixels show a fragment";
+  fs::remove_all(folder);
+}
+
+TEST(TraceCli, VertexTraceMatchesTheVertexStageAndFragmentsNameTheirVertices) {
+  const std::string page = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";
+  Outcome pixel_run = run_glint("trace '" + page + "' --size 100x100 --json --pixel 40,40", false);
+  ASSERT_EQ(pixel_run.exit_code, 0) << pixel_run.output;
+  const json fragment = json::parse(pixel_run.output);
+  ASSERT_EQ(fragment["vertices"].size(), 3u);
+  float weights = 0;
+  for (int k = 0; k < 3; ++k) weights += stored(fragment["barycentric"]["perspective"][k]);
+  EXPECT_NEAR(weights, 1.0f, 1e-4f);
+  for (int k = 0; k < 3; ++k) {
+    const float weight = stored(fragment["barycentric"]["screen"][k]);
+    EXPECT_GE(weight, -1e-3f);
+    EXPECT_LE(weight, 1.0f + 1e-3f);
+  }
+  const std::string command = fragment["vertices"][0]["command"];
+  ASSERT_EQ(command.rfind("glint trace ", 0), 0u) << command;
+  Outcome vertex_run = run_glint(command.substr(6) + " --json", false);
+  ASSERT_EQ(vertex_run.exit_code, 0) << command;
+  const json vertex = json::parse(vertex_run.output);
+  EXPECT_EQ(vertex["stage"], "vertex");
+  EXPECT_EQ(vertex["vertex"], fragment["vertices"][0]["vertex"]);
+  ASSERT_EQ(vertex["outputs"]["gl_Position"].size(), 4u);
+  EXPECT_FALSE(vertex["steps"].empty());
+  // The plain-number form of --vertex picks the same vertex.
+  const std::string index = std::to_string(vertex["vertex"].get<int>());
+  Outcome short_run = run_glint("trace '" + page + "' --size 100x100 --json --vertex " + index, false);
+  ASSERT_EQ(short_run.exit_code, 0);
+  EXPECT_EQ(json::parse(short_run.output)["outputs"], vertex["outputs"]);
+}
+
+TEST(TraceCli, LayerAllListsEveryFragmentAndBadRequestsExitTwo) {
+  // The knot overlaps itself at this pixel: two fragments, the later one in front.
+  const std::string page = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";
+  Outcome all = run_glint("trace '" + page + "' --size 100x100 --json --layer all --pixel 30,50", false);
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  const json traces = json::parse(all.output);
+  const json& history = traces["pixel"]["history"];
+  ASSERT_GE(history.size(), 2u);
+  ASSERT_EQ(traces["traces"].size(), history.size());
+  for (size_t layer = 0; layer < history.size(); ++layer) {
+    EXPECT_EQ(traces["traces"][layer]["layer"], layer);
+    EXPECT_EQ(traces["traces"][layer]["triangle"], history[layer]["triangle"]);
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_EQ(stored(traces["traces"][layer]["outputs"]["gl_FragColor"][c]), stored(history[layer]["color"][c]));
+    }
+  }
+  const size_t visible = traces["pixel"]["visible_layer"].get<size_t>();
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(clamp_unit(stored(history[visible]["color"][c])), stored(traces["pixel"]["framebuffer"][c]));
+  }
+  const std::string scene = std::string(GLINT_SOURCE_DIR) + "/samples/scenes/shapes_blinn_phong.json";
+  Outcome text = run_glint("trace '" + scene + "' --size 64x64 --pixel 20,32", true);
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("gl_FragColor = ("), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find("| "), std::string::npos) << "annotated source lines";
+  EXPECT_EQ(run_glint("trace '" + scene + "' --size 64x64 --pixel 64,3", true).exit_code, 2);
+  EXPECT_EQ(run_glint("trace '" + scene + "' --pixel nope", true).exit_code, 2);
+  EXPECT_EQ(run_glint("trace '" + scene + "'", true).exit_code, 2);
+  EXPECT_EQ(run_glint("trace '" + scene + "' --pixel 1,1 --layer 99", true).exit_code, 2);
+}
+
+}  // namespace
