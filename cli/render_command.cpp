@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/output_file.h"
+#include "cli/reference_input.h"
 #include "cli/scene_input.h"
 
 namespace glint {
@@ -16,6 +17,7 @@ struct RenderCommand {
   SceneOptions scene;
   std::string output = "glint.png";
   bool quiet = false;
+  std::string driver = "interp";
 
   int run() {
     auto started = std::chrono::steady_clock::now();
@@ -25,6 +27,7 @@ struct RenderCommand {
     if (!loaded.ok()) return 1;
 
     auto compiled = std::chrono::steady_clock::now();
+    if (driver != "interp") return run_reference(loaded, compiled - started);
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(scene));
     auto drawn = std::chrono::steady_clock::now();
     for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
@@ -41,6 +44,26 @@ struct RenderCommand {
     }
     return 0;
   }
+
+  // The same scene, shaders and uniforms through an OSMesa driver.
+  int run_reference(const LoadedScene& loaded, std::chrono::steady_clock::duration compile_time) {
+    std::vector<std::string> warnings;
+    ReferenceFrame frame;
+    try {
+      frame = draw_with_driver(loaded, driver, scene.width, scene.height, warnings);
+    } catch (const ReferenceError& error) {
+      std::cerr << "glint render: " << driver << ": " << error.what() << "\n";
+      return 1;
+    }
+    for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+    write_png_replacing(output, frame.frame.width, frame.frame.height, frame.frame.rgba8());
+    if (!quiet) {
+      using ms = std::chrono::duration<double, std::milli>;
+      std::cerr << "wrote " << output << " (" << frame.frame.width << "x" << frame.frame.height << ", " << frame.renderer
+                << "; compile " << ms(compile_time).count() << " ms, draw " << frame.draw_ms << " ms)\n";
+    }
+    return 0;
+  }
 };
 
 }  // namespace
@@ -50,6 +73,9 @@ void register_render_command(CLI::App& app, CommandRegistry& registry) {
   CLI::App* render_app = app.add_subcommand("render", "draw a scene with the interpreter and write a PNG");
   add_scene_options(*render_app, command->scene);
   render_app->add_option("-o,--output", command->output, "PNG file to write")->capture_default_str();
+  render_app->add_option("--driver", command->driver, "who draws: the interpreter, or Mesa's llvmpipe or softpipe")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"interp", "llvmpipe", "softpipe"}));
   render_app->add_flag("-q,--quiet", command->quiet, "print nothing but warnings and errors");
   registry.add(render_app, [command] { return command->run(); });
 }

@@ -83,6 +83,21 @@ VaryingLayout link_varyings(const Program& vertex, const Program& fragment, std:
   return layout;
 }
 
+VaryingLayout vertex_output_layout(const Program& vertex) {
+  VaryingLayout layout;
+  for (const Variable& output : vertex.varyings) {
+    if (output.first_register == kNoRegister) continue;
+    VaryingLink link;
+    link.name = output.name;
+    link.vertex_register = output.first_register;
+    link.components = output.type.register_count();
+    link.offset = layout.components;
+    layout.components += link.components;
+    layout.links.push_back(link);
+  }
+  return layout;
+}
+
 ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
                                 const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
                                 const ExecutionOptions& options, ShadedVertices& shaded,

@@ -35,6 +35,11 @@ struct VaryingLayout {
 // name. A varying the vertex Program never writes reads 0, with a warning.
 VaryingLayout link_varyings(const Program& vertex, const Program& fragment, std::vector<std::string>& warnings);
 
+// Every varying the vertex Program writes, read by a fragment Program or
+// not: what a driver's transform feedback captures. Only vertex_register,
+// components and offset are set.
+VaryingLayout vertex_output_layout(const Program& vertex);
+
 // Marks a vertex the draw does not use.
 constexpr uint32_t kNotShaded = 0xffffffffu;
 

@@ -1,0 +1,366 @@
+// Cross-checks glint's interpreter against llvmpipe on every sample, the
+// test scenes that render, and analytic scenes aimed at the rasterizer's
+// corners (gl_FrontFacing on DoubleSide, BackSide, near-plane clipping),
+// through the real binary: `glint diff --json`. Fails above issue 4's
+// thresholds: coverage mismatch <= 0.05% of covered pixels and >= 99.95% of
+// interior pixels within 2/255.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/render.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout only: the JSON
+  std::string errors;  // stderr
+};
+
+fs::path temporary_folder() {
+  static const fs::path folder = [] {
+    fs::path path = fs::temp_directory_path() / ("glint_crosscheck_" + std::to_string(::getpid()));
+    fs::create_directories(path);
+    return path;
+  }();
+  return folder;
+}
+
+// Removes the scenes and images written here once every test ran.
+class TemporaryFolderCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(temporary_folder(), ignored);
+  }
+};
+
+const ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TemporaryFolderCleanup);
+
+Outcome run_glint(const std::string& arguments) {
+  const std::string errors = (temporary_folder() / "stderr.txt").string();
+  const std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + " 2>" + errors;
+  Outcome run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return run;
+  std::array<char, 4096> buffer;
+  size_t count;
+  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(errors);
+  run.errors.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return run;
+}
+
+std::string source(const std::string& relative) { return std::string(GLINT_SOURCE_DIR) + "/" + relative; }
+
+std::string write_scene(const std::string& name, const nlohmann::json& scene) {
+  const fs::path path = temporary_folder() / name;
+  std::ofstream(path) << scene.dump();
+  return path.string();
+}
+
+const nlohmann::json kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+nlohmann::json translation(double x, double y, double z) {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1};
+}
+
+// Rotation about y by `angle` radians, then a translation (column-major).
+nlohmann::json turned(double angle, double x, double y, double z) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c, 0, -s, 0, 0, 1, 0, 0, s, 0, c, 0, x, y, z, 1};
+}
+
+// Rotation about x by `angle` radians, then a translation.
+nlohmann::json tilted(double angle, double x, double y, double z) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {1, 0, 0, 0, 0, c, s, 0, 0, -s, c, 0, x, y, z, 1};
+}
+
+const char* const kUvNormalVertex =
+    "varying vec2 vUv;\n"
+    "varying vec3 vNormal;\n"
+    "void main() {\n"
+    "  vUv = uv;\n"
+    "  vNormal = normalize(normalMatrix * normal);\n"
+    "  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);\n"
+    "}\n";
+
+// One scene: a camera at (0, 0, 5) looking down -z, and the given meshes.
+nlohmann::json analytic_scene(const nlohmann::json& geometries, const nlohmann::json& materials,
+                              const nlohmann::json& meshes, double near = 0.5) {
+  nlohmann::json children = nlohmann::json::array();
+  children.push_back({{"uuid", "CAMERA"},
+                      {"type", "PerspectiveCamera"},
+                      {"matrix", translation(0, 0, 5)},
+                      {"fov", 50},
+                      {"aspect", 1},
+                      {"near", near},
+                      {"far", 100}});
+  for (const auto& mesh : meshes) children.push_back(mesh);
+  return {{"metadata", {{"version", 4.5}, {"type", "Object"}, {"generator", "glint crosscheck"}}},
+          {"geometries", geometries},
+          {"materials", materials},
+          {"object", {{"uuid", "ROOT"}, {"type", "Scene"}, {"matrix", kIdentity}, {"children", children}}}};
+}
+
+nlohmann::json shader_material(const std::string& uuid, int side, const std::string& fragment) {
+  return {{"uuid", uuid},
+          {"type", "ShaderMaterial"},
+          {"side", side},
+          {"uniforms", nlohmann::json::object()},
+          {"vertexShader", kUvNormalVertex},
+          {"fragmentShader", fragment}};
+}
+
+nlohmann::json mesh(const std::string& uuid, const std::string& geometry, const std::string& material,
+                    const nlohmann::json& matrix) {
+  return {{"uuid", uuid}, {"type", "Mesh"}, {"name", uuid}, {"matrix", matrix}, {"geometry", geometry},
+          {"material", material}};
+}
+
+// Two tilted planes, one turned away so its back faces the camera,
+// coloured by gl_FrontFacing and uv.
+std::string double_side_scene() {
+  nlohmann::json geometries = {{{"uuid", "PLANE"},
+                                {"type", "PlaneGeometry"},
+                                {"width", 2.0},
+                                {"height", 1.5},
+                                {"widthSegments", 3},
+                                {"heightSegments", 2}}};
+  nlohmann::json materials = {shader_material(
+      "FACING", 2,
+      "varying vec2 vUv;\n"
+      "void main() {\n"
+      "  vec3 front = vec3(vUv, 0.25);\n"
+      "  vec3 back = vec3(0.9, 0.3 + 0.5 * vUv.y, vUv.x);\n"
+      "  gl_FragColor = vec4(gl_FrontFacing ? front : back, 1.0);\n"
+      "}\n")};
+  nlohmann::json meshes = {mesh("FRONT", "PLANE", "FACING", turned(0.6, -1.1, 0.3, 0)),
+                           mesh("BACK", "PLANE", "FACING", turned(3.14159 - 0.5, 1.1, -0.3, 0))};
+  return write_scene("double_side.json", analytic_scene(geometries, materials, meshes));
+}
+
+// A floor that runs from in front of the camera to behind it, so the near
+// plane clips it, with a smooth but fast-varying perspective-correct pattern.
+std::string near_plane_scene() {
+  nlohmann::json geometries = {{{"uuid", "FLOOR"},
+                                {"type", "PlaneGeometry"},
+                                {"width", 8.0},
+                                {"height", 30.0},
+                                {"widthSegments", 2},
+                                {"heightSegments", 3}}};
+  nlohmann::json materials = {shader_material(
+      "WAVES", 0,
+      "varying vec2 vUv;\n"
+      "void main() {\n"
+      "  float u = 0.5 + 0.5 * sin(vUv.x * 25.0);\n"
+      "  float v = 0.5 + 0.5 * sin(vUv.y * 60.0);\n"
+      "  gl_FragColor = vec4(u, v, 0.5, 1.0);\n"
+      "}\n")};
+  // Lying flat (normal up), 0.6 below the camera, reaching 15 units either
+  // side of z = 5: it passes under and behind the camera.
+  nlohmann::json meshes = {mesh("FLOOR", "FLOOR", "WAVES", tilted(-3.14159265 / 2, 0, -0.6, 5))};
+  return write_scene("near_plane.json", analytic_scene(geometries, materials, meshes, 0.5));
+}
+
+// A sphere seen from outside with BackSide: the far inner half is drawn.
+std::string back_side_scene() {
+  nlohmann::json geometries = {{{"uuid", "BALL"},
+                                {"type", "SphereGeometry"},
+                                {"radius", 1.6},
+                                {"widthSegments", 24},
+                                {"heightSegments", 12}}};
+  nlohmann::json materials = {shader_material(
+      "INSIDE", 1,
+      "varying vec2 vUv;\n"
+      "varying vec3 vNormal;\n"
+      "void main() {\n"
+      "  vec3 n = normalize(vNormal);\n"
+      "  gl_FragColor = vec4(0.5 + 0.5 * n, gl_FrontFacing ? 1.0 : 0.0);\n"
+      "}\n")};
+  nlohmann::json meshes = {mesh("BALL", "BALL", "INSIDE", turned(0.4, 0.2, 0.1, 0))};
+  return write_scene("back_side.json", analytic_scene(geometries, materials, meshes));
+}
+
+struct Measured {
+  double coverage_mismatch = 0, interior_within = 0;
+  int max_difference = 0, interior_max_difference = 0;
+};
+
+// Runs `glint diff --json` and checks it against the thresholds.
+Measured cross_check(const std::string& label, const std::string& arguments) {
+  Outcome run = run_glint("diff --json --frames 1 " + arguments);
+  Measured measured;
+  nlohmann::json report;
+  try {
+    report = nlohmann::json::parse(run.output);
+  } catch (const std::exception& error) {
+    ADD_FAILURE() << label << ": glint diff gave no JSON (exit " << run.exit_code << "): " << run.errors;
+    return measured;
+  }
+  measured.coverage_mismatch = report["coverage"]["mismatch_fraction"].get<double>();
+  measured.interior_within = report["interior"]["within_fraction"].get<double>();
+  measured.max_difference = report["shading"]["max_difference"].get<int>();
+  measured.interior_max_difference = report["interior"]["max_difference"].get<int>();
+  std::printf("[crosscheck] %-34s coverage mismatch %.4f%%  interior within 2/255 %.4f%%  max %d/255 (interior %d)"
+              "  covered %llu\n",
+              label.c_str(), measured.coverage_mismatch * 100, measured.interior_within * 100,
+              measured.max_difference, measured.interior_max_difference,
+              report["coverage"]["either"].get<unsigned long long>());
+  EXPECT_GT(report["coverage"]["either"].get<uint64_t>(), 0u) << label << ": nothing was drawn";
+  EXPECT_GT(report["interior"]["pixels"].get<uint64_t>(), 0u) << label << ": no interior pixels";
+  EXPECT_LE(measured.coverage_mismatch, 0.0005) << label;
+  EXPECT_GE(measured.interior_within, 0.9995) << label;
+  EXPECT_EQ(run.exit_code, report["pass"].get<bool>() ? 0 : 1) << label << ": " << run.errors;
+  // Every mesh drawn gave its vertex outputs, and they agree closely.
+  for (const auto& mesh : report["vertices"]) {
+    EXPECT_TRUE(mesh["captured"].get<bool>()) << label << " mesh " << mesh["mesh"];
+    EXPECT_TRUE(mesh["only_reference"].empty()) << label << ": " << mesh["only_reference"].dump();
+    for (const auto& output : mesh["outputs"]) {
+      EXPECT_TRUE(output["max_absolute"].is_number() && output["max_absolute"].get<double>() < 1e-3)
+          << label << ": " << output.dump();
+    }
+  }
+  return measured;
+}
+
+const std::string kTask1 = "samples/w06_task1_gouraud.html";
+const std::string kTask2 = "samples/w06_task2_phong.html";
+
+TEST(Crosscheck, LectureKnotAtThreeFrames) {
+  for (int frame : {0, 37, 100})
+    cross_check("lecture knot frame " + std::to_string(frame), "--frame " + std::to_string(frame));
+}
+
+// softpipe is the second opinion: glint must meet the same bar against it.
+TEST(Crosscheck, LectureKnotAgainstSoftpipe) {
+  cross_check("lecture knot frame 37, softpipe", "--frame 37 --driver softpipe");
+}
+
+TEST(Crosscheck, SamplePages) {
+  cross_check("task1 gouraud lambert", source(kTask1) + "#gouraud_lambert.vert,gouraud_lambert.frag");
+  cross_check("task1 gouraud phong", source(kTask1) + "#gouraud_phong.vert,gouraud_phong.frag --frame 37");
+  cross_check("task2 phong lambert", source(kTask2) + "#phong.vert,phong_lambert.frag");
+  cross_check("task2 phong phong", source(kTask2) + "#phong.vert,phong_phong.frag --frame 100");
+}
+
+TEST(Crosscheck, SampleScenes) {
+  for (const auto& entry : fs::directory_iterator(source("samples/scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    cross_check(entry.path().filename().string(), entry.path().string());
+  }
+}
+
+TEST(Crosscheck, TestScenesThatRender) {
+  // Its Lambert material has no GLSL, so every mesh takes one pair; its
+  // materials have no vertex colours, and its triangles no normals.
+  const std::string scene = source("tests/data/scenes/cameras_groups_buffers.json");
+  const fs::path vertex = temporary_folder() / "normals.vert", fragment = temporary_folder() / "normals.frag";
+  std::ofstream(vertex) << "varying vec3 vNormal;\n"
+                           "varying vec3 vPosition;\n"
+                           "void main() {\n"
+                           "  vNormal = normalMatrix * normal;\n"
+                           "  vec4 p = modelViewMatrix * vec4(position, 1.0);\n"
+                           "  vPosition = p.xyz;\n"
+                           "  gl_Position = projectionMatrix * p;\n"
+                           "}\n";
+  std::ofstream(fragment) << "varying vec3 vNormal;\n"
+                             "varying vec3 vPosition;\n"
+                             "void main() {\n"
+                             "  vec3 n = normalize(vNormal + vec3(0.0, 0.0, 1e-3));\n"
+                             "  float fog = clamp(-vPosition.z / 20.0, 0.0, 1.0);\n"
+                             "  gl_FragColor = vec4(mix(0.5 + 0.5 * n, vec3(0.2), fog), 0.75);\n"
+                             "}\n";
+  const std::string shaders = " --vertex " + vertex.string() + " --fragment " + fragment.string();
+  // (Its second camera, "top", looks away from every mesh.)
+  cross_check("cameras_groups_buffers", scene + shaders + " --size 400x200");
+}
+
+TEST(Crosscheck, DoubleSidePlaneWithFrontFacing) { cross_check("DoubleSide gl_FrontFacing", double_side_scene()); }
+
+TEST(Crosscheck, MeshCrossingTheNearPlane) { cross_check("near-plane floor", near_plane_scene()); }
+
+TEST(Crosscheck, BackSideSphere) { cross_check("BackSide sphere", back_side_scene()); }
+
+// The exit code follows the thresholds: with no tolerance at all, any
+// interior difference fails the comparison.
+TEST(Crosscheck, ExitCodeFollowsTheThresholds) {
+  const std::string scene = source(kTask2) + "#phong.vert,phong_phong.frag";
+  Outcome loose = run_glint("diff --json --frames 1 " + scene);
+  nlohmann::json report = nlohmann::json::parse(loose.output);
+  EXPECT_EQ(loose.exit_code, 0) << loose.errors;
+  const int interior_max = report["interior"]["max_difference"].get<int>();
+  Outcome strict = run_glint("diff --json --frames 1 --tolerance 0 --min-interior-within 100 " + scene);
+  nlohmann::json strict_report = nlohmann::json::parse(strict.output);
+  EXPECT_EQ(strict.exit_code, interior_max > 0 ? 1 : 0) << strict.errors;
+  EXPECT_EQ(strict_report["pass"].get<bool>(), interior_max == 0);
+  EXPECT_EQ(strict_report["tolerance"].get<int>(), 0);
+}
+
+TEST(Crosscheck, BadUsageExitsWithTwo) {
+  EXPECT_EQ(run_glint("diff --driver nosuchpipe").exit_code, 2);
+  EXPECT_EQ(run_glint("diff --frames 0").exit_code, 2);
+  EXPECT_EQ(run_glint("diff " + (temporary_folder() / "missing.json").string()).exit_code, 2);
+  EXPECT_EQ(run_glint("render --driver nosuchpipe").exit_code, 2);
+}
+
+TEST(Crosscheck, TextReportAndHeatMap) {
+  const std::string heatmap = (temporary_folder() / "heat.png").string();
+  Outcome run = run_glint("diff --frames 2 --size 160x120 --heatmap " + heatmap);
+  EXPECT_EQ(run.exit_code, 0) << run.errors;
+  for (const char* expected : {"vertex outputs of mesh 0", "gl_Position", "point_color", "coverage:", "interior",
+                               "timing (median of 2 frames)", "PASS"})
+    EXPECT_NE(run.output.find(expected), std::string::npos) << expected << " missing from:\n" << run.output;
+  int width = 0, height = 0;
+  std::vector<uint8_t> image = glint::read_png(heatmap, width, height);
+  EXPECT_EQ(width, 160);
+  EXPECT_EQ(height, 120);
+  // The knot shows up (grey or coloured); the background stays black.
+  size_t drawn = 0;
+  for (size_t p = 0; p < image.size(); p += 4) drawn += image[p] != 0 || image[p + 1] != 0 || image[p + 2] != 0;
+  EXPECT_GT(drawn, 160u * 120u / 20);
+  EXPECT_EQ(image[0] + image[1] + image[2], 0);
+}
+
+// glint render --driver draws the driver's picture, which is the one diff
+// compares against: it agrees with the interpreter's picture.
+TEST(Crosscheck, RenderThroughTheDriver) {
+  const std::string ours = (temporary_folder() / "interp.png").string();
+  const std::string theirs = (temporary_folder() / "llvmpipe.png").string();
+  const std::string scene = source(kTask2) + "#phong.vert,phong_phong.frag --size 200x200 -q";
+  Outcome interp = run_glint("render " + scene + " -o " + ours);
+  Outcome driver = run_glint("render --driver llvmpipe " + scene + " -o " + theirs);
+  ASSERT_EQ(interp.exit_code, 0) << interp.errors;
+  ASSERT_EQ(driver.exit_code, 0) << driver.errors;
+  int width = 0, height = 0, other_width = 0, other_height = 0;
+  std::vector<uint8_t> a = glint::read_png(ours, width, height);
+  std::vector<uint8_t> b = glint::read_png(theirs, other_width, other_height);
+  ASSERT_EQ(width, other_width);
+  ASSERT_EQ(height, other_height);
+  size_t lit = 0, far_apart = 0;
+  for (size_t i = 0; i < a.size(); i += 4) {
+    lit += b[i] > 0;
+    for (int c = 0; c < 3; ++c) far_apart += std::abs(int{a[i + c]} - int{b[i + c]}) > 2;
+  }
+  EXPECT_GT(lit, 200u * 200u / 20) << "the driver drew too little";
+  EXPECT_LT(far_apart, 200u * 200u / 200) << "the two renderings differ on too many pixels";
+}
+
+}  // namespace
