@@ -24,5 +24,8 @@ class CommandRegistry {
 };
 
 void register_render_command(CLI::App& app, CommandRegistry& registry);
+void register_trace_command(CLI::App& app, CommandRegistry& registry);
+void register_diff_command(CLI::App& app, CommandRegistry& registry);
+void register_conform_command(CLI::App& app, CommandRegistry& registry);
 
 }  // namespace glint

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "glint 0.1");
   glint::CommandRegistry registry;
   glint::register_render_command(app, registry);
+  glint::register_trace_command(app, registry);
+  glint::register_diff_command(app, registry);
+  glint::register_conform_command(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
