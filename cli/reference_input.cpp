@@ -10,36 +10,6 @@ namespace glint {
 
 namespace {
 
-// Length of a leading "#version ..." line (with its newline) after blanks
-// and comments, and the version number; 0 and 0 when there is none.
-size_t leading_version_line(const std::string& text, int& version) {
-  version = 0;
-  size_t i = 0;
-  while (i < text.size()) {
-    if (std::isspace(static_cast<unsigned char>(text[i]))) {
-      ++i;
-    } else if (text.compare(i, 2, "//") == 0) {
-      i = text.find('\n', i);
-      if (i == std::string::npos) return 0;
-    } else if (text.compare(i, 2, "/*") == 0) {
-      i = text.find("*/", i + 2);
-      if (i == std::string::npos) return 0;
-      i += 2;
-    } else {
-      break;
-    }
-  }
-  if (i >= text.size() || text[i] != '#') return 0;
-  size_t word = text.find_first_not_of(" \t", i + 1);
-  if (word == std::string::npos || text.compare(word, 7, "version") != 0) return 0;
-  size_t number = text.find_first_not_of(" \t", word + 7);
-  while (number != std::string::npos && number < text.size() && std::isdigit(static_cast<unsigned char>(text[number])))
-    version = version * 10 + (text[number++] - '0');
-  if (version == 0) version = 100;
-  size_t end = text.find('\n', i);
-  return end == std::string::npos ? text.size() : end + 1;
-}
-
 const CompiledMaterial* compiled_material(const LoadedScene& loaded, const Material* material) {
   for (const auto& compiled : loaded.materials)
     if (compiled->material == material) return compiled.get();
@@ -53,8 +23,9 @@ std::string mesh_label(const Mesh& mesh, size_t index) {
 }  // namespace
 
 std::string reference_shader_text(const std::string& prelude, const std::string& student, Stage stage) {
-  int version = 0;
-  const size_t version_line = leading_version_line(student, version);
+  const VersionDirective directive = find_version_directive(student);
+  const int version = directive.version;
+  const size_t version_line = directive.line_length;
   if (prelude.empty() || version_line == 0) return prelude + student;
   std::string text = student.substr(0, version_line);
   if (text.back() != '\n') text += '\n';

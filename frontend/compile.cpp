@@ -21,34 +21,40 @@ void initialize_glslang() {
   std::call_once(once, [] { glslang::InitializeProcess(); });
 }
 
-// The number of the #version directive the text starts with (after blanks
-// and comments), or 0. Such a directive must stay the first thing glslang reads.
-int leading_version(const std::string& text) {
+}  // namespace
+
+VersionDirective find_version_directive(const std::string& text) {
+  VersionDirective directive;
   size_t i = 0;
   while (i < text.size()) {
     if (std::isspace(static_cast<unsigned char>(text[i]))) {
       ++i;
     } else if (text.compare(i, 2, "//") == 0) {
       i = text.find('\n', i);
-      if (i == std::string::npos) return 0;
+      if (i == std::string::npos) return directive;
     } else if (text.compare(i, 2, "/*") == 0) {
       i = text.find("*/", i + 2);
-      if (i == std::string::npos) return 0;
+      if (i == std::string::npos) return directive;
       i += 2;
     } else {
       break;
     }
   }
-  if (i >= text.size() || text[i] != '#') return 0;
-  ++i;
+  if (i >= text.size() || text[i] != '#') return directive;
+  size_t hash = i++;
   while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
-  if (text.compare(i, 7, "version") != 0) return 0;
+  if (text.compare(i, 7, "version") != 0) return directive;
   i += 7;
   while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
   int version = 0;
   while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) version = version * 10 + (text[i++] - '0');
-  return version == 0 ? 100 : version;
+  directive.version = version == 0 ? 100 : version;
+  size_t end = text.find('\n', hash);
+  directive.line_length = end == std::string::npos ? text.size() : end + 1;
+  return directive;
 }
+
+namespace {
 
 std::string source_line(const ShaderSource& source, uint32_t line) {
   if (line < source.first_line) return "";
@@ -81,7 +87,7 @@ bool compile_stage(const ShaderSource& source, Stage stage, const MaterialOption
   std::vector<const char*> strings;
   std::vector<int> lengths;
   int student_string = 0;
-  int version = leading_version(source.text);
+  int version = find_version_directive(source.text).version;
   std::string preamble;
   if (!prelude.empty() && version != 0) {
     // #version must come first: the prelude then goes in glslang's preamble,

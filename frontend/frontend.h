@@ -57,6 +57,14 @@ struct MaterialOptions {
   bool vertex_colors = false;  // adds #define USE_COLOR and attribute vec3 color
 };
 
+// The #version directive a shader starts with (after blanks and comments),
+// which must stay the first thing a compiler reads; version 0 when there is none.
+struct VersionDirective {
+  int version = 0;
+  size_t line_length = 0;  // through the end of its line, newline included
+};
+VersionDirective find_version_directive(const std::string& text);
+
 struct CompiledPair {
   Program vertex, fragment;
   std::vector<Diagnostic> diagnostics;  // errors and warnings, in the student's lines
