@@ -178,8 +178,10 @@ LoadedScene load_scene_input(SceneOptions& options) {
           entry->sources = page_pair;
         } else if (options.input.empty()) {
           // The embedded lecture scene: name its shaders after the lecture's hint.
-          entry->sources.vertex = {"lecture:gouraud.vert", material->vertex_shader};
-          entry->sources.fragment = {"lecture:gouraud.frag", material->fragment_shader};
+          entry->sources.vertex.file = "lecture:gouraud.vert";
+          entry->sources.vertex.text = material->vertex_shader;
+          entry->sources.fragment.file = "lecture:gouraud.frag";
+          entry->sources.fragment.text = material->fragment_shader;
         } else if (!material->vertex_shader.empty() || !material->fragment_shader.empty()) {
           std::string where = loaded.scene.source + ": material " +
                               (material->name.empty() ? material->uuid : material->name);
