@@ -27,7 +27,7 @@ std::vector<AttributeBinding> bind_attributes(const Program& vertex, const Geome
     const VertexAttribute* source = geometry.find(attribute.name);
     if (source == nullptr) {
       warnings.push_back("attribute '" + attribute.name + "' is not in the geometry; it reads (0,0,0,1)");
-    } else if (source->item_size < 1 || source->item_size > 4) {
+    } else if (source->item_size < 1 || source->item_size > std::max<int>(4, attribute.type.register_count())) {
       warnings.push_back("attribute '" + attribute.name + "' has item size " + std::to_string(source->item_size) +
                          "; it reads (0,0,0,1)");
       source = nullptr;
@@ -35,16 +35,17 @@ std::vector<AttributeBinding> bind_attributes(const Program& vertex, const Geome
       warnings.push_back("attribute '" + attribute.name + "' holds fewer values than the geometry's " +
                          std::to_string(geometry.vertex_count) + " vertices; missing ones read 0");
     }
-    // A matrix attribute takes one attribute slot per column; glint binds
-    // only the first from the geometry, the others read the default.
+    // A matrix attribute takes one attribute slot per column (GLSL ES 1.00
+    // §4.3.3); the geometry holds its columns one after another in each item,
+    // and a column it lacks reads the default (0,0,0,1).
     const uint32_t registers = attribute.type.register_count();
     const uint32_t rows = std::max<uint32_t>(1, attribute.type.vector_size);
     for (uint32_t r = 0; r < registers; ++r) {
       AttributeBinding binding;
       binding.reg = attribute.first_register + r;
-      binding.component = static_cast<int>(r % rows);
-      binding.constant = kAttributeDefault[binding.component % 4];
-      if (source != nullptr && r < rows && binding.component < source->item_size) binding.source = source;
+      binding.component = static_cast<int>(r);
+      binding.constant = kAttributeDefault[(r % rows) % 4];
+      if (source != nullptr && binding.component < source->item_size) binding.source = source;
       bindings.push_back(binding);
     }
   }

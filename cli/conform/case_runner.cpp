@@ -361,7 +361,7 @@ std::string render_and_check(const DeqpCase& spec, const CompiledPair& compiled,
         // Each input is the same on all four vertices; the tested shader reads
         // `name` (float types) or `a_name`, the generated one always `a_name`.
         VertexAttribute attribute;
-        attribute.item_size = static_cast<int>(std::min<size_t>(4, scalars.size()));
+        attribute.item_size = static_cast<int>(std::min<size_t>(16, scalars.size()));
         for (int v = 0; v < 4; ++v) {
           for (int c = 0; c < attribute.item_size; ++c) attribute.data.push_back(static_cast<float>(scalars[c]));
         }
