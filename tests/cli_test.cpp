@@ -11,27 +11,17 @@
 #include <sys/wait.h>
 
 #include "runtime/render.h"
+#include "tests/glint_process.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using glint::testing_support::Outcome;
 
+// Standard output and standard error together.
 Outcome run_glint(const std::string& arguments) {
-  std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + " 2>&1";
-  Outcome run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  size_t count;
-  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
-  int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return glint::testing_support::run_command(glint::testing_support::glint_command(arguments) + " 2>&1");
 }
 
 class CliTest : public ::testing::Test {

@@ -20,16 +20,14 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/render.h"
+#include "tests/glint_process.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout only: the JSON
-  std::string errors;  // stderr
-};
+// output holds stdout only (the JSON), errors holds stderr.
+using glint::testing_support::Outcome;
 
 fs::path temporary_folder() {
   static const fs::path folder = [] {
@@ -53,15 +51,7 @@ const ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironme
 
 Outcome run_glint(const std::string& arguments) {
   const std::string errors = (temporary_folder() / "stderr.txt").string();
-  const std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + " 2>" + errors;
-  Outcome run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  size_t count;
-  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  Outcome run = glint::testing_support::run_command(glint::testing_support::glint_command(arguments) + " 2>" + errors);
   std::ifstream in(errors);
   run.errors.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return run;

@@ -20,6 +20,7 @@
 #include "frontend/frontend.h"
 #include "runtime/render.h"
 #include "runtime/scene.h"
+#include "tests/glint_process.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -30,22 +31,11 @@ using namespace glint;
 
 constexpr int kWidth = 161, kHeight = 121;  // odd on purpose: quads straddle the last row and column
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
+using testing_support::Outcome;
 
 Outcome run_glint(const std::string& arguments, bool with_stderr) {
-  std::string command = std::string(GLINT_BINARY_DIR) + "/glint " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Outcome run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  size_t count;
-  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), count);
-  int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return testing_support::run_command(testing_support::glint_command(arguments) +
+                                      (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 // One sample as glint's command line names it, and as the library draws it.
