@@ -72,7 +72,13 @@ bool glslang_rejects(const std::string& word) {
   if (word.find("__") != std::string::npos) {
     return word != "__LINE__" && word != "__FILE__" && word != "__VERSION__";
   }
-  return words.count(word) != 0 || std::regex_match(word, families);
+  if (words.count(word) != 0) return true;
+  // Every family starts with d, m, i, u or f and holds a digit, "sampler"
+  // or "image"; most identifiers fail that test and skip the regex.
+  const bool family_start = !word.empty() && std::string("dmiuf").find(word[0]) != std::string::npos;
+  const bool family_part = word.find_first_of("0123456789") != std::string::npos ||
+                           word.find("sampler") != std::string::npos || word.find("image") != std::string::npos;
+  return family_start && family_part && std::regex_match(word, families);
 }
 
 bool usable_alias(const std::string& alias, const std::set<std::string>& taken) {

@@ -1,52 +1,50 @@
 // Variables: the shader's interface (uniforms, attributes, varyings), the
 // built-in gl_* variables, globals and their initializers, and locals, each
 // given registers the first time reachable code refers to it.
-#include <regex>
+#include <cctype>
+#include <set>
 
+#include "frontend/diagnostics.h"
 #include "frontend/lowering.h"
 
 namespace glint {
 
 namespace {
 
-// Blanks out comments so that a declaration search never matches inside one;
-// newlines stay, so offsets still give the right line.
-std::string without_comments(const std::string& text) {
-  std::string result = text;
-  for (size_t i = 0; i + 1 < result.size(); ++i) {
-    if (result[i] == '/' && result[i + 1] == '/') {
-      while (i < result.size() && result[i] != '\n') result[i++] = ' ';
-    } else if (result[i] == '/' && result[i + 1] == '*') {
-      size_t end = result.find("*/", i + 2);
-      end = end == std::string::npos ? result.size() : end + 2;
-      for (; i < end; ++i) {
-        if (result[i] != '\n') result[i] = ' ';
-      }
-      --i;
-    }
-  }
-  return result;
-}
+bool is_word_character(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
 
 // The 1-based line and column of the declaration of interface variable
 // `name` in `text`, or {0, 0}. glslang keeps no declaration location for
-// globals in its linker objects, so the text is searched.
+// globals in its linker objects, so the text is searched: the first whole
+// word `name` that follows a storage qualifier in the same declaration
+// (nothing of ; { } ( ) between them), outside comments.
 std::pair<uint32_t, uint32_t> find_declaration(const std::string& text, const std::string& name) {
-  static const std::string qualifiers = R"(\b(uniform|attribute|varying|in|out)\b[^;{}()]*?\b)";
-  std::regex pattern(qualifiers + name + R"(\b)");
-  std::smatch match;
-  std::string clean = without_comments(text);
-  if (!std::regex_search(clean, match, pattern)) return {0, 0};
-  size_t offset = static_cast<size_t>(match.position(0) + match.length(0)) - name.size();
+  static const std::set<std::string> qualifiers = {"uniform", "attribute", "varying", "in", "out"};
+  const std::string clean = blank_comments(text);
+  bool qualified = false;  // a qualifier was seen since the last ; { } ( or )
   uint32_t line = 1;
   size_t line_start = 0;
-  for (size_t i = 0; i < offset; ++i) {
-    if (clean[i] == '\n') {
-      ++line;
-      line_start = i + 1;
+  for (size_t i = 0; i < clean.size();) {
+    const char c = clean[i];
+    if (!is_word_character(c)) {
+      if (c == ';' || c == '{' || c == '}' || c == '(' || c == ')') qualified = false;
+      if (c == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+      ++i;
+      continue;
     }
+    size_t end = i;
+    while (end < clean.size() && is_word_character(clean[end])) ++end;
+    const size_t length = end - i;
+    if (qualified && length == name.size() && clean.compare(i, length, name) == 0) {
+      return {line, static_cast<uint32_t>(i - line_start + 1)};
+    }
+    if (!qualified && qualifiers.count(clean.substr(i, length)) != 0) qualified = true;
+    i = end;
   }
-  return {line, static_cast<uint32_t>(offset - line_start + 1)};
+  return {0, 0};
 }
 
 // Marks every function a function calls and every symbol it names.
