@@ -29,10 +29,7 @@ FragmentStage::FragmentStage(const Program& fragment, const VaryingLayout& layou
       width_(width),
       height_(height),
       executor_(fragment) {
-  for (const UniformAssignment& uniform : uniforms) {
-    if (uniform.reg != kNoRegister) executor_.broadcast(uniform.reg, uniform.value);
-  }
-  early_depth_ = merge.state().depth_test && !program_discards(fragment);
+  discards_ = program_discards(fragment);
   packable_ = !program_reads_neighbours(fragment);
   color_register_ = fragment.builtins.frag_color != kNoRegister ? fragment.builtins.frag_color
                                                                  : fragment.builtins.frag_data;
@@ -41,6 +38,22 @@ FragmentStage::FragmentStage(const Program& fragment, const VaryingLayout& layou
     executor_.broadcast(fragment.builtins.point_coord, Scalar{0.0f});
     executor_.broadcast(fragment.builtins.point_coord + 1, Scalar{0.0f});
   }
+  begin_draw(uniforms, options);
+}
+
+void FragmentStage::begin_draw(const std::vector<UniformAssignment>& uniforms, const ExecutionOptions& options) {
+  options_ = options;
+  for (const UniformAssignment& uniform : uniforms) {
+    if (uniform.reg != kNoRegister) executor_.broadcast(uniform.reg, uniform.value);
+  }
+  early_depth_ = merge_.state().depth_test && !discards_;
+  triangle_ = nullptr;
+  probe_ = nullptr;
+  observer_ = nullptr;
+  pending_count_ = 0;
+  pending_pixel_count_ = 0;
+  run_start_ = 0;
+  error_ = ExecutionError{};
 }
 
 void FragmentStage::quad(const Quad& quad) {
@@ -184,13 +197,28 @@ void FragmentStage::load_inputs(int slot, int x, int y) {
   }
 }
 
+void FragmentStage::begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle) {
+  if (pending_pixel_count_ > run_start_) interpolate_run();
+  triangle_ = &triangle;
+  source_triangle_ = source_triangle;
+  if (!packs_pixels()) return;
+  run_depth_ = triangle.depth;
+  run_inverse_w_ = triangle.inverse_w;
+  run_varyings_.assign(triangle.varyings.begin(), triangle.varyings.end());
+  run_front_facing_ = triangle.front_facing;
+}
+
+// Only the depth test happens per pixel as quads arrive, since a later
+// pixel of the same batch may lie behind this one; the inputs wait for
+// interpolate_run.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 void FragmentStage::packed_quad(const Quad& quad) {
-  const SetupTriangle& triangle = *triangle_;
+  const PlaneEquation& depth_plane = run_depth_;
   for (int lane = 0; lane < 4; ++lane) {
     if ((quad.coverage & (1u << lane)) == 0) continue;
     const int x = quad_lane_x(quad, lane), y = quad_lane_y(quad, lane);
     // Clamped to the depth range, as in the quad path.
-    const float depth = std::clamp(triangle.depth.at(x, height_ - 1 - y), 0.0f, 1.0f);
+    const float depth = std::clamp(depth_plane.at(x, height_ - 1 - y), 0.0f, 1.0f);
     if (early_depth_) {
       if (!merge_.depth_passes(x, y, depth)) {
         ++statistics_.fragments_depth_failed;
@@ -199,16 +227,66 @@ void FragmentStage::packed_quad(const Quad& quad) {
       merge_.write_depth(x, y, depth);
     }
     const int slot = pending_pixel_count_++;
-    pending_pixels_[slot] = PendingPixel{x, y, depth};
-    load_inputs(slot, x, y);
-    statistics_.varying_components_interpolated += layout_.components;
+    pixel_x_[slot] = x;
+    pixel_y_[slot] = y;
+    pixel_depth_[slot] = depth;
     if (pending_pixel_count_ == kBatchLanes) flush_pixels();
   }
 }
 
+// The same plane evaluations as load_inputs, in the same order, so the
+// inputs are bit for bit those of the quad path; the x86-64-v3 clone does
+// eight pixels at a time with fused multiply-adds.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void FragmentStage::interpolate_run() {
+  const int first = run_start_, end = pending_pixel_count_;
+  run_start_ = end;
+  const BuiltinRegisters& builtins = program_.builtins;
+  alignas(64) float columns[kBatchLanes], rows[kBatchLanes], w[kBatchLanes], inverse_w[kBatchLanes];
+  for (int slot = first; slot < end; ++slot) {
+    columns[slot] = static_cast<float>(pixel_x_[slot]);
+    rows[slot] = static_cast<float>(height_ - 1 - pixel_y_[slot]);
+  }
+  const PlaneEquation inverse_w_plane = run_inverse_w_;
+  for (int slot = first; slot < end; ++slot) {
+    inverse_w[slot] = std::fma(inverse_w_plane.dady, rows[slot],
+                               std::fma(inverse_w_plane.dadx, columns[slot], inverse_w_plane.a0));
+    w[slot] = 1.0f / inverse_w[slot];
+  }
+  if (builtins.frag_coord != kNoRegister) {
+    float* frag_x = &executor_.lanes(builtins.frag_coord)[0].f;
+    float* frag_y = &executor_.lanes(builtins.frag_coord + 1)[0].f;
+    float* frag_z = &executor_.lanes(builtins.frag_coord + 2)[0].f;
+    float* frag_w = &executor_.lanes(builtins.frag_coord + 3)[0].f;
+    const PlaneEquation depth_plane = run_depth_;
+    for (int slot = first; slot < end; ++slot) {
+      frag_x[slot] = columns[slot] + 0.5f;
+      frag_y[slot] = static_cast<float>(pixel_y_[slot]) + 0.5f;
+      frag_z[slot] = std::fma(depth_plane.dady, rows[slot], std::fma(depth_plane.dadx, columns[slot], depth_plane.a0));
+      frag_w[slot] = inverse_w[slot];
+    }
+  }
+  if (builtins.front_facing != kNoRegister) {
+    Scalar* facing = executor_.lanes(builtins.front_facing);
+    for (int slot = first; slot < end; ++slot) facing[slot].i = run_front_facing_ ? 1 : 0;
+  }
+  for (const VaryingLink& link : layout_.links) {
+    for (uint32_t c = 0; c < link.components; ++c) {
+      const PlaneEquation plane = run_varyings_[link.offset + c];
+      float* out = &executor_.lanes(link.fragment_register + c)[0].f;
+      for (int slot = first; slot < end; ++slot) {
+        out[slot] = std::fma(plane.dady, rows[slot], std::fma(plane.dadx, columns[slot], plane.a0)) * w[slot];
+      }
+    }
+  }
+  statistics_.varying_components_interpolated += static_cast<uint64_t>(end - first) * layout_.components;
+}
+
 void FragmentStage::flush_pixels() {
+  if (pending_pixel_count_ > run_start_) interpolate_run();
   const int count = pending_pixel_count_;
   pending_pixel_count_ = 0;
+  run_start_ = 0;
   if (count == 0 || error_.failed()) return;
   const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
   const ExecutionError error = executor_.run(present, options_);
@@ -218,24 +296,28 @@ void FragmentStage::flush_pixels() {
   }
   const LaneMask discarded = executor_.discarded();
   statistics_.fragments_shaded += static_cast<uint64_t>(count);
+  const Scalar* color_lanes[4] = {};
+  if (color_register_ != kNoRegister) {
+    for (int c = 0; c < 4; ++c) color_lanes[c] = executor_.lanes(color_register_ + c);
+  }
   for (int slot = 0; slot < count; ++slot) {
     if ((discarded >> slot) & 1u) {
       ++statistics_.fragments_discarded;
       continue;
     }
-    const PendingPixel& pixel = pending_pixels_[slot];
+    const int x = pixel_x_[slot], y = pixel_y_[slot];
     if (!early_depth_) {
-      if (!merge_.depth_passes(pixel.x, pixel.y, pixel.depth)) {
+      if (!merge_.depth_passes(x, y, pixel_depth_[slot])) {
         ++statistics_.fragments_depth_failed;
         continue;
       }
-      merge_.write_depth(pixel.x, pixel.y, pixel.depth);
+      merge_.write_depth(x, y, pixel_depth_[slot]);
     }
     float color[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     if (color_register_ != kNoRegister) {
-      for (int c = 0; c < 4; ++c) color[c] = executor_.lanes(color_register_ + c)[slot].f;
+      for (int c = 0; c < 4; ++c) color[c] = color_lanes[c][slot].f;
     }
-    merge_.write_color(pixel.x, pixel.y, color);
+    merge_.write_color(x, y, color);
   }
 }
 

@@ -33,13 +33,15 @@ class FragmentStage : public QuadSink {
                 const ExecutionOptions& options, OutputMerge& merge, RenderStatistics& statistics, int width,
                 int height);
 
+  // Starts another draw with the same program, layout, merge and
+  // statistics (a later frame): new uniform values and options, and no
+  // probe, observer, pending quads or error.
+  void begin_draw(const std::vector<UniformAssignment>& uniforms, const ExecutionOptions& options);
+
   // The triangle whose quads follow; it need only live until the next call,
   // since each quad's inputs are interpolated as it arrives.
   // `source_triangle` is the geometry's triangle number, for a PixelProbe.
-  void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0) {
-    triangle_ = &triangle;
-    source_triangle_ = source_triangle;
-  }
+  void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0);
   // Fragments at the probe's pixel are recorded (glint trace); may be null.
   void set_probe(PixelProbe* probe) { probe_ = probe; }
   // Every batch is shown to `observer` (glint check); may be null.
@@ -63,14 +65,13 @@ class FragmentStage : public QuadSink {
   bool packs_pixels() const { return packable_ && probe_ == nullptr && observer_ == nullptr; }
 
  private:
-  // A covered pixel waiting in a packed batch, at lane = its index.
-  struct PendingPixel {
-    int x, y;  // GL window coordinates
-    float depth;
-  };
   void packed_quad(const Quad& quad);
   // Writes gl_FragCoord, gl_FrontFacing and the varyings of pixel (x, y) into `slot`.
   void load_inputs(int slot, int x, int y);
+  // Interpolates the inputs of the packed pixels from run_start_ on, all of
+  // the triangle whose planes run_planes_ holds, one component at a time
+  // across the run, so the loops vectorize.
+  void interpolate_run();
   void flush_pixels();
 
   struct PendingQuad {
@@ -87,6 +88,7 @@ class FragmentStage : public QuadSink {
   int width_, height_;
   Executor executor_;
   bool early_depth_ = false;
+  bool discards_ = false;
   uint32_t color_register_ = kNoRegister;  // gl_FragColor, else gl_FragData[0]
   const SetupTriangle* triangle_ = nullptr;
   uint32_t source_triangle_ = 0;
@@ -96,8 +98,18 @@ class FragmentStage : public QuadSink {
   PendingQuad pending_[kQuadsPerBatch];
   int pending_count_ = 0;
   bool packable_ = false;
-  PendingPixel pending_pixels_[kBatchLanes];
+  // The packed batch: pixel `slot` of the batch is at lane `slot`.
+  alignas(64) int32_t pixel_x_[kBatchLanes] = {};  // GL window coordinates
+  alignas(64) int32_t pixel_y_[kBatchLanes] = {};
+  alignas(64) float pixel_depth_[kBatchLanes] = {};  // clamped to the depth range
   int pending_pixel_count_ = 0;
+  // The packed pixels from run_start_ on belong to the current triangle and
+  // are not interpolated yet. Its planes are copied, since setup reuses the
+  // triangle for the next one before the run is interpolated.
+  int run_start_ = 0;
+  PlaneEquation run_depth_, run_inverse_w_;
+  std::vector<PlaneEquation> run_varyings_;
+  bool run_front_facing_ = true;
   ExecutionError error_;
 };
 

@@ -25,16 +25,39 @@ class OutputMerge {
   OutputMerge(Framebuffer& frame, const MergeState& state);
 
   const MergeState& state() const { return state_; }
+  // A later draw's state, into the same framebuffer.
+  void set_state(const MergeState& state) { state_ = state; }
+
+  // These run once per fragment, so they are inline.
 
   // GL ES 2.0 §4.1.5: the LEQUAL test; always passes when testing is off.
-  bool depth_passes(int x, int y, float depth) const;
+  bool depth_passes(int x, int y, float depth) const {
+    return !state_.depth_test || depth <= frame_.depth[pixel_index(x, y)];
+  }
   // Writes depth where GL would: only with the depth test enabled (§4.1.5:
   // a disabled test also disables depth writes) and depthMask set.
-  void write_depth(int x, int y, float depth);
+  void write_depth(int x, int y, float depth) {
+    if (state_.depth_test && state_.depth_write) frame_.depth[pixel_index(x, y)] = depth;
+  }
   // Clamps, blends and writes one fragment's colour at GL window (x, y).
-  void write_color(int x, int y, const float color[4]);
+  void write_color(int x, int y, const float color[4]) {
+    const size_t pixel = pixel_index(x, y);
+    frame_.covered[pixel] = 1;
+    if (!state_.color_write) return;
+    float* destination = &frame_.color[pixel * 4];
+    if (state_.blend) {
+      blend(destination, color);
+      return;
+    }
+    for (int c = 0; c < 4; ++c) destination[c] = clamp_unit(color[c]);
+  }
+
+  // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).
+  static float clamp_unit(float value) { return value >= 0.0f ? (value < 1.0f ? value : 1.0f) : 0.0f; }
 
  private:
+  void blend(float destination[4], const float color[4]) const;
+
   size_t pixel_index(int x, int y) const {
     return static_cast<size_t>(frame_.height - 1 - y) * static_cast<size_t>(frame_.width) + static_cast<size_t>(x);
   }

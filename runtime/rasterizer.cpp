@@ -1,13 +1,56 @@
-// Quad walk over a triangle's bounding box with incremental edge functions.
+// Quad walk over a triangle's rows, each row's covered span solved from the edge functions.
 #include "runtime/rasterizer.h"
 
 #include <algorithm>
-#include <bit>
 
 namespace glint {
 
+namespace {
+
+// Pixels covered by each 4-bit coverage mask.
+constexpr uint8_t kCoveredCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+
+}  // namespace
+
+namespace {
+
+// Floor and ceiling of a / b for b > 0, exact in integers.
+int64_t floor_divide(int64_t a, int64_t b) {
+  const int64_t quotient = a / b;
+  return (a % b != 0 && a < 0) ? quotient - 1 : quotient;
+}
+int64_t ceil_divide(int64_t a, int64_t b) { return -floor_divide(-a, b); }
+
+// The columns [first, last] of one pixel row inside all three edges and the
+// region; first > last when none is. Solving each edge for x keeps the
+// test exact: c - step_x x + step_y row > 0 holds for x < (c + step_y row) /
+// step_x when step_x > 0, and for x > … when it is negative.
+struct RowSpan {
+  int first = 0, last = -1;
+  bool contains(int x) const { return x >= first && x <= last; }
+};
+
+RowSpan row_span(const SetupTriangle& triangle, int row, int first_column, int last_column) {
+  int64_t low = first_column, high = last_column;
+  for (const EdgeFunction& edge : triangle.edges) {
+    const int64_t at_zero = edge.c + edge.step_y * row;  // the edge's value at x = 0
+    if (edge.step_x > 0) {
+      high = std::min(high, floor_divide(at_zero - 1, edge.step_x));
+    } else if (edge.step_x < 0) {
+      low = std::max(low, ceil_divide(1 - at_zero, -edge.step_x));
+    } else if (at_zero <= 0) {
+      return RowSpan{};
+    }
+    if (low > high) return RowSpan{};
+  }
+  return RowSpan{static_cast<int>(low), static_cast<int>(high)};
+}
+
+}  // namespace
+
 uint64_t rasterize_triangle(const SetupTriangle& triangle, int framebuffer_height, const PixelRegion& region,
                             QuadSink& sink) {
+  // The scissor: the region (the framebuffer or a tile) bounds coverage.
   const int first_column = std::max(triangle.first_column, region.first_column);
   const int last_column = std::min(triangle.last_column, region.last_column);
   const int first_row = std::max(triangle.first_row, region.first_row);
@@ -15,45 +58,24 @@ uint64_t rasterize_triangle(const SetupTriangle& triangle, int framebuffer_heigh
   if (first_column > last_column || first_row > last_row) return 0;
 
   uint64_t covered_pixels = 0;
-  const int quad_first_column = first_column & ~1;
-  const int quad_first_row = first_row & ~1;
-  for (int top_row = quad_first_row; top_row <= last_row; top_row += 2) {
-    // Edge values at the quad row's upper-left pixel, stepped along x.
-    int64_t row_start[3];
-    for (int e = 0; e < 3; ++e) row_start[e] = triangle.edges[e].at(quad_first_column, top_row);
-    for (int column = quad_first_column; column <= last_column; column += 2) {
-      const int offset = column - quad_first_column;
-      // Pixel order in rows: (column, top_row) (column+1, top_row)
-      // (column, top_row+1) (column+1, top_row+1).
-      uint8_t inside_rows = 0x0f;
-      for (int e = 0; e < 3; ++e) {
-        const EdgeFunction& edge = triangle.edges[e];
-        const int64_t upper_left = row_start[e] - edge.step_x * offset;
-        const int64_t upper_right = upper_left - edge.step_x;
-        const int64_t lower_left = upper_left + edge.step_y;
-        const int64_t lower_right = lower_left - edge.step_x;
-        const uint8_t inside = static_cast<uint8_t>((upper_left > 0 ? 1 : 0) | (upper_right > 0 ? 2 : 0) |
-                                                    (lower_left > 0 ? 4 : 0) | (lower_right > 0 ? 8 : 0));
-        inside_rows &= inside;
-        if (inside_rows == 0) break;
-      }
-      if (inside_rows == 0) continue;
-      // The scissor: the region (the framebuffer or a tile) bounds coverage.
-      for (int pixel = 0; pixel < 4; ++pixel) {
-        const int x = column + (pixel & 1);
-        const int row = top_row + (pixel >> 1);
-        if (x < first_column || x > last_column || row < first_row || row > last_row) {
-          inside_rows &= static_cast<uint8_t>(~(1u << pixel));
-        }
-      }
-      if (inside_rows == 0) continue;
-      // To GL lanes: the lower GL row (lanes 0, 1) is the quad's lower row
-      // on screen, which is row top_row + 1 counted from the top.
+  for (int top_row = first_row & ~1; top_row <= last_row; top_row += 2) {
+    const RowSpan upper = top_row >= first_row ? row_span(triangle, top_row, first_column, last_column) : RowSpan{};
+    const RowSpan lower =
+        top_row + 1 <= last_row ? row_span(triangle, top_row + 1, first_column, last_column) : RowSpan{};
+    const bool upper_empty = upper.first > upper.last, lower_empty = lower.first > lower.last;
+    if (upper_empty && lower_empty) continue;
+    const int from = upper_empty ? lower.first : lower_empty ? upper.first : std::min(upper.first, lower.first);
+    const int to = upper_empty ? lower.last : lower_empty ? upper.last : std::max(upper.last, lower.last);
+    for (int column = from & ~1; column <= to; column += 2) {
+      // GL lanes: the lower GL row (lanes 0, 1) is the quad's lower row on
+      // screen, which is row top_row + 1 counted from the top.
       Quad quad;
       quad.x = column;
       quad.y = framebuffer_height - 2 - top_row;
-      quad.coverage = static_cast<uint8_t>(((inside_rows >> 2) & 0x3) | ((inside_rows & 0x3) << 2));
-      covered_pixels += static_cast<uint64_t>(std::popcount(static_cast<unsigned>(quad.coverage)));
+      quad.coverage = static_cast<uint8_t>((lower.contains(column) ? 1 : 0) | (lower.contains(column + 1) ? 2 : 0) |
+                                           (upper.contains(column) ? 4 : 0) | (upper.contains(column + 1) ? 8 : 0));
+      if (quad.coverage == 0) continue;
+      covered_pixels += kCoveredCount[quad.coverage];
       sink.quad(quad);
     }
   }

@@ -3,12 +3,12 @@
 #include "runtime/render.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "runtime/clipper.h"
 #include "runtime/fragment_stage.h"
@@ -20,6 +20,7 @@
 #include "runtime/texture.h"
 #include "runtime/uniforms.h"
 #include "runtime/vertex_stage.h"
+#include "runtime/worker_pool.h"
 
 namespace glint {
 
@@ -43,24 +44,6 @@ void check_size(const RenderOptions& options) {
   }
 }
 
-Framebuffer cleared_frame(int width, int height, const glm::vec3& background) {
-  Framebuffer frame;
-  frame.width = width;
-  frame.height = height;
-  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-  frame.color.resize(pixels * 4);
-  // three.js clears to the scene background (the lecture's black), alpha 1.
-  for (size_t p = 0; p < pixels; ++p) {
-    frame.color[p * 4 + 0] = background.r;
-    frame.color[p * 4 + 1] = background.g;
-    frame.color[p * 4 + 2] = background.b;
-    frame.color[p * 4 + 3] = 1.0f;
-  }
-  frame.depth.assign(pixels, 1.0f);
-  frame.covered.assign(pixels, 0);
-  return frame;
-}
-
 std::string mesh_label(const Mesh& mesh, size_t index) {
   return "mesh " + std::to_string(index) + (mesh.name.empty() ? std::string() : " '" + mesh.name + "'");
 }
@@ -78,174 +61,128 @@ void add_statistics(RenderStatistics& total, const RenderStatistics& part) {
 }
 
 // Rows per stripe of the framebuffer; even, so no 2×2 quad straddles two.
-constexpr int kStripeRows = 32;
+// A stripe's colour and depth fit in a core's L2 cache at widths to ~2000.
+constexpr int kStripeRows = 16;
 
-// The framebuffer cut into horizontal stripes dealt to the threads in
-// turn, so that each thread gets some of every part of the image and the
-// work stays balanced however the scene is laid out.
-std::vector<std::vector<PixelRegion>> stripes_per_thread(int width, int height, int threads) {
-  const int stripe_count = (height + kStripeRows - 1) / kStripeRows;
-  const int count = std::clamp(threads, 1, std::max(1, stripe_count));
-  std::vector<std::vector<PixelRegion>> regions(static_cast<size_t>(count));
-  for (int stripe = 0; stripe < stripe_count; ++stripe) {
-    const int first = stripe * kStripeRows;
-    const int last = std::min(height, first + kStripeRows) - 1;
-    regions[static_cast<size_t>(stripe % count)].push_back(PixelRegion{0, width - 1, first, last});
+// The framebuffer cut into horizontal stripes, top to bottom.
+std::vector<PixelRegion> framebuffer_stripes(int width, int height) {
+  std::vector<PixelRegion> stripes;
+  for (int first = 0; first < height; first += kStripeRows) {
+    stripes.push_back(PixelRegion{0, width - 1, first, std::min(height, first + kStripeRows) - 1});
   }
-  return regions;
+  return stripes;
 }
 
-// One mesh's draw call.
-class Draw {
- public:
-  Draw(const Mesh& mesh, const Camera& camera, const MeshPrograms& programs, const RenderOptions& options,
-       RenderResult& result, size_t mesh_index = 0)
-      : mesh_(mesh), camera_(camera), programs_(programs), options_(options), result_(result), mesh_index_(mesh_index) {}
-
-  ExecutionError run() {
-    const Program& vertex = *programs_.vertex;
-    const Program& fragment = *programs_.fragment;
-    const Geometry& geometry = *mesh_.geometry;
-    const Material& material = *mesh_.material;
-    std::vector<std::string>& warnings = result_.warnings;
-    const int width = result_.frame.width, height = result_.frame.height;
-
-    const MeshTransforms transforms = mesh_transforms(mesh_, camera_);
-    const std::vector<UniformAssignment> vertex_uniforms = resolve_uniforms(vertex, material, transforms, warnings);
-    const std::vector<UniformAssignment> fragment_uniforms =
-        resolve_uniforms(fragment, material, transforms, warnings);
-    const VaryingLayout layout = link_varyings(vertex, fragment, warnings);
-    if (fragment.builtins.frag_color == kNoRegister && fragment.builtins.frag_data == kNoRegister) {
-      warnings.push_back("the fragment shader writes neither gl_FragColor nor gl_FragData; colour is not written");
-    }
-
-    // Each stage numbers its own sampler units (runtime/texture.h).
-    ExecutionOptions vertex_execution = options_.execution, fragment_execution = options_.execution;
-    vertex_execution.textures = bind_textures(vertex, material, warnings);
-    fragment_execution.textures = bind_textures(fragment, material, warnings);
-
-    ShadedVertices shaded;
-    RenderObserver* vertex_observer = options_.observers ? options_.observers(mesh_index_, Stage::Vertex, 0) : nullptr;
-    ExecutionError error = run_vertex_stage(vertex, geometry, vertex_uniforms, layout, vertex_execution, shaded,
-                                            warnings, vertex_observer, mesh_index_, options_.threads);
-    result_.statistics.vertices_shaded += shaded.positions.size();
-    if (error.failed()) return error;
-
-    // Each thread owns its stripes' pixels and walks every triangle in
-    // submission order, so the threads may run in parallel and still give
-    // the one result a single thread gives. The first also counts triangles.
-    const std::vector<std::vector<PixelRegion>> regions = stripes_per_thread(width, height, options_.threads);
-    OutputMerge merge(result_.frame, merge_state(material));
-    std::vector<RenderStatistics> statistics(regions.size());
-    std::vector<std::unique_ptr<FragmentStage>> stages;
-    for (size_t b = 0; b < regions.size(); ++b) {
-      stages.push_back(std::make_unique<FragmentStage>(fragment, layout, fragment_uniforms, fragment_execution, merge,
-                                                       statistics[b], width, height));
-      stages.back()->set_probe(options_.probe);
-      if (options_.observers) stages.back()->set_observer(options_.observers(mesh_index_, Stage::Fragment, b), mesh_index_);
-    }
-    std::vector<ExecutionError> errors(regions.size());
-    if (regions.size() == 1) {
-      errors[0] = draw_band(shaded, layout, regions[0], *stages[0], statistics[0], true);
-    } else {
-      std::vector<std::exception_ptr> failures(regions.size());
-      std::vector<std::thread> threads;
-      for (size_t b = 0; b < regions.size(); ++b) {
-        threads.emplace_back([&, b] {
-          try {
-            errors[b] = draw_band(shaded, layout, regions[b], *stages[b], statistics[b], b == 0);
-          } catch (...) {
-            failures[b] = std::current_exception();
-          }
-        });
-      }
-      for (std::thread& thread : threads) thread.join();
-      for (const std::exception_ptr& failure : failures) {
-        if (failure) std::rethrow_exception(failure);
-      }
-    }
-    for (const RenderStatistics& part : statistics) add_statistics(result_.statistics, part);
-    for (const ExecutionError& band_error : errors) {
-      if (band_error.failed()) return band_error;
-    }
-    return {};
-  }
-
- private:
-  // Clips, sets up and rasterizes every triangle into one thread's stripes.
-  ExecutionError draw_band(const ShadedVertices& shaded, const VaryingLayout& layout,
-                           const std::vector<PixelRegion>& stripes,
-                           FragmentStage& fragments, RenderStatistics& statistics, bool count_triangles) const {
-    const Geometry& geometry = *mesh_.geometry;
-    const int width = result_.frame.width, height = result_.frame.height;
-    // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
-    const FaceState faces = face_state(mesh_.material->side, glm::determinant(mesh_.world) < 0.0f);
-    const Viewport viewport{width, height};
-    const TriangleSetup setup(width, height, layout.components);
-    SetupTriangle triangle;
-    Clipper clipper(layout.components);
-    RenderStatistics counted;  // triangle counts, kept by the first band only
-
-    const bool indexed = !geometry.index.empty();
-    const size_t triangle_count = (indexed ? geometry.index.size() : geometry.vertex_count) / 3;
-    for (size_t t = 0; t < triangle_count && !fragments.error().failed(); ++t) {
-      ClipVertex corners[3];
-      bool valid = true;
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t vertex_id = indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
-        const uint32_t slot = vertex_id < shaded.slot_of_vertex.size() ? shaded.slot_of_vertex[vertex_id] : kNotShaded;
-        if (slot == kNotShaded) {
-          valid = false;
-          break;
-        }
-        corners[k].position = shaded.positions[slot];
-        corners[k].varyings = shaded.varyings_of(slot);
-      }
-      if (!valid) continue;
-      ++counted.triangles_in;
-
-      ClipVertex polygon[kMaxClipVertices];
-      int count = 0;
-      const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
-      if (outcome == ClipOutcome::Outside) continue;
-      if (outcome == ClipOutcome::Clipped) ++counted.triangles_clipped;
-
-      WindowVertex window[kMaxClipVertices];
-      for (int k = 0; k < count; ++k) {
-        window[k] = viewport.to_window(polygon[k].position, !polygon[k].generated);
-        window[k].varyings = polygon[k].varyings;
-      }
-      bool culled = false;
-      // Mesa's draw clipper fans the polygon as (v[i-1], v[i], v[0]), which
-      // keeps GL's last-vertex provoking convention; an unclipped triangle
-      // goes to setup as submitted.
-      const bool unclipped = outcome == ClipOutcome::Inside;
-      for (int k = 2; k < count; ++k) {
-        const WindowVertex& a = unclipped ? window[0] : window[k - 1];
-        const WindowVertex& b = unclipped ? window[1] : window[k];
-        const WindowVertex& c = unclipped ? window[2] : window[0];
-        const SetupOutcome set_up = setup.setup(a, b, c, faces, triangle);
-        if (set_up == SetupOutcome::Culled) culled = true;
-        if (set_up != SetupOutcome::Drawn) continue;
-        fragments.begin_triangle(triangle, static_cast<uint32_t>(t));
-        for (const PixelRegion& stripe : stripes) {
-          if (stripe.first_row > triangle.last_row) break;  // stripes run top to bottom
-          if (stripe.last_row >= triangle.first_row) rasterize_triangle(triangle, height, stripe, fragments);
-        }
-      }
-      if (culled) ++counted.triangles_culled;
-    }
-    if (count_triangles) add_statistics(statistics, counted);
-    return fragments.flush();
-  }
-
-  const Mesh& mesh_;
-  const Camera& camera_;
-  const MeshPrograms& programs_;
-  const RenderOptions& options_;
-  RenderResult& result_;
-  size_t mesh_index_ = 0;
+// The triangles one worker set up, in submission order, kept between
+// frames so that their plane storage is reused.
+struct SetupList {
+  std::vector<SetupTriangle> triangles;
+  std::vector<uint32_t> sources;  // the geometry's triangle number of each
+  size_t count = 0;
+  RenderStatistics counted;  // triangles in, clipped and culled
 };
+
+// Clips and sets up the geometry's triangles [first, end) into `list`.
+void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
+                      size_t end, int width, int height, Clipper& clipper, SetupList& list) {
+  const Geometry& geometry = *mesh.geometry;
+  // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
+  const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
+  const Viewport viewport{width, height};
+  const TriangleSetup setup(width, height, layout.components);
+  list.count = 0;
+  list.counted = RenderStatistics{};
+  const bool indexed = !geometry.index.empty();
+  for (size_t t = first; t < end; ++t) {
+    ClipVertex corners[3];
+    bool valid = true;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t vertex_id = indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
+      const uint32_t slot = vertex_id < shaded.slot_of_vertex.size() ? shaded.slot_of_vertex[vertex_id] : kNotShaded;
+      if (slot == kNotShaded) {
+        valid = false;
+        break;
+      }
+      corners[k].position = shaded.positions[slot];
+      corners[k].varyings = shaded.varyings_of(slot);
+    }
+    if (!valid) continue;
+    ++list.counted.triangles_in;
+
+    ClipVertex polygon[kMaxClipVertices];
+    int count = 0;
+    const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
+    if (outcome == ClipOutcome::Outside) continue;
+    if (outcome == ClipOutcome::Clipped) ++list.counted.triangles_clipped;
+
+    WindowVertex window[kMaxClipVertices];
+    for (int k = 0; k < count; ++k) {
+      window[k] = viewport.to_window(polygon[k].position, !polygon[k].generated);
+      window[k].varyings = polygon[k].varyings;
+    }
+    bool culled = false;
+    // Mesa's draw clipper fans the polygon as (v[i-1], v[i], v[0]), which
+    // keeps GL's last-vertex provoking convention; an unclipped triangle
+    // goes to setup as submitted.
+    const bool unclipped = outcome == ClipOutcome::Inside;
+    for (int k = 2; k < count; ++k) {
+      const WindowVertex& a = unclipped ? window[0] : window[k - 1];
+      const WindowVertex& b = unclipped ? window[1] : window[k];
+      const WindowVertex& c = unclipped ? window[2] : window[0];
+      if (list.count == list.triangles.size()) {
+        list.triangles.emplace_back();
+        list.sources.push_back(0);
+      }
+      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[list.count]);
+      if (set_up == SetupOutcome::Culled) culled = true;
+      if (set_up != SetupOutcome::Drawn) continue;
+      list.sources[list.count++] = static_cast<uint32_t>(t);
+    }
+    if (culled) ++list.counted.triangles_culled;
+  }
+}
+
+// three.js clears to the scene background (the lecture's black), alpha 1.
+void clear_stripe(Framebuffer& frame, const PixelRegion& stripe, const glm::vec3& background) {
+  const size_t first = static_cast<size_t>(stripe.first_row) * static_cast<size_t>(frame.width);
+  const size_t end = static_cast<size_t>(stripe.last_row + 1) * static_cast<size_t>(frame.width);
+  for (size_t p = first; p < end; ++p) {
+    frame.color[p * 4 + 0] = background.r;
+    frame.color[p * 4 + 1] = background.g;
+    frame.color[p * 4 + 2] = background.b;
+    frame.color[p * 4 + 3] = 1.0f;
+  }
+  std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(first), frame.depth.begin() + static_cast<ptrdiff_t>(end),
+            1.0f);
+  std::fill(frame.covered.begin() + static_cast<ptrdiff_t>(first), frame.covered.begin() + static_cast<ptrdiff_t>(end),
+            uint8_t{0});
+}
+
+// Rasterizes every set-up triangle into the stripes a band takes, a stripe
+// at a time, so that the stripe's depth and colour stay in cache; the
+// frame's first draw clears each stripe just before (`clear`, null
+// otherwise), as llvmpipe clears a tile. Bands take the next stripe nobody
+// has taken, so they stay busy until the last one. Each pixel is in one
+// stripe and sees the triangles in submission order, so the result does not
+// depend on which band took which stripe.
+ExecutionError rasterize_band(const std::vector<SetupList>& lists, const std::vector<PixelRegion>& stripes,
+                              std::atomic<size_t>& next_stripe, Framebuffer& frame, const glm::vec3* clear,
+                              FragmentStage& fragments) {
+  const int height = frame.height;
+  for (size_t taken = next_stripe++; taken < stripes.size(); taken = next_stripe++) {
+    const PixelRegion& stripe = stripes[taken];
+    if (clear != nullptr) clear_stripe(frame, stripe, *clear);
+    for (const SetupList& list : lists) {
+      for (size_t i = 0; i < list.count && !fragments.error().failed(); ++i) {
+        const SetupTriangle& triangle = list.triangles[i];
+        if (triangle.last_row < stripe.first_row || triangle.first_row > stripe.last_row) continue;
+        fragments.begin_triangle(triangle, list.sources[i]);
+        rasterize_triangle(triangle, height, stripe, fragments);
+      }
+    }
+  }
+  return fragments.flush();
+}
 
 }  // namespace
 
@@ -259,43 +196,191 @@ std::vector<uint8_t> Framebuffer::rgba8() const {
   return bytes;
 }
 
-RenderResult render(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
-                    const RenderOptions& options) {
+// What one mesh's draw keeps from frame to frame. Its stages refer to its
+// layout, merge and statistics, so it lives behind a pointer and never moves.
+struct Renderer::MeshDraw {
+  const Program* vertex = nullptr;
+  const Program* fragment = nullptr;
+  VaryingLayout layout;
+  std::vector<std::string> link_warnings;  // repeated every frame, as a one-off render reports them
+  std::vector<UniformAssignment> vertex_uniforms, fragment_uniforms;
+  std::unique_ptr<VertexStage> vertex_stage;
+  ShadedVertices shaded;
+  std::unique_ptr<OutputMerge> merge;
+  std::vector<Clipper> clippers;             // one per worker
+  std::vector<SetupList> setup_lists;        // one per worker
+  std::vector<RenderStatistics> statistics;  // one per band
+  std::vector<std::unique_ptr<FragmentStage>> fragment_stages;
+  std::vector<ExecutionError> errors;
+};
+
+Renderer::Renderer(const RenderOptions& options) : options_(options) {
   check_size(options);
-  RenderResult result;
-  result.frame = cleared_frame(options.width, options.height, scene.background);
+  stripes_ = framebuffer_stripes(options.width, options.height);
+  bands_ = std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, stripes_.size());
+  pool_ = std::make_unique<WorkerPool>(std::max(options.threads, 1));
+  size_frame();
+}
+
+Renderer::~Renderer() = default;
+
+RenderResult Renderer::take_result() {
+  RenderResult taken = std::move(result_);
+  result_ = RenderResult{};
+  return taken;
+}
+
+void Renderer::size_frame() {
+  Framebuffer& frame = result_.frame;
+  const size_t pixels = static_cast<size_t>(options_.width) * static_cast<size_t>(options_.height);
+  if (frame.color.size() == pixels * 4) return;
+  frame.width = options_.width;
+  frame.height = options_.height;
+  frame.color.resize(pixels * 4);
+  frame.depth.resize(pixels);
+  frame.covered.resize(pixels);
+}
+
+void Renderer::clear_frame() {
+  if (!clear_pending_) return;
+  auto clear_band = [&](size_t band) {
+    for (size_t stripe = band; stripe < stripes_.size(); stripe += bands_) {
+      clear_stripe(result_.frame, stripes_[stripe], background_);
+    }
+  };
+  pool_->run(bands_, clear_band);
+  clear_pending_ = false;
+}
+
+Renderer::MeshDraw& Renderer::mesh_draw(size_t mesh, const MeshPrograms& programs) {
+  if (meshes_.size() <= mesh) meshes_.resize(mesh + 1);
+  std::unique_ptr<MeshDraw>& draw = meshes_[mesh];
+  if (draw && draw->vertex == programs.vertex && draw->fragment == programs.fragment) return *draw;
+  draw = std::make_unique<MeshDraw>();
+  draw->vertex = programs.vertex;
+  draw->fragment = programs.fragment;
+  draw->layout = link_varyings(*programs.vertex, *programs.fragment, draw->link_warnings);
+  draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get());
+  draw->merge = std::make_unique<OutputMerge>(result_.frame, MergeState{});
+  draw->clippers.assign(pool_->size(), Clipper(draw->layout.components));
+  draw->setup_lists.resize(pool_->size());
+  draw->statistics.resize(bands_);
+  draw->errors.resize(bands_);
+  for (size_t band = 0; band < bands_; ++band) {
+    draw->fragment_stages.push_back(std::make_unique<FragmentStage>(
+        *programs.fragment, draw->layout, std::vector<UniformAssignment>{}, options_.execution, *draw->merge,
+        draw->statistics[band], options_.width, options_.height));
+  }
+  return *draw;
+}
+
+ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, const Camera& camera,
+                                        const MeshPrograms& programs) {
+  MeshDraw& draw = mesh_draw(mesh_index, programs);
+  const Program& vertex = *programs.vertex;
+  const Program& fragment = *programs.fragment;
+  const Material& material = *mesh.material;
+  std::vector<std::string>& warnings = result_.warnings;
+
+  const MeshTransforms transforms = mesh_transforms(mesh, camera);
+  draw.vertex_uniforms = resolve_uniforms(vertex, material, transforms, warnings);
+  draw.fragment_uniforms = resolve_uniforms(fragment, material, transforms, warnings);
+  warnings.insert(warnings.end(), draw.link_warnings.begin(), draw.link_warnings.end());
+  if (fragment.builtins.frag_color == kNoRegister && fragment.builtins.frag_data == kNoRegister) {
+    warnings.push_back("the fragment shader writes neither gl_FragColor nor gl_FragData; colour is not written");
+  }
+
+  // Each stage numbers its own sampler units (runtime/texture.h).
+  ExecutionOptions vertex_execution = options_.execution, fragment_execution = options_.execution;
+  vertex_execution.textures = bind_textures(vertex, material, warnings);
+  fragment_execution.textures = bind_textures(fragment, material, warnings);
+
+  RenderObserver* vertex_observer = options_.observers ? options_.observers(mesh_index, Stage::Vertex, 0) : nullptr;
+  const ExecutionError error = draw.vertex_stage->run(*mesh.geometry, draw.vertex_uniforms, draw.layout,
+                                                      vertex_execution, draw.shaded, warnings, vertex_observer,
+                                                      mesh_index);
+  result_.statistics.vertices_shaded += draw.shaded.positions.size();
+  if (error.failed()) return error;
+
+  draw.merge->set_state(merge_state(material));
+  for (size_t band = 0; band < bands_; ++band) {
+    FragmentStage& stage = *draw.fragment_stages[band];
+    stage.begin_draw(draw.fragment_uniforms, fragment_execution);
+    stage.set_probe(options_.probe);
+    if (options_.observers) stage.set_observer(options_.observers(mesh_index, Stage::Fragment, band), mesh_index);
+    draw.statistics[band] = RenderStatistics{};
+  }
+  // Setup is split among the workers in submission order; then each band
+  // rasterizes all of it into its own stripes.
+  const Geometry& geometry = *mesh.geometry;
+  const size_t triangle_count = (geometry.index.empty() ? geometry.vertex_count : geometry.index.size()) / 3;
+  const size_t setup_workers = std::clamp<size_t>(triangle_count / 64, 1, pool_->size());
+  auto setup_task = [&](size_t worker) {
+    const size_t first = triangle_count * worker / setup_workers;
+    const size_t end = triangle_count * (worker + 1) / setup_workers;
+    set_up_triangles(mesh, draw.shaded, draw.layout, first, end, options_.width, options_.height,
+                     draw.clippers[worker], draw.setup_lists[worker]);
+  };
+  pool_->run(setup_workers, setup_task);
+  for (size_t worker = setup_workers; worker < draw.setup_lists.size(); ++worker) {
+    draw.setup_lists[worker].count = 0;
+    draw.setup_lists[worker].counted = RenderStatistics{};
+  }
+  for (const SetupList& list : draw.setup_lists) add_statistics(result_.statistics, list.counted);
+  std::atomic<size_t> next_stripe{0};
+  auto band_task = [&](size_t band) {
+    draw.errors[band] = rasterize_band(draw.setup_lists, stripes_, next_stripe, result_.frame,
+                                       clear_pending_ ? &background_ : nullptr, *draw.fragment_stages[band]);
+  };
+  pool_->run(bands_, band_task);
+  clear_pending_ = false;
+  for (const RenderStatistics& part : draw.statistics) add_statistics(result_.statistics, part);
+  for (const ExecutionError& band_error : draw.errors) {
+    if (band_error.failed()) return band_error;
+  }
+  return {};
+}
+
+const RenderResult& Renderer::draw(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs) {
+  result_.statistics = RenderStatistics{};
+  result_.warnings.clear();
+  result_.error = ExecutionError{};
+  size_frame();
+  background_ = scene.background;
+  clear_pending_ = true;
 
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     const Mesh& mesh = scene.meshes[i];
     if (!mesh.visible) continue;
     const MeshPrograms* mesh_programs = i < programs.size() ? &programs[i] : nullptr;
     if (mesh_programs == nullptr || mesh_programs->vertex == nullptr || mesh_programs->fragment == nullptr) {
-      result.warnings.push_back(mesh_label(mesh, i) + " has no compiled shaders; it is not drawn");
+      result_.warnings.push_back(mesh_label(mesh, i) + " has no compiled shaders; it is not drawn");
       continue;
     }
     if (!mesh.geometry || !mesh.material) {
-      result.warnings.push_back(mesh_label(mesh, i) + " has no geometry or material; it is not drawn");
+      result_.warnings.push_back(mesh_label(mesh, i) + " has no geometry or material; it is not drawn");
       continue;
     }
-    if (mesh.primitive != PrimitiveKind::Triangles) {
-      // Points and lines have their own draw (runtime/primitives.h).
-      if (options.probe != nullptr) options.probe->begin_mesh(i);
-      const ExecutionError error = draw_points_or_lines(mesh, camera, *mesh_programs, options, result);
-      if (error.failed()) {
-        result.error = error;
-        break;
-      }
-      continue;
-    }
-    if (options.probe != nullptr) options.probe->begin_mesh(i);
-    Draw draw(mesh, camera, *mesh_programs, options, result, i);
-    ExecutionError error = draw.run();
+    if (options_.probe != nullptr) options_.probe->begin_mesh(i);
+    // Points and lines have their own draw (runtime/primitives.h), into a cleared frame.
+    if (mesh.primitive != PrimitiveKind::Triangles) clear_frame();
+    const ExecutionError error = mesh.primitive != PrimitiveKind::Triangles
+                                     ? draw_points_or_lines(mesh, camera, *mesh_programs, options_, result_)
+                                     : draw_triangles(mesh, i, camera, *mesh_programs);
     if (error.failed()) {
-      result.error = error;
+      result_.error = error;
       break;
     }
   }
-  return result;
+  clear_frame();  // when no draw has cleared it
+  return result_;
+}
+
+RenderResult render(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
+                    const RenderOptions& options) {
+  Renderer renderer(options);
+  renderer.draw(scene, camera, programs);
+  return renderer.take_result();
 }
 
 }  // namespace glint

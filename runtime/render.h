@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,8 +84,46 @@ struct RenderResult {
 // Largest width or height accepted; bigger sizes are refused before allocating.
 constexpr int kMaxFramebufferSide = 16384;
 
-// Draws every visible mesh of `scene` through `camera`. `programs[i]` are the
-// programs of `scene.meshes[i]`.
+class WorkerPool;          // runtime/worker_pool.h
+struct PixelRegion;        // runtime/rasterizer.h
+
+// Draws frame after frame into one framebuffer with the same threads, shader
+// executors and vertex buffers, so that a frame after the first allocates
+// no buffer (glint bench times this).
+class Renderer {
+ public:
+  // Throws std::invalid_argument for a size outside 1..kMaxFramebufferSide.
+  explicit Renderer(const RenderOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Draws every visible mesh of `scene` through `camera`; `programs[i]` are
+  // the programs of `scene.meshes[i]`. The result stays valid until the next draw.
+  const RenderResult& draw(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs);
+  // The last draw's result, moved out; the next draw allocates again.
+  RenderResult take_result();
+
+ private:
+  struct MeshDraw;
+  MeshDraw& mesh_draw(size_t mesh, const MeshPrograms& programs);
+  void size_frame();
+  // Clears the whole frame unless a draw has cleared it stripe by stripe.
+  void clear_frame();
+  ExecutionError draw_triangles(const Mesh& mesh, size_t mesh_index, const Camera& camera,
+                                const MeshPrograms& programs);
+
+  RenderOptions options_;
+  std::unique_ptr<WorkerPool> pool_;
+  std::vector<PixelRegion> stripes_;  // the framebuffer's stripes, top to bottom
+  size_t bands_ = 1;                  // threads rasterizing at once, each with its own fragment stage
+  std::vector<std::unique_ptr<MeshDraw>> meshes_;
+  RenderResult result_;
+  glm::vec3 background_{0.0f};
+  bool clear_pending_ = false;  // this frame is not cleared yet
+};
+
+// One Renderer's one draw.
 RenderResult render(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
                     const RenderOptions& options);
 

@@ -3,15 +3,10 @@
 
 #include <algorithm>
 #include <exception>
-#include <thread>
+
+#include "runtime/worker_pool.h"
 
 namespace glint {
-
-namespace {
-
-// GLSL ES 1.00 §7.3 / GL ES 2.0 §2.7: components an attribute array does not
-// supply, and a disabled attribute array, read from (0,0,0,1).
-constexpr float kAttributeDefault[4] = {0.0f, 0.0f, 0.0f, 1.0f};
 
 // Where one attribute register of the Program reads from.
 struct AttributeBinding {
@@ -21,9 +16,15 @@ struct AttributeBinding {
   float constant = 0.0f;                    // value when the source lacks the component
 };
 
-std::vector<AttributeBinding> bind_attributes(const Program& vertex, const Geometry& geometry,
-                                              std::vector<std::string>& warnings) {
-  std::vector<AttributeBinding> bindings;
+namespace {
+
+// GLSL ES 1.00 §7.3 / GL ES 2.0 §2.7: components an attribute array does not
+// supply, and a disabled attribute array, read from (0,0,0,1).
+constexpr float kAttributeDefault[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+
+void bind_attributes(const Program& vertex, const Geometry& geometry,
+                     std::vector<std::string>& warnings, std::vector<AttributeBinding>& bindings) {
+  bindings.clear();
   for (const Variable& attribute : vertex.attributes) {
     if (attribute.first_register == kNoRegister) continue;  // pruned: the shader never reads it
     const VertexAttribute* source = geometry.find(attribute.name);
@@ -51,7 +52,6 @@ std::vector<AttributeBinding> bind_attributes(const Program& vertex, const Geome
       bindings.push_back(binding);
     }
   }
-  return bindings;
 }
 
 float attribute_value(const AttributeBinding& binding, uint32_t vertex) {
@@ -65,7 +65,9 @@ float attribute_value(const AttributeBinding& binding, uint32_t vertex) {
 void load_vertex_attributes(const Program& vertex, const Geometry& geometry, const std::vector<uint32_t>& vertices,
                             uint32_t first, int count, Executor& executor) {
   std::vector<std::string> warnings;  // render() reports them; a single invocation does not repeat them
-  for (const AttributeBinding& binding : bind_attributes(vertex, geometry, warnings)) {
+  std::vector<AttributeBinding> bindings;
+  bind_attributes(vertex, geometry, warnings, bindings);
+  for (const AttributeBinding& binding : bindings) {
     Scalar* lanes = executor.lanes(binding.reg);
     for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices[first + lane]);
   }
@@ -110,11 +112,13 @@ VaryingLayout vertex_output_layout(const Program& vertex) {
   return layout;
 }
 
-ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
-                                const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
-                                const ExecutionOptions& options, ShadedVertices& shaded,
-                                std::vector<std::string>& warnings, RenderObserver* observer, size_t mesh,
-                                int threads) {
+VertexStage::VertexStage(const Program& vertex, WorkerPool* pool) : program_(vertex), pool_(pool) {}
+
+VertexStage::~VertexStage() = default;
+
+ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<UniformAssignment>& uniforms,
+                                const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+                                std::vector<std::string>& warnings, RenderObserver* observer, size_t mesh) {
   shaded.components = layout.components;
   shaded.positions.clear();
   shaded.varyings.clear();
@@ -122,10 +126,10 @@ ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
 
   // Indexed geometry shades each vertex its indices name once (as a
   // post-transform cache would); non-indexed geometry shades every vertex.
-  std::vector<uint32_t> vertices;
+  vertices_.clear();
   if (geometry.index.empty()) {
-    vertices.resize(geometry.vertex_count);
-    for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices[v] = v;
+    vertices_.resize(geometry.vertex_count);
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices_[v] = v;
   } else {
     bool out_of_range = false;
     for (uint32_t index : geometry.index) {
@@ -139,98 +143,100 @@ ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
     if (out_of_range) warnings.push_back("geometry index refers past its " + std::to_string(geometry.vertex_count) +
                                          " vertices; those triangles are skipped");
     for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
-      if (shaded.slot_of_vertex[v] != kNotShaded) vertices.push_back(v);
+      if (shaded.slot_of_vertex[v] != kNotShaded) vertices_.push_back(v);
     }
   }
-  for (uint32_t slot = 0; slot < vertices.size(); ++slot) shaded.slot_of_vertex[vertices[slot]] = slot;
+  for (uint32_t slot = 0; slot < vertices_.size(); ++slot) shaded.slot_of_vertex[vertices_[slot]] = slot;
 
-  shaded.positions.assign(vertices.size(), glm::vec4(0.0f));
-  shaded.varyings.assign(vertices.size() * layout.components, 0.0f);
-  if (vertices.empty()) return {};
+  shaded.positions.assign(vertices_.size(), glm::vec4(0.0f));
+  shaded.varyings.assign(vertices_.size() * layout.components, 0.0f);
+  if (vertices_.empty()) return {};
 
-  if (vertex.builtins.position == kNoRegister) {
+  if (program_.builtins.position == kNoRegister) {
     warnings.push_back("the vertex shader never writes gl_Position; nothing is drawn");
   }
 
-  const std::vector<AttributeBinding> bindings = bind_attributes(vertex, geometry, warnings);
-  const size_t batch_count = (vertices.size() + kBatchLanes - 1) / kBatchLanes;
+  bind_attributes(program_, geometry, warnings, bindings_);
+  const size_t batch_count = (vertices_.size() + kBatchLanes - 1) / kBatchLanes;
   // An observer sees the batches one at a time, in order.
-  const size_t workers = observer != nullptr ? 1 : std::clamp<size_t>(static_cast<size_t>(std::max(threads, 1)), 1,
-                                                                       batch_count);
-  // Worker w shades batches w, w + workers, …; each batch writes only its
-  // own slots, so the results do not depend on the number of workers.
-  std::vector<ExecutionError> errors(workers);
-  std::vector<size_t> failed_batch(workers, batch_count);
-  const auto shade = [&](size_t worker) {
-    Executor executor(vertex);
-    for (const UniformAssignment& uniform : uniforms) {
-      if (uniform.reg != kNoRegister) executor.broadcast(uniform.reg, uniform.value);
-    }
-    for (size_t batch_index = worker; batch_index < batch_count; batch_index += workers) {
-      const size_t first = batch_index * kBatchLanes;
-      const int count = static_cast<int>(std::min<size_t>(kBatchLanes, vertices.size() - first));
-      for (const AttributeBinding& binding : bindings) {
-        Scalar* lanes = executor.lanes(binding.reg);
-        for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices[first + lane]);
-      }
-      const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
-      InvocationBatch batch;
-      if (observer != nullptr) {
-        batch.executor = &executor;
-        batch.stage = Stage::Vertex;
-        batch.mesh = mesh;
-        batch.real_lanes = present;
-        for (int lane = 0; lane < count; ++lane) batch.vertex[lane] = vertices[first + lane];
-        observer->begin_batch(batch);
-      }
-      ExecutionError error = executor.run(present, options, observer);
-      if (observer != nullptr) observer->end_batch(batch, error.failed() ? 0 : present);
-      if (error.failed()) {
-        errors[worker] = error;
-        failed_batch[worker] = batch_index;
-        return;
-      }
-
-      if (vertex.builtins.position != kNoRegister) {
-        for (int c = 0; c < 4; ++c) {
-          const Scalar* lanes = executor.lanes(vertex.builtins.position + c);
-          for (int lane = 0; lane < count; ++lane) shaded.positions[first + lane][c] = lanes[lane].f;
-        }
-      }
-      for (const VaryingLink& link : layout.links) {
-        if (link.vertex_register == kNoRegister) continue;
-        for (uint32_t c = 0; c < link.components; ++c) {
-          const Scalar* lanes = executor.lanes(link.vertex_register + c);
-          float* destination = shaded.varyings.data() + first * layout.components + link.offset + c;
-          for (int lane = 0; lane < count; ++lane) destination[static_cast<size_t>(lane) * layout.components] = lanes[lane].f;
-        }
-      }
-    }
-  };
+  const size_t threads = pool_ != nullptr ? pool_->size() : 1;
+  const size_t workers = observer != nullptr ? 1 : std::clamp<size_t>(threads, 1, batch_count);
+  while (executors_.size() < workers) executors_.push_back(std::make_unique<Executor>(program_));
+  errors_.assign(workers, ExecutionError{});
+  failed_batch_.assign(workers, batch_count);
+  auto task = [&](size_t worker) { shade(worker, workers, uniforms, layout, options, shaded, observer, mesh); };
   if (workers == 1) {
-    shade(0);
+    task(0);
   } else {
-    std::vector<std::exception_ptr> failures(workers);
-    std::vector<std::thread> pool;
-    for (size_t worker = 0; worker < workers; ++worker) {
-      pool.emplace_back([&, worker] {
-        try {
-          shade(worker);
-        } catch (...) {
-          failures[worker] = std::current_exception();
-        }
-      });
-    }
-    for (std::thread& thread : pool) thread.join();
-    for (const std::exception_ptr& failure : failures) {
-      if (failure) std::rethrow_exception(failure);
-    }
+    pool_->run(workers, task);
   }
   // The error of the earliest batch that stopped, as one thread would report it.
   const size_t first_failure = static_cast<size_t>(
-      std::min_element(failed_batch.begin(), failed_batch.end()) - failed_batch.begin());
-  if (failed_batch[first_failure] < batch_count) return errors[first_failure];
+      std::min_element(failed_batch_.begin(), failed_batch_.end()) - failed_batch_.begin());
+  if (failed_batch_[first_failure] < batch_count) return errors_[first_failure];
   return {};
+}
+
+// Worker w shades batches w, w + workers, …; each batch writes only its own
+// slots, so the results do not depend on the number of workers.
+void VertexStage::shade(size_t worker, size_t workers, const std::vector<UniformAssignment>& uniforms,
+                        const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+                        RenderObserver* observer, size_t mesh) {
+  Executor& executor = *executors_[worker];
+  for (const UniformAssignment& uniform : uniforms) {
+    if (uniform.reg != kNoRegister) executor.broadcast(uniform.reg, uniform.value);
+  }
+  const size_t batch_count = (vertices_.size() + kBatchLanes - 1) / kBatchLanes;
+  for (size_t batch_index = worker; batch_index < batch_count; batch_index += workers) {
+    const size_t first = batch_index * kBatchLanes;
+    const int count = static_cast<int>(std::min<size_t>(kBatchLanes, vertices_.size() - first));
+    for (const AttributeBinding& binding : bindings_) {
+      Scalar* lanes = executor.lanes(binding.reg);
+      for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices_[first + lane]);
+    }
+    const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+    InvocationBatch batch;
+    if (observer != nullptr) {
+      batch.executor = &executor;
+      batch.stage = Stage::Vertex;
+      batch.mesh = mesh;
+      batch.real_lanes = present;
+      for (int lane = 0; lane < count; ++lane) batch.vertex[lane] = vertices_[first + lane];
+      observer->begin_batch(batch);
+    }
+    ExecutionError error = executor.run(present, options, observer);
+    if (observer != nullptr) observer->end_batch(batch, error.failed() ? 0 : present);
+    if (error.failed()) {
+      errors_[worker] = error;
+      failed_batch_[worker] = batch_index;
+      return;
+    }
+
+    if (program_.builtins.position != kNoRegister) {
+      for (int c = 0; c < 4; ++c) {
+        const Scalar* lanes = executor.lanes(program_.builtins.position + c);
+        for (int lane = 0; lane < count; ++lane) shaded.positions[first + lane][c] = lanes[lane].f;
+      }
+    }
+    for (const VaryingLink& link : layout.links) {
+      if (link.vertex_register == kNoRegister) continue;
+      for (uint32_t c = 0; c < link.components; ++c) {
+        const Scalar* lanes = executor.lanes(link.vertex_register + c);
+        float* destination = shaded.varyings.data() + first * layout.components + link.offset + c;
+        for (int lane = 0; lane < count; ++lane) destination[static_cast<size_t>(lane) * layout.components] = lanes[lane].f;
+      }
+    }
+  }
+}
+
+ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
+                                const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
+                                const ExecutionOptions& options, ShadedVertices& shaded,
+                                std::vector<std::string>& warnings, RenderObserver* observer, size_t mesh,
+                                int threads) {
+  WorkerPool pool(observer != nullptr ? 1 : threads);
+  VertexStage stage(vertex, &pool);
+  return stage.run(geometry, uniforms, layout, options, shaded, warnings, observer, mesh);
 }
 
 }  // namespace glint

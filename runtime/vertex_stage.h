@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,11 +61,41 @@ struct ShadedVertices {
   const float* varyings_of(uint32_t slot) const { return varyings.data() + static_cast<size_t>(slot) * components; }
 };
 
+class WorkerPool;  // runtime/worker_pool.h
+struct AttributeBinding;  // runtime/vertex_stage.cpp
+
 // Shades every vertex the geometry's triangles use, each once. Attributes
 // bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
-// Returns the executor's error when a batch stops early (step budget).
-// Batches are shaded on up to `threads` threads (one when observed); the
-// results are the same for any count.
+// run() returns the executor's error when a batch stops early (step budget).
+// Batches are shaded on the pool's workers (one when observed); the results
+// are the same for any count. The executors, vertex list and attribute
+// bindings are kept between runs, so a frame after the first allocates only
+// when the geometry grows.
+class VertexStage {
+ public:
+  // `pool` may be null (one thread); both must outlive the stage.
+  VertexStage(const Program& vertex, WorkerPool* pool);
+  ~VertexStage();
+
+  ExecutionError run(const Geometry& geometry, const std::vector<UniformAssignment>& uniforms,
+                     const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+                     std::vector<std::string>& warnings, RenderObserver* observer = nullptr, size_t mesh = 0);
+
+ private:
+  void shade(size_t worker, size_t workers, const std::vector<UniformAssignment>& uniforms,
+             const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+             RenderObserver* observer, size_t mesh);
+
+  const Program& program_;
+  WorkerPool* pool_;
+  std::vector<std::unique_ptr<Executor>> executors_;  // one per worker, made on first use
+  std::vector<uint32_t> vertices_;                     // slot -> geometry vertex
+  std::vector<AttributeBinding> bindings_;
+  std::vector<ExecutionError> errors_;
+  std::vector<size_t> failed_batch_;
+};
+
+// One run of a VertexStage with its own threads, for callers that shade once.
 ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
                                 const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
                                 const ExecutionOptions& options, ShadedVertices& shaded,

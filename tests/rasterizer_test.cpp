@@ -2,6 +2,7 @@
 // quads and plane equations, without running any shader.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -175,6 +176,54 @@ TEST(Rasterizer, ScissorIsTheFramebuffer) {
   CountingSink sink(width, height);
   draw(gl_window(-50, -50, height), gl_window(100, -50, height), gl_window(-50, 100, height), width, height, sink);
   EXPECT_EQ(sink.total(), width * height);
+}
+
+// The rasterizer solves each row's span from the edge functions; here every
+// pixel of random triangles, some huge, thin or off screen, and random
+// scissor regions is tested against the edge functions directly.
+TEST(Rasterizer, CoverageIsExactlyWhereAllEdgeFunctionsArePositive) {
+  constexpr int kWidth = 97, kHeight = 83;
+  std::mt19937 random(20261216);
+  std::uniform_real_distribution<float> near_coordinate(-20.0f, 117.0f);
+  std::uniform_real_distribution<float> far_coordinate(-3000.0f, 3000.0f);
+  std::uniform_int_distribution<int> column(0, kWidth - 1), row(0, kHeight - 1);
+  TriangleSetup setup(kWidth, kHeight, 0);
+  int drawn = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const bool far = trial % 5 == 0;
+    WindowVertex corners[3];
+    for (WindowVertex& corner : corners) {
+      corner.x = far ? far_coordinate(random) : near_coordinate(random);
+      corner.y = far ? far_coordinate(random) : near_coordinate(random);
+      corner.z = 0.5f;
+      corner.inverse_w = 1.0f;
+    }
+    if (trial % 7 == 0) corners[2].y = corners[0].y;  // a horizontal edge
+    if (trial % 11 == 0) corners[2].x = corners[1].x;  // a vertical edge
+    SetupTriangle triangle;
+    if (setup.setup(corners[0], corners[1], corners[2], kNoCulling, triangle) != SetupOutcome::Drawn) continue;
+    ++drawn;
+    int left = column(random), right = column(random), top = row(random), bottom = row(random);
+    if (trial % 2 == 0) left = 0, right = kWidth - 1, top = 0, bottom = kHeight - 1;
+    if (left > right) std::swap(left, right);
+    if (top > bottom) std::swap(top, bottom);
+    const PixelRegion region{left, right, top, bottom};
+    CountingSink sink(kWidth, kHeight);
+    const uint64_t covered = rasterize_triangle(triangle, kHeight, region, sink);
+    uint64_t expected_total = 0;
+    for (int y = 0; y < kHeight; ++y) {
+      for (int x = 0; x < kWidth; ++x) {
+        const int pixel_row = kHeight - 1 - y;
+        bool inside = x >= std::max(left, triangle.first_column) && x <= std::min(right, triangle.last_column) &&
+                      pixel_row >= std::max(top, triangle.first_row) && pixel_row <= std::min(bottom, triangle.last_row);
+        for (const EdgeFunction& edge : triangle.edges) inside = inside && edge.at(x, pixel_row) > 0;
+        expected_total += inside ? 1 : 0;
+        ASSERT_EQ(sink.hits(x, y), inside ? 1 : 0) << "trial " << trial << " pixel " << x << "," << y;
+      }
+    }
+    EXPECT_EQ(covered, expected_total) << "trial " << trial;
+  }
+  EXPECT_GT(drawn, 1000);
 }
 
 TEST(Setup, SnapRoundsToNearestEvenSubpixel) {

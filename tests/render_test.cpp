@@ -5,6 +5,10 @@
 
 #include <cmath>
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <thread>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -18,6 +22,7 @@
 #include "interp/program.h"
 #include "runtime/render.h"
 #include "runtime/scene.h"
+#include "runtime/worker_pool.h"
 
 namespace glint {
 namespace {
@@ -742,5 +747,149 @@ TEST(RenderGlsl, MoreThreadsThanRowsGiveTheSingleThreadFrame) {
   EXPECT_EQ(many.frame.covered, one.frame.covered);
 }
 
+// The lecture's Phong-like shaders, for the Renderer's tests.
+const char* const kLitVertex =
+    "varying vec3 normal_vector;\n"
+    "varying vec3 point_position;\n"
+    "void main() {\n"
+    "  normal_vector = normalMatrix * normal;\n"
+    "  point_position = (modelViewMatrix * vec4(position, 1.0)).xyz;\n"
+    "  gl_Position = projectionMatrix * vec4(point_position, 1.0);\n"
+    "}\n";
+const char* const kLitFragment =
+    "uniform vec3 light_position;\n"
+    "varying vec3 normal_vector;\n"
+    "varying vec3 point_position;\n"
+    "void main() {\n"
+    "  vec3 n = normalize(normal_vector);\n"
+    "  vec3 l = normalize(light_position - point_position);\n"
+    "  float specular = pow(max(dot(reflect(-l, n), normalize(-point_position)), 0.0), 20.0);\n"
+    "  gl_FragColor = vec4(vec3(0.1) + max(dot(n, l), 0.0) * vec3(0.8, 0.3, 0.2) + specular, 1.0);\n"
+    "}\n";
+const char* const kCoordinateFragment =
+    "void main() { gl_FragColor = vec4(fract(gl_FragCoord.xy / 17.0), gl_FragCoord.z, 1.0); }\n";
+
+void expect_same_frame(const RenderResult& got, const RenderResult& expected, const std::string& what) {
+  EXPECT_EQ(got.frame.color, expected.frame.color) << what;
+  EXPECT_EQ(got.frame.depth, expected.frame.depth) << what;
+  EXPECT_EQ(got.frame.covered, expected.frame.covered) << what;
+  EXPECT_EQ(got.statistics.fragments_shaded, expected.statistics.fragments_shaded) << what;
+  EXPECT_EQ(got.statistics.triangles_in, expected.statistics.triangles_in) << what;
+  EXPECT_EQ(got.statistics.triangles_culled, expected.statistics.triangles_culled) << what;
+  EXPECT_EQ(got.statistics.fragments_depth_failed, expected.statistics.fragments_depth_failed) << what;
+  EXPECT_EQ(got.warnings, expected.warnings) << what;
+}
+
+// A Renderer keeps buffers, threads and executors between draws; every
+// draw must still give what a fresh render() gives, also when the scene,
+// its background or the programs change between frames.
+TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  const CompiledPair coordinates = compile(kLitVertex, kCoordinateFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  ASSERT_TRUE(coordinates.ok());
+  for (int threads : {1, 2, 3}) {
+    RenderOptions options;
+    options.width = 131;
+    options.height = 119;
+    options.threads = threads;
+    Renderer renderer(options);
+    for (int frame = 0; frame < 6; ++frame) {
+      Scene scene = lecture_scene(frame * 40, kLitVertex, kLitFragment);
+      if (frame == 3) scene.background = glm::vec3(0.25f, 0.5f, 0.75f);
+      const CompiledPair& pair = frame == 4 ? coordinates : lit;
+      const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&pair.vertex, &pair.fragment});
+      const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
+      ASSERT_GT(covered_count(fresh.frame), 131 * 119 / 20);
+      const RenderResult& reused = renderer.draw(scene, scene.cameras.at(0), programs);
+      expect_same_frame(reused, fresh, std::to_string(threads) + " threads, frame " + std::to_string(frame));
+    }
+    const RenderResult taken = renderer.take_result();
+    EXPECT_EQ(taken.frame.width, 131);
+    // After take_result the renderer sizes a new frame.
+    const Scene scene = lecture_scene(7, kLitVertex, kLitFragment);
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+    expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
+                      render(scene, scene.cameras.at(0), programs, options), "after take_result");
+  }
+}
+
+// Bytes and calls of operator new while `counting` is set, on any thread.
+std::atomic<bool> counting{false};
+std::atomic<uint64_t> counted_bytes{0}, counted_allocations{0};
+
+TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
+  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+  RenderOptions options;
+  options.threads = 2;
+  const auto allocations_of = [&](Renderer& renderer, uint64_t& calls) {
+    counted_bytes = 0;
+    counted_allocations = 0;
+    counting = true;
+    renderer.draw(scene, scene.cameras.at(0), programs);
+    counting = false;
+    calls = counted_allocations;
+    return counted_bytes.load();
+  };
+  uint64_t first_calls = 0, later_calls = 0;
+  Renderer renderer(options);
+  const uint64_t first = allocations_of(renderer, first_calls);
+  allocations_of(renderer, later_calls);
+  const uint64_t later = allocations_of(renderer, later_calls);
+  // The first frame sizes vertex, setup and shading buffers (the
+  // framebuffer itself is sized when the Renderer is made).
+  EXPECT_GT(first, 500u * 1000u) << first_calls << " allocations";
+  // What is left is per-draw bookkeeping: uniform values, options, a few dozen small blocks.
+  EXPECT_LT(later, 4096u) << later_calls << " allocations";
+  EXPECT_GT(covered_count(renderer.draw(scene, scene.cameras.at(0), programs).frame), 10000);
+}
+
+// Each worker index runs once per run, on distinct threads, and a task's
+// exception reaches the caller without breaking the pool.
+TEST(WorkerPool, RunsEachWorkerOnceAndPassesOnExceptions) {
+  WorkerPool pool(3);
+  EXPECT_EQ(pool.size(), 3u);
+  for (int round = 0; round < 200; ++round) {
+    std::atomic<int> runs[3] = {0, 0, 0};
+    std::thread::id ids[3];
+    auto task = [&](size_t worker) {
+      ++runs[worker];
+      ids[worker] = std::this_thread::get_id();
+    };
+    const size_t count = 1 + static_cast<size_t>(round % 3);
+    pool.run(count, task);
+    for (size_t w = 0; w < 3; ++w) EXPECT_EQ(runs[w].load(), w < count ? 1 : 0) << "round " << round;
+    EXPECT_EQ(ids[0], std::this_thread::get_id());
+    if (count == 3) {
+      EXPECT_NE(ids[1], ids[0]);
+      EXPECT_NE(ids[2], ids[1]);
+    }
+  }
+  auto failing = [](size_t worker) {
+    if (worker == 2) throw std::runtime_error("worker 2 failed");
+  };
+  EXPECT_THROW(pool.run(3, failing), std::runtime_error);
+  std::atomic<int> after{0};
+  auto counting_task = [&](size_t) { ++after; };
+  pool.run(3, counting_task);
+  EXPECT_EQ(after.load(), 3);
+  EXPECT_THROW(pool.run(4, counting_task), std::logic_error);
+}
+
 }  // namespace
 }  // namespace glint
+
+void* operator new(size_t size) {
+  if (glint::counting) {
+    glint::counted_bytes += size;
+    ++glint::counted_allocations;
+  }
+  void* memory = std::malloc(size == 0 ? 1 : size);
+  if (memory == nullptr) throw std::bad_alloc();
+  return memory;
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, size_t) noexcept { std::free(memory); }

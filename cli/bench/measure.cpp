@@ -63,13 +63,17 @@ size_t submitted_triangles(const LoadedScene& loaded) {
 
 InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOptions& options, int frames) {
   InterpreterTiming timing;
-  timing.last = render(loaded.scene, *loaded.camera, loaded.programs, options);
+  // As an application draws: one renderer, frame after frame, after a
+  // first frame that sizes its buffers and starts its threads.
+  Renderer renderer(options);
+  renderer.draw(loaded.scene, *loaded.camera, loaded.programs);
   std::vector<double> samples;
   for (int frame = 0; frame < frames; ++frame) {
     const auto started = std::chrono::steady_clock::now();
-    timing.last = render(loaded.scene, *loaded.camera, loaded.programs, options);
+    renderer.draw(loaded.scene, *loaded.camera, loaded.programs);
     samples.push_back(elapsed_ms(started));
   }
+  timing.last = renderer.take_result();
   timing.frame_ms = median_of(samples);
   return timing;
 }

@@ -1,0 +1,52 @@
+// Threads started once and reused by every draw, so that a frame pays for
+// no thread creation. The calling thread takes part as worker 0.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace glint {
+
+class WorkerPool {
+ public:
+  // A pool of `threads` workers in all (at least 1), the caller included.
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  size_t size() const { return threads_.size() + 1; }
+
+  // Calls task(w) for every w in [0, count), each w on its own worker
+  // (count must not exceed size()), and returns when all have returned.
+  // The first exception a task throws is rethrown here, after the others end.
+  template <class Task>
+  void run(size_t count, Task& task) {
+    run_erased(count, &task, [](void* context, size_t worker) { (*static_cast<Task*>(context))(worker); });
+  }
+
+ private:
+  using Trampoline = void (*)(void* context, size_t worker);
+  void run_erased(size_t count, void* context, Trampoline trampoline);
+  void work(size_t worker);
+  void call(size_t worker);
+
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable started_, finished_;
+  // Each run() bumps the generation; a worker runs once per generation.
+  uint64_t generation_ = 0;
+  size_t count_ = 0;
+  size_t running_ = 0;
+  bool stopping_ = false;
+  void* context_ = nullptr;
+  Trampoline trampoline_ = nullptr;
+  std::vector<std::exception_ptr> failures_;
+};
+
+}  // namespace glint
