@@ -23,6 +23,10 @@ find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Results must be the IEEE operations the source spells, as drivers compute
+# them: a * b + c is never fused unless the code calls fma. This matters in
+# the functions cloned for x86-64-v3, where FMA instructions exist.
+add_compile_options(-ffp-contract=off)
 
 # Each module is one library of every .cpp in its folder (and subfolders).
 function(glint_add_module name folder)

@@ -111,8 +111,10 @@ void lecture_frame(benchmark::State& state) {
   RenderOptions options;
   options.width = options.height = static_cast<int>(state.range(0));
   options.threads = static_cast<int>(state.range(1));
+  // Frame after frame, as an application draws: the renderer keeps its buffers and threads.
+  Renderer renderer(options);
   for (auto _ : state) {
-    RenderResult result = render(scene, scene.cameras.front(), programs, options);
+    const RenderResult& result = renderer.draw(scene, scene.cameras.front(), programs);
     benchmark::DoNotOptimize(result.frame.color.data());
   }
 }

@@ -104,11 +104,11 @@ struct BenchCommand {
   }
 
   // Loads and compiles; prints diagnostics. Null when the shaders do not compile.
-  static std::unique_ptr<LoadedScene> load(SceneOptions& options, double* parse_ms) {
+  static std::unique_ptr<LoadedScene> load(SceneOptions& options, double* load_ms) {
     const auto started = std::chrono::steady_clock::now();
     auto loaded = std::make_unique<LoadedScene>(load_scene_input(options));
-    if (parse_ms)
-      *parse_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+    if (load_ms)
+      *load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
     if (!loaded->ok()) {
       print_diagnostics(loaded->diagnostics);
       return nullptr;
@@ -162,8 +162,11 @@ struct BenchCommand {
   std::optional<SceneBenchmark> bench_scene(SceneOptions& options) const {
     SceneBenchmark bench;
     bench.scene = scene_label(options);
-    std::unique_ptr<LoadedScene> loaded = load(options, &bench.parse_ms);
+    std::unique_ptr<LoadedScene> loaded = load(options, &bench.load_ms);
     if (!loaded) return std::nullopt;
+    for (const std::unique_ptr<CompiledMaterial>& material : loaded->materials) {
+      bench.parse_ms += material->programs.parse_ms + material->programs.lowering_ms;
+    }
     bench.width = options.width;
     bench.height = options.height;
     bench.threads = threads;
@@ -181,11 +184,20 @@ struct BenchCommand {
       traces.push_back(time_pixel_trace(*loaded, render_options(*loaded, options), x, top_row));
     bench.trace_ms = median_of(traces);
     bench.peak_rss_mb = peak_rss_mb();
+    std::vector<double> samples = timing->samples;
     timing.reset();
-    loaded.reset();
 
     bench.llvmpipe_ms = time_driver(options, "llvmpipe");
     bench.softpipe_ms = time_driver(options, "softpipe");
+    // The interpreter's frames are timed again after the drivers, and the
+    // median taken over both runs, so that a machine growing busier or
+    // quieter meanwhile does not tilt the ratios.
+    timing = time_frames(*loaded, options);
+    if (!timing) return std::nullopt;
+    samples.insert(samples.end(), timing->samples.begin(), timing->samples.end());
+    bench.interp_ms = median_of(samples);
+    timing.reset();
+    loaded.reset();
     std::vector<std::string> trace_arguments = child_arguments(options, "trace");
     trace_arguments.insert(trace_arguments.end(), {"--pixel", std::to_string(x) + "," + std::to_string(top_row)});
     std::vector<double> processes;

@@ -234,6 +234,45 @@ void FragmentStage::packed_quad(const Quad& quad) {
   }
 }
 
+// A row of packed pixels: their depths a batch's room at a time, so the
+// x86-64-v3 clone computes eight at once, then the depth test pixel by
+// pixel in the row's order.
+void FragmentStage::span(int row, int first_column, int last_column) {
+  if (error_.failed() || triangle_ == nullptr) return;
+  packed_span(row, first_column, last_column);
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void FragmentStage::packed_span(int row, int first_column, int last_column) {
+  const int y = height_ - 1 - row;
+  const float row_value = static_cast<float>(row);
+  const PlaneEquation plane = run_depth_;
+  alignas(64) float depths[kBatchLanes];
+  for (int x = first_column; x <= last_column;) {
+    const int count = std::min(kBatchLanes - pending_pixel_count_, last_column - x + 1);
+    for (int i = 0; i < count; ++i) {
+      const float depth = std::fma(plane.dady, row_value, std::fma(plane.dadx, static_cast<float>(x + i), plane.a0));
+      // Clamped to the depth range, as in the quad path.
+      depths[i] = std::clamp(depth, 0.0f, 1.0f);
+    }
+    for (int i = 0; i < count; ++i) {
+      if (early_depth_) {
+        if (!merge_.depth_passes(x + i, y, depths[i])) {
+          ++statistics_.fragments_depth_failed;
+          continue;
+        }
+        merge_.write_depth(x + i, y, depths[i]);
+      }
+      const int slot = pending_pixel_count_++;
+      pixel_x_[slot] = x + i;
+      pixel_y_[slot] = y;
+      pixel_depth_[slot] = depths[i];
+    }
+    x += count;
+    if (pending_pixel_count_ == kBatchLanes) flush_pixels();
+  }
+}
+
 // The same plane evaluations as load_inputs, in the same order, so the
 // inputs are bit for bit those of the quad path; the x86-64-v3 clone does
 // eight pixels at a time with fused multiply-adds.

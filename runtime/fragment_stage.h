@@ -27,7 +27,8 @@ bool program_discards(const Program& fragment);
 // and texture lookups, whose implicit level of detail is a derivative.
 bool program_reads_neighbours(const Program& fragment);
 
-class FragmentStage : public QuadSink {
+// Aligned to a cache line, since the stages of concurrent bands sit side by side.
+class alignas(64) FragmentStage : public QuadSink {
  public:
   FragmentStage(const Program& fragment, const VaryingLayout& layout, const std::vector<UniformAssignment>& uniforms,
                 const ExecutionOptions& options, OutputMerge& merge, RenderStatistics& statistics, int width,
@@ -50,6 +51,9 @@ class FragmentStage : public QuadSink {
     mesh_ = mesh;
   }
   void quad(const Quad& quad) override;
+  // Packed pixels need no quads: the rasterizer hands over whole rows.
+  bool takes_spans() const override { return packs_pixels(); }
+  void span(int row, int first_column, int last_column) override;
   // Shades the quads still waiting. Returns the first error of the draw.
   const ExecutionError& flush();
   const ExecutionError& error() const { return error_; }
@@ -66,6 +70,7 @@ class FragmentStage : public QuadSink {
 
  private:
   void packed_quad(const Quad& quad);
+  void packed_span(int row, int first_column, int last_column);
   // Writes gl_FragCoord, gl_FrontFacing and the varyings of pixel (x, y) into `slot`.
   void load_inputs(int slot, int x, int y);
   // Interpolates the inputs of the packed pixels from run_start_ on, all of

@@ -58,6 +58,15 @@ uint64_t rasterize_triangle(const SetupTriangle& triangle, int framebuffer_heigh
   if (first_column > last_column || first_row > last_row) return 0;
 
   uint64_t covered_pixels = 0;
+  if (sink.takes_spans()) {
+    for (int row = first_row; row <= last_row; ++row) {
+      const RowSpan span = row_span(triangle, row, first_column, last_column);
+      if (span.first > span.last) continue;
+      covered_pixels += static_cast<uint64_t>(span.last - span.first + 1);
+      sink.span(row, span.first, span.last);
+    }
+    return covered_pixels;
+  }
   for (int top_row = first_row & ~1; top_row <= last_row; top_row += 2) {
     const RowSpan upper = top_row >= first_row ? row_span(triangle, top_row, first_column, last_column) : RowSpan{};
     const RowSpan lower =

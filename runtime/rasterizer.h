@@ -25,6 +25,12 @@ class QuadSink {
  public:
   virtual ~QuadSink() = default;
   virtual void quad(const Quad& quad) = 0;
+  // A sink that needs no quads (nothing reads a neighbour) may take whole
+  // rows instead: span() then gets each row's covered columns, in rows
+  // top to bottom, and quad() is not called.
+  virtual bool takes_spans() const { return false; }
+  // Pixels [first_column, last_column] of `row` (y-down) are covered.
+  virtual void span(int row, int first_column, int last_column) {}
 };
 
 // A rectangle of pixels in y-down rows, inclusive; a tile, or the whole

@@ -73,9 +73,22 @@ std::vector<PixelRegion> framebuffer_stripes(int width, int height) {
   return stripes;
 }
 
-// The triangles one worker set up, in submission order, kept between
-// frames so that their plane storage is reused.
-struct SetupList {
+// Triangles set up per chunk: enough chunks to keep every worker busy to
+// the end, few enough that walking their lists per stripe stays cheap.
+constexpr size_t kTrianglesPerChunk = 256;
+constexpr size_t kMaxSetupChunks = 64;
+
+// The counters of one band. Bands count fragments concurrently, so each
+// has a cache line of its own: counters sharing one would bounce it
+// between the cores on every fragment.
+struct alignas(64) BandStatistics {
+  RenderStatistics counted;
+};
+
+// The triangles of one chunk, set up in submission order, kept between
+// frames so that their plane storage is reused. Aligned, as BandStatistics,
+// since neighbouring chunks are set up at once.
+struct alignas(64) SetupList {
   std::vector<SetupTriangle> triangles;
   std::vector<uint32_t> sources;  // the geometry's triangle number of each
   size_t count = 0;
@@ -90,8 +103,8 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
   const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
   const Viewport viewport{width, height};
   const TriangleSetup setup(width, height, layout.components);
-  list.count = 0;
-  list.counted = RenderStatistics{};
+  size_t drawn = 0;
+  RenderStatistics counted;
   const bool indexed = !geometry.index.empty();
   for (size_t t = first; t < end; ++t) {
     ClipVertex corners[3];
@@ -107,13 +120,13 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
       corners[k].varyings = shaded.varyings_of(slot);
     }
     if (!valid) continue;
-    ++list.counted.triangles_in;
+    ++counted.triangles_in;
 
     ClipVertex polygon[kMaxClipVertices];
     int count = 0;
     const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
     if (outcome == ClipOutcome::Outside) continue;
-    if (outcome == ClipOutcome::Clipped) ++list.counted.triangles_clipped;
+    if (outcome == ClipOutcome::Clipped) ++counted.triangles_clipped;
 
     WindowVertex window[kMaxClipVertices];
     for (int k = 0; k < count; ++k) {
@@ -129,17 +142,19 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
       const WindowVertex& a = unclipped ? window[0] : window[k - 1];
       const WindowVertex& b = unclipped ? window[1] : window[k];
       const WindowVertex& c = unclipped ? window[2] : window[0];
-      if (list.count == list.triangles.size()) {
+      if (drawn == list.triangles.size()) {
         list.triangles.emplace_back();
         list.sources.push_back(0);
       }
-      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[list.count]);
+      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[drawn]);
       if (set_up == SetupOutcome::Culled) culled = true;
       if (set_up != SetupOutcome::Drawn) continue;
-      list.sources[list.count++] = static_cast<uint32_t>(t);
+      list.sources[drawn++] = static_cast<uint32_t>(t);
     }
-    if (culled) ++list.counted.triangles_culled;
+    if (culled) ++counted.triangles_culled;
   }
+  list.count = drawn;
+  list.counted = counted;
 }
 
 // three.js clears to the scene background (the lecture's black), alpha 1.
@@ -208,8 +223,8 @@ struct Renderer::MeshDraw {
   ShadedVertices shaded;
   std::unique_ptr<OutputMerge> merge;
   std::vector<Clipper> clippers;             // one per worker
-  std::vector<SetupList> setup_lists;        // one per worker
-  std::vector<RenderStatistics> statistics;  // one per band
+  std::vector<SetupList> setup_lists;        // one per chunk of triangles
+  std::vector<BandStatistics> statistics;    // one per band
   std::vector<std::unique_ptr<FragmentStage>> fragment_stages;
   std::vector<ExecutionError> errors;
 };
@@ -263,13 +278,12 @@ Renderer::MeshDraw& Renderer::mesh_draw(size_t mesh, const MeshPrograms& program
   draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get());
   draw->merge = std::make_unique<OutputMerge>(result_.frame, MergeState{});
   draw->clippers.assign(pool_->size(), Clipper(draw->layout.components));
-  draw->setup_lists.resize(pool_->size());
   draw->statistics.resize(bands_);
   draw->errors.resize(bands_);
   for (size_t band = 0; band < bands_; ++band) {
     draw->fragment_stages.push_back(std::make_unique<FragmentStage>(
         *programs.fragment, draw->layout, std::vector<UniformAssignment>{}, options_.execution, *draw->merge,
-        draw->statistics[band], options_.width, options_.height));
+        draw->statistics[band].counted, options_.width, options_.height));
   }
   return *draw;
 }
@@ -308,24 +322,29 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
     stage.begin_draw(draw.fragment_uniforms, fragment_execution);
     stage.set_probe(options_.probe);
     if (options_.observers) stage.set_observer(options_.observers(mesh_index, Stage::Fragment, band), mesh_index);
-    draw.statistics[band] = RenderStatistics{};
+    draw.statistics[band].counted = RenderStatistics{};
   }
-  // Setup is split among the workers in submission order; then each band
-  // rasterizes all of it into its own stripes.
+  // All triangles are set up first; then each band rasterizes every list
+  // into the stripes it takes.
   const Geometry& geometry = *mesh.geometry;
   const size_t triangle_count = (geometry.index.empty() ? geometry.vertex_count : geometry.index.size()) / 3;
-  const size_t setup_workers = std::clamp<size_t>(triangle_count / 64, 1, pool_->size());
-  auto setup_task = [&](size_t worker) {
-    const size_t first = triangle_count * worker / setup_workers;
-    const size_t end = triangle_count * (worker + 1) / setup_workers;
-    set_up_triangles(mesh, draw.shaded, draw.layout, first, end, options_.width, options_.height,
-                     draw.clippers[worker], draw.setup_lists[worker]);
-  };
-  pool_->run(setup_workers, setup_task);
-  for (size_t worker = setup_workers; worker < draw.setup_lists.size(); ++worker) {
-    draw.setup_lists[worker].count = 0;
-    draw.setup_lists[worker].counted = RenderStatistics{};
+  // Chunks of triangles, taken by whichever worker is free, each set up
+  // into its own list; the lists in chunk order are the submission order.
+  const size_t chunks = std::clamp<size_t>(triangle_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
+  if (draw.setup_lists.size() < chunks) draw.setup_lists.resize(chunks);
+  for (size_t chunk = chunks; chunk < draw.setup_lists.size(); ++chunk) {
+    draw.setup_lists[chunk].count = 0;
+    draw.setup_lists[chunk].counted = RenderStatistics{};
   }
+  std::atomic<size_t> next_chunk{0};
+  auto setup_task = [&](size_t worker) {
+    for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {
+      set_up_triangles(mesh, draw.shaded, draw.layout, triangle_count * chunk / chunks,
+                       triangle_count * (chunk + 1) / chunks, options_.width, options_.height, draw.clippers[worker],
+                       draw.setup_lists[chunk]);
+    }
+  };
+  pool_->run(std::min(chunks, pool_->size()), setup_task);
   for (const SetupList& list : draw.setup_lists) add_statistics(result_.statistics, list.counted);
   std::atomic<size_t> next_stripe{0};
   auto band_task = [&](size_t band) {
@@ -334,7 +353,7 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   };
   pool_->run(bands_, band_task);
   clear_pending_ = false;
-  for (const RenderStatistics& part : draw.statistics) add_statistics(result_.statistics, part);
+  for (const BandStatistics& part : draw.statistics) add_statistics(result_.statistics, part.counted);
   for (const ExecutionError& band_error : draw.errors) {
     if (band_error.failed()) return band_error;
   }

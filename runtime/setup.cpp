@@ -43,6 +43,10 @@ int32_t snap_to_subpixel(float window_coordinate) {
   return static_cast<int32_t>(std::nearbyint(limited));
 }
 
+// Setup runs once per triangle; the x86-64-v3 clones round and fuse with
+// single instructions (roundss, vfmadd) instead of libm calls, with the
+// same results.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 WindowVertex Viewport::to_window(const glm::vec4& clip, bool fused) const {
   const float half_width = 0.5f * static_cast<float>(width);
   const float half_height = 0.5f * static_cast<float>(height);
@@ -75,6 +79,7 @@ FaceState face_state(Side side, bool mirrored_world) {
 TriangleSetup::TriangleSetup(int width, int height, uint32_t varying_components)
     : width_(width), height_(height), components_(varying_components) {}
 
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 SetupOutcome TriangleSetup::setup(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                   const FaceState& faces, SetupTriangle& triangle) const {
   const WindowVertex* v[3] = {&v0, &v1, &v2};

@@ -2,6 +2,7 @@
 #include "runtime/vertex_stage.h"
 
 #include <algorithm>
+#include <cstring>
 #include <exception>
 
 #include "runtime/worker_pool.h"
@@ -124,10 +125,19 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
   shaded.varyings.clear();
   shaded.slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
 
+  std::vector<std::string> binding_warnings;
+  bind_attributes(program_, geometry, binding_warnings, bindings_);
+
   // Indexed geometry shades each vertex its indices name once (as a
-  // post-transform cache would); non-indexed geometry shades every vertex.
+  // post-transform cache would). Non-indexed geometry, which three.js r92
+  // makes of every Geometry, repeats a shared vertex in each of its
+  // triangles; a vertex shader's outputs depend only on its attributes and
+  // uniforms (GLSL ES 1.00 has no gl_VertexID), so each distinct set of
+  // attribute values is shaded once. An observer sees every vertex shaded.
   vertices_.clear();
-  if (geometry.index.empty()) {
+  if (geometry.index.empty() && observer == nullptr) {
+    number_distinct_vertices(geometry, shaded.slot_of_vertex);
+  } else if (geometry.index.empty()) {
     vertices_.resize(geometry.vertex_count);
     for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices_[v] = v;
   } else {
@@ -146,7 +156,9 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
       if (shaded.slot_of_vertex[v] != kNotShaded) vertices_.push_back(v);
     }
   }
-  for (uint32_t slot = 0; slot < vertices_.size(); ++slot) shaded.slot_of_vertex[vertices_[slot]] = slot;
+  if (!geometry.index.empty() || observer != nullptr) {
+    for (uint32_t slot = 0; slot < vertices_.size(); ++slot) shaded.slot_of_vertex[vertices_[slot]] = slot;
+  }
 
   shaded.positions.assign(vertices_.size(), glm::vec4(0.0f));
   shaded.varyings.assign(vertices_.size() * layout.components, 0.0f);
@@ -156,7 +168,7 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
     warnings.push_back("the vertex shader never writes gl_Position; nothing is drawn");
   }
 
-  bind_attributes(program_, geometry, warnings, bindings_);
+  warnings.insert(warnings.end(), binding_warnings.begin(), binding_warnings.end());
   const size_t batch_count = (vertices_.size() + kBatchLanes - 1) / kBatchLanes;
   // An observer sees the batches one at a time, in order.
   const size_t threads = pool_ != nullptr ? pool_->size() : 1;
@@ -175,6 +187,71 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
       std::min_element(failed_batch_.begin(), failed_batch_.end()) - failed_batch_.begin());
   if (failed_batch_[first_failure] < batch_count) return errors_[first_failure];
   return {};
+}
+
+namespace {
+
+// The 32 bits of the value a binding gives a vertex, so that equal means
+// bit for bit equal (0.0 and -0.0 differ, as they may in a shader).
+uint32_t attribute_bits(const AttributeBinding& binding, uint32_t vertex) {
+  const float value = attribute_value(binding, vertex);
+  uint32_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+bool same_binding(const AttributeBinding& a, const AttributeBinding& b) {
+  return a.reg == b.reg && a.source == b.source && a.component == b.component && a.constant == b.constant;
+}
+
+}  // namespace
+
+void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
+  // The numbering holds while the geometry, its attribute storage and the
+  // bindings stay the same, which they do from frame to frame.
+  std::vector<const float*> storage;
+  for (const AttributeBinding& binding : bindings_) storage.push_back(binding.source ? binding.source->data.data() : nullptr);
+  const bool same = numbered_geometry_ == &geometry && numbered_count_ == geometry.vertex_count &&
+                    numbered_storage_ == storage && numbered_bindings_.size() == bindings_.size() &&
+                    std::equal(bindings_.begin(), bindings_.end(), numbered_bindings_.begin(), same_binding);
+  if (!same) {
+    numbered_geometry_ = &geometry;
+    numbered_count_ = geometry.vertex_count;
+    numbered_storage_ = storage;
+    numbered_bindings_ = bindings_;
+    numbered_vertices_.clear();
+    numbered_slots_.assign(geometry.vertex_count, kNotShaded);
+    // An open-addressing table of first vertices, keyed by a hash of the
+    // attribute bits and checked value by value.
+    size_t capacity = 16;
+    while (capacity < 2 * static_cast<size_t>(geometry.vertex_count)) capacity *= 2;
+    std::vector<uint32_t> table(capacity, kNotShaded);
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
+      uint64_t hash = 0x9e3779b97f4a7c15ull;
+      for (const AttributeBinding& binding : bindings_) {
+        hash = (hash ^ attribute_bits(binding, v)) * 0xff51afd7ed558ccdull;
+        hash ^= hash >> 29;
+      }
+      for (size_t at = hash & (capacity - 1);; at = (at + 1) & (capacity - 1)) {
+        const uint32_t first = table[at];
+        if (first == kNotShaded) {
+          table[at] = v;
+          numbered_slots_[v] = static_cast<uint32_t>(numbered_vertices_.size());
+          numbered_vertices_.push_back(v);
+          break;
+        }
+        const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
+          return attribute_bits(binding, v) == attribute_bits(binding, first);
+        });
+        if (equal) {
+          numbered_slots_[v] = numbered_slots_[first];
+          break;
+        }
+      }
+    }
+  }
+  vertices_ = numbered_vertices_;
+  slot_of_vertex = numbered_slots_;
 }
 
 // Worker w shades batches w, w + workers, …; each batch writes only its own

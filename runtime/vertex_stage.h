@@ -86,6 +86,11 @@ class VertexStage {
              const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
              RenderObserver* observer, size_t mesh);
 
+  // Non-indexed geometry: vertices_ gets one vertex per distinct set of
+  // attribute values, `slot_of_vertex` every vertex's slot. Kept for the
+  // next frame while the geometry and bindings stay the same.
+  void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
+
   const Program& program_;
   WorkerPool* pool_;
   std::vector<std::unique_ptr<Executor>> executors_;  // one per worker, made on first use
@@ -93,6 +98,11 @@ class VertexStage {
   std::vector<AttributeBinding> bindings_;
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
+  const Geometry* numbered_geometry_ = nullptr;
+  uint32_t numbered_count_ = 0;
+  std::vector<const float*> numbered_storage_;
+  std::vector<AttributeBinding> numbered_bindings_;
+  std::vector<uint32_t> numbered_vertices_, numbered_slots_;
 };
 
 // One run of a VertexStage with its own threads, for callers that shade once.

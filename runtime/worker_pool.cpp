@@ -1,10 +1,33 @@
-// A fixed pool of workers woken by a generation counter.
+// A fixed pool of workers woken by a generation counter. A draw runs its
+// stages back to back, so waiting threads spin a little before they sleep:
+// waking a sleeping thread costs far more than a stage's gap, most of all
+// on virtual machines.
 #include "runtime/worker_pool.h"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 namespace glint {
+
+namespace {
+
+constexpr std::chrono::microseconds kSpinBeforeSleeping{200};
+
+// Spins until `done()` or kSpinBeforeSleeping passes; true when done.
+template <class Done>
+bool spin_until(Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + kSpinBeforeSleeping;
+  for (int round = 0;; ++round) {
+    if (done()) return true;
+    if (round % 64 == 63 && std::chrono::steady_clock::now() > deadline) return false;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) {
   const size_t count = static_cast<size_t>(std::max(threads, 1));
@@ -32,16 +55,18 @@ void WorkerPool::call(size_t worker) {
 void WorkerPool::work(size_t worker) {
   uint64_t seen = 0;
   for (;;) {
-    {
+    if (!spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; })) {
       std::unique_lock<std::mutex> lock(mutex_);
-      started_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+      started_.wait(lock, [&] { return stopping_ || generation_.load(std::memory_order_acquire) != seen; });
       if (stopping_) return;
-      seen = generation_;
-      if (worker >= count_) continue;
     }
+    seen = generation_.load(std::memory_order_acquire);
+    if (worker >= count_) continue;
     call(worker);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (--running_ == 0) finished_.notify_one();
+    if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_.notify_one();
+    }
   }
 }
 
@@ -52,18 +77,18 @@ void WorkerPool::run_erased(size_t count, void* context, Trampoline trampoline) 
   context_ = context;
   trampoline_ = trampoline;
   if (count > 1) {
+    count_ = count;
+    running_.store(count - 1, std::memory_order_relaxed);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      count_ = count;
-      running_ = count - 1;
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     started_.notify_all();
   }
   call(0);
-  if (count > 1) {
+  if (count > 1 && !spin_until([&] { return running_.load(std::memory_order_acquire) == 0; })) {
     std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [&] { return running_ == 0; });
+    finished_.wait(lock, [&] { return running_.load(std::memory_order_acquire) == 0; });
   }
   for (const std::exception_ptr& failure : failures_) {
     if (failure) std::rethrow_exception(failure);

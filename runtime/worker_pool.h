@@ -2,6 +2,7 @@
 // no thread creation. The calling thread takes part as worker 0.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -40,9 +41,9 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable started_, finished_;
   // Each run() bumps the generation; a worker runs once per generation.
-  uint64_t generation_ = 0;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<size_t> running_{0};  // workers other than the caller still in this run
   size_t count_ = 0;
-  size_t running_ = 0;
   bool stopping_ = false;
   void* context_ = nullptr;
   Trampoline trampoline_ = nullptr;

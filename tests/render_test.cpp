@@ -250,6 +250,26 @@ TEST(Render, SharedEdgesAreHitExactlyOnce) {
   }
 }
 
+// Non-indexed geometry repeats a shared vertex in every triangle; a vertex
+// with the same attribute values as an earlier one is not shaded again,
+// but one that differs in any attribute is.
+TEST(Render, RepeatedVerticesOfNonIndexedGeometryAreShadedOnce) {
+  const int width = 12, height = 10;
+  TestMesh mesh = full_screen();  // six vertices, two of them repeated
+  const Program vertex = pass_through_vertex(), fragment = color_fragment();
+  const RenderResult shared = draw({mesh}, vertex, fragment, width, height);
+  EXPECT_EQ(shared.statistics.vertices_shaded, 4u);
+  EXPECT_EQ(shared.statistics.fragments_shaded, uint64_t(width) * height);
+
+  // The second triangle's copy of corner (1, 1) is now another colour.
+  mesh.colors = {glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f),
+                 glm::vec4(0.0f, 0.0f, 1.0f, 1.0f), glm::vec4(1.0f)};
+  const RenderResult split = draw({mesh}, vertex, fragment, width, height);
+  EXPECT_EQ(split.statistics.vertices_shaded, 5u);
+  EXPECT_LT(pixel(split.frame, width - 2, height - 1).r, 1.0f) << "the blue corner's colour reaches the upper right";
+  EXPECT_EQ(pixel(split.frame, width - 1, 0), glm::vec4(1.0f)) << "the first triangle keeps its white corner";
+}
+
 TEST(Render, IndexedGeometryShadesEachUsedVertexOnce) {
   const int width = 12, height = 10;
   TestMesh mesh;
@@ -812,6 +832,36 @@ TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
     expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
                       render(scene, scene.cameras.at(0), programs, options), "after take_result");
   }
+}
+
+// Sees every batch and changes nothing.
+class SilentObserver : public RenderObserver {
+ public:
+  void begin_batch(const InvocationBatch&) override {}
+  void end_batch(const InvocationBatch&, LaneMask) override {}
+  void after_instruction(uint32_t, LaneMask) override {}
+};
+
+// The lecture's knot, a three.js Geometry, reaches the vertex stage as 12000
+// vertices of 2000 distinct ones. Shading each distinct one once gives the
+// frame that shading all of them gives, as an observer (glint check) sees it.
+TEST(RenderGlsl, ShadingRepeatedVerticesOnceGivesTheSameFrame) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  const Scene scene = lecture_scene(5, kLitVertex, kLitFragment);
+  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+  RenderOptions options;
+  options.width = 97;
+  options.height = 89;
+  const RenderResult once = render(scene, scene.cameras.at(0), programs, options);
+  SilentObserver observer;
+  options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
+  const RenderResult every = render(scene, scene.cameras.at(0), programs, options);
+  EXPECT_EQ(every.statistics.vertices_shaded, 12000u);
+  EXPECT_LE(once.statistics.vertices_shaded, 12000u / 5);
+  EXPECT_GE(once.statistics.vertices_shaded, 100u * 20u) << "the knot keeps 100 x 20 positions after mergeVertices";
+  ASSERT_GT(covered_count(once.frame), 97 * 89 / 20);
+  expect_same_frame(once, every, "shaded once against shaded every time");
 }
 
 // Bytes and calls of operator new while `counting` is set, on any thread.

@@ -75,6 +75,7 @@ InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOption
   }
   timing.last = renderer.take_result();
   timing.frame_ms = median_of(samples);
+  timing.samples = samples;
   return timing;
 }
 

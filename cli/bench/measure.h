@@ -22,6 +22,7 @@ size_t submitted_triangles(const LoadedScene& loaded);
 
 struct InterpreterTiming {
   double frame_ms = 0;  // median over the timed frames
+  std::vector<double> samples;  // each timed frame
   RenderResult last;    // the last frame drawn, for its image and warnings
 };
 

@@ -47,7 +47,8 @@ std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const 
            " ms   interpreter / llvmpipe " + padded(ratio(bench.interp_ms, bench.llvmpipe_ms), 8) + "\n";
     out += "  softpipe frame      " + padded(optional_ms(bench.softpipe_ms), 9) +
            " ms   interpreter / softpipe " + padded(ratio(bench.interp_ms, bench.softpipe_ms), 8) + "\n";
-    out += "  parse + lowering    " + padded(fixed(bench.parse_ms), 9) + " ms\n";
+    out += "  parse + lowering    " + padded(fixed(bench.parse_ms), 9) + " ms   whole scene load " +
+           padded(fixed(bench.load_ms), 15) + " ms\n";
     out += "  trace one pixel     " + padded(fixed(bench.trace_ms), 9) + " ms   whole glint trace process " +
            padded(optional_ms(bench.trace_process_ms), 6) + " ms\n";
     out += "  peak memory         " + padded(fixed(bench.peak_rss_mb), 9) + " MB\n";
@@ -82,6 +83,7 @@ std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const s
                               {"llvmpipe_ms", optional_json(bench.llvmpipe_ms)},
                               {"softpipe_ms", optional_json(bench.softpipe_ms)},
                               {"parse_ms", bench.parse_ms},
+                              {"load_ms", bench.load_ms},
                               {"trace_ms", bench.trace_ms},
                               {"trace_process_ms", optional_json(bench.trace_process_ms)},
                               {"peak_rss_mb", bench.peak_rss_mb}});

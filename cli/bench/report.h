@@ -13,7 +13,8 @@ struct SceneBenchmark {
   size_t triangles = 0;
   double interp_ms = 0;
   std::optional<double> llvmpipe_ms, softpipe_ms;  // empty when the driver could not run
-  double parse_ms = 0;
+  double parse_ms = 0;  // glslang's parse and the lowering to IR, of every material
+  double load_ms = 0;   // reading, building the scene and compiling, as `glint render` does before drawing
   double trace_ms = 0;
   std::optional<double> trace_process_ms;  // a whole `glint trace --pixel` process
   double peak_rss_mb = 0;
