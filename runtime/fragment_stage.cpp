@@ -197,15 +197,20 @@ void FragmentStage::load_inputs(int slot, int x, int y) {
   }
 }
 
-void FragmentStage::begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle) {
+void FragmentStage::begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle, bool outlives_batch) {
   if (pending_pixel_count_ > run_start_) interpolate_run();
   triangle_ = &triangle;
   source_triangle_ = source_triangle;
   if (!packs_pixels()) return;
-  run_depth_ = triangle.depth;
-  run_inverse_w_ = triangle.inverse_w;
-  run_varyings_.assign(triangle.varyings.begin(), triangle.varyings.end());
-  run_front_facing_ = triangle.front_facing;
+  if (outlives_batch) {
+    run_triangle_ = &triangle;
+    return;
+  }
+  run_copy_.depth = triangle.depth;
+  run_copy_.inverse_w = triangle.inverse_w;
+  run_copy_.varyings.assign(triangle.varyings.begin(), triangle.varyings.end());
+  run_copy_.front_facing = triangle.front_facing;
+  run_triangle_ = &run_copy_;
 }
 
 // Only the depth test happens per pixel as quads arrive, since a later
@@ -213,7 +218,7 @@ void FragmentStage::begin_triangle(const SetupTriangle& triangle, uint32_t sourc
 // interpolate_run.
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void FragmentStage::packed_quad(const Quad& quad) {
-  const PlaneEquation& depth_plane = run_depth_;
+  const PlaneEquation& depth_plane = run_triangle_->depth;
   for (int lane = 0; lane < 4; ++lane) {
     if ((quad.coverage & (1u << lane)) == 0) continue;
     const int x = quad_lane_x(quad, lane), y = quad_lane_y(quad, lane);
@@ -246,7 +251,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default")))
 void FragmentStage::packed_span(int row, int first_column, int last_column) {
   const int y = height_ - 1 - row;
   const float row_value = static_cast<float>(row);
-  const PlaneEquation plane = run_depth_;
+  const PlaneEquation plane = run_triangle_->depth;
   alignas(64) float depths[kBatchLanes];
   for (int x = first_column; x <= last_column;) {
     const int count = std::min(kBatchLanes - pending_pixel_count_, last_column - x + 1);
@@ -286,7 +291,7 @@ void FragmentStage::interpolate_run() {
     columns[slot] = static_cast<float>(pixel_x_[slot]);
     rows[slot] = static_cast<float>(height_ - 1 - pixel_y_[slot]);
   }
-  const PlaneEquation inverse_w_plane = run_inverse_w_;
+  const PlaneEquation inverse_w_plane = run_triangle_->inverse_w;
   for (int slot = first; slot < end; ++slot) {
     inverse_w[slot] = std::fma(inverse_w_plane.dady, rows[slot],
                                std::fma(inverse_w_plane.dadx, columns[slot], inverse_w_plane.a0));
@@ -297,7 +302,7 @@ void FragmentStage::interpolate_run() {
     float* frag_y = &executor_.lanes(builtins.frag_coord + 1)[0].f;
     float* frag_z = &executor_.lanes(builtins.frag_coord + 2)[0].f;
     float* frag_w = &executor_.lanes(builtins.frag_coord + 3)[0].f;
-    const PlaneEquation depth_plane = run_depth_;
+    const PlaneEquation depth_plane = run_triangle_->depth;
     for (int slot = first; slot < end; ++slot) {
       frag_x[slot] = columns[slot] + 0.5f;
       frag_y[slot] = static_cast<float>(pixel_y_[slot]) + 0.5f;
@@ -307,11 +312,11 @@ void FragmentStage::interpolate_run() {
   }
   if (builtins.front_facing != kNoRegister) {
     Scalar* facing = executor_.lanes(builtins.front_facing);
-    for (int slot = first; slot < end; ++slot) facing[slot].i = run_front_facing_ ? 1 : 0;
+    for (int slot = first; slot < end; ++slot) facing[slot].i = run_triangle_->front_facing ? 1 : 0;
   }
   for (const VaryingLink& link : layout_.links) {
     for (uint32_t c = 0; c < link.components; ++c) {
-      const PlaneEquation plane = run_varyings_[link.offset + c];
+      const PlaneEquation plane = run_triangle_->varyings[link.offset + c];
       float* out = &executor_.lanes(link.fragment_register + c)[0].f;
       for (int slot = first; slot < end; ++slot) {
         out[slot] = std::fma(plane.dady, rows[slot], std::fma(plane.dadx, columns[slot], plane.a0)) * w[slot];

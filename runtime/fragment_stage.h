@@ -42,7 +42,9 @@ class alignas(64) FragmentStage : public QuadSink {
   // The triangle whose quads follow; it need only live until the next call,
   // since each quad's inputs are interpolated as it arrives.
   // `source_triangle` is the geometry's triangle number, for a PixelProbe.
-  void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0);
+  // `outlives_batch`: the triangle stays where it is until flush(), so its
+  // planes need not be copied.
+  void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0, bool outlives_batch = false);
   // Fragments at the probe's pixel are recorded (glint trace); may be null.
   void set_probe(PixelProbe* probe) { probe_ = probe; }
   // Every batch is shown to `observer` (glint check); may be null.
@@ -108,13 +110,12 @@ class alignas(64) FragmentStage : public QuadSink {
   alignas(64) int32_t pixel_y_[kBatchLanes] = {};
   alignas(64) float pixel_depth_[kBatchLanes] = {};  // clamped to the depth range
   int pending_pixel_count_ = 0;
-  // The packed pixels from run_start_ on belong to the current triangle and
-  // are not interpolated yet. Its planes are copied, since setup reuses the
-  // triangle for the next one before the run is interpolated.
+  // The packed pixels from run_start_ on belong to run_triangle_ and are
+  // not interpolated yet. A triangle that does not outlive the batch is
+  // copied, since its setup may be reused before the run is interpolated.
   int run_start_ = 0;
-  PlaneEquation run_depth_, run_inverse_w_;
-  std::vector<PlaneEquation> run_varyings_;
-  bool run_front_facing_ = true;
+  const SetupTriangle* run_triangle_ = nullptr;
+  SetupTriangle run_copy_;
   ExecutionError error_;
 };
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "runtime/render.h"
 #include "runtime/scene.h"
@@ -49,7 +50,10 @@ class OutputMerge {
       blend(destination, color);
       return;
     }
-    for (int c = 0; c < 4; ++c) destination[c] = clamp_unit(color[c]);
+    // Clamped into a local first, so the pixel is one 16-byte store.
+    float clamped[4];
+    for (int c = 0; c < 4; ++c) clamped[c] = clamp_unit(color[c]);
+    std::memcpy(destination, clamped, sizeof clamped);
   }
 
   // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).

@@ -92,12 +92,23 @@ struct alignas(64) SetupList {
   std::vector<SetupTriangle> triangles;
   std::vector<uint32_t> sources;  // the geometry's triangle number of each
   size_t count = 0;
+  // For each stripe, the triangles that reach into it, so that a stripe
+  // visits only its own and not every triangle's bounds.
+  std::vector<std::vector<uint32_t>> stripe_bins;
   RenderStatistics counted;  // triangles in, clipped and culled
+
+  void clear(size_t stripe_count) {
+    count = 0;
+    counted = RenderStatistics{};
+    stripe_bins.resize(stripe_count);
+    for (std::vector<uint32_t>& bin : stripe_bins) bin.clear();
+  }
 };
 
 // Clips and sets up the geometry's triangles [first, end) into `list`.
 void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
-                      size_t end, int width, int height, Clipper& clipper, SetupList& list) {
+                      size_t end, int width, int height, size_t stripe_count, Clipper& clipper, SetupList& list) {
+  list.clear(stripe_count);
   const Geometry& geometry = *mesh.geometry;
   // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
   const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
@@ -149,6 +160,10 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
       const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[drawn]);
       if (set_up == SetupOutcome::Culled) culled = true;
       if (set_up != SetupOutcome::Drawn) continue;
+      const SetupTriangle& set = list.triangles[drawn];
+      for (int stripe = set.first_row / kStripeRows; stripe <= set.last_row / kStripeRows; ++stripe) {
+        list.stripe_bins[static_cast<size_t>(stripe)].push_back(static_cast<uint32_t>(drawn));
+      }
       list.sources[drawn++] = static_cast<uint32_t>(t);
     }
     if (culled) ++counted.triangles_culled;
@@ -188,11 +203,10 @@ ExecutionError rasterize_band(const std::vector<SetupList>& lists, const std::ve
     const PixelRegion& stripe = stripes[taken];
     if (clear != nullptr) clear_stripe(frame, stripe, *clear);
     for (const SetupList& list : lists) {
-      for (size_t i = 0; i < list.count && !fragments.error().failed(); ++i) {
-        const SetupTriangle& triangle = list.triangles[i];
-        if (triangle.last_row < stripe.first_row || triangle.first_row > stripe.last_row) continue;
-        fragments.begin_triangle(triangle, list.sources[i]);
-        rasterize_triangle(triangle, height, stripe, fragments);
+      for (uint32_t i : list.stripe_bins[taken]) {
+        if (fragments.error().failed()) break;
+        fragments.begin_triangle(list.triangles[i], list.sources[i], /*outlives_batch=*/true);
+        rasterize_triangle(list.triangles[i], height, stripe, fragments);
       }
     }
   }
@@ -332,16 +346,13 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   // into its own list; the lists in chunk order are the submission order.
   const size_t chunks = std::clamp<size_t>(triangle_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
   if (draw.setup_lists.size() < chunks) draw.setup_lists.resize(chunks);
-  for (size_t chunk = chunks; chunk < draw.setup_lists.size(); ++chunk) {
-    draw.setup_lists[chunk].count = 0;
-    draw.setup_lists[chunk].counted = RenderStatistics{};
-  }
+  for (size_t chunk = chunks; chunk < draw.setup_lists.size(); ++chunk) draw.setup_lists[chunk].clear(stripes_.size());
   std::atomic<size_t> next_chunk{0};
   auto setup_task = [&](size_t worker) {
     for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {
       set_up_triangles(mesh, draw.shaded, draw.layout, triangle_count * chunk / chunks,
-                       triangle_count * (chunk + 1) / chunks, options_.width, options_.height, draw.clippers[worker],
-                       draw.setup_lists[chunk]);
+                       triangle_count * (chunk + 1) / chunks, options_.width, options_.height, stripes_.size(),
+                       draw.clippers[worker], draw.setup_lists[chunk]);
     }
   };
   pool_->run(std::min(chunks, pool_->size()), setup_task);
