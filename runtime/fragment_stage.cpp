@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <bit>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace glint {
 
 bool program_discards(const Program& fragment) {
@@ -244,8 +248,78 @@ void FragmentStage::packed_quad(const Quad& quad) {
 // pixel in the row's order.
 void FragmentStage::span(int row, int first_column, int last_column) {
   if (error_.failed() || triangle_ == nullptr) return;
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2 && early_depth_) {
+    packed_span_avx2(row, first_column, last_column);
+    return;
+  }
+#endif
   packed_span(row, first_column, last_column);
 }
+
+#if defined(__x86_64__)
+
+namespace {
+
+// For each 8-bit mask, the lanes whose bit is set, lowest first: the
+// permutation that packs the passing pixels of eight to the front.
+constexpr auto kPackedLanes = [] {
+  struct Table {
+    uint8_t lanes[256][8];
+  } table{};
+  for (int mask = 0; mask < 256; ++mask) {
+    int next = 0;
+    for (int lane = 0; lane < 8; ++lane) {
+      if (mask & (1 << lane)) table.lanes[mask][next++] = static_cast<uint8_t>(lane);
+    }
+  }
+  return table;
+}();
+
+}  // namespace
+
+// The same depths as packed_span (fma, then the clamp, NaN kept) and the
+// same LEQUAL test, eight pixels at once; the passing ones are packed into
+// the batch in row order. Only the early depth test comes here, so the
+// test is on.
+__attribute__((target("avx2,fma")))
+void FragmentStage::packed_span_avx2(int row, int first_column, int last_column) {
+  const int y = height_ - 1 - row;
+  float* depth_row = merge_.depth_row(row);
+  const bool write = merge_.state().depth_write;
+  const PlaneEquation plane = run_triangle_->depth;
+  const __m256 dadx = _mm256_set1_ps(plane.dadx), dady = _mm256_set1_ps(plane.dady), a0 = _mm256_set1_ps(plane.a0);
+  const __m256 row_value = _mm256_set1_ps(static_cast<float>(row));
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  const __m256i lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i y_value = _mm256_set1_epi32(y);
+  for (int x = first_column; x <= last_column;) {
+    const int count = std::min({8, kBatchLanes - pending_pixel_count_, last_column - x + 1});
+    const __m256i columns = _mm256_add_epi32(_mm256_set1_epi32(x), lane_offsets);
+    const __m256i in_span = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), lane_offsets);
+    __m256 depth = _mm256_fmadd_ps(dady, row_value, _mm256_fmadd_ps(dadx, _mm256_cvtepi32_ps(columns), a0));
+    // std::clamp(depth, 0, 1): below 0 becomes 0, above 1 becomes 1, NaN and -0 stay.
+    depth = _mm256_blendv_ps(depth, zero, _mm256_cmp_ps(depth, zero, _CMP_LT_OQ));
+    depth = _mm256_blendv_ps(depth, one, _mm256_cmp_ps(one, depth, _CMP_LT_OQ));
+    const __m256 stored = _mm256_maskload_ps(depth_row + x, in_span);
+    const __m256 passes = _mm256_and_ps(_mm256_cmp_ps(depth, stored, _CMP_LE_OQ), _mm256_castsi256_ps(in_span));
+    if (write) _mm256_maskstore_ps(depth_row + x, _mm256_castps_si256(passes), depth);
+    const int passed_mask = _mm256_movemask_ps(passes);
+    const int passed = __builtin_popcount(static_cast<unsigned>(passed_mask));
+    statistics_.fragments_depth_failed += static_cast<uint64_t>(count - passed);
+    const __m256i order = _mm256_cvtepu8_epi32(_mm_loadl_epi64(
+        reinterpret_cast<const __m128i*>(kPackedLanes.lanes[passed_mask])));
+    const int slot = pending_pixel_count_;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_x_ + slot), _mm256_permutevar8x32_epi32(columns, order));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_y_ + slot), y_value);
+    _mm256_storeu_ps(pixel_depth_ + slot, _mm256_permutevar8x32_ps(depth, order));
+    pending_pixel_count_ += passed;
+    x += count;
+    if (pending_pixel_count_ == kBatchLanes) flush_pixels();
+  }
+}
+#endif
 
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void FragmentStage::packed_span(int row, int first_column, int last_column) {
@@ -343,6 +417,19 @@ void FragmentStage::flush_pixels() {
   const Scalar* color_lanes[4] = {};
   if (color_register_ != kNoRegister) {
     for (int c = 0; c < 4; ++c) color_lanes[c] = executor_.lanes(color_register_ + c);
+  }
+  if (early_depth_ && discarded == 0 && color_register_ != kNoRegister && merge_.writes_plain_color()) {
+    // The common case: every pixel is written, so the clamp runs a
+    // component at a time over the batch (vectorized), then one store per pixel.
+    alignas(64) float clamped[4][kBatchLanes];
+    for (int c = 0; c < 4; ++c) {
+      for (int slot = 0; slot < count; ++slot) clamped[c][slot] = OutputMerge::clamp_unit(color_lanes[c][slot].f);
+    }
+    for (int slot = 0; slot < count; ++slot) {
+      const float color[4] = {clamped[0][slot], clamped[1][slot], clamped[2][slot], clamped[3][slot]};
+      merge_.write_clamped_color(pixel_x_[slot], pixel_y_[slot], color);
+    }
+    return;
   }
   for (int slot = 0; slot < count; ++slot) {
     if ((discarded >> slot) & 1u) {

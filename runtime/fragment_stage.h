@@ -73,6 +73,8 @@ class alignas(64) FragmentStage : public QuadSink {
  private:
   void packed_quad(const Quad& quad);
   void packed_span(int row, int first_column, int last_column);
+  // packed_span with the early depth test eight pixels at a time, for CPUs with AVX2 and FMA.
+  void packed_span_avx2(int row, int first_column, int last_column);
   // Writes gl_FragCoord, gl_FrontFacing and the varyings of pixel (x, y) into `slot`.
   void load_inputs(int slot, int x, int y);
   // Interpolates the inputs of the packed pixels from run_start_ on, all of
@@ -106,9 +108,10 @@ class alignas(64) FragmentStage : public QuadSink {
   int pending_count_ = 0;
   bool packable_ = false;
   // The packed batch: pixel `slot` of the batch is at lane `slot`.
-  alignas(64) int32_t pixel_x_[kBatchLanes] = {};  // GL window coordinates
-  alignas(64) int32_t pixel_y_[kBatchLanes] = {};
-  alignas(64) float pixel_depth_[kBatchLanes] = {};  // clamped to the depth range
+  // Eight entries of room past the batch, for packed_span_avx2's whole-vector stores.
+  alignas(64) int32_t pixel_x_[kBatchLanes + 8] = {};  // GL window coordinates
+  alignas(64) int32_t pixel_y_[kBatchLanes + 8] = {};
+  alignas(64) float pixel_depth_[kBatchLanes + 8] = {};  // clamped to the depth range
   int pending_pixel_count_ = 0;
   // The packed pixels from run_start_ on belong to run_triangle_ and are
   // not interpolated yet. A triangle that does not outlive the batch is

@@ -56,6 +56,18 @@ class OutputMerge {
     std::memcpy(destination, clamped, sizeof clamped);
   }
 
+  // Whether write_color stores the clamped colour as it is (no blending, colour writes on).
+  bool writes_plain_color() const { return state_.color_write && !state_.blend; }
+  // write_color for a colour already clamped, when writes_plain_color().
+  void write_clamped_color(int x, int y, const float clamped[4]) {
+    const size_t pixel = pixel_index(x, y);
+    frame_.covered[pixel] = 1;
+    std::memcpy(&frame_.color[pixel * 4], clamped, 4 * sizeof(float));
+  }
+
+  // The depth values of framebuffer row `row` (y-down, row 0 at the top).
+  float* depth_row(int row) { return frame_.depth.data() + static_cast<size_t>(row) * static_cast<size_t>(frame_.width); }
+
   // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).
   static float clamp_unit(float value) { return value >= 0.0f ? (value < 1.0f ? value : 1.0f) : 0.0f; }
 

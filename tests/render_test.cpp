@@ -864,6 +864,39 @@ TEST(RenderGlsl, ShadingRepeatedVerticesOnceGivesTheSameFrame) {
   expect_same_frame(once, every, "shaded once against shaded every time");
 }
 
+// Packed pixels take their own paths (whole rows, the depth test eight at a
+// time, colours clamped a batch at a time); with an observer every pixel
+// takes the quad path instead. Both must give the same frame, whatever the
+// material's depth and colour state.
+TEST(RenderGlsl, PackedPixelsGiveTheQuadPathFrame) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  SilentObserver observer;
+  for (int variant = 0; variant < 4; ++variant) {
+    Scene scene = lecture_scene(11, kLitVertex, kLitFragment);
+    Material& material = *scene.materials.at(0);
+    if (variant == 1) material.depth_write = false;
+    if (variant == 2) material.side = Side::Double;
+    if (variant == 3) material.color_write = false;
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+    RenderOptions options;
+    options.width = 143;
+    options.height = 121;
+    options.threads = 2;
+    const RenderResult packed = render(scene, scene.cameras.at(0), programs, options);
+    ASSERT_GT(covered_count(packed.frame), 143 * 121 / 20) << "variant " << variant;
+    options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
+    options.threads = 1;  // one observer for every band
+    const RenderResult quads = render(scene, scene.cameras.at(0), programs, options);
+    EXPECT_EQ(packed.frame.color, quads.frame.color) << "variant " << variant;
+    EXPECT_EQ(packed.frame.depth, quads.frame.depth) << "variant " << variant;
+    EXPECT_EQ(packed.frame.covered, quads.frame.covered) << "variant " << variant;
+    EXPECT_EQ(packed.statistics.fragments_shaded, quads.statistics.fragments_shaded) << "variant " << variant;
+    EXPECT_EQ(packed.statistics.fragments_depth_failed, quads.statistics.fragments_depth_failed)
+        << "variant " << variant;
+  }
+}
+
 // Bytes and calls of operator new while `counting` is set, on any thread.
 std::atomic<bool> counting{false};
 std::atomic<uint64_t> counted_bytes{0}, counted_allocations{0};
