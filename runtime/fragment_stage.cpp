@@ -294,8 +294,15 @@ void FragmentStage::packed_span_avx2(int row, int first_column, int last_column)
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
   const __m256i lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i y_value = _mm256_set1_epi32(y);
+  // Members in locals: the vector stores may alias anything, which would
+  // otherwise reload them on every eight pixels.
+  int pending = pending_pixel_count_;
+  uint64_t failed = 0;
+  int32_t* const pixel_x = pixel_x_;
+  int32_t* const pixel_y = pixel_y_;
+  float* const pixel_depth = pixel_depth_;
   for (int x = first_column; x <= last_column;) {
-    const int count = std::min({8, kBatchLanes - pending_pixel_count_, last_column - x + 1});
+    const int count = std::min({8, kBatchLanes - pending, last_column - x + 1});
     const __m256i columns = _mm256_add_epi32(_mm256_set1_epi32(x), lane_offsets);
     const __m256i in_span = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), lane_offsets);
     __m256 depth = _mm256_fmadd_ps(dady, row_value, _mm256_fmadd_ps(dadx, _mm256_cvtepi32_ps(columns), a0));
@@ -307,17 +314,22 @@ void FragmentStage::packed_span_avx2(int row, int first_column, int last_column)
     if (write) _mm256_maskstore_ps(depth_row + x, _mm256_castps_si256(passes), depth);
     const int passed_mask = _mm256_movemask_ps(passes);
     const int passed = __builtin_popcount(static_cast<unsigned>(passed_mask));
-    statistics_.fragments_depth_failed += static_cast<uint64_t>(count - passed);
+    failed += static_cast<uint64_t>(count - passed);
     const __m256i order = _mm256_cvtepu8_epi32(_mm_loadl_epi64(
         reinterpret_cast<const __m128i*>(kPackedLanes.lanes[passed_mask])));
-    const int slot = pending_pixel_count_;
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_x_ + slot), _mm256_permutevar8x32_epi32(columns, order));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_y_ + slot), y_value);
-    _mm256_storeu_ps(pixel_depth_ + slot, _mm256_permutevar8x32_ps(depth, order));
-    pending_pixel_count_ += passed;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_x + pending), _mm256_permutevar8x32_epi32(columns, order));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(pixel_y + pending), y_value);
+    _mm256_storeu_ps(pixel_depth + pending, _mm256_permutevar8x32_ps(depth, order));
+    pending += passed;
     x += count;
-    if (pending_pixel_count_ == kBatchLanes) flush_pixels();
+    if (pending == kBatchLanes) {
+      pending_pixel_count_ = pending;
+      flush_pixels();
+      pending = pending_pixel_count_;
+    }
   }
+  pending_pixel_count_ = pending;
+  statistics_.fragments_depth_failed += failed;
 }
 #endif
 
@@ -425,10 +437,7 @@ void FragmentStage::flush_pixels() {
     for (int c = 0; c < 4; ++c) {
       for (int slot = 0; slot < count; ++slot) clamped[c][slot] = OutputMerge::clamp_unit(color_lanes[c][slot].f);
     }
-    for (int slot = 0; slot < count; ++slot) {
-      const float color[4] = {clamped[0][slot], clamped[1][slot], clamped[2][slot], clamped[3][slot]};
-      merge_.write_clamped_color(pixel_x_[slot], pixel_y_[slot], color);
-    }
+    merge_.write_clamped_colors(count, pixel_x_, pixel_y_, clamped);
     return;
   }
   for (int slot = 0; slot < count; ++slot) {

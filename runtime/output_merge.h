@@ -58,11 +58,21 @@ class OutputMerge {
 
   // Whether write_color stores the clamped colour as it is (no blending, colour writes on).
   bool writes_plain_color() const { return state_.color_write && !state_.blend; }
-  // write_color for a colour already clamped, when writes_plain_color().
-  void write_clamped_color(int x, int y, const float clamped[4]) {
-    const size_t pixel = pixel_index(x, y);
-    frame_.covered[pixel] = 1;
-    std::memcpy(&frame_.color[pixel * 4], clamped, 4 * sizeof(float));
+  // write_color for `count` pixels whose colours are already clamped, one
+  // component array per channel, when writes_plain_color(). The buffers'
+  // addresses are held in locals: a store to the coverage bytes could
+  // otherwise alias them and force a reload per pixel.
+  void write_clamped_colors(int count, const int32_t* xs, const int32_t* ys, const float (*clamped)[kBatchLanes]) {
+    uint8_t* const covered = frame_.covered.data();
+    float* const color = frame_.color.data();
+    const size_t width = static_cast<size_t>(frame_.width);
+    const int top = frame_.height - 1;
+    for (int i = 0; i < count; ++i) {
+      const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
+      const float rgba[4] = {clamped[0][i], clamped[1][i], clamped[2][i], clamped[3][i]};
+      covered[pixel] = 1;
+      std::memcpy(color + pixel * 4, rgba, sizeof rgba);
+    }
   }
 
   // The depth values of framebuffer row `row` (y-down, row 0 at the top).
