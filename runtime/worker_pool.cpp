@@ -15,8 +15,11 @@ namespace {
 constexpr std::chrono::microseconds kSpinBeforeSleeping{200};
 
 // Spins until `done()` or kSpinBeforeSleeping passes; true when done.
+// With more workers than cores a spinning thread would take the core of
+// one with work, so then nobody spins.
 template <class Done>
-bool spin_until(Done done) {
+bool spin_until(bool spin, Done done) {
+  if (!spin) return done();
   const auto deadline = std::chrono::steady_clock::now() + kSpinBeforeSleeping;
   for (int round = 0;; ++round) {
     if (done()) return true;
@@ -31,6 +34,7 @@ bool spin_until(Done done) {
 
 WorkerPool::WorkerPool(int threads) {
   const size_t count = static_cast<size_t>(std::max(threads, 1));
+  spin_ = count <= std::max(1u, std::thread::hardware_concurrency());
   failures_.resize(count);
   for (size_t worker = 1; worker < count; ++worker) threads_.emplace_back([this, worker] { work(worker); });
 }
@@ -55,7 +59,7 @@ void WorkerPool::call(size_t worker) {
 void WorkerPool::work(size_t worker) {
   uint64_t seen = 0;
   for (;;) {
-    if (!spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; })) {
+    if (!spin_until(spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; })) {
       std::unique_lock<std::mutex> lock(mutex_);
       started_.wait(lock, [&] { return stopping_ || generation_.load(std::memory_order_acquire) != seen; });
       if (stopping_) return;
@@ -86,7 +90,7 @@ void WorkerPool::run_erased(size_t count, void* context, Trampoline trampoline) 
     started_.notify_all();
   }
   call(0);
-  if (count > 1 && !spin_until([&] { return running_.load(std::memory_order_acquire) == 0; })) {
+  if (count > 1 && !spin_until(spin_, [&] { return running_.load(std::memory_order_acquire) == 0; })) {
     std::unique_lock<std::mutex> lock(mutex_);
     finished_.wait(lock, [&] { return running_.load(std::memory_order_acquire) == 0; });
   }

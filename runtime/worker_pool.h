@@ -45,6 +45,7 @@ class WorkerPool {
   std::atomic<size_t> running_{0};  // workers other than the caller still in this run
   size_t count_ = 0;
   bool stopping_ = false;
+  bool spin_ = true;  // whether waiting threads spin before sleeping: not when there are more workers than cores
   void* context_ = nullptr;
   Trampoline trampoline_ = nullptr;
   std::vector<std::exception_ptr> failures_;
