@@ -14,6 +14,10 @@ namespace {
 
 constexpr std::chrono::microseconds kSpinBeforeSleeping{200};
 
+// The low bits of WorkerPool::published_ hold a run's task count.
+constexpr int kCountBits = 16;
+constexpr uint64_t kCountMask = (uint64_t{1} << kCountBits) - 1;
+
 // Spins until `done()` or kSpinBeforeSleeping passes; true when done.
 // With more workers than cores a spinning thread would take the core of
 // one with work, so then nobody spins.
@@ -33,7 +37,7 @@ bool spin_until(bool spin, Done done) {
 }  // namespace
 
 WorkerPool::WorkerPool(int threads) {
-  const size_t count = static_cast<size_t>(std::max(threads, 1));
+  const size_t count = static_cast<size_t>(std::clamp<int>(threads, 1, static_cast<int>(kCountMask)));
   spin_ = count <= std::max(1u, std::thread::hardware_concurrency());
   failures_.resize(count);
   for (size_t worker = 1; worker < count; ++worker) threads_.emplace_back([this, worker] { work(worker); });
@@ -57,15 +61,20 @@ void WorkerPool::call(size_t worker) {
 }
 
 void WorkerPool::work(size_t worker) {
-  uint64_t seen = 0;
+  uint64_t seen = 0;  // the generation this worker last saw
+  uint64_t published = 0;
+  const auto newer = [&] {
+    published = published_.load(std::memory_order_acquire);
+    return (published >> kCountBits) != seen;
+  };
   for (;;) {
-    if (!spin_until(spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; })) {
+    if (!spin_until(spin_, newer)) {
       std::unique_lock<std::mutex> lock(mutex_);
-      started_.wait(lock, [&] { return stopping_ || generation_.load(std::memory_order_acquire) != seen; });
+      started_.wait(lock, [&] { return stopping_ || newer(); });
       if (stopping_) return;
     }
-    seen = generation_.load(std::memory_order_acquire);
-    if (worker >= count_) continue;
+    seen = published >> kCountBits;
+    if (worker >= (published & kCountMask)) continue;
     call(worker);
     if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -81,11 +90,11 @@ void WorkerPool::run_erased(size_t count, void* context, Trampoline trampoline) 
   context_ = context;
   trampoline_ = trampoline;
   if (count > 1) {
-    count_ = count;
     running_.store(count - 1, std::memory_order_relaxed);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      generation_.fetch_add(1, std::memory_order_release);
+      const uint64_t generation = (published_.load(std::memory_order_relaxed) >> kCountBits) + 1;
+      published_.store(generation << kCountBits | count, std::memory_order_release);
     }
     started_.notify_all();
   }

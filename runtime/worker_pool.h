@@ -40,10 +40,11 @@ class WorkerPool {
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable started_, finished_;
-  // Each run() bumps the generation; a worker runs once per generation.
-  std::atomic<uint64_t> generation_{0};
+  // Each run() publishes (generation << 16 | task count) in one store, so a
+  // worker left behind by an earlier run never pairs one run's generation
+  // with another's count. A worker runs once per generation.
+  std::atomic<uint64_t> published_{0};
   std::atomic<size_t> running_{0};  // workers other than the caller still in this run
-  size_t count_ = 0;
   bool stopping_ = false;
   bool spin_ = true;  // whether waiting threads spin before sleeping: not when there are more workers than cores
   void* context_ = nullptr;
