@@ -111,7 +111,7 @@ GlintVertexOutputs glint_vertex_outputs(const LoadedScene& loaded, size_t mesh_i
   result.shaded.assign(geometry.vertex_count, 0);
   if (result.error.failed()) return result;
   for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
-    const uint32_t slot = v < shaded.slot_of_vertex.size() ? shaded.slot_of_vertex[v] : kNotShaded;
+    const uint32_t slot = shaded.slot_of(v);
     if (slot == kNotShaded) continue;
     result.shaded[v] = 1;
     float* out = table.values.data() + static_cast<size_t>(v) * table.floats_per_vertex;

@@ -253,8 +253,7 @@ struct TraceCommand {
       const uint32_t vertex = geometry.index.empty() ? static_cast<uint32_t>(at) : geometry.index[at];
       report.corners[k].vertex = vertex;
       report.corners[k].command = vertex_command(vertex, fragment.mesh);
-      const uint32_t slot = vertex < vertices.shaded.slot_of_vertex.size() ? vertices.shaded.slot_of_vertex[vertex]
-                                                                           : kNotShaded;
+      const uint32_t slot = vertices.shaded.slot_of(vertex);
       corners[k] = slot != kNotShaded ? vertices.shaded.positions[slot] : glm::vec4(0.0f);
     }
     const double ndc_x = (fragment.quad.x + (fragment.lane & 1) + 0.5) / scene.width * 2.0 - 1.0;
@@ -360,7 +359,7 @@ struct TraceCommand {
     }
     load_vertex_attributes(program, geometry, vertex_of_slot, first, count, executor);
     auto recorder = std::make_unique<TraceRecorder>(executor, lane);
-    const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+    const LaneMask present = first_lanes(count);
     ExecutionError error = executor.run(present, options.execution, recorder.get());
     if (error.failed()) {
       std::cerr << format_execution_error(error, loaded) << "\n";

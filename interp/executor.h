@@ -15,6 +15,11 @@ namespace glint {
 constexpr int kBatchLanes = 64;
 using LaneMask = uint64_t;  // bit i = lane i
 
+// Lanes 0 .. count-1: a batch of `count` invocations.
+inline LaneMask first_lanes(int count) {
+  return count >= kBatchLanes ? ~LaneMask{0} : (LaneMask{1} << count) - 1;
+}
+
 // One register's lanes hold these 32 bits each.
 union Scalar {
   float f;

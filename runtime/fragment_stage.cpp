@@ -116,7 +116,7 @@ const ExecutionError& FragmentStage::flush() {
     return error_;
   }
   const int lane_count = pending_count_ * 4;
-  const LaneMask present = lane_count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << lane_count) - 1);
+  const LaneMask present = first_lanes(lane_count);
   InvocationBatch batch;
   if (observer_ != nullptr) {
     batch.executor = &executor_;
@@ -217,35 +217,21 @@ void FragmentStage::begin_triangle(const SetupTriangle& triangle, uint32_t sourc
   run_triangle_ = &run_copy_;
 }
 
-// Only the depth test happens per pixel as quads arrive, since a later
-// pixel of the same batch may lie behind this one; the inputs wait for
-// interpolate_run.
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+// Points and lines arrive as quads; each of a quad's two rows is a span of
+// one or two pixels (the lower GL row, lanes 0 and 1, first).
 void FragmentStage::packed_quad(const Quad& quad) {
-  const PlaneEquation& depth_plane = run_triangle_->depth;
-  for (int lane = 0; lane < 4; ++lane) {
-    if ((quad.coverage & (1u << lane)) == 0) continue;
-    const int x = quad_lane_x(quad, lane), y = quad_lane_y(quad, lane);
-    // Clamped to the depth range, as in the quad path.
-    const float depth = std::clamp(depth_plane.at(x, height_ - 1 - y), 0.0f, 1.0f);
-    if (early_depth_) {
-      if (!merge_.depth_passes(x, y, depth)) {
-        ++statistics_.fragments_depth_failed;
-        continue;
-      }
-      merge_.write_depth(x, y, depth);
-    }
-    const int slot = pending_pixel_count_++;
-    pixel_x_[slot] = x;
-    pixel_y_[slot] = y;
-    pixel_depth_[slot] = depth;
-    if (pending_pixel_count_ == kBatchLanes) flush_pixels();
+  for (int half = 0; half < 2; ++half) {
+    const unsigned row_coverage = (quad.coverage >> (2 * half)) & 3u;
+    if (row_coverage == 0) continue;
+    const int first_column = quad.x + ((row_coverage & 1u) ? 0 : 1);
+    const int last_column = quad.x + ((row_coverage & 2u) ? 1 : 0);
+    span(height_ - 1 - (quad.y + half), first_column, last_column);
   }
 }
 
-// A row of packed pixels: their depths a batch's room at a time, so the
-// x86-64-v3 clone computes eight at once, then the depth test pixel by
-// pixel in the row's order.
+// Only the depth test happens per pixel as a row arrives, since a later
+// pixel of the same batch may lie behind this one; the inputs wait for
+// interpolate_run.
 void FragmentStage::span(int row, int first_column, int last_column) {
   if (error_.failed() || triangle_ == nullptr) return;
 #if defined(__x86_64__)
@@ -333,6 +319,8 @@ void FragmentStage::packed_span_avx2(int row, int first_column, int last_column)
 }
 #endif
 
+// Depths a batch's room at a time, so the x86-64-v3 clone computes eight at
+// once, then the depth test pixel by pixel in the row's order.
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 void FragmentStage::packed_span(int row, int first_column, int last_column) {
   const int y = height_ - 1 - row;
@@ -418,7 +406,7 @@ void FragmentStage::flush_pixels() {
   pending_pixel_count_ = 0;
   run_start_ = 0;
   if (count == 0 || error_.failed()) return;
-  const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+  const LaneMask present = first_lanes(count);
   const ExecutionError error = executor_.run(present, options_);
   if (error.failed()) {
     error_ = error;

@@ -39,11 +39,10 @@ class alignas(64) FragmentStage : public QuadSink {
   // probe, observer, pending quads or error.
   void begin_draw(const std::vector<UniformAssignment>& uniforms, const ExecutionOptions& options);
 
-  // The triangle whose quads follow; it need only live until the next call,
-  // since each quad's inputs are interpolated as it arrives.
-  // `source_triangle` is the geometry's triangle number, for a PixelProbe.
-  // `outlives_batch`: the triangle stays where it is until flush(), so its
-  // planes need not be copied.
+  // The triangle whose quads or rows follow. `source_triangle` is the
+  // geometry's triangle number, for a PixelProbe. Packed pixels are
+  // interpolated when their batch fills, so their triangle's planes are
+  // copied unless `outlives_batch` says it stays in place until flush().
   void begin_triangle(const SetupTriangle& triangle, uint32_t source_triangle = 0, bool outlives_batch = false);
   // Fragments at the probe's pixel are recorded (glint trace); may be null.
   void set_probe(PixelProbe* probe) { probe_ = probe; }
@@ -78,8 +77,7 @@ class alignas(64) FragmentStage : public QuadSink {
   // Writes gl_FragCoord, gl_FrontFacing and the varyings of pixel (x, y) into `slot`.
   void load_inputs(int slot, int x, int y);
   // Interpolates the inputs of the packed pixels from run_start_ on, all of
-  // the triangle whose planes run_planes_ holds, one component at a time
-  // across the run, so the loops vectorize.
+  // run_triangle_, one component at a time across the run, so the loops vectorize.
   void interpolate_run();
   void flush_pixels();
 

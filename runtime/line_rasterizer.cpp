@@ -347,7 +347,7 @@ ExecutionError draw_points_or_lines(const Mesh& mesh, const Camera& camera, cons
     bool valid = true;
     for (uint32_t k = 0; k < per_primitive; ++k) {
       const uint32_t id = vertices[first + k];
-      const uint32_t slot = id < shaded.slot_of_vertex.size() ? shaded.slot_of_vertex[id] : kNotShaded;
+      const uint32_t slot = shaded.slot_of(id);
       if (slot == kNotShaded) {
         valid = false;
         break;

@@ -10,10 +10,6 @@ namespace {
 // Pixels covered by each 4-bit coverage mask.
 constexpr uint8_t kCoveredCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
-}  // namespace
-
-namespace {
-
 // Floor and ceiling of a / b for b > 0, exact in integers.
 int64_t floor_divide(int64_t a, int64_t b) {
   const int64_t quotient = a / b;
@@ -27,6 +23,7 @@ int64_t ceil_divide(int64_t a, int64_t b) { return -floor_divide(-a, b); }
 // step_x when step_x > 0, and for x > … when it is negative.
 struct RowSpan {
   int first = 0, last = -1;
+  bool empty() const { return first > last; }
   bool contains(int x) const { return x >= first && x <= last; }
 };
 
@@ -61,7 +58,7 @@ uint64_t rasterize_triangle(const SetupTriangle& triangle, int framebuffer_heigh
   if (sink.takes_spans()) {
     for (int row = first_row; row <= last_row; ++row) {
       const RowSpan span = row_span(triangle, row, first_column, last_column);
-      if (span.first > span.last) continue;
+      if (span.empty()) continue;
       covered_pixels += static_cast<uint64_t>(span.last - span.first + 1);
       sink.span(row, span.first, span.last);
     }
@@ -71,10 +68,9 @@ uint64_t rasterize_triangle(const SetupTriangle& triangle, int framebuffer_heigh
     const RowSpan upper = top_row >= first_row ? row_span(triangle, top_row, first_column, last_column) : RowSpan{};
     const RowSpan lower =
         top_row + 1 <= last_row ? row_span(triangle, top_row + 1, first_column, last_column) : RowSpan{};
-    const bool upper_empty = upper.first > upper.last, lower_empty = lower.first > lower.last;
-    if (upper_empty && lower_empty) continue;
-    const int from = upper_empty ? lower.first : lower_empty ? upper.first : std::min(upper.first, lower.first);
-    const int to = upper_empty ? lower.last : lower_empty ? upper.last : std::max(upper.last, lower.last);
+    if (upper.empty() && lower.empty()) continue;
+    const int from = upper.empty() ? lower.first : lower.empty() ? upper.first : std::min(upper.first, lower.first);
+    const int to = upper.empty() ? lower.last : lower.empty() ? upper.last : std::max(upper.last, lower.last);
     for (int column = from & ~1; column <= to; column += 2) {
       // GL lanes: the lower GL row (lanes 0, 1) is the quad's lower row on
       // screen, which is row top_row + 1 counted from the top.

@@ -74,7 +74,7 @@ std::vector<PixelRegion> framebuffer_stripes(int width, int height) {
 }
 
 // Triangles set up per chunk: enough chunks to keep every worker busy to
-// the end, few enough that walking their lists per stripe stays cheap.
+// the end, few enough that a stripe's walk over every chunk's bin stays short.
 constexpr size_t kTrianglesPerChunk = 256;
 constexpr size_t kMaxSetupChunks = 64;
 
@@ -122,7 +122,7 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
     bool valid = true;
     for (int k = 0; k < 3; ++k) {
       const uint32_t vertex_id = indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
-      const uint32_t slot = vertex_id < shaded.slot_of_vertex.size() ? shaded.slot_of_vertex[vertex_id] : kNotShaded;
+      const uint32_t slot = shaded.slot_of(vertex_id);
       if (slot == kNotShaded) {
         valid = false;
         break;
@@ -345,8 +345,7 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   // Chunks of triangles, taken by whichever worker is free, each set up
   // into its own list; the lists in chunk order are the submission order.
   const size_t chunks = std::clamp<size_t>(triangle_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
-  if (draw.setup_lists.size() < chunks) draw.setup_lists.resize(chunks);
-  for (size_t chunk = chunks; chunk < draw.setup_lists.size(); ++chunk) draw.setup_lists[chunk].clear(stripes_.size());
+  draw.setup_lists.resize(chunks);  // the same every frame for one geometry
   std::atomic<size_t> next_chunk{0};
   auto setup_task = [&](size_t worker) {
     for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {

@@ -123,41 +123,19 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
   shaded.components = layout.components;
   shaded.positions.clear();
   shaded.varyings.clear();
-  shaded.slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
 
   std::vector<std::string> binding_warnings;
   bind_attributes(program_, geometry, binding_warnings, bindings_);
 
-  // Indexed geometry shades each vertex its indices name once (as a
-  // post-transform cache would). Non-indexed geometry, which three.js r92
-  // makes of every Geometry, repeats a shared vertex in each of its
-  // triangles; a vertex shader's outputs depend only on its attributes and
-  // uniforms (GLSL ES 1.00 has no gl_VertexID), so each distinct set of
-  // attribute values is shaded once. An observer sees every vertex shaded.
-  vertices_.clear();
+  // Non-indexed geometry, which three.js r92 makes of every Geometry,
+  // repeats a shared vertex in each of its triangles; a vertex shader's
+  // outputs depend only on its attributes and uniforms (GLSL ES 1.00 has no
+  // gl_VertexID), so each distinct set of attribute values is shaded once.
+  // An observer sees every vertex shaded.
   if (geometry.index.empty() && observer == nullptr) {
     number_distinct_vertices(geometry, shaded.slot_of_vertex);
-  } else if (geometry.index.empty()) {
-    vertices_.resize(geometry.vertex_count);
-    for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices_[v] = v;
   } else {
-    bool out_of_range = false;
-    for (uint32_t index : geometry.index) {
-      if (index >= geometry.vertex_count) {
-        out_of_range = true;
-        continue;
-      }
-      if (shaded.slot_of_vertex[index] != kNotShaded) continue;
-      shaded.slot_of_vertex[index] = 0;  // marked; numbered below in vertex order
-    }
-    if (out_of_range) warnings.push_back("geometry index refers past its " + std::to_string(geometry.vertex_count) +
-                                         " vertices; those triangles are skipped");
-    for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
-      if (shaded.slot_of_vertex[v] != kNotShaded) vertices_.push_back(v);
-    }
-  }
-  if (!geometry.index.empty() || observer != nullptr) {
-    for (uint32_t slot = 0; slot < vertices_.size(); ++slot) shaded.slot_of_vertex[vertices_[slot]] = slot;
+    number_used_vertices(geometry, shaded.slot_of_vertex, warnings);
   }
 
   shaded.positions.assign(vertices_.size(), glm::vec4(0.0f));
@@ -204,22 +182,57 @@ bool same_binding(const AttributeBinding& a, const AttributeBinding& b) {
   return a.reg == b.reg && a.source == b.source && a.component == b.component && a.constant == b.constant;
 }
 
+const float* storage_of(const AttributeBinding& binding) {
+  return binding.source != nullptr ? binding.source->data.data() : nullptr;
+}
+
 }  // namespace
 
+// Indexed geometry shades each vertex its indices name once, as a
+// post-transform cache would, in vertex order; with an observer,
+// non-indexed geometry shades every vertex.
+void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
+                                       std::vector<std::string>& warnings) {
+  numbered_geometry_ = nullptr;  // vertices_ no longer holds the distinct numbering
+  vertices_.clear();
+  slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
+  if (geometry.index.empty()) {
+    vertices_.resize(geometry.vertex_count);
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) vertices_[v] = v;
+  } else {
+    bool out_of_range = false;
+    for (uint32_t index : geometry.index) {
+      if (index >= geometry.vertex_count) {
+        out_of_range = true;
+        continue;
+      }
+      slot_of_vertex[index] = 0;  // marked; numbered below in vertex order
+    }
+    if (out_of_range) warnings.push_back("geometry index refers past its " + std::to_string(geometry.vertex_count) +
+                                         " vertices; those triangles are skipped");
+    for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
+      if (slot_of_vertex[v] != kNotShaded) vertices_.push_back(v);
+    }
+  }
+  for (uint32_t slot = 0; slot < vertices_.size(); ++slot) slot_of_vertex[vertices_[slot]] = slot;
+}
+
 void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
-  // The numbering holds while the geometry, its attribute storage and the
-  // bindings stay the same, which they do from frame to frame.
-  std::vector<const float*> storage;
-  for (const AttributeBinding& binding : bindings_) storage.push_back(binding.source ? binding.source->data.data() : nullptr);
-  const bool same = numbered_geometry_ == &geometry && numbered_count_ == geometry.vertex_count &&
-                    numbered_storage_ == storage && numbered_bindings_.size() == bindings_.size() &&
-                    std::equal(bindings_.begin(), bindings_.end(), numbered_bindings_.begin(), same_binding);
+  // The numbering in vertices_ and numbered_slots_ holds while the
+  // geometry, its attribute storage and the bindings stay the same, which
+  // they do from frame to frame.
+  bool same = numbered_geometry_ == &geometry && numbered_count_ == geometry.vertex_count &&
+              numbered_bindings_.size() == bindings_.size();
+  for (size_t b = 0; same && b < bindings_.size(); ++b) {
+    same = same_binding(bindings_[b], numbered_bindings_[b]) && storage_of(bindings_[b]) == numbered_storage_[b];
+  }
   if (!same) {
     numbered_geometry_ = &geometry;
     numbered_count_ = geometry.vertex_count;
-    numbered_storage_ = storage;
     numbered_bindings_ = bindings_;
-    numbered_vertices_.clear();
+    numbered_storage_.clear();
+    for (const AttributeBinding& binding : bindings_) numbered_storage_.push_back(storage_of(binding));
+    vertices_.clear();
     numbered_slots_.assign(geometry.vertex_count, kNotShaded);
     // An open-addressing table of first vertices, keyed by a hash of the
     // attribute bits and checked value by value.
@@ -236,8 +249,8 @@ void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector
         const uint32_t first = table[at];
         if (first == kNotShaded) {
           table[at] = v;
-          numbered_slots_[v] = static_cast<uint32_t>(numbered_vertices_.size());
-          numbered_vertices_.push_back(v);
+          numbered_slots_[v] = static_cast<uint32_t>(vertices_.size());
+          vertices_.push_back(v);
           break;
         }
         const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
@@ -250,7 +263,6 @@ void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector
       }
     }
   }
-  vertices_ = numbered_vertices_;
   slot_of_vertex = numbered_slots_;
 }
 
@@ -271,7 +283,7 @@ void VertexStage::shade(size_t worker, size_t workers, const std::vector<Uniform
       Scalar* lanes = executor.lanes(binding.reg);
       for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices_[first + lane]);
     }
-    const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+    const LaneMask present = first_lanes(count);
     InvocationBatch batch;
     if (observer != nullptr) {
       batch.executor = &executor;

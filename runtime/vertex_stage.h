@@ -59,6 +59,8 @@ struct ShadedVertices {
   std::vector<uint32_t> slot_of_vertex;  // geometry vertex -> slot, or kNotShaded
 
   const float* varyings_of(uint32_t slot) const { return varyings.data() + static_cast<size_t>(slot) * components; }
+  // The slot of geometry vertex `vertex`; kNotShaded for one not shaded or past the geometry.
+  uint32_t slot_of(uint32_t vertex) const { return vertex < slot_of_vertex.size() ? slot_of_vertex[vertex] : kNotShaded; }
 };
 
 class WorkerPool;  // runtime/worker_pool.h
@@ -86,10 +88,13 @@ class VertexStage {
              const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
              RenderObserver* observer, size_t mesh);
 
-  // Non-indexed geometry: vertices_ gets one vertex per distinct set of
-  // attribute values, `slot_of_vertex` every vertex's slot. Kept for the
-  // next frame while the geometry and bindings stay the same.
+  // Both fill vertices_ (slot -> geometry vertex) and `slot_of_vertex`.
+  // Non-indexed geometry: one vertex per distinct set of attribute values,
+  // kept for the next frame while the geometry and bindings stay the same.
   void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
+  // Indexed geometry, or any geometry under an observer: every vertex used.
+  void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
+                            std::vector<std::string>& warnings);
 
   const Program& program_;
   WorkerPool* pool_;
@@ -102,7 +107,7 @@ class VertexStage {
   uint32_t numbered_count_ = 0;
   std::vector<const float*> numbered_storage_;
   std::vector<AttributeBinding> numbered_bindings_;
-  std::vector<uint32_t> numbered_vertices_, numbered_slots_;
+  std::vector<uint32_t> numbered_slots_;
 };
 
 // One run of a VertexStage with its own threads, for callers that shade once.

@@ -139,7 +139,7 @@ Evaluation Evaluator::evaluate(const std::string& expression, const Program& pro
     }
     for (const BuiltinPair& builtin : builtins) copy(builtin.from, builtin.to, builtin.count);
   }
-  const LaneMask present = (LaneMask{1} << lane_registers.size()) - 1;
+  const LaneMask present = first_lanes(static_cast<int>(lane_registers.size()));
   ExecutionOptions options = execution;
   options.step_budget = std::min<uint64_t>(options.step_budget, 1'000'000);
   const ExecutionError error = executor.run(present, options);

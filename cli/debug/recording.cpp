@@ -178,7 +178,7 @@ Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, si
   }
   load_vertex_attributes(*recording.program, geometry, vertex_of_slot, first, count, executor);
   TraceRecorder recorder(executor, recording.lane);
-  const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : ((LaneMask{1} << count) - 1);
+  const LaneMask present = first_lanes(count);
   error = executor.run(present, options.execution, &recorder);
   if (error.failed()) throw ShaderFailure(format_execution_error(error, loaded));
   recording.trace = recorder.trace();

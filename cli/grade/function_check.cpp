@@ -282,7 +282,7 @@ FunctionRun run_named_function(const ShaderPair& pair, const Check& check, const
               executor.lanes(argument_registers[a] + static_cast<uint32_t>(c))[lane].f = samples[first + lane].values[at];
         }
       }
-      const LaneMask present = count == kBatchLanes ? ~LaneMask{0} : (LaneMask{1} << count) - 1;
+      const LaneMask present = first_lanes(count);
       ExecutionError error = executor.run(present, execution);
       if (error.failed()) {
         run.failure = check.function + " stopped: " + error.message + " (line " + std::to_string(error.where.line) + ")";
