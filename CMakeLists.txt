@@ -28,30 +28,56 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # the functions cloned for x86-64-v3, where FMA instructions exist.
 add_compile_options(-ffp-contract=off)
 
-# Each module is one library of every .cpp in its folder (and subfolders).
+# Each module is one library of every .cpp in its folder (and subfolders),
+# less the subfolders named after EXCLUDE.
 function(glint_add_module name folder)
+  cmake_parse_arguments(PARSE_ARGV 2 module "" "" "EXCLUDE")
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  foreach(excluded ${module_EXCLUDE})
+    list(FILTER sources EXCLUDE REGEX "^${CMAKE_SOURCE_DIR}/${folder}/${excluded}/")
+  endforeach()
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
 endfunction()
 
+# The layers, lowest first: interp ← frontend, interp ← runtime ← reference,
+# and tools over all of them; cli is the glint program over tools.
 glint_add_module(glint_interp interp)
 target_compile_options(glint_interp PRIVATE -O3 -fno-math-errno)
 
 glint_add_module(glint_frontend frontend)
 target_link_libraries(glint_frontend PUBLIC glint_interp PRIVATE glslang::glslang glslang::glslang-default-resource-limits)
 
-glint_add_module(glint_runtime runtime)
+glint_add_module(glint_runtime runtime EXCLUDE reference)
 target_link_libraries(glint_runtime PUBLIC glint_interp glm::glm nlohmann_json::nlohmann_json PNG::PNG Threads::Threads)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# Only OSMesa's header: the library is opened with dlopen when a reference
-# driver is first used (runtime/reference/osmesa_driver.cpp).
-target_include_directories(glint_runtime PUBLIC ${OSMESA_INCLUDE_DIRS})
-target_link_libraries(glint_runtime PUBLIC ${CMAKE_DL_LIBS})
+
+# The reference drivers: Mesa through OSMesa or EGL. Only the headers are
+# needed to build; the libraries are opened with dlopen when a driver is
+# first used (runtime/reference/driver_library.h).
+option(GLINT_WITH_OSMESA "Build the OSMesa reference driver (llvmpipe, softpipe)" ON)
+file(GLOB reference_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/runtime/reference/*.cpp)
+if(GLINT_WITH_OSMESA)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  list(FILTER reference_sources EXCLUDE REGEX "/without_osmesa\\.cpp$")
+else()
+  list(FILTER reference_sources EXCLUDE REGEX "/(osmesa_driver|probe_draw)\\.cpp$")
+endif()
+add_library(glint_reference STATIC ${reference_sources})
+target_include_directories(glint_reference PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(glint_reference PUBLIC glint_runtime ${CMAKE_DL_LIBS})
+if(GLINT_WITH_OSMESA)
+  target_include_directories(glint_reference PUBLIC ${OSMESA_INCLUDE_DIRS})
+  target_compile_definitions(glint_reference PUBLIC GLINT_WITH_OSMESA=1)
+endif()
+
+# The tools as a library: what every face of glint (the cli, the web page,
+# the DAP server) and the tests call.
+glint_add_module(glint_tools tools)
+target_link_libraries(glint_tools PUBLIC glint_reference glint_runtime glint_frontend tomlplusplus::tomlplusplus)
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(glint ${cli_sources})
-target_link_libraries(glint PRIVATE glint_runtime glint_frontend CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(glint PRIVATE glint_tools CLI11::CLI11)
 # GNU readline for glint debug's prompt (line editing and history on a terminal).
 target_link_libraries(glint PRIVATE readline)
 
@@ -60,10 +86,12 @@ enable_testing()
 set(GLINT_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "The shared lecture, three.js and dEQP material")
 function(glint_add_test module)
   add_executable(${module}_test ${CMAKE_SOURCE_DIR}/tests/${module}_test.cpp ${ARGN})
-  target_link_libraries(${module}_test PRIVATE glint_runtime glint_frontend GTest::gtest GTest::gtest_main)
+  target_link_libraries(${module}_test PRIVATE glint_tools GTest::gtest GTest::gtest_main)
   target_compile_definitions(${module}_test PRIVATE
     GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GLINT_BINARY_DIR="${CMAKE_BINARY_DIR}"
     GLINT_SHARED_DIR="${GLINT_SHARED_DIR}")
+  # Tests that run the glint program must never run a stale one.
+  add_dependencies(${module}_test glint)
   add_test(NAME ${module} COMMAND ${module}_test WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${module} PROPERTIES TIMEOUT 900)
 endfunction()
@@ -84,5 +112,5 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB microbench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
   add_executable(glint_microbench ${microbench_sources})
-  target_link_libraries(glint_microbench PRIVATE glint_runtime glint_frontend benchmark::benchmark_main)
+  target_link_libraries(glint_microbench PRIVATE glint_tools benchmark::benchmark_main)
 endif()

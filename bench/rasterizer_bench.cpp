@@ -6,10 +6,11 @@
 #include <vector>
 
 #include "frontend/frontend.h"
-#include "runtime/rasterizer.h"
-#include "runtime/render.h"
+#include "runtime/pipeline/rasterizer.h"
+#include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
-#include "runtime/setup.h"
+#include "runtime/pipeline/triangle_setup.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 

@@ -14,11 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench/child_process.h"
-#include "cli/bench/measure.h"
-#include "cli/bench/report.h"
+#include "tools/bench/child_process.h"
+#include "tools/bench/measure.h"
+#include "tools/bench/report.h"
 #include "cli/commands.h"
-#include "cli/scene_input.h"
+#include "tools/scene/scene_input.h"
 #include "runtime/reference/reference_driver.h"
 
 namespace glint {

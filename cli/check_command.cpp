@@ -6,12 +6,12 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/check/check_extras.h"
-#include "cli/check/check_report.h"
-#include "cli/check/check_run.h"
-#include "cli/check/check_stress.h"
+#include "tools/check/check_extras.h"
+#include "tools/check/check_report.h"
+#include "tools/check/check_run.h"
+#include "tools/check/check_stress.h"
 #include "cli/commands.h"
-#include "cli/scene_input.h"
+#include "tools/scene/scene_input.h"
 #include "frontend/static_checks.h"
 
 namespace glint {

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <new>
 
-#include "cli/scene_input.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 

@@ -7,6 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/diff/diff_modes.h"
+#include "tools/diff/first_divergence.h"
+#include "tools/scene/scene_input.h"
+
 namespace glint {
 
 class CommandRegistry {
@@ -22,6 +26,11 @@ class CommandRegistry {
   };
   std::vector<Entry> commands_;
 };
+
+// Options several subcommands share.
+void add_scene_options(CLI::App& command, SceneOptions& options);
+void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& options);
+void add_diff_modes_options(CLI::App& diff, DiffModesOptions& options);
 
 void register_render_command(CLI::App& app, CommandRegistry& registry);
 void register_trace_command(CLI::App& app, CommandRegistry& registry);

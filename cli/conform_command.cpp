@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "cli/conform/case_runner.h"
+#include "tools/conform/case_runner.h"
 
 namespace glint {
 

@@ -1,16 +1,16 @@
 // glint debug: records one shader invocation (the fragment a pixel shows,
 // or a vertex) and lets the user walk through it with gdb's commands,
-// forwards and in reverse. See cli/debug/line_input.h for how it reads
+// forwards and in reverse. See cli/line_input.h for how it reads
 // commands from a terminal and from a pipe.
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
-#include "cli/debug/commands.h"
-#include "cli/debug/line_input.h"
-#include "cli/debug/session.h"
-#include "cli/scene_input.h"
+#include "tools/debug/commands.h"
+#include "cli/line_input.h"
+#include "tools/debug/session.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 

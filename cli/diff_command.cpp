@@ -35,11 +35,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "cli/diff_modes.h"
-#include "cli/first_divergence.h"
-#include "cli/output_file.h"
-#include "cli/reference_input.h"
-#include "cli/scene_input.h"
+#include "tools/diff/diff_modes.h"
+#include "tools/diff/first_divergence.h"
+#include "tools/scene/output_file.h"
+#include "tools/scene/reference_input.h"
+#include "tools/scene/scene_input.h"
 #include "runtime/compare.h"
 
 namespace glint {
@@ -319,7 +319,7 @@ struct DiffCommand {
       MeshVertexComparison mesh;
       mesh.mesh = input.mesh_indices[i];
       mesh.name = loaded.scene.meshes[mesh.mesh].name;
-      const ReferenceVertexOutputs& theirs = drawn.vertex_outputs[i];
+      const VertexOutputTable& theirs = drawn.vertex_outputs[i];
       mesh.captured = !theirs.values.empty();
       if (mesh.captured) {
         std::vector<std::string> ignored;  // the render above already warned about these

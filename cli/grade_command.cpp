@@ -8,9 +8,9 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
-#include "cli/grade/assignment.h"
-#include "cli/grade/batch.h"
-#include "cli/scene_input.h"
+#include "tools/grade/assignment.h"
+#include "tools/grade/batch.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 

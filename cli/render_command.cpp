@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "cli/commands.h"
-#include "cli/output_file.h"
-#include "cli/reference_input.h"
-#include "cli/scene_input.h"
+#include "tools/scene/output_file.h"
+#include "tools/scene/reference_input.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 

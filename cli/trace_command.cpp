@@ -10,12 +10,12 @@
 #include <glm/glm.hpp>
 
 #include "cli/commands.h"
-#include "cli/scene_input.h"
-#include "cli/trace_format.h"
+#include "tools/scene/scene_input.h"
+#include "tools/trace/trace_format.h"
 #include "interp/trace.h"
-#include "runtime/pixel_history.h"
-#include "runtime/uniforms.h"
-#include "runtime/vertex_stage.h"
+#include "runtime/pipeline/pixel_history.h"
+#include "runtime/threejs/uniforms.h"
+#include "runtime/pipeline/vertex_stage.h"
 
 namespace glint {
 

@@ -10,6 +10,12 @@
 
 namespace glint {
 
+int VertexOutputTable::offset_of(const std::string& name) const {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(offsets[i]);
+  return -1;
+}
+
 void PixelBox::add(int x, int y) {
   if (empty()) {
     min_x = max_x = x;
@@ -198,11 +204,11 @@ uint64_t ulp_distance(float a, float b) {
   return static_cast<uint64_t>(difference < 0 ? -difference : difference);
 }
 
-VertexComparison compare_vertex_outputs(const ReferenceVertexOutputs& glint, const ReferenceVertexOutputs& reference,
+VertexComparison compare_vertex_outputs(const VertexOutputTable& glint, const VertexOutputTable& reference,
                                         const std::vector<uint8_t>& compared) {
   VertexComparison result;
   const uint32_t vertex_count = std::min(glint.vertex_count, reference.vertex_count);
-  auto table_holds = [](const ReferenceVertexOutputs& table, uint32_t vertex) {
+  auto table_holds = [](const VertexOutputTable& table, uint32_t vertex) {
     return (static_cast<size_t>(vertex) + 1) * table.floats_per_vertex <= table.values.size();
   };
   std::vector<uint32_t> vertices;

@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/reference/reference_driver.h"
-#include "runtime/render.h"
+#include "runtime/framebuffer.h"
 
 namespace glint {
 
@@ -80,6 +79,21 @@ std::vector<uint8_t> heat_map(const Framebuffer& glint, const Framebuffer& refer
 // largest distance.
 uint64_t ulp_distance(float a, float b);
 
+// Every vertex's gl_Position and varyings, one vertex after another: what a
+// driver's transform feedback wrote, or what glint's vertex stage computed.
+struct VertexOutputTable {
+  std::vector<std::string> names;  // "gl_Position", then each captured varying ("v", "colors[1]", …)
+  std::vector<uint32_t> offsets;   // first float of names[i] within one vertex
+  std::vector<uint32_t> sizes;     // floats of names[i] (a mat3 takes 9, column-major)
+  uint32_t floats_per_vertex = 0;
+  uint32_t vertex_count = 0;       // the geometry's vertex_count: each unique vertex once
+  std::vector<float> values;       // vertex_count * floats_per_vertex
+
+  const float* vertex(uint32_t index) const { return values.data() + static_cast<size_t>(index) * floats_per_vertex; }
+  // Offset of a name, or -1 when it was not captured.
+  int offset_of(const std::string& name) const;
+};
+
 struct VertexOutputDifference {
   std::string name;            // "gl_Position", a varying, or an array element "colors[1]"
   uint32_t components = 0;
@@ -100,7 +114,7 @@ struct VertexComparison {
 // Compares vertex outputs by name. `compared` marks the vertices to compare
 // (glint shades only those the draw uses); empty means all. A vertex index
 // past either table is skipped.
-VertexComparison compare_vertex_outputs(const ReferenceVertexOutputs& glint, const ReferenceVertexOutputs& reference,
+VertexComparison compare_vertex_outputs(const VertexOutputTable& glint, const VertexOutputTable& reference,
                                         const std::vector<uint8_t>& compared = {});
 
 // Acceptance thresholds (issue 4): fractions, not percentages.

@@ -7,8 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/render.h"
-#include "runtime/texture.h"
+#include "runtime/image.h"
+
+#include "runtime/framebuffer.h"
 
 namespace glint {
 

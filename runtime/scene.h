@@ -1,6 +1,10 @@
-// A three.js scene as glint draws it: what r92's scene.toJSON() describes,
-// after the renderer's own conversions (legacy Geometry drawn non-indexed,
-// world matrices composed, the first camera chosen).
+// runtime/: a three.js scene drawn the way a GL driver draws it. This header is
+// the model every part of runtime/ shares: what r92's scene.toJSON() describes,
+// after the renderer's own conversions (legacy Geometry drawn non-indexed, world
+// matrices composed). runtime/ includes interp/ and never frontend/ or tools/;
+// its root headers (scene, framebuffer, observer, image, compare) include no
+// subfolder, threejs/ includes the root, pipeline/ includes both, and
+// reference/ (its own library) may include all of runtime/.
 #pragma once
 
 #include <cstdint>
@@ -106,24 +110,5 @@ struct Scene {
   glm::vec3 background{0.0f};   // clear colour
   std::string source;           // file it came from, for messages
 };
-
-// Thrown for any input the loader cannot make sense of; `what()` is one line.
-class SceneError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Reads three.js Object Format 4 (r92's scene.toJSON()). Throws SceneError.
-Scene load_scene_file(const std::string& path);
-Scene load_scene_json(const nlohmann::json& root, const std::string& source_name);
-
-// The lecture's scene (lecture/README.md): TorusKnotGeometry(1, 0.3, 100, 20)
-// with white vertex colours, PerspectiveCamera(45, 1, 1, 1000) at (0,0,5), a
-// PointLight at (5,5,5) passed as `light_position`, and the knot rotated by
-// x = y = 0.01 * frame. The material holds the given shader sources.
-Scene lecture_scene(int frame, const std::string& vertex_shader, const std::string& fragment_shader);
-
-// Picks a camera by name or by index ("0", "1", …); throws SceneError listing the cameras.
-const Camera& choose_camera(const Scene& scene, const std::string& name_or_index);
 
 }  // namespace glint

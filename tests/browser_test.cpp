@@ -26,7 +26,8 @@
 #include <tuple>
 #include <vector>
 
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
+#include "runtime/image.h"
 
 namespace fs = std::filesystem;
 

@@ -13,9 +13,10 @@
 
 #include "frontend/frontend.h"
 #include "frontend/static_checks.h"
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
 #include "tests/glint_process.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 namespace {

@@ -10,8 +10,9 @@
 #include <string>
 #include <sys/wait.h>
 
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "tests/glint_process.h"
+#include "runtime/image.h"
 
 namespace fs = std::filesystem;
 

@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "runtime/clipper.h"
+#include "runtime/pipeline/clipper.h"
 
 namespace glint {
 namespace {

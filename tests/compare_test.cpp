@@ -187,9 +187,9 @@ TEST(Compare, UlpDistance) {
   EXPECT_EQ(ulp_distance(inf, 1.0f), std::numeric_limits<uint64_t>::max());
 }
 
-ReferenceVertexOutputs table(std::vector<std::string> names, std::vector<uint32_t> sizes, uint32_t vertices,
+VertexOutputTable table(std::vector<std::string> names, std::vector<uint32_t> sizes, uint32_t vertices,
                              std::vector<float> values) {
-  ReferenceVertexOutputs outputs;
+  VertexOutputTable outputs;
   outputs.names = std::move(names);
   outputs.sizes = std::move(sizes);
   for (uint32_t size : outputs.sizes) {
@@ -203,11 +203,11 @@ ReferenceVertexOutputs table(std::vector<std::string> names, std::vector<uint32_
 
 TEST(Compare, VertexOutputsMatchedByNameWhateverTheOrder) {
   // glint holds v then gl_Position; the driver gl_Position then v.
-  ReferenceVertexOutputs glint = table({"v", "gl_Position"}, {2, 4}, 3,
+  VertexOutputTable glint = table({"v", "gl_Position"}, {2, 4}, 3,
                                        {0.5f, 0.25f, 0, 0, 0, 1,  //
                                         1.0f, 2.0f, 1, 1, 0, 1,   //
                                         3.0f, 4.0f, 2, 2, 0, 1});
-  ReferenceVertexOutputs reference = table({"gl_Position", "v", "extra"}, {4, 2, 1}, 3,
+  VertexOutputTable reference = table({"gl_Position", "v", "extra"}, {4, 2, 1}, 3,
                                            {0, 0, 0, 1, 0.5f, 0.25f, 9,  //
                                             1, 1, 0, 1, 1.0f, 2.5f, 9,   //
                                             2, 2, 0.001f, 1, 3.0f, 4.0f, 9});
@@ -237,15 +237,15 @@ TEST(Compare, VertexOutputsMatchedByNameWhateverTheOrder) {
 }
 
 TEST(Compare, VertexOutputsSkipVerticesNotCompared) {
-  ReferenceVertexOutputs glint = table({"gl_Position"}, {4}, 2, {0, 0, 0, 1, 0, 0, 0, 0});
-  ReferenceVertexOutputs reference = table({"gl_Position"}, {4}, 2, {0, 0, 0, 1, 5, 5, 5, 5});
+  VertexOutputTable glint = table({"gl_Position"}, {4}, 2, {0, 0, 0, 1, 0, 0, 0, 0});
+  VertexOutputTable reference = table({"gl_Position"}, {4}, 2, {0, 0, 0, 1, 5, 5, 5, 5});
   EXPECT_DOUBLE_EQ(compare_vertex_outputs(glint, reference).outputs[0].max_absolute, 5.0);
   VertexComparison only_first = compare_vertex_outputs(glint, reference, {1, 0});
   EXPECT_EQ(only_first.vertices, 1u);
   EXPECT_EQ(only_first.outputs[0].max_absolute, 0.0);
   EXPECT_EQ(only_first.outputs[0].max_ulp, 0u);
   // A size mismatch is reported rather than compared component by component.
-  ReferenceVertexOutputs short_glint = table({"gl_Position"}, {3}, 2, {0, 0, 0, 0, 0, 0});
+  VertexOutputTable short_glint = table({"gl_Position"}, {3}, 2, {0, 0, 0, 0, 0, 0});
   VertexComparison mismatched = compare_vertex_outputs(short_glint, reference);
   EXPECT_TRUE(mismatched.outputs.empty());
   ASSERT_EQ(mismatched.only_reference.size(), 1u);
@@ -253,8 +253,8 @@ TEST(Compare, VertexOutputsSkipVerticesNotCompared) {
 
 TEST(Compare, NanAgainstANumberIsTheLargestDifference) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  ReferenceVertexOutputs glint = table({"v"}, {1}, 2, {1.0f, nan});
-  ReferenceVertexOutputs reference = table({"v"}, {1}, 2, {1.0f, 3.0f});
+  VertexOutputTable glint = table({"v"}, {1}, 2, {1.0f, nan});
+  VertexOutputTable reference = table({"v"}, {1}, 2, {1.0f, 3.0f});
   VertexComparison result = compare_vertex_outputs(glint, reference);
   ASSERT_EQ(result.outputs.size(), 1u);
   EXPECT_TRUE(std::isinf(result.outputs[0].max_absolute));

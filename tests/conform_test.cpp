@@ -1,12 +1,6 @@
 // The dEQP shader-library runner: parser units on inline snippets, the
 // specialisation, single cases end to end, and the whole GLES2 suite
 // against tests/conform_expectations.txt.
-//
-// The test executables link only the libraries (not cli/), so the runner's
-// two source files are compiled into this test directly.
-#include "cli/conform/case_runner.cpp"
-#include "cli/conform/deqp_parser.cpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,6 +8,11 @@
 #include <fstream>
 #include <map>
 #include <regex>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/conform/case_runner.h"
+#include "tools/conform/deqp_parser.h"
 
 namespace glint {
 namespace {

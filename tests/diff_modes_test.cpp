@@ -9,8 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "tests/glint_process.h"
+#include "runtime/image.h"
 
 namespace fs = std::filesystem;
 

@@ -16,9 +16,10 @@
 #include <nlohmann/json.hpp>
 
 #include "frontend/probe_rewrite.h"
-#include "runtime/divergence_search.h"
-#include "runtime/render.h"
+#include "tools/diff/divergence_search.h"
+#include "runtime/pipeline/render.h"
 #include "tests/glint_process.h"
+#include "runtime/image.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -4,7 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "runtime/geometry.h"
+#include "runtime/threejs/geometry.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 namespace {

@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
+#include "runtime/image.h"
 
 namespace glint {
 namespace {

@@ -9,9 +9,10 @@
 
 #include <glm/glm.hpp>
 
-#include "runtime/primitives.h"
-#include "runtime/rasterizer.h"
-#include "runtime/setup.h"
+#include "runtime/pipeline/line_setup.h"
+#include "runtime/pipeline/point_setup.h"
+#include "runtime/pipeline/rasterizer.h"
+#include "runtime/pipeline/triangle_setup.h"
 
 namespace glint {
 namespace {
@@ -319,7 +320,7 @@ TEST(Setup, PlaneEquationsSamplePixelCentres) {
   }
 }
 
-// ---- Points and lines (runtime/primitives.h) ----
+// ---- Points and lines (runtime/pipeline/point_setup.h, line_setup.h) ----
 
 // Rasterizes a set-up point or line into `sink` over the whole framebuffer.
 void draw_primitive(const SetupPrimitive& primitive, int width, int height, CountingSink& sink) {

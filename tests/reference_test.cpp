@@ -12,7 +12,8 @@
 #include "frontend/prelude.h"
 #include "runtime/reference/gl_draw.h"
 #include "runtime/reference/reference_driver.h"
-#include "runtime/uniforms.h"
+#include "runtime/threejs/uniforms.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 namespace {
@@ -228,7 +229,7 @@ TEST(Reference, TransformFeedbackReturnsEachVertexsOutputs) {
   declare(test.vertex(mesh), test.vertex(mesh).varyings, "ten", float_type(1));
   ReferenceFrame frame = llvmpipe().draw(test.reference());
   ASSERT_EQ(frame.vertex_outputs.size(), 1u);
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   ASSERT_EQ(outputs.vertex_count, 3u);
   ASSERT_EQ(outputs.names, (std::vector<std::string>{"gl_Position", "doubled", "ten"}));
   EXPECT_EQ(outputs.floats_per_vertex, 8u);
@@ -254,7 +255,7 @@ TEST(Reference, IndexedMeshCapturesEachUniqueVertexOnce) {
   TestScene test;
   test.add(kFullScreenQuad, kQuadIndex, kPositionVertexShader, kRedFragmentShader);
   ReferenceFrame frame = llvmpipe().draw(test.reference());
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   ASSERT_EQ(outputs.vertex_count, 4u);
   ASSERT_EQ(outputs.values.size(), 16u);
   for (uint32_t vertex = 0; vertex < 4; ++vertex) {
@@ -277,7 +278,7 @@ TEST(Reference, MissingAttributeReadsZeroZeroZeroOne) {
   declare(test.vertex(mesh), test.vertex(mesh).varyings, "seen", float_type(4));
   ReferenceFrame frame = llvmpipe().draw(test.reference());
   EXPECT_EQ(pixel(frame.frame, 7, 7), glm::vec4(1, 0, 0, 1));
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   int seen = outputs.offset_of("seen");
   ASSERT_GE(seen, 0);
   for (uint32_t vertex = 0; vertex < outputs.vertex_count; ++vertex)
@@ -297,7 +298,7 @@ TEST(Reference, ShaderWithoutGeometryAttributesStillDraws) {
   vertex.attributes.clear();
   declare(vertex, vertex.attributes, "corner", float_type(4));
   ReferenceFrame frame = llvmpipe().draw(test.reference());
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   ASSERT_EQ(outputs.vertex_count, 4u);
   EXPECT_FLOAT_EQ(outputs.vertex(2)[3], 1.0f);  // gl_Position = (0,0,0,1) at every vertex
   EXPECT_EQ(covered_count(frame.frame), 0);    // every triangle is degenerate
@@ -328,7 +329,7 @@ TEST(Reference, TransformsAndMaterialUniformsAreUploaded) {
   declare(test.vertex(mesh), test.vertex(mesh).uniforms, "projectionMatrix", float_type(4, 4), true);
   declare(test.fragment(mesh), test.fragment(mesh).uniforms, "brightness", float_type(1));
   ReferenceFrame frame = llvmpipe().draw(test.reference());
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   ASSERT_EQ(outputs.vertex_count, 4u);
   for (uint32_t vertex = 0; vertex < 4; ++vertex) {
     EXPECT_FLOAT_EQ(outputs.vertex(vertex)[0], 0.25f + 0.5f * kFullScreenQuad[vertex].x);
@@ -392,7 +393,7 @@ TEST(Reference, ArrayVaryingIsCapturedElementByElement) {
   Type parts = float_type(1);
   parts.array_size = 2;
   declare(test.vertex(mesh), test.vertex(mesh).varyings, "parts", parts);
-  ReferenceVertexOutputs outputs = llvmpipe().draw(test.reference()).vertex_outputs[0];
+  VertexOutputTable outputs = llvmpipe().draw(test.reference()).vertex_outputs[0];
   ASSERT_EQ(outputs.names, (std::vector<std::string>{"gl_Position", "parts[0]", "parts[1]"}));
   ASSERT_EQ(outputs.vertex_count, 3u);
   for (uint32_t vertex = 0; vertex < 3; ++vertex) {
@@ -529,7 +530,7 @@ TEST(Reference, LectureSceneWithThePreludeMatchesTheMatrices) {
   }
 
   // Every vertex went through projectionMatrix * modelViewMatrix.
-  const ReferenceVertexOutputs& outputs = frame.vertex_outputs[0];
+  const VertexOutputTable& outputs = frame.vertex_outputs[0];
   const Geometry& geometry = *mesh.geometry;
   ASSERT_EQ(outputs.vertex_count, geometry.vertex_count);
   int position_offset = outputs.offset_of("gl_Position");

@@ -20,9 +20,10 @@
 
 #include "frontend/frontend.h"
 #include "interp/program.h"
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
-#include "runtime/worker_pool.h"
+#include "runtime/pipeline/worker_pool.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 namespace {
@@ -568,7 +569,7 @@ TEST(Render, SkippedMeshesWarnAndDoNotCrash) {
   TestMesh hidden = full_screen();
   hidden.visible = false;
   const RenderResult result = draw({points, hidden}, vertex, fragment, 8, 8);
-  // Points are drawn (runtime/primitives.h): of one-pixel points on the
+  // Points are drawn (runtime/pipeline/point_setup.h, line_setup.h): of one-pixel points on the
   // clip volume's corners only the top-right one covers a pixel centre,
   // by the left/bottom-inclusive fill rule; the hidden mesh is skipped.
   EXPECT_EQ(covered_count(result.frame), 1);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/scene.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 namespace {

@@ -10,10 +10,12 @@
 #include "frontend/frontend.h"
 #include "interp/executor.h"
 #include "interp/texture.h"
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
-#include "runtime/texture.h"
-#include "runtime/uniforms.h"
+#include "runtime/threejs/texture.h"
+#include "runtime/threejs/uniforms.h"
+#include "runtime/threejs/scene_loader.h"
+#include "runtime/image.h"
 
 namespace glint {
 namespace {

@@ -18,9 +18,11 @@
 #include <nlohmann/json.hpp>
 
 #include "frontend/frontend.h"
-#include "runtime/render.h"
+#include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
 #include "tests/glint_process.h"
+#include "runtime/threejs/scene_loader.h"
+#include "runtime/image.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

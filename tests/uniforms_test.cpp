@@ -2,8 +2,8 @@
 // type, and the built-ins computed from the scene.
 #include <gtest/gtest.h>
 
-#include "runtime/geometry.h"
-#include "runtime/uniforms.h"
+#include "runtime/threejs/geometry.h"
+#include "runtime/threejs/uniforms.h"
 
 namespace glint {
 namespace {

@@ -9,16 +9,9 @@
 
 #include <glm/glm.hpp>
 
-#include "runtime/primitives.h"
-#include "runtime/uniforms.h"
+#include "runtime/threejs/uniforms.h"
 
 namespace glint {
-
-int ReferenceVertexOutputs::offset_of(const std::string& name) const {
-  for (size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<int>(offsets[i]);
-  return -1;
-}
 
 namespace {
 
@@ -69,7 +62,7 @@ struct PreparedMesh {
   GLuint vertex_array = 0;
   std::vector<GLuint> constant_locations;  // active attributes the geometry lacks
   bool captures = false;                   // linked with transform feedback varyings
-  ReferenceVertexOutputs outputs;          // layout set at link, values at capture
+  VertexOutputTable outputs;          // layout set at link, values at capture
 };
 
 std::string mesh_label(const ReferenceMesh& mesh, size_t index) {
@@ -198,7 +191,7 @@ uint32_t gl_type_locations(GLenum type) {
 
 // The capture layout as GL linked it, which is what the buffer will hold.
 void read_feedback_layout(const GlFunctions& gl, GLuint program, uint32_t vertex_count,
-                          ReferenceVertexOutputs& outputs) {
+                          VertexOutputTable& outputs) {
   GLint count = 0, max_length = 0;
   gl.GetProgramiv(program, GL_TRANSFORM_FEEDBACK_VARYINGS, &count);
   gl.GetProgramiv(program, GL_TRANSFORM_FEEDBACK_VARYING_MAX_LENGTH, &max_length);
@@ -460,7 +453,7 @@ void bind_mesh_inputs(const GlFunctions& gl, const PreparedMesh& prepared) {
 // Each unique vertex once, as a point, with rasterization off.
 void capture_vertex_outputs(const GlFunctions& gl, GlObjects& objects, PreparedMesh& prepared,
                             std::vector<std::string>& warnings) {
-  ReferenceVertexOutputs& outputs = prepared.outputs;
+  VertexOutputTable& outputs = prepared.outputs;
   size_t float_count = static_cast<size_t>(outputs.vertex_count) * outputs.floats_per_vertex;
   if (float_count == 0) return;
   bind_mesh_inputs(gl, prepared);
@@ -490,7 +483,7 @@ void capture_vertex_outputs(const GlFunctions& gl, GlObjects& objects, PreparedM
     warnings.push_back("reference driver: transform feedback of " + mesh_label(*prepared.source, prepared.index) +
                        " wrote " + std::to_string(written) + " of " + std::to_string(outputs.vertex_count) +
                        " vertices; outputs dropped");
-    outputs = ReferenceVertexOutputs{};
+    outputs = VertexOutputTable{};
   }
 }
 

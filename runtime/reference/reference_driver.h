@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "interp/program.h"
-#include "runtime/render.h"
+#include "runtime/compare.h"
+#include "runtime/framebuffer.h"
 #include "runtime/scene.h"
 
 namespace glint {
@@ -43,21 +44,6 @@ struct ReferenceScene {
   bool warm_up = false;
 };
 
-// Every vertex's gl_Position and varyings, as GL's transform feedback wrote
-// them, one vertex after another.
-struct ReferenceVertexOutputs {
-  std::vector<std::string> names;  // "gl_Position", then each captured varying ("v", "colors[1]", …)
-  std::vector<uint32_t> offsets;   // first float of names[i] within one vertex
-  std::vector<uint32_t> sizes;     // floats of names[i] (a mat3 takes 9, column-major)
-  uint32_t floats_per_vertex = 0;
-  uint32_t vertex_count = 0;       // the geometry's vertex_count: each unique vertex once
-  std::vector<float> values;       // vertex_count * floats_per_vertex
-
-  const float* vertex(uint32_t index) const { return values.data() + static_cast<size_t>(index) * floats_per_vertex; }
-  // Offset of a name, or -1 when it was not captured.
-  int offset_of(const std::string& name) const;
-};
-
 struct ReferenceFrame {
   // Row 0 is the top row. color is the 8-bit readback / 255; depth the
   // depth buffer in [0,1]; covered is 1 where a fragment passed every test
@@ -65,7 +51,7 @@ struct ReferenceFrame {
   Framebuffer frame;
   // One per ReferenceScene::meshes entry; empty for a mesh not drawn, or
   // when capture was off or GL refused to capture (then a warning says why).
-  std::vector<ReferenceVertexOutputs> vertex_outputs;
+  std::vector<VertexOutputTable> vertex_outputs;
   std::vector<std::string> warnings;
   std::string renderer;  // GL_RENDERER of the context that drew it
   double draw_ms = 0;    // clear, draw calls and glFinish; not compile, link or upload

@@ -1,0 +1,61 @@
+// The command-line spellings of options the tools share: the scene, and the
+// diff's modes and first-divergence search.
+#include <map>
+
+#include "cli/commands.h"
+
+namespace glint {
+
+void add_scene_options(CLI::App& command, SceneOptions& options) {
+  command.add_option("scene", options.input,
+                     "SCENE.json (three.js scene.toJSON()), or PAGE.html[#VERT_ID,FRAG_ID] drawn on the lecture "
+                     "scene; none: the lecture scene");
+  command.add_option("--vertex", options.vertex_override, "vertex shader for every mesh: FILE.vert or PAGE.html#ID");
+  command.add_option("--fragment", options.fragment_override,
+                     "fragment shader for every mesh: FILE.frag or PAGE.html#ID");
+  command.add_option("--size", options.size, "image size WIDTHxHEIGHT")->capture_default_str();
+  command.add_option("--frame", options.frame, "animation frame of the lecture scene (rotation 0.01 rad a frame)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000000));
+  command.add_option("--camera", options.camera, "camera by name or index (default: the scene's first)");
+  command.add_option("--step-budget", options.step_budget,
+                     "instructions a batch of invocations may run before it is stopped as endless")
+      ->capture_default_str()
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 50));
+  const std::map<std::string, FloatModel> models{
+      {"fp32", FloatModel::Fp32}, {"fp64", FloatModel::Fp64}, {"fp16", FloatModel::MediumpAsFp16}};
+  command.add_option("--precision", options.float_model,
+                     "interpreter arithmetic: fp32 (as drivers, default), fp64 (reference), fp16 (mediump and "
+                     "lowp rounded to half, as mobile GPUs)")
+      ->transform(CLI::CheckedTransformer(models))
+      ->option_text("fp32|fp64|fp16");
+}
+
+void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& options) {
+  command.add_flag("--first-divergence", options.enabled,
+                   "follow the worst pixel back to the first fragment-shader statement whose value differs from "
+                   "the driver's (probes the driver through a float target)");
+  command.add_option("--divergence-relative", options.tolerance.relative,
+                     "with --first-divergence: relative difference two values may have and still agree")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  command.add_option("--divergence-ulps", options.tolerance.ulps,
+                     "with --first-divergence: units in the last place two values may differ and still agree")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 20));
+  command.add_option("--divergence-pixel", options.pixel,
+                     "with --first-divergence: X,Y (image coordinates, top left) instead of the worst pixel");
+  command.add_option("--divergence-float-model", options.float_model,
+                     "with --first-divergence, a test hook: glint's traced re-run uses this float model")
+      ->check(CLI::IsMember({"fp32", "fp64", "mediump-fp16"}));
+}
+
+void add_diff_modes_options(CLI::App& diff, DiffModesOptions& options) {
+  diff.add_flag("--modes", options.enabled,
+                "compare the interpreter in fp32, fp64 and fp16 and both Mesa drivers: frame time and error "
+                "against the fp64 image and against llvmpipe");
+  diff.add_option("--plot", options.plot, "with --modes: write a PNG chart of error against frame time");
+  diff.add_option("--modes-driver-frame", options.driver_frame_file)->group("");
+}
+
+}  // namespace glint

@@ -1,0 +1,555 @@
+// render(): one draw per mesh through vertex stage, primitive assembly,
+// clipper, setup, rasterizer, fragment stage and output merge.
+#include "runtime/pipeline/render.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "runtime/pipeline/clipper.h"
+#include "runtime/pipeline/fragment_stage.h"
+#include "runtime/pipeline/output_merge.h"
+#include "runtime/pipeline/pixel_history.h"
+#include "runtime/pipeline/line_setup.h"
+#include "runtime/pipeline/point_setup.h"
+#include "runtime/pipeline/rasterizer.h"
+#include "runtime/pipeline/triangle_setup.h"
+#include "runtime/threejs/texture.h"
+#include "runtime/threejs/uniforms.h"
+#include "runtime/pipeline/vertex_stage.h"
+#include "runtime/pipeline/worker_pool.h"
+
+namespace glint {
+
+namespace {
+
+// 32 megapixels: about 700 MB of colour, depth and coverage.
+constexpr int64_t kMaxFramebufferPixels = int64_t{1} << 25;
+
+void check_size(const RenderOptions& options) {
+  const auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (options.width < 1 || options.width > kMaxFramebufferSide) {
+    bad("image width " + std::to_string(options.width) + " is outside 1.." + std::to_string(kMaxFramebufferSide));
+  }
+  if (options.height < 1 || options.height > kMaxFramebufferSide) {
+    bad("image height " + std::to_string(options.height) + " is outside 1.." + std::to_string(kMaxFramebufferSide));
+  }
+  const int64_t pixels = int64_t{options.width} * options.height;
+  if (pixels > kMaxFramebufferPixels) {
+    bad("image of " + std::to_string(options.width) + "x" + std::to_string(options.height) + " has more than " +
+        std::to_string(kMaxFramebufferPixels) + " pixels");
+  }
+}
+
+std::string mesh_label(const Mesh& mesh, size_t index) {
+  return "mesh " + std::to_string(index) + (mesh.name.empty() ? std::string() : " '" + mesh.name + "'");
+}
+
+void add_statistics(RenderStatistics& total, const RenderStatistics& part) {
+  total.vertices_shaded += part.vertices_shaded;
+  total.triangles_in += part.triangles_in;
+  total.triangles_culled += part.triangles_culled;
+  total.triangles_clipped += part.triangles_clipped;
+  total.fragments_shaded += part.fragments_shaded;
+  total.helper_invocations += part.helper_invocations;
+  total.fragments_discarded += part.fragments_discarded;
+  total.fragments_depth_failed += part.fragments_depth_failed;
+  total.varying_components_interpolated += part.varying_components_interpolated;
+}
+
+// Rows per stripe of the framebuffer; even, so no 2×2 quad straddles two.
+// A stripe's colour and depth fit in a core's L2 cache at widths to ~2000.
+constexpr int kStripeRows = 16;
+
+// The framebuffer cut into horizontal stripes, top to bottom.
+std::vector<PixelRegion> framebuffer_stripes(int width, int height) {
+  std::vector<PixelRegion> stripes;
+  for (int first = 0; first < height; first += kStripeRows) {
+    stripes.push_back(PixelRegion{0, width - 1, first, std::min(height, first + kStripeRows) - 1});
+  }
+  return stripes;
+}
+
+// Triangles set up per chunk: enough chunks to keep every worker busy to
+// the end, few enough that a stripe's walk over every chunk's bin stays short.
+constexpr size_t kTrianglesPerChunk = 256;
+constexpr size_t kMaxSetupChunks = 64;
+
+// The counters of one band. Bands count fragments concurrently, so each
+// has a cache line of its own: counters sharing one would bounce it
+// between the cores on every fragment.
+struct alignas(64) BandStatistics {
+  RenderStatistics counted;
+};
+
+// The triangles of one chunk, set up in submission order, kept between
+// frames so that their plane storage is reused. Aligned, as BandStatistics,
+// since neighbouring chunks are set up at once.
+struct alignas(64) SetupList {
+  std::vector<SetupTriangle> triangles;
+  std::vector<uint32_t> sources;  // the geometry's triangle number of each
+  size_t count = 0;
+  // For each stripe, the triangles that reach into it, so that a stripe
+  // visits only its own and not every triangle's bounds.
+  std::vector<std::vector<uint32_t>> stripe_bins;
+  RenderStatistics counted;  // triangles in, clipped and culled
+
+  void clear(size_t stripe_count) {
+    count = 0;
+    counted = RenderStatistics{};
+    stripe_bins.resize(stripe_count);
+    for (std::vector<uint32_t>& bin : stripe_bins) bin.clear();
+  }
+};
+
+// Clips and sets up the geometry's triangles [first, end) into `list`.
+void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
+                      size_t end, int width, int height, size_t stripe_count, Clipper& clipper, SetupList& list) {
+  list.clear(stripe_count);
+  const Geometry& geometry = *mesh.geometry;
+  // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
+  const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
+  const Viewport viewport{width, height};
+  const TriangleSetup setup(width, height, layout.components);
+  size_t drawn = 0;
+  RenderStatistics counted;
+  const bool indexed = !geometry.index.empty();
+  for (size_t t = first; t < end; ++t) {
+    ClipVertex corners[3];
+    bool valid = true;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t vertex_id = indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
+      const uint32_t slot = shaded.slot_of(vertex_id);
+      if (slot == kNotShaded) {
+        valid = false;
+        break;
+      }
+      corners[k].position = shaded.positions[slot];
+      corners[k].varyings = shaded.varyings_of(slot);
+    }
+    if (!valid) continue;
+    ++counted.triangles_in;
+
+    ClipVertex polygon[kMaxClipVertices];
+    int count = 0;
+    const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
+    if (outcome == ClipOutcome::Outside) continue;
+    if (outcome == ClipOutcome::Clipped) ++counted.triangles_clipped;
+
+    WindowVertex window[kMaxClipVertices];
+    for (int k = 0; k < count; ++k) {
+      window[k] = viewport.to_window(polygon[k].position, !polygon[k].generated);
+      window[k].varyings = polygon[k].varyings;
+    }
+    bool culled = false;
+    // Mesa's draw clipper fans the polygon as (v[i-1], v[i], v[0]), which
+    // keeps GL's last-vertex provoking convention; an unclipped triangle
+    // goes to setup as submitted.
+    const bool unclipped = outcome == ClipOutcome::Inside;
+    for (int k = 2; k < count; ++k) {
+      const WindowVertex& a = unclipped ? window[0] : window[k - 1];
+      const WindowVertex& b = unclipped ? window[1] : window[k];
+      const WindowVertex& c = unclipped ? window[2] : window[0];
+      if (drawn == list.triangles.size()) {
+        list.triangles.emplace_back();
+        list.sources.push_back(0);
+      }
+      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[drawn]);
+      if (set_up == SetupOutcome::Culled) culled = true;
+      if (set_up != SetupOutcome::Drawn) continue;
+      const SetupTriangle& set = list.triangles[drawn];
+      for (int stripe = set.first_row / kStripeRows; stripe <= set.last_row / kStripeRows; ++stripe) {
+        list.stripe_bins[static_cast<size_t>(stripe)].push_back(static_cast<uint32_t>(drawn));
+      }
+      list.sources[drawn++] = static_cast<uint32_t>(t);
+    }
+    if (culled) ++counted.triangles_culled;
+  }
+  list.count = drawn;
+  list.counted = counted;
+}
+
+// three.js clears to the scene background (the lecture's black), alpha 1.
+void clear_stripe(Framebuffer& frame, const PixelRegion& stripe, const glm::vec3& background) {
+  const size_t first = static_cast<size_t>(stripe.first_row) * static_cast<size_t>(frame.width);
+  const size_t end = static_cast<size_t>(stripe.last_row + 1) * static_cast<size_t>(frame.width);
+  for (size_t p = first; p < end; ++p) {
+    frame.color[p * 4 + 0] = background.r;
+    frame.color[p * 4 + 1] = background.g;
+    frame.color[p * 4 + 2] = background.b;
+    frame.color[p * 4 + 3] = 1.0f;
+  }
+  std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(first), frame.depth.begin() + static_cast<ptrdiff_t>(end),
+            1.0f);
+  std::fill(frame.covered.begin() + static_cast<ptrdiff_t>(first), frame.covered.begin() + static_cast<ptrdiff_t>(end),
+            uint8_t{0});
+}
+
+// Rasterizes every set-up triangle into the stripes a band takes, a stripe
+// at a time, so that the stripe's depth and colour stay in cache; the
+// frame's first draw clears each stripe just before (`clear`, null
+// otherwise), as llvmpipe clears a tile. Bands take the next stripe nobody
+// has taken, so they stay busy until the last one. Each pixel is in one
+// stripe and sees the triangles in submission order, so the result does not
+// depend on which band took which stripe.
+ExecutionError rasterize_band(const std::vector<SetupList>& lists, const std::vector<PixelRegion>& stripes,
+                              std::atomic<size_t>& next_stripe, Framebuffer& frame, const glm::vec3* clear,
+                              FragmentStage& fragments) {
+  const int height = frame.height;
+  for (size_t taken = next_stripe++; taken < stripes.size(); taken = next_stripe++) {
+    const PixelRegion& stripe = stripes[taken];
+    if (clear != nullptr) clear_stripe(frame, stripe, *clear);
+    for (const SetupList& list : lists) {
+      for (uint32_t i : list.stripe_bins[taken]) {
+        if (fragments.error().failed()) break;
+        fragments.begin_triangle(list.triangles[i], list.sources[i], /*outlives_batch=*/true);
+        rasterize_triangle(list.triangles[i], height, stripe, fragments);
+      }
+    }
+  }
+  return fragments.flush();
+}
+
+// The vertex numbers of the primitives a mesh draws, as GL assembles them
+// (GL ES 2.0 §2.6.1): each point, each pair, each strip step and the loop's
+// closing segment.
+std::vector<uint32_t> primitive_vertices(const Geometry& geometry, PrimitiveKind kind, uint32_t& per_primitive) {
+  const bool indexed = !geometry.index.empty();
+  const size_t count = indexed ? geometry.index.size() : geometry.vertex_count;
+  const auto vertex = [&](size_t i) { return indexed ? geometry.index[i] : static_cast<uint32_t>(i); };
+  std::vector<uint32_t> vertices;
+  per_primitive = kind == PrimitiveKind::Points ? 1 : 2;
+  switch (kind) {
+    case PrimitiveKind::Points:
+      for (size_t i = 0; i < count; ++i) vertices.push_back(vertex(i));
+      break;
+    case PrimitiveKind::Lines:
+      for (size_t i = 0; i + 1 < count; i += 2) {
+        vertices.push_back(vertex(i));
+        vertices.push_back(vertex(i + 1));
+      }
+      break;
+    case PrimitiveKind::LineStrip:
+    case PrimitiveKind::LineLoop:
+      for (size_t i = 0; i + 1 < count; ++i) {
+        vertices.push_back(vertex(i));
+        vertices.push_back(vertex(i + 1));
+      }
+      if (kind == PrimitiveKind::LineLoop && count >= 2) {
+        vertices.push_back(vertex(count - 1));
+        vertices.push_back(vertex(0));
+      }
+      break;
+    case PrimitiveKind::Triangles:
+      break;
+  }
+  return vertices;
+}
+
+}  // namespace
+
+// What one mesh's draw keeps from frame to frame. Its stages refer to its
+// layout, merge and statistics, so it lives behind a pointer and never moves.
+struct Renderer::MeshDraw {
+  const Program* vertex = nullptr;
+  const Program* fragment = nullptr;
+  VaryingLayout layout;
+  std::vector<std::string> link_warnings;  // repeated every frame, as a one-off render reports them
+  std::vector<UniformAssignment> vertex_uniforms, fragment_uniforms;
+  std::unique_ptr<VertexStage> vertex_stage;
+  ShadedVertices shaded;
+  std::unique_ptr<OutputMerge> merge;
+  std::vector<Clipper> clippers;             // one per worker
+  std::vector<SetupList> setup_lists;        // one per chunk of triangles
+  std::vector<BandStatistics> statistics;    // one per band
+  std::vector<std::unique_ptr<FragmentStage>> fragment_stages;
+  std::vector<ExecutionError> errors;
+};
+
+Renderer::Renderer(const RenderOptions& options) : options_(options) {
+  check_size(options);
+  stripes_ = framebuffer_stripes(options.width, options.height);
+  bands_ = std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, stripes_.size());
+  pool_ = std::make_unique<WorkerPool>(std::max(options.threads, 1));
+  size_frame();
+}
+
+Renderer::~Renderer() = default;
+
+RenderResult Renderer::take_result() {
+  RenderResult taken = std::move(result_);
+  result_ = RenderResult{};
+  return taken;
+}
+
+void Renderer::size_frame() {
+  Framebuffer& frame = result_.frame;
+  const size_t pixels = static_cast<size_t>(options_.width) * static_cast<size_t>(options_.height);
+  if (frame.color.size() == pixels * 4) return;
+  frame.width = options_.width;
+  frame.height = options_.height;
+  frame.color.resize(pixels * 4);
+  frame.depth.resize(pixels);
+  frame.covered.resize(pixels);
+}
+
+void Renderer::clear_frame() {
+  if (!clear_pending_) return;
+  auto clear_band = [&](size_t band) {
+    for (size_t stripe = band; stripe < stripes_.size(); stripe += bands_) {
+      clear_stripe(result_.frame, stripes_[stripe], background_);
+    }
+  };
+  pool_->run(bands_, clear_band);
+  clear_pending_ = false;
+}
+
+Renderer::MeshDraw& Renderer::mesh_draw(size_t mesh, const MeshPrograms& programs) {
+  if (meshes_.size() <= mesh) meshes_.resize(mesh + 1);
+  std::unique_ptr<MeshDraw>& draw = meshes_[mesh];
+  if (draw && draw->vertex == programs.vertex && draw->fragment == programs.fragment) return *draw;
+  draw = std::make_unique<MeshDraw>();
+  draw->vertex = programs.vertex;
+  draw->fragment = programs.fragment;
+  draw->layout = link_varyings(*programs.vertex, *programs.fragment, draw->link_warnings);
+  draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get());
+  draw->merge = std::make_unique<OutputMerge>(result_.frame, MergeState{});
+  draw->clippers.assign(pool_->size(), Clipper(draw->layout.components));
+  draw->statistics.resize(bands_);
+  draw->errors.resize(bands_);
+  for (size_t band = 0; band < bands_; ++band) {
+    draw->fragment_stages.push_back(std::make_unique<FragmentStage>(
+        *programs.fragment, draw->layout, std::vector<UniformAssignment>{}, options_.execution, *draw->merge,
+        draw->statistics[band].counted, options_.width, options_.height));
+  }
+  return *draw;
+}
+
+void Renderer::begin_mesh(MeshDraw& draw, const Mesh& mesh, const Camera& camera, ExecutionOptions& vertex_execution,
+                          ExecutionOptions& fragment_execution) {
+  const Program& vertex = *draw.vertex;
+  const Program& fragment = *draw.fragment;
+  const Material& material = *mesh.material;
+  std::vector<std::string>& warnings = result_.warnings;
+  const MeshTransforms transforms = mesh_transforms(mesh, camera);
+  draw.vertex_uniforms = resolve_uniforms(vertex, material, transforms, warnings);
+  draw.fragment_uniforms = resolve_uniforms(fragment, material, transforms, warnings);
+  set_points_scale(vertex, material, options_.height, draw.vertex_uniforms);
+  warnings.insert(warnings.end(), draw.link_warnings.begin(), draw.link_warnings.end());
+  if (fragment.builtins.frag_color == kNoRegister && fragment.builtins.frag_data == kNoRegister) {
+    warnings.push_back("the fragment shader writes neither gl_FragColor nor gl_FragData; colour is not written");
+  }
+  // Each stage numbers its own sampler units (runtime/threejs/texture.h).
+  vertex_execution = options_.execution;
+  fragment_execution = options_.execution;
+  vertex_execution.textures = bind_textures(vertex, material, warnings);
+  fragment_execution.textures = bind_textures(fragment, material, warnings);
+}
+
+ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, const Camera& camera,
+                                        const MeshPrograms& programs) {
+  MeshDraw& draw = mesh_draw(mesh_index, programs);
+  std::vector<std::string>& warnings = result_.warnings;
+  const Material& material = *mesh.material;
+
+  ExecutionOptions vertex_execution, fragment_execution;
+  begin_mesh(draw, mesh, camera, vertex_execution, fragment_execution);
+
+  RenderObserver* vertex_observer = options_.observers ? options_.observers(mesh_index, Stage::Vertex, 0) : nullptr;
+  const ExecutionError error = draw.vertex_stage->run(*mesh.geometry, draw.vertex_uniforms, draw.layout,
+                                                      vertex_execution, draw.shaded, warnings, vertex_observer,
+                                                      mesh_index);
+  result_.statistics.vertices_shaded += draw.shaded.positions.size();
+  if (error.failed()) return error;
+
+  draw.merge->set_state(merge_state(material));
+  for (size_t band = 0; band < bands_; ++band) {
+    FragmentStage& stage = *draw.fragment_stages[band];
+    stage.begin_draw(draw.fragment_uniforms, fragment_execution);
+    stage.set_probe(options_.probe);
+    if (options_.observers) stage.set_observer(options_.observers(mesh_index, Stage::Fragment, band), mesh_index);
+    draw.statistics[band].counted = RenderStatistics{};
+  }
+  // All triangles are set up first; then each band rasterizes every list
+  // into the stripes it takes.
+  const Geometry& geometry = *mesh.geometry;
+  const size_t triangle_count = (geometry.index.empty() ? geometry.vertex_count : geometry.index.size()) / 3;
+  // Chunks of triangles, taken by whichever worker is free, each set up
+  // into its own list; the lists in chunk order are the submission order.
+  const size_t chunks = std::clamp<size_t>(triangle_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
+  draw.setup_lists.resize(chunks);  // the same every frame for one geometry
+  std::atomic<size_t> next_chunk{0};
+  auto setup_task = [&](size_t worker) {
+    for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {
+      set_up_triangles(mesh, draw.shaded, draw.layout, triangle_count * chunk / chunks,
+                       triangle_count * (chunk + 1) / chunks, options_.width, options_.height, stripes_.size(),
+                       draw.clippers[worker], draw.setup_lists[chunk]);
+    }
+  };
+  pool_->run(std::min(chunks, pool_->size()), setup_task);
+  for (const SetupList& list : draw.setup_lists) add_statistics(result_.statistics, list.counted);
+  std::atomic<size_t> next_stripe{0};
+  auto band_task = [&](size_t band) {
+    draw.errors[band] = rasterize_band(draw.setup_lists, stripes_, next_stripe, result_.frame,
+                                       clear_pending_ ? &background_ : nullptr, *draw.fragment_stages[band]);
+  };
+  pool_->run(bands_, band_task);
+  clear_pending_ = false;
+  for (const BandStatistics& part : draw.statistics) add_statistics(result_.statistics, part.counted);
+  for (const ExecutionError& band_error : draw.errors) {
+    if (band_error.failed()) return band_error;
+  }
+  return {};
+}
+
+// Points and lines share the vertex stage, fragment stage and output merge
+// of triangles; their primitives are assembled, clipped and set up here.
+ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_index, const Camera& camera,
+                                              const MeshPrograms& programs) {
+  MeshDraw& draw = mesh_draw(mesh_index, programs);
+  const Program& vertex = *programs.vertex;
+  const Program& fragment = *programs.fragment;
+  const Geometry& geometry = *mesh.geometry;
+  const Material& material = *mesh.material;
+  RenderResult& result = result_;
+  std::vector<std::string>& warnings = result.warnings;
+  const int width = result.frame.width, height = result.frame.height;
+  const bool points = mesh.primitive == PrimitiveKind::Points;
+  const VaryingLayout& layout = draw.layout;
+  ExecutionOptions vertex_execution, fragment_execution;
+  begin_mesh(draw, mesh, camera, vertex_execution, fragment_execution);
+
+  // gl_PointSize rides behind the varyings out of the vertex stage, and
+  // gl_PointCoord behind them into the fragment stage, as two more planes.
+  VaryingLayout vertex_layout = layout;
+  const bool reads_point_size = points && vertex.builtins.point_size != kNoRegister;
+  if (reads_point_size) {
+    VaryingLink size;
+    size.name = "gl_PointSize";
+    size.vertex_register = vertex.builtins.point_size;
+    size.components = 1;
+    size.offset = layout.components;
+    vertex_layout.links.push_back(size);
+    vertex_layout.components += 1;
+  }
+  VaryingLayout fragment_layout = layout;
+  uint32_t point_coord_offset = kNoRegister;
+  if (points && fragment.builtins.point_coord != kNoRegister) {
+    VaryingLink coord;
+    coord.name = "gl_PointCoord";
+    coord.fragment_register = fragment.builtins.point_coord;
+    coord.components = 2;
+    coord.offset = layout.components;
+    point_coord_offset = coord.offset;
+    fragment_layout.links.push_back(coord);
+  }
+
+  ShadedVertices shaded;
+  ExecutionError error =
+      run_vertex_stage(vertex, geometry, draw.vertex_uniforms, vertex_layout, vertex_execution, shaded, warnings);
+  result.statistics.vertices_shaded += shaded.positions.size();
+  if (error.failed()) return error;
+
+  OutputMerge merge(result.frame, merge_state(material));
+  FragmentStage fragments(fragment, fragment_layout, draw.fragment_uniforms, fragment_execution, merge, result.statistics,
+                          width, height);
+  fragments.set_probe(options_.probe);
+  const PixelRegion whole{0, width - 1, 0, height - 1};
+  const Viewport viewport{width, height};
+  Clipper clipper(layout.components);
+  SetupPrimitive primitive;
+
+  uint32_t per_primitive = 1;
+  const std::vector<uint32_t> vertices = primitive_vertices(geometry, mesh.primitive, per_primitive);
+  for (size_t first = 0; first + per_primitive <= vertices.size() && !fragments.error().failed();
+       first += per_primitive) {
+    ClipVertex ends[2];
+    bool valid = true;
+    for (uint32_t k = 0; k < per_primitive; ++k) {
+      const uint32_t id = vertices[first + k];
+      const uint32_t slot = shaded.slot_of(id);
+      if (slot == kNotShaded) {
+        valid = false;
+        break;
+      }
+      ends[k].position = shaded.positions[slot];
+      ends[k].varyings = shaded.varyings_of(slot);
+    }
+    if (!valid) continue;
+    ++result.statistics.triangles_in;
+    const uint32_t primitive_number = static_cast<uint32_t>(first / per_primitive);
+
+    bool drawn = false;
+    if (points) {
+      if (clip_outcode(ends[0].position) != 0) continue;
+      WindowVertex window = viewport.to_window(ends[0].position, true);
+      window.varyings = ends[0].varyings;
+      // A shader that never writes gl_PointSize gets GL's default size 1.
+      const float size = reads_point_size ? ends[0].varyings[layout.components] : 1.0f;
+      drawn = setup_point(window, size, width, height, layout.components, point_coord_offset, primitive);
+    } else {
+      ClipVertex clipped[2];
+      const ClipOutcome outcome = clipper.clip_line(ends, clipped);
+      if (outcome == ClipOutcome::Outside) continue;
+      if (outcome == ClipOutcome::Clipped) ++result.statistics.triangles_clipped;
+      WindowVertex window[2];
+      for (int k = 0; k < 2; ++k) {
+        window[k] = viewport.to_window(clipped[k].position, !clipped[k].generated);
+        window[k].varyings = clipped[k].varyings;
+      }
+      drawn = setup_line(window[0], window[1], width, height, layout.components, primitive);
+    }
+    if (!drawn) continue;
+    fragments.begin_triangle(primitive.attributes, primitive_number);
+    rasterize_primitive(primitive, height, whole, fragments);
+  }
+  return fragments.flush();
+}
+
+const RenderResult& Renderer::draw(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs) {
+  result_.statistics = RenderStatistics{};
+  result_.warnings.clear();
+  result_.error = ExecutionError{};
+  size_frame();
+  background_ = scene.background;
+  clear_pending_ = true;
+
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    const Mesh& mesh = scene.meshes[i];
+    if (!mesh.visible) continue;
+    const MeshPrograms* mesh_programs = i < programs.size() ? &programs[i] : nullptr;
+    if (mesh_programs == nullptr || mesh_programs->vertex == nullptr || mesh_programs->fragment == nullptr) {
+      result_.warnings.push_back(mesh_label(mesh, i) + " has no compiled shaders; it is not drawn");
+      continue;
+    }
+    if (!mesh.geometry || !mesh.material) {
+      result_.warnings.push_back(mesh_label(mesh, i) + " has no geometry or material; it is not drawn");
+      continue;
+    }
+    if (options_.probe != nullptr) options_.probe->begin_mesh(i);
+    // Points and lines draw into a cleared frame; triangles clear it stripe by stripe.
+    if (mesh.primitive != PrimitiveKind::Triangles) clear_frame();
+    const ExecutionError error = mesh.primitive != PrimitiveKind::Triangles
+                                     ? draw_points_or_lines(mesh, i, camera, *mesh_programs)
+                                     : draw_triangles(mesh, i, camera, *mesh_programs);
+    if (error.failed()) {
+      result_.error = error;
+      break;
+    }
+  }
+  clear_frame();  // when no draw has cleared it
+  return result_;
+}
+
+RenderResult render(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
+                    const RenderOptions& options) {
+  Renderer renderer(options);
+  renderer.draw(scene, camera, programs);
+  return renderer.take_result();
+}
+
+}  // namespace glint

@@ -1,0 +1,120 @@
+// Vertex stage: runs the vertex Program over a Geometry's vertices in
+// batches of kBatchLanes, and keeps gl_Position and the varyings the
+// fragment Program reads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "interp/executor.h"
+#include "interp/program.h"
+#include "runtime/observer.h"
+#include "runtime/scene.h"
+#include "runtime/threejs/uniforms.h"
+
+namespace glint {
+
+// One varying that crosses from the vertex to the fragment Program.
+struct VaryingLink {
+  std::string name;
+  uint32_t vertex_register = kNoRegister;    // first register in the vertex Program; kNoRegister: never written
+  uint32_t fragment_register = kNoRegister;  // first register in the fragment Program
+  uint32_t components = 0;                   // float registers carried
+  uint32_t offset = 0;                       // where its components start in a vertex's varying block
+};
+
+// The varyings carried per vertex: only those the fragment Program reads.
+struct VaryingLayout {
+  std::vector<VaryingLink> links;
+  uint32_t components = 0;  // floats per vertex
+};
+
+// Loads the attributes of vertices[first .. first+count) into lanes 0..count-1
+// exactly as the vertex stage binds them (defaults, matrix columns), for
+// running one batch outside render(): glint trace and glint debug.
+void load_vertex_attributes(const Program& vertex, const Geometry& geometry, const std::vector<uint32_t>& vertices,
+                            uint32_t first, int count, Executor& executor);
+
+// Matches the fragment Program's read varyings to the vertex Program's by
+// name. A varying the vertex Program never writes reads 0, with a warning.
+VaryingLayout link_varyings(const Program& vertex, const Program& fragment, std::vector<std::string>& warnings);
+
+// Every varying the vertex Program writes, read by a fragment Program or
+// not: what a driver's transform feedback captures. Only vertex_register,
+// components and offset are set.
+VaryingLayout vertex_output_layout(const Program& vertex);
+
+// Marks a vertex the draw does not use.
+constexpr uint32_t kNotShaded = 0xffffffffu;
+
+// The vertex stage's results, indexed by shaded slot.
+struct ShadedVertices {
+  std::vector<glm::vec4> positions;  // gl_Position (clip space)
+  std::vector<float> varyings;       // layout.components floats per slot
+  uint32_t components = 0;
+  std::vector<uint32_t> slot_of_vertex;  // geometry vertex -> slot, or kNotShaded
+
+  const float* varyings_of(uint32_t slot) const { return varyings.data() + static_cast<size_t>(slot) * components; }
+  // The slot of geometry vertex `vertex`; kNotShaded for one not shaded or past the geometry.
+  uint32_t slot_of(uint32_t vertex) const { return vertex < slot_of_vertex.size() ? slot_of_vertex[vertex] : kNotShaded; }
+};
+
+class WorkerPool;  // runtime/worker_pool.h
+struct AttributeBinding;  // runtime/vertex_stage.cpp
+
+// Shades every vertex the geometry's triangles use, each once. Attributes
+// bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
+// run() returns the executor's error when a batch stops early (step budget).
+// Batches are shaded on the pool's workers (one when observed); the results
+// are the same for any count. The executors, vertex list and attribute
+// bindings are kept between runs, so a frame after the first allocates only
+// when the geometry grows.
+class VertexStage {
+ public:
+  // `pool` may be null (one thread); both must outlive the stage.
+  VertexStage(const Program& vertex, WorkerPool* pool);
+  ~VertexStage();
+
+  ExecutionError run(const Geometry& geometry, const std::vector<UniformAssignment>& uniforms,
+                     const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+                     std::vector<std::string>& warnings, RenderObserver* observer = nullptr, size_t mesh = 0);
+
+ private:
+  void shade(size_t worker, size_t workers, const std::vector<UniformAssignment>& uniforms,
+             const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
+             RenderObserver* observer, size_t mesh);
+
+  // Both fill vertices_ (slot -> geometry vertex) and `slot_of_vertex`.
+  // Non-indexed geometry: one vertex per distinct set of attribute values,
+  // kept for the next frame while the geometry and bindings stay the same.
+  void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
+  // Indexed geometry, or any geometry under an observer: every vertex used.
+  void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
+                            std::vector<std::string>& warnings);
+
+  const Program& program_;
+  WorkerPool* pool_;
+  std::vector<std::unique_ptr<Executor>> executors_;  // one per worker, made on first use
+  std::vector<uint32_t> vertices_;                     // slot -> geometry vertex
+  std::vector<AttributeBinding> bindings_;
+  std::vector<ExecutionError> errors_;
+  std::vector<size_t> failed_batch_;
+  const Geometry* numbered_geometry_ = nullptr;
+  uint32_t numbered_count_ = 0;
+  std::vector<const float*> numbered_storage_;
+  std::vector<AttributeBinding> numbered_bindings_;
+  std::vector<uint32_t> numbered_slots_;
+};
+
+// One run of a VertexStage with its own threads, for callers that shade once.
+ExecutionError run_vertex_stage(const Program& vertex, const Geometry& geometry,
+                                const std::vector<UniformAssignment>& uniforms, const VaryingLayout& layout,
+                                const ExecutionOptions& options, ShadedVertices& shaded,
+                                std::vector<std::string>& warnings, RenderObserver* observer = nullptr,
+                                size_t mesh = 0, int threads = 1);
+
+}  // namespace glint

@@ -1,0 +1,47 @@
+// The measurements of `glint bench`, each on an already loaded scene.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/scene/scene_input.h"
+#include "runtime/pipeline/render.h"
+
+namespace glint {
+
+// The middle of the samples (the mean of the middle two for an even count); 0 for none.
+double median_of(std::vector<double> samples);
+
+// Replaces every TorusKnotGeometry of the scene with r92's
+// TorusKnotGeometry(1, 0.3, tubular, radial), built as the lecture's is, so
+// the triangle count can grow while the picture stays the same shape.
+void retessellate_torus_knots(LoadedScene& loaded, int tubular_segments, int radial_segments);
+
+// Triangles the scene submits (each mesh's index or vertex count / 3).
+size_t submitted_triangles(const LoadedScene& loaded);
+
+struct InterpreterTiming {
+  double frame_ms = 0;  // median over the timed frames
+  std::vector<double> samples;  // each timed frame
+  RenderResult last;    // the last frame drawn, for its image and warnings
+};
+
+// Draws one untimed frame, then `frames` timed ones.
+InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOptions& options, int frames);
+
+// Median draw time of `frames` frames through an OSMesa driver, after one
+// untimed frame that compiles its shaders. Only one driver name and thread
+// count may be used per process. Throws ReferenceError or std::runtime_error.
+double time_reference_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,
+                             int threads, int frames);
+
+// A covered pixel nearest the image centre, in image coordinates (origin at
+// the top left); the centre when nothing is covered.
+void pixel_to_trace(const Framebuffer& frame, int& x, int& top_row);
+
+// What `glint trace --pixel` computes in process: the frame drawn with a
+// pixel probe, then the visible fragment's quad run again under a trace
+// recorder. Returns milliseconds.
+double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, int x, int top_row);
+
+}  // namespace glint

@@ -1,0 +1,170 @@
+// Findings to text ("file:line:col: error: [kind] message") and JSON.
+#include "tools/check/check_report.h"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace glint {
+
+namespace {
+
+bool is_warning_kind(CheckKind kind) { return kind == CheckKind::PrecisionLoss; }
+
+std::string where_text(const CheckFinding& finding) {
+  std::string text = finding.file;
+  if (finding.line > 0) text += ":" + std::to_string(finding.line);
+  if (finding.line > 0 && finding.column > 0) text += ":" + std::to_string(finding.column);
+  return text;
+}
+
+}  // namespace
+
+CheckFinding from_static(const StaticFinding& finding) {
+  CheckFinding result;
+  result.kind = finding.kind;
+  result.error = finding.severity == Diagnostic::Severity::Error;
+  result.file = finding.file;
+  result.line = finding.line;
+  result.column = finding.column;
+  result.stage = finding.stage;
+  result.message = finding.message;
+  result.hint = finding.hint;
+  return result;
+}
+
+CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program, const std::string& scenario) {
+  CheckFinding result;
+  result.kind = check_kind_name(finding.kind);
+  result.error = !is_warning_kind(finding.kind);
+  result.file = finding.where.file < program.files.size() ? program.files[finding.where.file] : "";
+  result.line = finding.where.line;
+  result.column = finding.where.column;
+  result.stage = finding.stage;
+  result.count = finding.count;
+  result.example = finding.example;
+  result.message = finding.message;
+  result.scenario = scenario;
+  switch (finding.kind) {
+    case CheckKind::PowDomain: result.hint = "clamp the base first, e.g. pow(max(x, 0.0), y), and keep y > 0"; break;
+    case CheckKind::LogDomain: result.hint = "keep the argument positive, e.g. log(max(x, 1e-6))"; break;
+    case CheckKind::SqrtDomain: result.hint = "clamp the argument, e.g. sqrt(max(x, 0.0))"; break;
+    case CheckKind::InverseSqrtDomain: result.hint = "keep the argument positive, e.g. inversesqrt(max(x, 1e-12))"; break;
+    case CheckKind::NormalizeZero:
+      result.hint = "the vector can be zero here (e.g. the light on the surface): test its length before normalizing";
+      break;
+    case CheckKind::AsinAcosDomain: result.hint = "clamp the argument to [-1, 1]: acos(clamp(x, -1.0, 1.0))"; break;
+    case CheckKind::AtanZero: result.hint = "test for x == y == 0 before atan(y, x)"; break;
+    case CheckKind::DivideByZero:
+      result.hint = "the divisor reaches 0 (e.g. N·L or N·V at grazing angles): divide by max(d, 1e-4)";
+      break;
+    case CheckKind::ModZero: result.hint = "the modulus must not be 0"; break;
+    case CheckKind::ClampBounds: result.hint = "swap the bounds: clamp(x, lower, upper) needs lower <= upper"; break;
+    case CheckKind::SmoothstepEdges: result.hint = "smoothstep needs edge0 < edge1; for a falling edge use 1.0 - smoothstep(...)"; break;
+    case CheckKind::IndexOutOfRange: result.hint = "keep the index within 0 .. size-1"; break;
+    case CheckKind::ReadBeforeWrite: result.hint = "initialize the variable where it is declared"; break;
+    case CheckKind::StepBudget: result.hint = "make sure every loop ends; raise --step-budget if this much work is intended"; break;
+    case CheckKind::NanOrInf: result.hint = "find the operand that overflows or is undefined and guard it"; break;
+    case CheckKind::PrecisionLoss:
+      result.hint = "rewrite the expression to avoid cancellation or a huge intermediate (e.g. guard small "
+                    "denominators, compute in a better-scaled form)";
+      break;
+  }
+  return result;
+}
+
+void merge_duplicates(std::vector<CheckFinding>& findings) {
+  std::set<std::tuple<std::string, uint32_t, int>> dynamic_reads;
+  for (const CheckFinding& finding : findings) {
+    if (finding.kind == "read-before-write" && finding.count > 0) {
+      dynamic_reads.insert({finding.file, finding.line, static_cast<int>(finding.stage)});
+    }
+  }
+  std::vector<CheckFinding> kept;
+  std::set<std::tuple<std::string, std::string, uint32_t, int, std::string>> seen;
+  for (CheckFinding& finding : findings) {
+    if (finding.kind == "read-before-write" && finding.count == 0 &&
+        dynamic_reads.count({finding.file, finding.line, static_cast<int>(finding.stage)}) != 0) {
+      continue;
+    }
+    if (!seen.insert({finding.kind, finding.file, finding.line, static_cast<int>(finding.stage), finding.scenario}).second) {
+      for (CheckFinding& existing : kept) {
+        if (existing.kind == finding.kind && existing.file == finding.file && existing.line == finding.line &&
+            existing.stage == finding.stage && existing.scenario == finding.scenario) {
+          existing.count += finding.count;
+        }
+      }
+      continue;
+    }
+    kept.push_back(std::move(finding));
+  }
+  findings = std::move(kept);
+}
+
+std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras) {
+  std::ostringstream out;
+  for (const CheckFinding& finding : findings) {
+    out << where_text(finding) << ": " << (finding.error ? "error" : "warning") << ": [" << finding.kind << "] "
+        << finding.message << "\n";
+    out << "  " << stage_name(finding.stage) << " shader";
+    if (!finding.scenario.empty()) out << ", stress case " << finding.scenario;
+    if (finding.count > 0) out << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
+    out << "\n";
+    if (!finding.example.empty()) out << "  e.g. " << finding.example << "\n";
+    if (!finding.hint.empty()) out << "  hint: " << finding.hint << "\n";
+  }
+  for (const std::string& line : extras.explain) out << line << "\n";
+  if (extras.precision.is_array()) {
+    out << "precision report (error against fp64, in 8-bit levels of the final colour):\n";
+    for (const nlohmann::json& row : extras.precision) {
+      char text[200];
+      std::snprintf(text, sizeof text, "  %-8s max %7.2f  mean %8.4f  pixels over %g: %6lld  time %8.1f ms\n",
+                    row["model"].get<std::string>().c_str(), row["max_levels"].get<double>(),
+                    row["mean_levels"].get<double>(), row["threshold"].get<double>(),
+                    row["pixels_over"].get<long long>(), row["milliseconds"].get<double>());
+      out << text;
+    }
+  }
+  for (const std::string& note : extras.notes) out << "note: " << note << "\n";
+  size_t errors = 0, warnings = 0;
+  for (const CheckFinding& finding : findings) (finding.error ? errors : warnings)++;
+  out << (findings.empty() ? std::string("no findings") : std::to_string(errors) + " error(s), " +
+                                                           std::to_string(warnings) + " warning(s)")
+      << "\n";
+  return out.str();
+}
+
+nlohmann::json format_json(const std::vector<CheckFinding>& findings, const CheckExtras& extras) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const CheckFinding& finding : findings) {
+    nlohmann::json item;
+    item["kind"] = finding.kind;
+    item["severity"] = finding.error ? "error" : "warning";
+    item["file"] = finding.file;
+    item["line"] = finding.line;
+    item["column"] = finding.column;
+    item["stage"] = stage_name(finding.stage);
+    item["count"] = finding.count;
+    item["example"] = finding.example;
+    item["message"] = finding.message;
+    item["hint"] = finding.hint;
+    if (!finding.scenario.empty()) item["case"] = finding.scenario;
+    list.push_back(item);
+  }
+  nlohmann::json root;
+  root["findings"] = list;
+  if (!extras.precision.is_null()) root["precision"] = extras.precision;
+  if (!extras.explain_json.is_null()) root["explain"] = extras.explain_json;
+  if (!extras.notes.empty()) root["notes"] = extras.notes;
+  return root;
+}
+
+int exit_code_for(const std::vector<CheckFinding>& findings, bool strict) {
+  for (const CheckFinding& finding : findings) {
+    if (finding.error || strict) return 1;
+  }
+  return 0;
+}
+
+}  // namespace glint

@@ -1,0 +1,64 @@
+// The debugger's recordings: one shader invocation run once under trace
+// recorders, so that every later command (forwards or in reverse) only
+// navigates the recording. A fragment keeps all four lanes of its 2×2 quad,
+// because derivatives and `quad EXPR` need the neighbours.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tools/scene/scene_input.h"
+#include "interp/trace.h"
+
+namespace glint {
+
+constexpr int kQuadLanes = 4;
+
+// Where one lane's trace stood at some moment: `steps` steps begun, the last
+// of them with `writes` writes made.
+struct TraceCursor {
+  uint32_t steps = 0;
+  uint32_t writes = 0;
+};
+
+struct Recording {
+  Stage stage = Stage::Fragment;
+  const Program* program = nullptr;
+  std::vector<const ShaderSource*> sources;  // the material's two shaders, for listing lines
+  ExecutionOptions execution;                // what the draw ran it with (textures, derivatives)
+  size_t mesh = 0;
+  std::string mesh_name;
+  std::string description;                   // e.g. "fragment at pixel (250, 120)"
+
+  // The debugged invocation: lane `lane` of the batch it ran in.
+  int lane = 0;
+  Trace trace;
+
+  // Fragment only: each lane of the quad, and for each step of `trace` (and
+  // its end, one more entry) where every lane's trace stood when it began.
+  std::array<Trace, kQuadLanes> quad;
+  std::vector<std::array<TraceCursor, kQuadLanes>> quad_cursors;
+  int quad_x = 0, quad_y = 0;  // GL window coordinates of the quad's lane 0
+  uint8_t coverage = 0;        // lanes inside the triangle; the others are helpers
+  uint32_t triangle = 0;
+  std::array<uint32_t, 3> corner_vertices{};  // the triangle's vertices, for `vertex K`
+  int image_height = 0;
+
+  // Vertex only.
+  uint32_t vertex = 0;
+};
+
+// Records the fragment pixel (x, y) shows (image coordinates, origin top
+// left), or its `layer`-th fragment in draw order when layer >= 0.
+// Throws UsageError when no fragment covers it.
+Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, int x, int y, int layer);
+
+// Records vertex `vertex` of mesh `mesh_index`, run in its batch as in the draw.
+Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh_index, uint32_t vertex);
+
+// Lane `lane`'s registers at `cursor` of its trace.
+std::vector<Scalar> registers_at(const Trace& trace, const TraceCursor& cursor);
+
+}  // namespace glint

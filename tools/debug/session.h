@@ -1,0 +1,131 @@
+// A debugging session: the recordings of the invocation being debugged
+// (and, lazily, the three vertices behind a fragment), the position in the
+// current one, breakpoints and displays. Moving forwards applies recorded
+// steps and moving backwards undoes them, so reverse execution is exact.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "tools/debug/evaluate.h"
+#include "tools/debug/recording.h"
+#include "tools/scene/scene_input.h"
+
+namespace glint {
+
+struct Breakpoint {
+  int number = 0;
+  std::string file;
+  uint32_t line = 0;
+  std::string condition;  // GLSL; empty for none
+  int hits = 0;
+};
+
+// One recording and where the debugger stands in it.
+struct Invocation {
+  Recording recording;
+  std::vector<Scalar> registers;  // the lane's state before step `position` runs
+  size_t position = 0;            // 0..steps; steps means the shader finished
+  bool running = false;           // `run` (or `start`) was given
+  size_t steps() const { return recording.trace.steps.size(); }
+};
+
+class Session {
+ public:
+  // What the debugger starts on: a fragment (pixel X,Y and layer) or a vertex.
+  struct Target {
+    bool fragment = true;
+    int x = 0, y = 0, layer = -1;
+    size_t mesh = 0;
+    uint32_t vertex = 0;
+  };
+  Session(LoadedScene& loaded, SceneOptions& scene, const Target& target, std::ostream& out);
+
+  // ---- running, forwards and backwards ----
+  void run();
+  void start();
+  void continue_forward();
+  void step(bool over_calls);
+  void finish();
+  void reverse_step(bool over_calls);
+  void reverse_continue();
+  void reverse_finish();
+  void continue_to_nan();
+
+  // ---- breakpoints and displays ----
+  void add_breakpoint(const std::string& where, const std::string& condition);
+  void delete_breakpoints(const std::string& numbers);
+  void info_breakpoints();
+  void add_display(const std::string& expression);
+  void delete_displays(const std::string& numbers);
+  void show_displays();
+  void info_displays();
+
+  // ---- looking at values ----
+  void print(const std::string& expression);
+  void quad(const std::string& expression);
+  void info_locals(bool parameters);
+  void info_varyings();
+  void info_uniforms();
+  void backtrace();
+  void list(const std::string& argument, bool continuing);
+  void info_program();
+
+  // ---- switching invocations ----
+  void switch_to_vertex(int corner);
+  void switch_to_fragment();
+  void move_to_pixel(int x, int y);
+
+ private:
+  Invocation& current() { return *current_; }
+  const Program& program() { return *current_->recording.program; }
+  // Moves one step; false at either end.
+  bool forward();
+  bool backward();
+  // Whether step `position` begins a new visit of its line: another line
+  // or inline call than the step before.
+  bool line_start(size_t position);
+  size_t depth(size_t position);
+  uint32_t call_at(size_t position);
+  uint32_t pc_at(size_t position);
+  // The breakpoint at `position`, whose condition holds, or null.
+  Breakpoint* breakpoint_hit(size_t position);
+  bool require_running();
+  // Prints where execution stopped; `frame_line` adds "func (args) at file:line".
+  void print_stop(bool frame_line, const Breakpoint* breakpoint, bool with_displays = true);
+  std::string frame_text(uint32_t call);
+  std::string source_line(const std::string& file, uint32_t line);
+  std::string file_of(size_t position);
+  // Evaluates at the current position; `whole_quad` runs the neighbours' own values too.
+  Evaluation evaluate(const std::string& expression, bool whole_quad = false);
+  std::vector<std::vector<Scalar>> quad_registers();
+  std::string returned_value(uint32_t call, size_t before);
+  // Which of the lanes handed to the Evaluator is the debugged one.
+  int evaluation_lane();
+  void print_finished();
+  void record_fragment_target();
+  void announce();
+
+  LoadedScene& loaded_;
+  SceneOptions& scene_;
+  Target target_;
+  std::ostream& out_;
+  Evaluator evaluator_;
+
+  std::unique_ptr<Invocation> primary_;                    // the fragment or vertex asked for
+  std::array<std::unique_ptr<Invocation>, 3> vertices_;    // a fragment's corners, recorded when asked for
+  Invocation* current_ = nullptr;
+
+  std::vector<Breakpoint> breakpoints_;
+  int next_breakpoint_ = 1;
+  std::vector<std::pair<int, std::string>> displays_;
+  int next_display_ = 1;
+  int value_number_ = 0;       // gdb's $1, $2, … value history numbering
+  uint32_t list_next_ = 0;     // the line `list` continues from
+  std::string list_file_;
+};
+
+}  // namespace glint

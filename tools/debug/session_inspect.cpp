@@ -1,0 +1,456 @@
+// The session's views of a stop: source lines, frames, values, and the
+// switches between a fragment and the vertices behind it.
+#include <algorithm>
+#include <regex>
+#include <sstream>
+
+#include "tools/debug/session.h"
+#include "tools/trace/trace_format.h"
+
+namespace glint {
+
+namespace {
+
+// The lines of `file` the material's sources cover (a page's script blocks).
+std::vector<std::pair<uint32_t, std::string>> file_lines(const std::vector<const ShaderSource*>& sources,
+                                                         const std::string& file) {
+  std::vector<std::pair<uint32_t, std::string>> lines;
+  for (const ShaderSource* source : sources) {
+    if (source == nullptr || source->file != file) continue;
+    std::istringstream text(source->text);
+    std::string line;
+    for (uint32_t number = source->first_line; std::getline(text, line); ++number) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      lines.emplace_back(number, line);
+    }
+  }
+  std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return lines;
+}
+
+// The GLSL type a function of the student's returns, read from its
+// definition ("vec3 Phong(" …); Base::Void when it cannot be found.
+Type declared_return_type(const std::vector<const ShaderSource*>& sources, const std::string& function) {
+  static const std::vector<std::pair<std::string, Type>> kTypes = [] {
+    std::vector<std::pair<std::string, Type>> types;
+    const std::pair<const char*, Type::Base> bases[] = {{"", Type::Base::Float}, {"i", Type::Base::Int}, {"b", Type::Base::Bool}};
+    for (const auto& [prefix, base] : bases) {
+      for (uint8_t size = 1; size <= 4; ++size) {
+        Type type;
+        type.base = base;
+        type.vector_size = size;
+        const std::string scalar = base == Type::Base::Float ? "float" : base == Type::Base::Int ? "int" : "bool";
+        types.emplace_back(size == 1 ? scalar : std::string(prefix) + "vec" + std::to_string(size), type);
+      }
+    }
+    for (uint8_t size = 2; size <= 4; ++size) {
+      Type type;
+      type.base = Type::Base::Float;
+      type.vector_size = size;
+      type.matrix_columns = size;
+      types.emplace_back("mat" + std::to_string(size), type);
+    }
+    return types;
+  }();
+  const std::regex definition("\\b(\\w+)\\s+" + function + "\\s*\\(");
+  for (const ShaderSource* source : sources) {
+    std::smatch match;
+    if (source == nullptr || !std::regex_search(source->text, match, definition)) continue;
+    for (const auto& [name, type] : kTypes) {
+      if (name == match[1].str()) return type;
+    }
+  }
+  return Type{};
+}
+
+}  // namespace
+
+int Session::evaluation_lane() {
+  return current().recording.stage == Stage::Fragment ? current().recording.lane : 0;
+}
+
+std::string Session::source_line(const std::string& file, uint32_t line) {
+  for (const auto& [number, text] : file_lines(current().recording.sources, file)) {
+    if (number == line) return text;
+  }
+  return "";
+}
+
+std::string Session::frame_text(uint32_t call) {
+  const Program& shader = program();
+  if (call == 0 || call >= shader.calls.size()) return "main ()";
+  std::vector<const LocalVariable*> parameters;
+  for (const LocalVariable& local : shader.locals) {
+    if (local.call == call && local.is_parameter && local.variable.first_register != kNoRegister) {
+      parameters.push_back(&local);
+    }
+  }
+  std::string text = shader.calls[call].display_name + " (";
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    const Variable& parameter = parameters[i]->variable;
+    if (i > 0) text += ", ";
+    text += parameter.name + "=" +
+            format_value(parameter.type, current().registers.data() + parameter.first_register,
+                         shader.register_kinds.data() + parameter.first_register);
+  }
+  return text + ")";
+}
+
+void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool with_displays) {
+  Invocation& invocation = current();
+  list_next_ = 0;
+  if (invocation.position >= invocation.steps()) {
+    print_finished();
+    return;
+  }
+  const TraceStep& step = invocation.recording.trace.steps[invocation.position];
+  const std::string file = file_of(invocation.position);
+  if (breakpoint != nullptr) {
+    out_ << "\nBreakpoint " << breakpoint->number << ", " << frame_text(step.where.call) << " at " << file << ":"
+         << step.where.line << "\n";
+  } else if (frame_line) {
+    out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
+  }
+  out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
+  if (with_displays) show_displays();
+}
+
+std::vector<std::vector<Scalar>> Session::quad_registers() {
+  Invocation& invocation = current();
+  std::vector<std::vector<Scalar>> lanes;
+  const Recording& recording = invocation.recording;
+  if (recording.stage != Stage::Fragment || invocation.position >= recording.quad_cursors.size()) {
+    lanes.push_back(invocation.registers);
+    return lanes;
+  }
+  for (int lane = 0; lane < kQuadLanes; ++lane) {
+    if (lane == recording.lane) {
+      lanes.push_back(invocation.registers);
+    } else {
+      lanes.push_back(registers_at(recording.quad[static_cast<size_t>(lane)],
+                                   recording.quad_cursors[invocation.position][static_cast<size_t>(lane)]));
+    }
+  }
+  return lanes;
+}
+
+Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
+  Invocation& invocation = current();
+  const Scope scope = scope_at(program(), pc_at(invocation.position), call_at(invocation.position));
+  // Only derivatives look at the neighbours; rebuilding their registers is skipped otherwise.
+  const bool neighbours = whole_quad || expression.find("dFd") != std::string::npos ||
+                          expression.find("fwidth") != std::string::npos;
+  const std::vector<std::vector<Scalar>> lanes =
+      neighbours ? quad_registers() : std::vector<std::vector<Scalar>>{invocation.registers};
+  std::vector<const std::vector<Scalar>*> pointers;
+  for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
+  // A fragment's lane is evaluated where it sits in its quad; a vertex alone.
+  if (lanes.size() == 1 && invocation.recording.stage == Stage::Fragment) {
+    while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
+  }
+  return evaluator_.evaluate(expression, program(), scope, pointers, invocation.recording.execution);
+}
+
+std::string Session::returned_value(uint32_t call, size_t before) {
+  const Program& shader = program();
+  const std::vector<TraceStep>& steps = current().recording.trace.steps;
+  for (size_t q = std::min(before, steps.size()); q > 0; --q) {
+    const TraceStep& step = steps[q - 1];
+    if (step.where.call != call || !step.returned) continue;
+    // `return e;` stores e into the call's result registers with moves right before the Return op.
+    // The caller's use of the value (after CallEnd) is recorded in the same step, so the
+    // search starts from the last move that precedes a Return.
+    size_t last = step.writes.size();
+    while (last > 0) {
+      const uint32_t pc = step.writes[last - 1].pc;
+      if (shader.code[pc].op == Op::Move && pc + 1 < shader.code.size() && shader.code[pc + 1].op == Op::Return) break;
+      --last;
+    }
+    std::vector<uint32_t> registers;
+    for (size_t w = last; w > 0; --w) {
+      const TraceWrite& write = step.writes[w - 1];
+      if (shader.code[write.pc].op != Op::Move) break;
+      if (!registers.empty() && write.pc + 1 != step.writes[w].pc) break;
+      registers.insert(registers.begin(), write.reg);
+    }
+    if (registers.empty()) return "";
+    const std::string& name = call < shader.calls.size() ? shader.calls[call].display_name : "";
+    Type type = declared_return_type(current().recording.sources, name);
+    std::vector<Scalar> values;
+    std::vector<ScalarKind> kinds;
+    for (uint32_t reg : registers) {
+      values.push_back(current().registers[reg]);
+      kinds.push_back(shader.register_kinds[reg]);
+    }
+    if (type.base == Type::Base::Void || type.register_count() != registers.size()) {
+      type = Type{};
+      type.base = kinds[0] == ScalarKind::Float ? Type::Base::Float
+                  : kinds[0] == ScalarKind::Int ? Type::Base::Int
+                                                : Type::Base::Bool;
+      type.vector_size = static_cast<uint8_t>(std::min<size_t>(registers.size(), 255));
+    }
+    return format_value(type, values.data(), kinds.data());
+  }
+  return "";
+}
+
+void Session::print(const std::string& expression) {
+  const Evaluation value = evaluate(expression);
+  if (!value.ok()) {
+    out_ << value.error << "\n";
+    return;
+  }
+  out_ << "$" << ++value_number_ << " = " << value.text(static_cast<size_t>(evaluation_lane())) << "\n";
+}
+
+void Session::quad(const std::string& expression) {
+  const Recording& recording = current().recording;
+  if (recording.stage != Stage::Fragment) {
+    out_ << "A vertex has no quad; 'quad' needs a fragment ('fragment' goes back to it).\n";
+    return;
+  }
+  const Evaluation value = evaluate(expression, true);
+  if (!value.ok()) {
+    out_ << value.error << "\n";
+    return;
+  }
+  for (int lane = 0; lane < kQuadLanes; ++lane) {
+    const int x = recording.quad_x + (lane & 1);
+    const int y = recording.image_height - 1 - (recording.quad_y + (lane >> 1));
+    const bool helper = ((recording.coverage >> lane) & 1) == 0;
+    out_ << (lane == recording.lane ? "* " : "  ") << "lane " << lane << " pixel (" << x << ", " << y << ")"
+         << (helper ? " helper" : "") << ": " << value.text(static_cast<size_t>(lane)) << "\n";
+  }
+  const bool is_float = value.type.base == Type::Base::Float && !value.type.is_array();
+  if (!is_float) return;
+  for (const char* derivative : {"dFdx", "dFdy"}) {
+    const Evaluation difference = evaluate(std::string(derivative) + "(" + expression + ")", true);
+    if (difference.ok()) {
+      out_ << "  " << derivative << " = " << difference.text(static_cast<size_t>(recording.lane)) << "\n";
+    }
+  }
+}
+
+void Session::info_locals(bool parameters) {
+  Invocation& invocation = current();
+  const Program& shader = program();
+  const uint32_t call = call_at(invocation.position);
+  bool any = false;
+  std::vector<std::string> shown;
+  for (const LocalVariable& local : shader.locals) {
+    if (local.call != call || local.is_parameter != parameters || local.variable.first_register == kNoRegister) continue;
+    if (std::find(shown.begin(), shown.end(), local.variable.name) != shown.end()) continue;
+    shown.push_back(local.variable.name);
+    const uint32_t first = local.variable.first_register;
+    out_ << local.variable.name << " = "
+         << format_value(local.variable.type, invocation.registers.data() + first, shader.register_kinds.data() + first)
+         << "\n";
+    any = true;
+  }
+  if (!any) out_ << (parameters ? "No arguments.\n" : "No locals.\n");
+}
+
+void Session::info_varyings() {
+  Invocation& invocation = current();
+  const Program& shader = program();
+  const auto show = [&](const std::string& name, const Type& type, uint32_t first) {
+    out_ << name << " = "
+         << format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first) << "\n";
+  };
+  bool any = false;
+  for (const Variable& varying : shader.varyings) {
+    if (varying.first_register == kNoRegister) continue;
+    show(varying.name, varying.type, varying.first_register);
+    any = true;
+  }
+  if (shader.stage == Stage::Fragment) {
+    Type vec4;
+    vec4.base = Type::Base::Float;
+    vec4.vector_size = 4;
+    Type boolean;
+    boolean.base = Type::Base::Bool;
+    if (shader.builtins.frag_coord != kNoRegister) show("gl_FragCoord", vec4, shader.builtins.frag_coord);
+    if (shader.builtins.front_facing != kNoRegister) show("gl_FrontFacing", boolean, shader.builtins.front_facing);
+  }
+  if (!any) out_ << "No varyings.\n";
+}
+
+void Session::info_uniforms() {
+  Invocation& invocation = current();
+  const Program& shader = program();
+  std::string unused;
+  for (const Variable& uniform : shader.uniforms) {
+    if (uniform.first_register == kNoRegister) {
+      if (!uniform.from_prelude) unused += (unused.empty() ? "" : ", ") + uniform.name;
+      continue;
+    }
+    const uint32_t first = uniform.first_register;
+    out_ << uniform.name << " = "
+         << format_value(uniform.type, invocation.registers.data() + first, shader.register_kinds.data() + first)
+         << "\n";
+  }
+  if (!unused.empty()) out_ << "(declared but never read, so not kept: " << unused << ")\n";
+}
+
+void Session::backtrace() {
+  if (!require_running()) return;
+  Invocation& invocation = current();
+  if (invocation.position >= invocation.steps()) {
+    out_ << "No stack: the shader has finished.\n";
+    return;
+  }
+  const Program& shader = program();
+  const SourceLocation& where = invocation.recording.trace.steps[invocation.position].where;
+  const std::string file = file_of(invocation.position);
+  std::vector<uint32_t> chain = call_chain(shader, where.call);
+  uint32_t line = where.line;
+  int frame = 0;
+  for (size_t i = chain.size(); i > 0; --i) {
+    out_ << "#" << frame++ << "  " << frame_text(chain[i - 1]) << " at " << file << ":" << line << "\n";
+    line = shader.calls[chain[i - 1]].call_site.line;
+  }
+  out_ << "#" << frame << "  main () at " << file << ":" << line << "\n";
+}
+
+void Session::list(const std::string& argument, bool continuing) {
+  Invocation& invocation = current();
+  std::string file = file_of(invocation.position);
+  const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
+  uint32_t center = invocation.position < steps.size() ? steps[invocation.position].where.line
+                    : steps.empty()                   ? 1
+                                                      : steps.back().where.line;
+  uint32_t first = 0, last = 0;
+  if (!argument.empty()) {
+    const size_t comma = argument.find(',');
+    const std::string from = argument.substr(0, comma);
+    const bool number = !from.empty() && from.size() < 9 && from.find_first_not_of("0123456789") == std::string::npos;
+    if (!number) {
+      out_ << "Function \"" << argument << "\" not defined.\n";
+      return;
+    }
+    if (comma != std::string::npos) {
+      const std::string to = argument.substr(comma + 1);
+      if (to.empty() || to.size() >= 9 || to.find_first_not_of("0123456789") != std::string::npos) {
+        out_ << "malformed line range: " << argument << "\n";
+        return;
+      }
+      first = static_cast<uint32_t>(std::stoul(from));
+      last = static_cast<uint32_t>(std::stoul(to));
+    } else {
+      center = static_cast<uint32_t>(std::stoul(from));
+    }
+  } else if (continuing && list_next_ != 0 && list_file_ == file) {
+    first = list_next_;
+    last = first + 9;
+  }
+  if (first == 0) {
+    first = center > 5 ? center - 5 : 1;
+    last = first + 9;
+  }
+  const auto lines = file_lines(invocation.recording.sources, file);
+  bool any = false;
+  for (const auto& [number, text] : lines) {
+    if (number < first || number > last) continue;
+    out_ << number << "\t" << text << "\n";
+    any = true;
+  }
+  if (!any) {
+    const uint32_t count = lines.empty() ? 0 : lines.back().first;
+    out_ << "Line number " << first << " out of range; \"" << file << "\" has " << count << " lines.\n";
+  }
+  list_file_ = file;
+  list_next_ = last + 1;
+}
+
+void Session::info_program() {
+  Invocation& invocation = current();
+  out_ << "Recorded the " << invocation.recording.description << " (mesh " << invocation.recording.mesh;
+  if (!invocation.recording.mesh_name.empty()) out_ << " '" << invocation.recording.mesh_name << "'";
+  out_ << "): " << invocation.steps() << " steps.\n";
+  if (!invocation.running) {
+    out_ << "The shader is not being run.\n";
+  } else if (invocation.position >= invocation.steps()) {
+    out_ << "It has finished.\n";
+  } else {
+    out_ << "Stopped before step " << invocation.position + 1 << ".\n";
+  }
+}
+
+void Session::announce() {
+  const Recording& recording = current().recording;
+  const bool fragment = recording.stage == Stage::Fragment;
+  out_ << "Recorded " << (fragment ? "the " : "") << recording.description << (fragment ? ": mesh " : " '");
+  if (fragment) {
+    out_ << recording.mesh;
+    if (!recording.mesh_name.empty()) out_ << " '" << recording.mesh_name << "'";
+    out_ << ", triangle " << recording.triangle << ", lane " << recording.lane << " of its quad";
+  } else {
+    out_ << recording.mesh_name << "'";
+  }
+  out_ << ", " << recording.trace.steps.size() << " steps.\n";
+}
+
+void Session::switch_to_vertex(int corner) {
+  if (primary_->recording.stage != Stage::Fragment) {
+    out_ << "'vertex' needs a fragment: this session debugs a vertex already.\n";
+    return;
+  }
+  if (corner < 0 || corner > 2) {
+    out_ << "A triangle has vertices 0, 1 and 2.\n";
+    return;
+  }
+  std::unique_ptr<Invocation>& slot = vertices_[static_cast<size_t>(corner)];
+  if (!slot) {
+    auto invocation = std::make_unique<Invocation>();
+    const Recording& fragment = primary_->recording;
+    try {
+      invocation->recording =
+          record_vertex(loaded_, scene_, fragment.mesh, fragment.corner_vertices[static_cast<size_t>(corner)]);
+    } catch (const std::exception& error) {
+      out_ << error.what() << "\n";
+      return;
+    }
+    invocation->registers = invocation->recording.trace.initial;
+    invocation->running = true;
+    slot = std::move(invocation);
+  }
+  current_ = slot.get();
+  out_ << "[Switching to vertex " << corner << " of triangle " << primary_->recording.triangle << ": "
+       << current_->recording.description << "]\n";
+  print_stop(true, nullptr);
+}
+
+void Session::switch_to_fragment() {
+  if (current_ == primary_.get()) {
+    out_ << "Already on the " << primary_->recording.description << ".\n";
+    return;
+  }
+  current_ = primary_.get();
+  out_ << "[Switching back to the " << current_->recording.description << "]\n";
+  if (current_->running) {
+    print_stop(true, nullptr);
+  } else {
+    out_ << "The shader is not being run.\n";
+  }
+}
+
+void Session::move_to_pixel(int x, int y) {
+  if (primary_->recording.stage != Stage::Fragment) {
+    out_ << "'pixel' needs a fragment session (glint debug … --pixel X,Y).\n";
+    return;
+  }
+  auto invocation = std::make_unique<Invocation>();
+  try {
+    invocation->recording = record_fragment(loaded_, scene_, x, y, -1);
+  } catch (const std::exception& error) {
+    out_ << error.what() << "\n";
+    return;
+  }
+  invocation->registers = invocation->recording.trace.initial;
+  primary_ = std::move(invocation);
+  for (auto& vertex : vertices_) vertex.reset();
+  current_ = primary_.get();
+  announce();
+}
+
+}  // namespace glint

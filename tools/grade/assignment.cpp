@@ -1,0 +1,320 @@
+#include "tools/grade/assignment.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+namespace glint::grade {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A JSON assignment is turned into the TOML tree so one reader serves both.
+toml::table table_from_json(const nlohmann::json& object);
+
+toml::array array_from_json(const nlohmann::json& list) {
+  toml::array array;
+  for (const nlohmann::json& item : list) {
+    if (item.is_object()) array.push_back(table_from_json(item));
+    else if (item.is_array()) array.push_back(array_from_json(item));
+    else if (item.is_boolean()) array.push_back(item.get<bool>());
+    else if (item.is_number_integer()) array.push_back(item.get<int64_t>());
+    else if (item.is_number()) array.push_back(item.get<double>());
+    else if (item.is_string()) array.push_back(item.get<std::string>());
+  }
+  return array;
+}
+
+toml::table table_from_json(const nlohmann::json& object) {
+  toml::table table;
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    const nlohmann::json& item = it.value();
+    if (item.is_object()) table.insert(it.key(), table_from_json(item));
+    else if (item.is_array()) table.insert(it.key(), array_from_json(item));
+    else if (item.is_boolean()) table.insert(it.key(), item.get<bool>());
+    else if (item.is_number_integer()) table.insert(it.key(), item.get<int64_t>());
+    else if (item.is_number()) table.insert(it.key(), item.get<double>());
+    else if (item.is_string()) table.insert(it.key(), item.get<std::string>());
+  }
+  return table;
+}
+
+class Reader {
+ public:
+  Reader(std::string file, fs::path folder) : file_(std::move(file)), folder_(std::move(folder)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& message) const {
+    throw AssignmentError(file_ + ": " + where + ": " + message);
+  }
+
+  std::string text(const toml::table& table, const std::string& where, const char* key,
+                   const std::string& fallback = "") const {
+    const toml::node* node = table.get(key);
+    if (!node) return fallback;
+    if (!node->is_string()) fail(where + "." + key, "must be a string");
+    return *node->value<std::string>();
+  }
+
+  double number(const toml::table& table, const std::string& where, const char* key, double fallback) const {
+    const toml::node* node = table.get(key);
+    if (!node) return fallback;
+    if (auto value = node->value<double>()) return *value;
+    fail(where + "." + key, "must be a number");
+  }
+
+  std::vector<std::string> texts(const toml::table& table, const std::string& where, const char* key) const {
+    std::vector<std::string> list;
+    const toml::node* node = table.get(key);
+    if (!node) return list;
+    if (node->is_string()) return {*node->value<std::string>()};
+    const toml::array* array = node->as_array();
+    if (!array) fail(where + "." + key, "must be a list of strings");
+    for (const toml::node& item : *array) {
+      if (!item.is_string()) fail(where + "." + key, "must be a list of strings");
+      list.push_back(*item.value<std::string>());
+    }
+    return list;
+  }
+
+  glm::vec3 vector3(const toml::table& table, const std::string& where, const char* key, glm::vec3 fallback) const {
+    const toml::node* node = table.get(key);
+    if (!node) return fallback;
+    const toml::array* array = node->as_array();
+    if (!array || array->size() != 3) fail(where + "." + key, "must be a list of three numbers");
+    glm::vec3 value;
+    for (int i = 0; i < 3; ++i) {
+      auto component = (*array)[static_cast<size_t>(i)].value<double>();
+      if (!component) fail(where + "." + key, "must be a list of three numbers");
+      value[i] = static_cast<float>(*component);
+    }
+    return value;
+  }
+
+  std::string path(const std::string& relative) const {
+    if (relative.empty()) return "";
+    fs::path value(relative);
+    return (value.is_absolute() ? value : folder_ / value).lexically_normal().string();
+  }
+
+ private:
+  std::string file_;
+  fs::path folder_;
+};
+
+CheckKind check_kind(const Reader& reader, const std::string& where, const std::string& name) {
+  static const std::map<std::string, CheckKind> kinds = {
+      {"compiles", CheckKind::Compiles},         {"image", CheckKind::Image},
+      {"function", CheckKind::Function},         {"per_fragment", CheckKind::PerFragment},
+      {"per_vertex", CheckKind::PerVertex},      {"distinct_colors", CheckKind::DistinctColors}};
+  auto found = kinds.find(name);
+  if (found == kinds.end())
+    reader.fail(where + ".kind",
+                "unknown check kind '" + name + "' (compiles, image, function, per_fragment, per_vertex, distinct_colors)");
+  return found->second;
+}
+
+Argument parse_argument(const Reader& reader, const std::string& where, const std::string& spec) {
+  // "vec3 L direction": type, the lecture's name, and how to sample it.
+  std::istringstream words(spec);
+  Argument argument;
+  words >> argument.type >> argument.name >> argument.kind;
+  static const std::set<std::string> types = {"float", "vec2", "vec3", "vec4"};
+  static const std::set<std::string> kinds = {"color", "direction", "scalar", "exponent"};
+  if (!types.count(argument.type) || argument.name.empty())
+    reader.fail(where, "argument '" + spec + "' must be 'TYPE NAME [KIND]' with TYPE float, vec2, vec3 or vec4");
+  if (argument.kind.empty()) argument.kind = argument.type == "float" ? "scalar" : "direction";
+  if (!kinds.count(argument.kind))
+    reader.fail(where, "argument '" + spec + "': kind must be color, direction, scalar or exponent");
+  return argument;
+}
+
+Check parse_check(const Reader& reader, const toml::table& table, const std::string& where) {
+  Check check;
+  check.name = reader.text(table, where, "name");
+  if (check.name.empty()) reader.fail(where, "a check needs a name");
+  check.kind = check_kind(reader, where, reader.text(table, where, "kind", "image"));
+  check.points = reader.number(table, where, "points", 1);
+  if (check.points < 0) reader.fail(where + ".points", "must not be negative");
+  check.feedback = reader.text(table, where, "feedback");
+  check.visibility = reader.text(table, where, "visibility", "visible");
+  check.scene = reader.text(table, where, "scene");
+  check.references = reader.texts(table, where, "references");
+  check.tolerance = static_cast<int>(reader.number(table, where, "tolerance", 4));
+  check.min_within = reader.number(table, where, "min_within", 0);
+  check.min_psnr = reader.number(table, where, "min_psnr", 0);
+  check.min_ssim = reader.number(table, where, "min_ssim", 0);
+  check.max_coverage_mismatch = reader.number(table, where, "max_coverage_mismatch", 1);
+  check.baselines = reader.texts(table, where, "baselines");
+  check.min_ratio = reader.number(table, where, "min_ratio", 0.5);
+  check.max_colors = static_cast<int>(reader.number(table, where, "max_colors", 0));
+  check.function = reader.text(table, where, "function");
+  check.return_type = reader.text(table, where, "returns", "vec3");
+  for (const std::string& spec : reader.texts(table, where, "arguments"))
+    check.arguments.push_back(parse_argument(reader, where + ".arguments", spec));
+  check.samples = static_cast<int>(reader.number(table, where, "samples", 256));
+  check.function_tolerance = reader.number(table, where, "function_tolerance", 2e-3);
+  if (check.kind == CheckKind::Function && (check.function.empty() || check.arguments.empty()))
+    reader.fail(where, "a function check needs 'function' and 'arguments'");
+  if (check.samples < 1 || check.samples > 100000) reader.fail(where + ".samples", "must be 1..100000");
+  return check;
+}
+
+}  // namespace
+
+double Task::max_score() const {
+  double total = 0;
+  for (const Check& check : checks) total += check.points;
+  return total;
+}
+
+double Assignment::max_score() const {
+  double total = 0;
+  for (const Task& task : tasks) total += task.max_score();
+  return total;
+}
+
+size_t Assignment::check_count() const {
+  size_t count = 0;
+  for (const Task& task : tasks) count += task.checks.size();
+  return count;
+}
+
+Assignment load_assignment(const std::string& path) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) throw AssignmentError("cannot read assignment '" + path + "'");
+  toml::table root;
+  const bool is_json = path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+  try {
+    if (is_json) {
+      std::ifstream stream(path);
+      root = table_from_json(nlohmann::json::parse(stream));
+    } else {
+      root = toml::parse_file(path);
+    }
+  } catch (const toml::parse_error& failure) {
+    throw AssignmentError(path + ":" + std::to_string(failure.source().begin.line) + ": " +
+                          std::string(failure.description()));
+  } catch (const nlohmann::json::exception& failure) {
+    throw AssignmentError(path + ": " + failure.what());
+  }
+  Reader reader(path, fs::absolute(path).parent_path());
+  Assignment assignment;
+  assignment.path = path;
+  assignment.name = reader.text(root, "", "name", fs::path(path).stem().string());
+
+  if (const toml::table* limits = root["limits"].as_table()) {
+    assignment.limits.width = static_cast<int>(reader.number(*limits, "limits", "width", 160));
+    assignment.limits.height = static_cast<int>(reader.number(*limits, "limits", "height", 160));
+    assignment.limits.step_budget = static_cast<uint64_t>(reader.number(*limits, "limits", "step_budget", 5e6));
+    assignment.limits.check_seconds = reader.number(*limits, "limits", "check_seconds", 20);
+    assignment.limits.memory_megabytes = static_cast<uint64_t>(reader.number(*limits, "limits", "memory_mb", 2048));
+    if (assignment.limits.width < 8 || assignment.limits.height < 8 || assignment.limits.width > 2048 ||
+        assignment.limits.height > 2048)
+      reader.fail("limits", "width and height must be 8..2048");
+  }
+
+  if (const toml::table* references = root["references"].as_table()) {
+    for (const auto& [key, node] : *references) {
+      const std::string name(key.str());
+      const toml::table* table = node.as_table();
+      if (!table) reader.fail("references." + name, "must be a table");
+      ReferenceShaders shaders;
+      shaders.name = name;
+      shaders.page = reader.path(reader.text(*table, "references." + name, "page"));
+      const std::string vertex = reader.text(*table, "references." + name, "vertex");
+      const std::string fragment = reader.text(*table, "references." + name, "fragment");
+      if (vertex.empty() || fragment.empty()) reader.fail("references." + name, "needs 'vertex' and 'fragment'");
+      if (shaders.page.empty()) {
+        shaders.vertex_file = reader.path(vertex);
+        shaders.fragment_file = reader.path(fragment);
+      } else {
+        shaders.vertex_id = vertex;
+        shaders.fragment_id = fragment;
+      }
+      assignment.references[name] = shaders;
+    }
+  }
+  if (assignment.references.empty()) reader.fail("references", "the assignment declares no reference shaders");
+
+  if (const toml::table* scenes = root["scenes"].as_table()) {
+    for (const auto& [key, node] : *scenes) {
+      const std::string name(key.str()), where = "scenes." + name;
+      const toml::table* table = node.as_table();
+      if (!table) reader.fail(where, "must be a table");
+      SceneSpec scene;
+      scene.name = name;
+      scene.frame = static_cast<int>(reader.number(*table, where, "frame", 0));
+      scene.geometry = reader.text(*table, where, "geometry", "torus_knot");
+      if (scene.geometry != "torus_knot" && scene.geometry != "sphere")
+        reader.fail(where + ".geometry", "must be torus_knot or sphere");
+      scene.tubular_segments = reader.number(*table, where, "tubular_segments", 100);
+      scene.radial_segments = reader.number(*table, where, "radial_segments", 20);
+      scene.width_segments = reader.number(*table, where, "width_segments", 32);
+      scene.height_segments = reader.number(*table, where, "height_segments", 16);
+      scene.light_position = reader.vector3(*table, where, "light_position", scene.light_position);
+      scene.camera_position = reader.vector3(*table, where, "camera_position", scene.camera_position);
+      assignment.scenes[name] = scene;
+    }
+  }
+  if (!assignment.scenes.count("lecture")) assignment.scenes["lecture"] = SceneSpec{"lecture"};
+
+  const toml::array* tasks = root["tasks"].as_array();
+  if (!tasks || tasks->empty()) reader.fail("tasks", "the assignment declares no [[tasks]]");
+  std::set<std::string> task_ids;
+  for (size_t t = 0; t < tasks->size(); ++t) {
+    const toml::table* table = (*tasks)[t].as_table();
+    std::string where = "tasks[" + std::to_string(t) + "]";
+    if (!table) reader.fail(where, "must be a table");
+    Task task;
+    task.id = reader.text(*table, where, "id", "task" + std::to_string(t + 1));
+    if (!task_ids.insert(task.id).second) reader.fail(where + ".id", "'" + task.id + "' is used twice");
+    task.name = reader.text(*table, where, "name", task.id);
+    task.reference = reader.text(*table, where, "reference");
+    if (!assignment.references.count(task.reference))
+      reader.fail(where + ".reference", "names no [references] entry ('" + task.reference + "')");
+    if (const toml::table* find = (*table)["find"].as_table()) {
+      const std::string at = where + ".find";
+      for (const std::string& pair : reader.texts(*find, at, "ids")) {
+        size_t comma = pair.find(',');
+        if (comma == std::string::npos) reader.fail(at + ".ids", "each entry is 'VERT_ID,FRAG_ID'");
+        task.find.id_pairs.emplace_back(pair.substr(0, comma), pair.substr(comma + 1));
+      }
+      task.find.vertex_patterns = reader.texts(*find, at, "vertex");
+      task.find.fragment_patterns = reader.texts(*find, at, "fragment");
+      task.find.file_patterns = reader.texts(*find, at, "files");
+      task.find.avoid_patterns = reader.texts(*find, at, "avoid");
+      task.find.functions = reader.texts(*find, at, "functions");
+    }
+    const toml::array* checks = (*table)["checks"].as_array();
+    if (!checks || checks->empty()) reader.fail(where + ".checks", "a task needs [[tasks.checks]]");
+    for (size_t c = 0; c < checks->size(); ++c) {
+      const toml::table* check_table = (*checks)[c].as_table();
+      std::string at = where + ".checks[" + std::to_string(c) + "]";
+      if (!check_table) reader.fail(at, "must be a table");
+      Check check = parse_check(reader, *check_table, at);
+      if (check.kind != CheckKind::Compiles && check.kind != CheckKind::Function) {
+        if (check.scene.empty()) check.scene = "lecture";
+        if (!assignment.scenes.count(check.scene)) reader.fail(at + ".scene", "names no scene '" + check.scene + "'");
+      }
+      if (check.references.empty()) check.references = {task.reference};
+      for (const std::string& name : check.references)
+        if (!assignment.references.count(name)) reader.fail(at + ".references", "names no reference '" + name + "'");
+      if (check.kind == CheckKind::PerFragment || check.kind == CheckKind::PerVertex) {
+        if (check.baselines.size() != check.references.size())
+          reader.fail(at + ".baselines", "needs one baseline reference for each of 'references'");
+        for (const std::string& name : check.baselines)
+          if (!assignment.references.count(name)) reader.fail(at + ".baselines", "names no reference '" + name + "'");
+      }
+      task.checks.push_back(check);
+    }
+    assignment.tasks.push_back(task);
+  }
+  return assignment;
+}
+
+}  // namespace glint::grade

@@ -1,0 +1,345 @@
+#include "tools/grade/batch.h"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "tools/grade/discovery.h"
+#include "tools/grade/grader.h"
+
+namespace glint::grade {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string read_text(const std::string& path) {
+  std::ifstream stream(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+}
+
+// What the results were made from: the assignment and its references. A
+// change to either regrades everything.
+std::string fingerprint(const Assignment& assignment) {
+  std::string material = read_text(assignment.path);
+  for (const auto& [name, reference] : assignment.references)
+    for (const std::string& path : {reference.page, reference.vertex_file, reference.fragment_file})
+      if (!path.empty()) material += read_text(path);
+  uint64_t hash = 1469598103934665603ull;
+  for (char c : material) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+std::string safe_name(const std::string& name) {
+  std::string safe;
+  for (char c : name) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  if (safe.empty() || safe[0] == '.') safe = "submission" + safe;
+  return safe;
+}
+
+void append_line(int descriptor, const nlohmann::json& record) {
+  // Student text may not be UTF-8 (Shift-JIS comments); such bytes are replaced, never thrown on.
+  const std::string line = record.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  size_t written = 0;
+  while (written < line.size()) {
+    const ssize_t count = ::write(descriptor, line.data() + written, line.size() - written);
+    if (count <= 0) return;
+    written += static_cast<size_t>(count);
+  }
+}
+
+struct Progress {
+  std::map<size_t, CheckOutcome> outcomes;
+  std::vector<std::string> notes;
+  long last_begin = -1;
+  size_t lines = 0;
+};
+
+// Reads the records a child appended; a half-written last line is left for later.
+void read_progress(const std::string& path, Progress& progress) {
+  std::string text = read_text(path);
+  std::istringstream lines(text);
+  std::string line;
+  size_t number = 0;
+  while (std::getline(lines, line)) {
+    if (lines.eof() && text.back() != '\n') break;
+    if (number++ < progress.lines) continue;
+    progress.lines = number;
+    try {
+      nlohmann::json record = nlohmann::json::parse(line);
+      if (record.contains("begin")) progress.last_begin = record["begin"].get<long>();
+      else if (record.contains("note")) progress.notes.push_back(record["note"].get<std::string>());
+      else progress.outcomes[record.at("index").get<size_t>()] = outcome_from_json(record);
+    } catch (const std::exception&) {
+      // A corrupt record counts as no record: the check is run again or marked.
+    }
+  }
+}
+
+struct Running {
+  size_t job = 0;
+  pid_t pid = -1;
+  size_t start_index = 0;
+  Clock::time_point check_started;
+  long watched_begin = -2;
+  bool killed_for_time = false;
+  Progress progress;
+  std::string progress_file;
+};
+
+pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t start_index,
+                  const std::string& progress_file, const std::string& cache_folder) {
+  std::vector<std::string> arguments = {"glint", "grade", assignment.path};
+  for (const std::string& path : job.paths) arguments.push_back(path);
+  arguments.insert(arguments.end(), {"--child-progress", progress_file, "--child-start", std::to_string(start_index),
+                                     "--child-images", (fs::path(job.folder) / "images").string(), "--child-cache",
+                                     cache_folder});
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  const uint64_t memory = assignment.limits.memory_megabytes * 1024ull * 1024ull;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Its own process group, so a stop reaches anything it started.
+    ::setpgid(0, 0);
+    rlimit limit{memory, memory};
+    ::setrlimit(RLIMIT_AS, &limit);
+    rlimit no_core{0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null >= 0) {
+      ::dup2(null, 0);
+      ::dup2(null, 1);
+    }
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string stop_reason(int status, bool killed_for_time, const Assignment& assignment) {
+  char text[160];
+  if (killed_for_time) {
+    std::snprintf(text, sizeof text,
+                  "stopped after %.0f s: a check may take at most %.0f s (an endless loop, or far too much work)",
+                  assignment.limits.check_seconds, assignment.limits.check_seconds);
+  } else if (WIFSIGNALED(status)) {
+    std::snprintf(text, sizeof text, "the grader crashed on this submission (signal %d: %s); memory cap %llu MiB",
+                  WTERMSIG(status), strsignal(WTERMSIG(status)),
+                  static_cast<unsigned long long>(assignment.limits.memory_megabytes));
+  } else {
+    std::snprintf(text, sizeof text, "the grader stopped on this submission (exit code %d)",
+                  WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  }
+  return text;
+}
+
+void write_outputs(const Assignment& assignment, const SubmissionJob& job, const SubmissionResult& result,
+                   const std::string& print) {
+  write_text_file((fs::path(job.folder) / "results.json").string(), results_json(assignment, result).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  write_text_file((fs::path(job.folder) / "report.html").string(), report_html(assignment, result));
+  nlohmann::json state = {{"fingerprint", print}, {"name", result.name}, {"notes", result.notes},
+                          {"outcomes", nlohmann::json::array()}};
+  for (const CheckOutcome& outcome : result.outcomes) state["outcomes"].push_back(outcome_to_json(outcome));
+  // Written last: its presence says the submission is finished.
+  write_text_file((fs::path(job.folder) / ".grade_state.json").string(), state.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+bool load_finished(const SubmissionJob& job, const std::string& print, SubmissionResult& result) {
+  const std::string path = (fs::path(job.folder) / ".grade_state.json").string();
+  std::error_code error;
+  if (!fs::exists(path, error)) return false;
+  try {
+    nlohmann::json state = nlohmann::json::parse(read_text(path));
+    if (state.at("fingerprint").get<std::string>() != print) return false;
+    result.name = job.name;
+    result.notes = state.at("notes").get<std::vector<std::string>>();
+    for (const nlohmann::json& record : state.at("outcomes")) result.outcomes.push_back(outcome_from_json(record));
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void draw_progress(size_t done, size_t total, size_t running) {
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * done / total) : width;
+  std::cerr << "\rgrading [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
+            << total << " done, " << running << " running " << std::flush;
+}
+
+}  // namespace
+
+std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>& submissions, const std::string& out) {
+  std::vector<SubmissionJob> jobs;
+  std::set<std::string> used;
+  for (const std::vector<std::string>& paths : submissions) {
+    SubmissionJob job;
+    job.paths = paths;
+    std::string base = fs::path(paths.front()).lexically_normal().filename().string();
+    if (base.empty()) base = fs::path(paths.front()).lexically_normal().parent_path().filename().string();
+    base = safe_name(base);
+    job.name = base;
+    for (int suffix = 2; used.count(job.name); ++suffix) job.name = base + "-" + std::to_string(suffix);
+    used.insert(job.name);
+    job.folder = submissions.size() == 1 ? out : (fs::path(out) / job.name).string();
+    jobs.push_back(job);
+  }
+  return jobs;
+}
+
+std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& jobs,
+                                         const BatchOptions& options) {
+  const std::string print = fingerprint(assignment);
+  const size_t total_checks = assignment.check_count();
+  const std::string cache_folder = (fs::path(options.out) / ".reference_frames").string();
+  fs::create_directories(cache_folder);
+  {
+    // References are drawn once here, so every child only reads them.
+    ReferenceFrames references(assignment, cache_folder, false);
+    references.prepare_all();
+  }
+
+  std::vector<SubmissionResult> results(jobs.size());
+  std::vector<size_t> waiting;
+  size_t done = 0;
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    if (!options.force && load_finished(jobs[j], print, results[j])) {
+      ++done;
+      continue;
+    }
+    waiting.push_back(j);
+  }
+  std::vector<Running> running;
+  size_t next = 0;
+  const auto limit = std::chrono::duration<double>(assignment.limits.check_seconds);
+  auto launch = [&](Running& run) {
+    run.pid = start_child(assignment, jobs[run.job], run.start_index, run.progress_file, cache_folder);
+    run.check_started = Clock::now();
+    run.watched_begin = -2;
+    run.killed_for_time = false;
+  };
+  while (next < waiting.size() || !running.empty()) {
+    while (next < waiting.size() && running.size() < static_cast<size_t>(std::max(options.jobs, 1))) {
+      Running run;
+      run.job = waiting[next++];
+      fs::create_directories(jobs[run.job].folder);
+      run.progress_file = (fs::path(jobs[run.job].folder) / ".progress.jsonl").string();
+      std::error_code ignored;
+      fs::remove(run.progress_file, ignored);
+      fs::remove_all(fs::path(jobs[run.job].folder) / "images", ignored);
+      launch(run);
+      running.push_back(std::move(run));
+    }
+    if (options.progress) draw_progress(done, jobs.size(), running.size());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (size_t r = 0; r < running.size();) {
+      Running& run = running[r];
+      read_progress(run.progress_file, run.progress);
+      if (run.progress.last_begin != run.watched_begin) {
+        run.watched_begin = run.progress.last_begin;
+        run.check_started = Clock::now();
+      }
+      if (!run.killed_for_time && Clock::now() - run.check_started > limit) {
+        ::kill(-run.pid, SIGKILL);
+        ::kill(run.pid, SIGKILL);
+        run.killed_for_time = true;
+      }
+      int status = 0;
+      if (::waitpid(run.pid, &status, WNOHANG) != run.pid) {
+        ++r;
+        continue;
+      }
+      read_progress(run.progress_file, run.progress);
+      // The first check without an outcome is the one it stopped in.
+      size_t missing = run.start_index;
+      while (missing < total_checks && run.progress.outcomes.count(missing)) ++missing;
+      if (missing < total_checks) {
+        const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        if (!(clean_exit && !run.killed_for_time)) {
+          run.progress.outcomes[missing] = unrun_outcome(assignment, missing, run.killed_for_time ? "timed out" : "crashed",
+                                                         stop_reason(status, run.killed_for_time, assignment));
+        } else {
+          run.progress.outcomes[missing] =
+              unrun_outcome(assignment, missing, "crashed", "the grader ended before this check");
+        }
+        if (missing + 1 < total_checks) {
+          run.start_index = missing + 1;
+          launch(run);
+          ++r;
+          continue;
+        }
+      }
+      SubmissionResult& result = results[run.job];
+      result.name = jobs[run.job].name;
+      result.notes = run.progress.notes;
+      for (size_t index = 0; index < total_checks; ++index)
+        result.outcomes.push_back(run.progress.outcomes.count(index)
+                                      ? run.progress.outcomes[index]
+                                      : unrun_outcome(assignment, index, "crashed", "this check never ran"));
+      write_outputs(assignment, jobs[run.job], result, print);
+      std::error_code ignored;
+      fs::remove(run.progress_file, ignored);
+      ++done;
+      running.erase(running.begin() + static_cast<long>(r));
+    }
+  }
+  if (options.progress) {
+    draw_progress(done, jobs.size(), 0);
+    std::cerr << "\n";
+  }
+  if (jobs.size() > 1) write_text_file((fs::path(options.out) / "summary.csv").string(), summary_csv(assignment, results));
+  return results;
+}
+
+int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
+                   const std::string& progress_file, size_t first_index, const std::string& image_folder,
+                   const std::string& cache_folder) {
+  const int descriptor = ::open(progress_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (descriptor < 0) {
+    std::cerr << "glint grade: cannot write '" << progress_file << "'\n";
+    return 2;
+  }
+  try {
+    const Assignment assignment = load_assignment(assignment_path);
+    const Submission submission = discover_submission(paths);
+    if (first_index == 0) {
+      for (const std::string& note : submission.notes) append_line(descriptor, {{"note", note}});
+      for (const Task& task : assignment.tasks)
+        append_line(descriptor, {{"note", task.name + ": " + choose_pair(submission, task).explanation}});
+    }
+    ReferenceFrames references(assignment, cache_folder, true);
+    SubmissionGrader grader(assignment, submission, references, image_folder);
+    grader.run(
+        first_index, [&](size_t index) { append_line(descriptor, {{"begin", index}}); },
+        [&](const CheckOutcome& outcome) { append_line(descriptor, outcome_to_json(outcome)); });
+  } catch (const std::bad_alloc&) {
+    std::cerr << "glint grade: out of memory\n";
+    ::close(descriptor);
+    return 3;
+  } catch (const std::exception& error) {
+    std::cerr << "glint grade: " << error.what() << "\n";
+    ::close(descriptor);
+    return 2;
+  }
+  ::close(descriptor);
+  return 0;
+}
+
+}  // namespace glint::grade

@@ -1,0 +1,44 @@
+// Grading many submissions: each in a child process of glint itself (a
+// hidden one-submission mode) with a memory cap and a wall-clock limit per
+// check, so one submission's crash or endless loop never touches the others.
+// Finished submissions are kept and skipped on the next run unless forced.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/grade/assignment.h"
+#include "tools/grade/report.h"
+
+namespace glint::grade {
+
+struct SubmissionJob {
+  std::string name;                // unique, safe as a folder name
+  std::vector<std::string> paths;  // the folder or pages it is made of
+  std::string folder;              // where its results go
+};
+
+struct BatchOptions {
+  std::string assignment_path;
+  std::string out;       // output folder
+  int jobs = 1;
+  bool force = false;    // regrade finished submissions too
+  bool progress = false; // draw a progress bar on stderr
+};
+
+// The jobs for the given submissions: one folder each under `out`, or `out`
+// itself when there is only one.
+std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>& submissions, const std::string& out);
+
+// Grades every job (resuming finished ones), writes each one's results.json,
+// report.html and images, then summary.csv. Returns the results in job order.
+std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& jobs,
+                                         const BatchOptions& options);
+
+// The hidden child mode: grades one submission from check `first_index` on,
+// appending one JSON record a line to `progress_file`. Returns the exit code.
+int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
+                   const std::string& progress_file, size_t first_index, const std::string& image_folder,
+                   const std::string& cache_folder);
+
+}  // namespace glint::grade

@@ -1,0 +1,46 @@
+// Finding a task's shaders in what a student handed in: pages with several
+// shader pairs, ids with typos, .js files with shaders in template strings,
+// separate .vert/.frag files, unpacked archives with nested folders.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/grade/assignment.h"
+#include "frontend/frontend.h"
+
+namespace glint::grade {
+
+struct ShaderBlock {
+  ShaderSource source;  // file is the path relative to the submission
+  Stage stage = Stage::Vertex;
+};
+
+struct Submission {
+  std::string name;                 // folder or page name, for reports
+  std::vector<std::string> paths;   // what the user gave
+  std::vector<ShaderBlock> blocks;  // every shader found, in file order
+  std::vector<std::string> notes;   // files that could not be read, and why
+};
+
+// Reads every page, script and shader file under the given paths. Never
+// throws for a bad file; it is listed in `notes`.
+Submission discover_submission(const std::vector<std::string>& paths);
+
+struct PairChoice {
+  bool found = false;
+  ShaderPair pair;
+  std::string explanation;  // which shaders were chosen and why, or why none
+};
+
+// The best vertex/fragment pair for a task by its find rules.
+PairChoice choose_pair(const Submission& submission, const Task& task);
+
+// Case-insensitive glob with '*' and '?' that forgives one typo in a word of
+// five or more letters (e.g. "gouraud" matches "gourard").
+bool tolerant_match(const std::string& pattern, const std::string& text);
+
+// True when `text` defines a function named `name` (a body, not only a prototype).
+bool defines_function(const std::string& text, const std::string& name);
+
+}  // namespace glint::grade

@@ -1,0 +1,245 @@
+#include "tools/grade/frames.h"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <unistd.h>
+
+#include "runtime/threejs/geometry.h"
+#include "runtime/scene.h"
+#include "runtime/threejs/scene_loader.h"
+
+namespace glint::grade {
+
+namespace {
+
+const char kFrameMagic[8] = {'G', 'L', 'G', 'R', 'F', 'R', 'M', '1'};
+
+std::shared_ptr<Geometry> scene_geometry(const SceneSpec& spec) {
+  GeneratedBuffers buffers;
+  if (spec.geometry == "sphere") {
+    buffers = sphere_buffers({1, spec.width_segments, spec.height_segments, absent(), absent(), absent(), absent()},
+                             "scene " + spec.name);
+  } else {
+    buffers = torus_knot_buffers({1, 0.3, spec.tubular_segments, spec.radial_segments, absent(), absent()},
+                                 "scene " + spec.name);
+  }
+  // Geometry generators in r92 are legacy Geometry: merged, then drawn non-indexed.
+  LegacyGeometry legacy = legacy_from_buffers(buffers);
+  merge_vertices(legacy);
+  auto geometry = std::make_shared<Geometry>(legacy_triangle_geometry(legacy));
+  geometry->uuid = "grade-" + spec.name;
+  geometry->type = spec.geometry == "sphere" ? "SphereGeometry" : "TorusKnotGeometry";
+  return geometry;
+}
+
+Scene build_scene(const SceneSpec& spec, const ShaderPair& sources) {
+  Scene scene = lecture_scene(spec.frame, sources.vertex.text, sources.fragment.text);
+  if (spec.geometry != "torus_knot" || spec.tubular_segments != 100 || spec.radial_segments != 20) {
+    auto geometry = scene_geometry(spec);
+    scene.geometries = {geometry};
+    for (Mesh& mesh : scene.meshes) mesh.geometry = geometry;
+  }
+  auto vector = [](glm::vec3 value) { return nlohmann::json{{"x", value.x}, {"y", value.y}, {"z", value.z}}; };
+  for (auto& material : scene.materials) {
+    material->uniforms["light_position"] = {{"type", "v3"}, {"value", vector(spec.light_position)}};
+    // Students hand the camera to their shaders under these names as well.
+    material->uniforms["camera_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
+    material->uniforms["eye_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
+  }
+  for (Light& light : scene.lights) light.world[3] = glm::vec4(spec.light_position, 1.0f);
+  for (Camera& camera : scene.cameras) {
+    camera.world_exact = three_compose(glm::dvec3(spec.camera_position), glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0));
+    camera.world = glm::mat4(camera.world_exact);
+  }
+  return scene;
+}
+
+std::string stopped_message(const ExecutionError& error) {
+  return error.file + ":" + std::to_string(error.where.line) + ": " + stage_name(error.stage) +
+         " shader stopped: " + error.message;
+}
+
+}  // namespace
+
+DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources, const SceneSpec& spec,
+                         const Limits& limits) {
+  DrawnFrame drawn;
+  try {
+    Scene scene = build_scene(spec, sources);
+    std::vector<MeshPrograms> mesh_programs(scene.meshes.size(), MeshPrograms{&programs.vertex, &programs.fragment});
+    RenderOptions options;
+    options.width = limits.width;
+    options.height = limits.height;
+    options.execution.step_budget = limits.step_budget;
+    RenderResult result = render(scene, scene.cameras.front(), mesh_programs, options);
+    drawn.frame = std::move(result.frame);
+    if (result.error.failed()) {
+      drawn.failure = stopped_message(result.error);
+      return drawn;
+    }
+    drawn.ok = true;
+  } catch (const std::exception& error) {
+    drawn.failure = std::string("cannot draw scene '") + spec.name + "': " + error.what();
+  }
+  return drawn;
+}
+
+DrawnFrame draw_pair(const ShaderPair& pair, const SceneSpec& spec, const Limits& limits) {
+  MaterialOptions options;
+  options.vertex_colors = true;
+  CompiledPair compiled = compile_pair(pair, options);
+  if (!compiled.ok()) {
+    DrawnFrame drawn;
+    for (const Diagnostic& diagnostic : compiled.diagnostics)
+      if (diagnostic.severity == Diagnostic::Severity::Error) drawn.failure += format_diagnostic(diagnostic) + "\n";
+    return drawn;
+  }
+  return draw_programs(compiled, pair, spec, limits);
+}
+
+ShaderPair load_reference(const ReferenceShaders& reference) {
+  try {
+    if (!reference.page.empty())
+      return load_page(reference.page + "#" + reference.vertex_id + "," + reference.fragment_id);
+    return ShaderPair{load_shader_file(reference.vertex_file), load_shader_file(reference.fragment_file)};
+  } catch (const SourceError& error) {
+    throw AssignmentError("reference '" + reference.name + "': " + error.what());
+  }
+}
+
+double psnr(const Framebuffer& a, const Framebuffer& b) {
+  const std::vector<uint8_t> first = a.rgba8(), second = b.rgba8();
+  double squares = 0;
+  size_t count = 0;
+  for (size_t pixel = 0; pixel < a.covered.size(); ++pixel) {
+    for (int channel = 0; channel < 3; ++channel) {
+      const double difference = double(first[pixel * 4 + channel]) - double(second[pixel * 4 + channel]);
+      squares += difference * difference;
+      ++count;
+    }
+  }
+  if (count == 0 || squares == 0) return 99.0;
+  return 20.0 * std::log10(255.0 / std::sqrt(squares / double(count)));
+}
+
+namespace {
+
+std::vector<double> luminance(const Framebuffer& frame) {
+  const std::vector<uint8_t> bytes = frame.rgba8();
+  std::vector<double> values(frame.covered.size());
+  for (size_t pixel = 0; pixel < values.size(); ++pixel)
+    values[pixel] = 0.299 * bytes[pixel * 4] + 0.587 * bytes[pixel * 4 + 1] + 0.114 * bytes[pixel * 4 + 2];
+  return values;
+}
+
+}  // namespace
+
+double ssim(const Framebuffer& a, const Framebuffer& b) {
+  const std::vector<double> x = luminance(a), y = luminance(b);
+  const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+  const int window = 8, step = 4;
+  double total = 0;
+  int windows = 0;
+  for (int top = 0; top + window <= a.height; top += step)
+    for (int left = 0; left + window <= a.width; left += step) {
+      double mean_x = 0, mean_y = 0;
+      for (int row = top; row < top + window; ++row)
+        for (int column = left; column < left + window; ++column) {
+          mean_x += x[size_t(row) * a.width + column];
+          mean_y += y[size_t(row) * a.width + column];
+        }
+      const double n = window * window;
+      mean_x /= n;
+      mean_y /= n;
+      double var_x = 0, var_y = 0, covariance = 0;
+      for (int row = top; row < top + window; ++row)
+        for (int column = left; column < left + window; ++column) {
+          const double dx = x[size_t(row) * a.width + column] - mean_x, dy = y[size_t(row) * a.width + column] - mean_y;
+          var_x += dx * dx;
+          var_y += dy * dy;
+          covariance += dx * dy;
+        }
+      var_x /= n - 1;
+      var_y /= n - 1;
+      covariance /= n - 1;
+      total += ((2 * mean_x * mean_y + c1) * (2 * covariance + c2)) /
+               ((mean_x * mean_x + mean_y * mean_y + c1) * (var_x + var_y + c2));
+      ++windows;
+    }
+  return windows ? total / windows : 1.0;
+}
+
+double mean_difference(const Framebuffer& a, const Framebuffer& b) {
+  const std::vector<uint8_t> first = a.rgba8(), second = b.rgba8();
+  double sum = 0;
+  size_t count = 0;
+  for (size_t pixel = 0; pixel < a.covered.size(); ++pixel) {
+    if (!a.covered[pixel] && !b.covered[pixel]) continue;
+    for (int channel = 0; channel < 3; ++channel)
+      sum += std::abs(int(first[pixel * 4 + channel]) - int(second[pixel * 4 + channel]));
+    ++count;
+  }
+  return count ? sum / (3.0 * double(count)) : 0.0;
+}
+
+int major_colors(const Framebuffer& frame, double& covered_fraction) {
+  const std::vector<uint8_t> bytes = frame.rgba8();
+  std::map<uint32_t, size_t> counts;
+  size_t covered = 0;
+  for (size_t pixel = 0; pixel < frame.covered.size(); ++pixel) {
+    if (!frame.covered[pixel]) continue;
+    ++covered;
+    ++counts[uint32_t(bytes[pixel * 4]) << 16 | uint32_t(bytes[pixel * 4 + 1]) << 8 | bytes[pixel * 4 + 2]];
+  }
+  int major = 0;
+  size_t in_major = 0;
+  for (const auto& [color, count] : counts)
+    if (count * 200 >= covered) {
+      ++major;
+      in_major += count;
+    }
+  covered_fraction = covered ? double(in_major) / double(covered) : 0.0;
+  return major;
+}
+
+void save_frame(const std::string& path, const Framebuffer& frame) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
+    const std::vector<uint8_t> bytes = frame.rgba8();
+    const int32_t size[2] = {frame.width, frame.height};
+    stream.write(kFrameMagic, sizeof kFrameMagic);
+    stream.write(reinterpret_cast<const char*>(size), sizeof size);
+    stream.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    stream.write(reinterpret_cast<const char*>(frame.covered.data()), static_cast<std::streamsize>(frame.covered.size()));
+    if (!stream) throw std::runtime_error("cannot write '" + temporary + "'");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+bool load_frame(const std::string& path, Framebuffer& frame) {
+  std::ifstream stream(path, std::ios::binary);
+  char magic[8];
+  int32_t size[2];
+  if (!stream.read(magic, sizeof magic) || std::memcmp(magic, kFrameMagic, sizeof magic) != 0) return false;
+  if (!stream.read(reinterpret_cast<char*>(size), sizeof size)) return false;
+  if (size[0] < 1 || size[1] < 1 || size[0] > 4096 || size[1] > 4096) return false;
+  const size_t pixels = size_t(size[0]) * size_t(size[1]);
+  std::vector<uint8_t> bytes(pixels * 4);
+  frame.covered.assign(pixels, 0);
+  if (!stream.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) return false;
+  if (!stream.read(reinterpret_cast<char*>(frame.covered.data()), static_cast<std::streamsize>(pixels))) return false;
+  frame.width = size[0];
+  frame.height = size[1];
+  frame.color.resize(pixels * 4);
+  // byte / 255 quantizes back to the same byte.
+  for (size_t i = 0; i < bytes.size(); ++i) frame.color[i] = float(bytes[i]) / 255.0f;
+  frame.depth.assign(pixels, 1.0f);
+  return true;
+}
+
+}  // namespace glint::grade

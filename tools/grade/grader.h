@@ -1,0 +1,81 @@
+// Grading one submission: choosing each task's shaders, compiling them once,
+// and running the task's checks in order, each giving points and feedback.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tools/grade/assignment.h"
+#include "tools/grade/discovery.h"
+#include "tools/grade/frames.h"
+
+namespace glint::grade {
+
+struct CheckImage {
+  std::string caption;  // "submission", "reference", "difference"
+  std::string path;     // relative to the submission's output folder
+};
+
+struct CheckOutcome {
+  size_t index = 0;     // position among all the assignment's checks
+  std::string task_id, task_name, name;
+  double score = 0, max_score = 0;
+  std::string status;   // passed, failed, timed out, crashed
+  std::string output;   // feedback text
+  std::string visibility = "visible";
+  std::vector<CheckImage> images;
+};
+
+// Reference frames by reference and scene: drawn once, kept in memory and,
+// when `folder` is set, in files every child process of a batch reads.
+class ReferenceFrames {
+ public:
+  // `read_files`: trust frames already in `folder` (a child of a batch);
+  // otherwise draw them afresh and write them there.
+  ReferenceFrames(const Assignment& assignment, std::string folder, bool read_files);
+  const Framebuffer& get(const std::string& reference, const std::string& scene);
+  const ShaderPair& sources(const std::string& reference);
+  // Draws every frame the checks need (the batch parent does this once).
+  void prepare_all();
+
+ private:
+  const Assignment& assignment_;
+  std::string folder_;
+  bool read_files_;
+  std::map<std::string, ShaderPair> sources_;
+  std::map<std::string, Framebuffer> frames_;
+};
+
+class SubmissionGrader {
+ public:
+  // `image_folder`: where images of failed checks go (absolute); empty writes none.
+  SubmissionGrader(const Assignment& assignment, const Submission& submission, ReferenceFrames& references,
+                   std::string image_folder);
+  ~SubmissionGrader();
+  // Runs checks from `first_index` on; `before` is told each check's index
+  // before it runs, `after` gets its outcome.
+  void run(size_t first_index, const std::function<void(size_t)>& before,
+           const std::function<void(const CheckOutcome&)>& after);
+
+ private:
+  struct TaskState;
+  TaskState& state_of(const Task& task);
+  CheckOutcome run_check(const Task& task, const Check& check, size_t index);
+  const DrawnFrame& student_frame(TaskState& state, const std::string& scene);
+  void write_images(CheckOutcome& outcome, const Framebuffer& student, const Framebuffer& reference);
+
+  const Assignment& assignment_;
+  const Submission& submission_;
+  ReferenceFrames& references_;
+  std::string image_folder_;
+  std::map<std::string, std::unique_ptr<TaskState>> states_;
+};
+
+// Outcomes for checks that never ran (the child was stopped), with the reason.
+CheckOutcome unrun_outcome(const Assignment& assignment, size_t index, const std::string& status,
+                           const std::string& reason);
+
+}  // namespace glint::grade

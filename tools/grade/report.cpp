@@ -1,0 +1,176 @@
+#include "tools/grade/report.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace glint::grade {
+
+namespace {
+
+std::string escape_html(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string escape_csv(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+// Gradescope shows invalid UTF-8 as an error; student text may hold Shift-JIS.
+std::string valid_utf8(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    size_t length = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 2;
+    if (valid) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      out += '?';
+      ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json outcome_to_json(const CheckOutcome& outcome) {
+  nlohmann::json images = nlohmann::json::array();
+  for (const CheckImage& image : outcome.images) images.push_back({{"caption", image.caption}, {"path", image.path}});
+  return {{"index", outcome.index},         {"task_id", outcome.task_id}, {"task_name", valid_utf8(outcome.task_name)},
+          {"name", valid_utf8(outcome.name)}, {"score", outcome.score},    {"max_score", outcome.max_score},
+          {"status", outcome.status},       {"output", valid_utf8(outcome.output)},
+          {"visibility", outcome.visibility}, {"images", images}};
+}
+
+CheckOutcome outcome_from_json(const nlohmann::json& record) {
+  CheckOutcome outcome;
+  outcome.index = record.at("index").get<size_t>();
+  outcome.task_id = record.at("task_id").get<std::string>();
+  outcome.task_name = record.at("task_name").get<std::string>();
+  outcome.name = record.at("name").get<std::string>();
+  outcome.score = record.at("score").get<double>();
+  outcome.max_score = record.at("max_score").get<double>();
+  outcome.status = record.at("status").get<std::string>();
+  outcome.output = record.at("output").get<std::string>();
+  outcome.visibility = record.at("visibility").get<std::string>();
+  for (const nlohmann::json& image : record.at("images"))
+    outcome.images.push_back({image.at("caption").get<std::string>(), image.at("path").get<std::string>()});
+  return outcome;
+}
+
+double SubmissionResult::score() const {
+  double total = 0;
+  for (const CheckOutcome& outcome : outcomes) total += outcome.score;
+  return total;
+}
+
+double SubmissionResult::max_score() const {
+  double total = 0;
+  for (const CheckOutcome& outcome : outcomes) total += outcome.max_score;
+  return total;
+}
+
+nlohmann::json results_json(const Assignment& assignment, const SubmissionResult& result) {
+  nlohmann::json tests = nlohmann::json::array();
+  for (const CheckOutcome& outcome : result.outcomes)
+    tests.push_back({{"name", valid_utf8(outcome.task_name + ": " + outcome.name)},
+                     {"score", outcome.score},
+                     {"max_score", outcome.max_score},
+                     {"output", valid_utf8(outcome.output)},
+                     {"visibility", outcome.visibility},
+                     {"status", outcome.status == "passed" ? "passed" : "failed"}});
+  std::string notes;
+  for (const std::string& note : result.notes) notes += valid_utf8(note) + "\n";
+  return {{"score", result.score()},
+          {"max_score", assignment.max_score()},
+          {"output", notes},
+          {"visibility", "visible"},
+          {"tests", tests}};
+}
+
+std::string report_html(const Assignment& assignment, const SubmissionResult& result) {
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(result.name) << " — "
+       << escape_html(assignment.name) << "</title>\n<style>body{font-family:sans-serif;margin:2em}"
+       << "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}"
+       << ".passed{background:#e8f6e8}.failed{background:#fbe9e9}pre{white-space:pre-wrap;margin:0}"
+       << "figure{display:inline-block;margin:4px}img{image-rendering:pixelated;width:240px}</style></head><body>\n";
+  html << "<h1>" << escape_html(assignment.name) << ": " << escape_html(result.name) << "</h1>\n";
+  html << "<p>Score: <b>" << number(result.score()) << " / " << number(assignment.max_score()) << "</b></p>\n";
+  if (!result.notes.empty()) {
+    html << "<ul>";
+    for (const std::string& note : result.notes) html << "<li>" << escape_html(valid_utf8(note)) << "</li>";
+    html << "</ul>\n";
+  }
+  html << "<table><tr><th>Task</th><th>Check</th><th>Points</th><th>Feedback</th></tr>\n";
+  for (const CheckOutcome& outcome : result.outcomes) {
+    const bool passed = outcome.status == "passed";
+    html << "<tr class=\"" << (passed ? "passed" : "failed") << "\"><td>" << escape_html(outcome.task_name)
+         << "</td><td>" << escape_html(outcome.name) << "</td><td>" << number(outcome.score) << " / "
+         << number(outcome.max_score) << "</td><td><pre>" << escape_html(valid_utf8(outcome.output)) << "</pre>";
+    for (const CheckImage& image : outcome.images)
+      html << "<figure><img src=\"" << escape_html(image.path) << "\" alt=\"" << image.caption
+           << "\"><figcaption>" << image.caption << "</figcaption></figure>";
+    html << "</td></tr>\n";
+  }
+  html << "</table></body></html>\n";
+  return html.str();
+}
+
+std::string summary_csv(const Assignment& assignment, const std::vector<SubmissionResult>& results) {
+  std::ostringstream csv;
+  csv << "submission,score,max_score";
+  for (const Task& task : assignment.tasks) csv << "," << escape_csv(task.id);
+  csv << ",failed_checks\n";
+  for (const SubmissionResult& result : results) {
+    std::map<std::string, double> by_task;
+    int failed = 0;
+    for (const CheckOutcome& outcome : result.outcomes) {
+      by_task[outcome.task_id] += outcome.score;
+      if (outcome.status != "passed") ++failed;
+    }
+    csv << escape_csv(result.name) << "," << number(result.score()) << "," << number(assignment.max_score());
+    for (const Task& task : assignment.tasks) csv << "," << number(by_task[task.id]);
+    csv << "," << failed << "\n";
+  }
+  return csv.str();
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
+    stream << text;
+    if (!stream) throw std::runtime_error("cannot write '" + temporary + "'");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace glint::grade

@@ -1,0 +1,36 @@
+// What grading writes: Gradescope's results.json, a human-readable HTML
+// report, the batch's summary CSV, and the one-line records a child process
+// hands its parent.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/grade/assignment.h"
+#include "tools/grade/grader.h"
+
+namespace glint::grade {
+
+nlohmann::json outcome_to_json(const CheckOutcome& outcome);
+CheckOutcome outcome_from_json(const nlohmann::json& record);
+
+struct SubmissionResult {
+  std::string name;
+  std::vector<CheckOutcome> outcomes;  // one per check, in the assignment's order
+  std::vector<std::string> notes;      // how the shaders were found, unreadable files, restarts
+  double score() const;
+  double max_score() const;
+};
+
+// Gradescope's format: score, max_score, tests[] {name, score, max_score, output, visibility}.
+nlohmann::json results_json(const Assignment& assignment, const SubmissionResult& result);
+std::string report_html(const Assignment& assignment, const SubmissionResult& result);
+// One header line, then per submission: name, score, max score, each task's score, status.
+std::string summary_csv(const Assignment& assignment, const std::vector<SubmissionResult>& results);
+
+// Writes through a temporary file and a rename, so a file is never half written.
+void write_text_file(const std::string& path, const std::string& text);
+
+}  // namespace glint::grade

@@ -1,0 +1,67 @@
+#include "tools/scene/output_file.h"
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "tools/scene/scene_input.h"
+#include "runtime/pipeline/render.h"
+#include "runtime/image.h"
+
+namespace glint {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A file that starts with the PNG signature is taken to be an earlier image
+// glint may replace; anything else is the user's and is never overwritten.
+bool is_png_file(const std::string& path) {
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  std::ifstream file(path, std::ios::binary);
+  std::array<char, 8> start{};
+  if (!file.read(start.data(), start.size())) return false;
+  for (size_t i = 0; i < start.size(); ++i) {
+    if (static_cast<unsigned char>(start[i]) != kSignature[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
+  if (output.empty()) throw UsageError("the output file name is empty");
+  std::error_code error;
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    if (fs::exists(output, error) && fs::equivalent(output, input, error))
+      throw UsageError("refusing to write '" + output + "': it is one of the inputs");
+  }
+  fs::path parent = fs::path(output).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, error))
+    throw UsageError("cannot write '" + output + "': folder '" + parent.string() + "' does not exist");
+  if (fs::is_directory(output, error)) throw UsageError("cannot write '" + output + "': it is a folder");
+  if (fs::exists(output, error) && !is_png_file(output))
+    throw UsageError("refusing to write '" + output + "': it exists and is not a PNG image");
+}
+
+void write_png_replacing(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
+  std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  try {
+    write_png(temporary, width, height, rgba);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) {
+    fs::remove(temporary, error);
+    throw UsageError("cannot write '" + path + "': " + error.message());
+  }
+}
+
+}  // namespace glint

@@ -1,0 +1,249 @@
+#include "tools/scene/scene_input.h"
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "frontend/prelude.h"
+#include "runtime/threejs/scene_loader.h"
+
+namespace glint {
+
+const char* const kLectureVertexShader = R"(varying vec3 point_color;
+varying vec4 point_position;
+varying vec3 normal_vector;
+uniform vec3 light_position;
+
+vec3 LambertianReflection( vec3 C, vec3 L, vec3 N )
+{
+    float ka = 0.4;
+    float kd = 0.6;
+
+    float dd = max( dot( N, L ), 0.0 );
+    float Ia = ka;
+    float Id = kd * dd;
+    return C * ( Ia + Id );
+}
+
+void main()
+{
+    point_position = modelViewMatrix * vec4( position, 1.0 );
+    normal_vector = normalMatrix * normal;
+
+    vec3 C = color;
+    vec3 L = normalize( light_position - point_position.xyz );
+    vec3 N = normalize( normal_vector );
+    point_color = LambertianReflection( C, L, N );
+    gl_Position = projectionMatrix * point_position;
+}
+)";
+
+const char* const kLectureFragmentShader = R"(varying vec3 point_color;
+
+void main()
+{
+    gl_FragColor = vec4( point_color, 1.0 );
+}
+)";
+
+namespace {
+
+bool ends_with(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+bool is_page(const std::string& spec) {
+  std::string path = spec.substr(0, spec.find('#'));
+  std::string name = lower(path);
+  return ends_with(name, ".html") || ends_with(name, ".htm");
+}
+
+void parse_size(SceneOptions& options) {
+  const std::string& text = options.size;
+  size_t x = text.find_first_of("xX");
+  if (x == std::string::npos || x == 0 || x + 1 >= text.size())
+    throw UsageError("--size must be WIDTHxHEIGHT, e.g. 500x500 (got '" + text + "')");
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw UsageError("--size must be WIDTHxHEIGHT with positive whole numbers (got '" + text + "')");
+    return std::stol(part);
+  };
+  long width = number(text.substr(0, x));
+  long height = number(text.substr(x + 1));
+  if (width < 1 || height < 1 || width > kMaxFramebufferSide || height > kMaxFramebufferSide)
+    throw UsageError("--size " + text + " is out of range: each side must be 1.." +
+                     std::to_string(kMaxFramebufferSide));
+  options.width = static_cast<int>(width);
+  options.height = static_cast<int>(height);
+}
+
+// One shader given on the command line: a .vert/.frag file, or PAGE.html#id.
+ShaderSource load_one_shader(const std::string& spec, bool vertex) {
+  if (!is_page(spec)) return load_shader_file(spec);
+  size_t hash = spec.find('#');
+  if (hash == std::string::npos || hash + 1 >= spec.size())
+    throw SourceError("'" + spec + "': name the script block, e.g. " + spec.substr(0, hash) + "#phong.vert");
+  return load_page_block(spec.substr(0, hash), spec.substr(hash + 1));
+}
+
+std::string file_part(const std::string& spec) { return spec.substr(0, spec.find('#')); }
+
+}  // namespace
+
+const char* float_model_name(FloatModel model) {
+  switch (model) {
+    case FloatModel::Fp32: return "fp32";
+    case FloatModel::Fp64: return "fp64";
+    case FloatModel::MediumpAsFp16: return "fp16";
+  }
+  return "fp32";
+}
+
+bool LoadedScene::ok() const {
+  for (const Diagnostic& diagnostic : diagnostics)
+    if (diagnostic.severity == Diagnostic::Severity::Error) return false;
+  return true;
+}
+
+RenderOptions LoadedScene::render_options(const SceneOptions& options) const {
+  RenderOptions render;
+  render.width = options.width;
+  render.height = options.height;
+  render.execution.step_budget = options.step_budget;
+  render.execution.float_model = options.float_model;
+  return render;
+}
+
+RenderResult LoadedScene::render_probing(const SceneOptions& options, PixelProbe& probe) const {
+  RenderOptions render_options = this->render_options(options);
+  render_options.probe = &probe;
+  render_options.threads = 1;
+  return render(scene, *camera, programs, render_options);
+}
+
+void require_pixel_inside(const SceneOptions& options, int x, int y, const std::string& spelled) {
+  if (x < 0 || y < 0 || x >= options.width || y >= options.height)
+    throw UsageError(spelled + " is outside the " + options.size + " image");
+}
+
+LoadedScene load_scene_input(SceneOptions& options) {
+  parse_size(options);
+  if (options.vertex_override.empty() != options.fragment_override.empty())
+    throw UsageError("--vertex and --fragment go together: give both, or neither");
+
+  LoadedScene loaded;
+  ShaderPair page_pair;
+  bool have_pair = false;
+  try {
+    if (!options.input.empty()) loaded.inputs.push_back(file_part(options.input));
+    if (!options.input.empty() && !is_page(options.input)) {
+      loaded.scene = load_scene_file(options.input);
+    } else {
+      if (!options.input.empty()) {
+        page_pair = load_page(options.input);
+        have_pair = true;
+      }
+      loaded.scene = lecture_scene(options.frame, kLectureVertexShader, kLectureFragmentShader);
+    }
+    if (!options.vertex_override.empty()) {
+      loaded.inputs.push_back(file_part(options.vertex_override));
+      loaded.inputs.push_back(file_part(options.fragment_override));
+      page_pair.vertex = load_one_shader(options.vertex_override, true);
+      page_pair.fragment = load_one_shader(options.fragment_override, false);
+      have_pair = true;
+    }
+    loaded.camera = options.camera.empty() ? nullptr : &choose_camera(loaded.scene, options.camera);
+  } catch (const SourceError& error) {
+    throw UsageError(error.what());
+  } catch (const SceneError& error) {
+    throw UsageError(error.what());
+  }
+  if (!loaded.camera) {
+    if (loaded.scene.cameras.empty()) throw UsageError(loaded.scene.source + ": the scene has no camera");
+    loaded.camera = &loaded.scene.cameras.front();
+  }
+
+  // Each material is compiled once, however many meshes share it.
+  std::map<const Material*, CompiledMaterial*> by_material;
+  for (const Mesh& mesh : loaded.scene.meshes) {
+    const Material* material = mesh.material.get();
+    MeshPrograms programs;
+    if (material && mesh.visible) {
+      auto found = by_material.find(material);
+      CompiledMaterial* compiled = found == by_material.end() ? nullptr : found->second;
+      if (!compiled) {
+        auto entry = std::make_unique<CompiledMaterial>();
+        entry->material = material;
+        if (have_pair) {
+          entry->sources = page_pair;
+        } else if (options.input.empty()) {
+          // The embedded lecture scene: name its shaders after the lecture's hint.
+          entry->sources.vertex.file = "lecture:gouraud.vert";
+          entry->sources.vertex.text = material->vertex_shader;
+          entry->sources.fragment.file = "lecture:gouraud.frag";
+          entry->sources.fragment.text = material->fragment_shader;
+        } else if (!material->vertex_shader.empty() || !material->fragment_shader.empty()) {
+          std::string where = loaded.scene.source + ": material " +
+                              (material->name.empty() ? material->uuid : material->name);
+          entry->sources.vertex.file = where + " vertexShader";
+          entry->sources.vertex.text = material->vertex_shader;
+          entry->sources.fragment.file = where + " fragmentShader";
+          entry->sources.fragment.text = material->fragment_shader;
+        } else {
+          throw UsageError(loaded.scene.source + ": mesh '" + (mesh.name.empty() ? mesh.uuid : mesh.name) +
+                           "' uses a " + material->type +
+                           ", which has no GLSL of its own; give --vertex and --fragment");
+        }
+        MaterialOptions material_options;
+        material_options.raw = material->raw;
+        material_options.vertex_colors = material->vertex_colors;
+        entry->prelude_vertex = prelude_text(Stage::Vertex, material_options);
+        entry->prelude_fragment = prelude_text(Stage::Fragment, material_options);
+        entry->programs = compile_pair(entry->sources, material_options);
+        for (const Diagnostic& diagnostic : entry->programs.diagnostics) loaded.diagnostics.push_back(diagnostic);
+        compiled = entry.get();
+        by_material[material] = compiled;
+        loaded.materials.push_back(std::move(entry));
+      }
+      if (compiled->programs.ok()) {
+        programs.vertex = &compiled->programs.vertex;
+        programs.fragment = &compiled->programs.fragment;
+      }
+    }
+    loaded.programs.push_back(programs);
+  }
+  return loaded;
+}
+
+std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded) {
+  Diagnostic diagnostic;
+  diagnostic.file = error.file;
+  diagnostic.line = error.where.line;
+  diagnostic.column = error.where.column;
+  diagnostic.message = std::string(stage_name(error.stage)) + " shader stopped: " + error.message;
+  diagnostic.hint = "make sure every loop ends; raise --step-budget if this much work is intended";
+  for (const auto& material : loaded.materials)
+    for (const ShaderSource* source : {&material->sources.vertex, &material->sources.fragment})
+      if (source->file == error.file && error.where.line >= source->first_line) {
+        size_t line = error.where.line - source->first_line, start = 0;
+        while (line > 0 && start != std::string::npos) {
+          start = source->text.find('\n', start);
+          if (start != std::string::npos) ++start;
+          --line;
+        }
+        if (start != std::string::npos)
+          diagnostic.source_line = source->text.substr(start, source->text.find('\n', start) - start);
+      }
+  return format_diagnostic(diagnostic);
+}
+
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
+  for (const Diagnostic& diagnostic : diagnostics) std::cerr << format_diagnostic(diagnostic) << "\n";
+}
+
+}  // namespace glint

@@ -1,0 +1,86 @@
+// The scene options every drawing subcommand shares (render, and later
+// trace, debug, diff, bench), and turning them into compiled, drawable input.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "frontend/frontend.h"
+#include "runtime/pipeline/render.h"
+#include "runtime/scene.h"
+
+namespace glint {
+
+// Bad usage or unreadable input: exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A shader that stopped while running (step budget): exit code 1, as for a
+// shader that does not compile.
+class ShaderFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SceneOptions {
+  std::string input;            // SCENE.json, PAGE.html[#vert,frag], or empty for the lecture scene
+  std::string vertex_override;  // --vertex FILE.vert | PAGE.html#id
+  std::string fragment_override;
+  std::string size = "500x500";
+  int frame = 0;
+  std::string camera;
+  uint64_t step_budget = ExecutionOptions{}.step_budget;
+  FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
+
+  int width = 500, height = 500;  // parsed from size
+};
+
+
+// The --precision spelling of a float model: "fp32", "fp64" or "fp16".
+const char* float_model_name(FloatModel model);
+
+// One material's shaders, compiled once and shared by every mesh that uses it.
+struct CompiledMaterial {
+  const Material* material = nullptr;
+  ShaderPair sources;
+  CompiledPair programs;
+  std::string prelude_vertex, prelude_fragment;  // what glslang saw before the student's text
+};
+
+struct LoadedScene {
+  Scene scene;
+  const Camera* camera = nullptr;
+  std::vector<std::unique_ptr<CompiledMaterial>> materials;
+  std::vector<MeshPrograms> programs;  // one per scene.meshes entry
+  std::vector<Diagnostic> diagnostics;
+  std::vector<std::string> inputs;     // files the user gave, never to be overwritten
+  bool ok() const;
+  RenderOptions render_options(const SceneOptions& options) const;
+  // Draws the frame on one thread with `probe` recording one pixel's
+  // fragments, as trace, debug and --first-divergence need.
+  RenderResult render_probing(const SceneOptions& options, PixelProbe& probe) const;
+};
+
+// Throws UsageError "<spelled> is outside the WxH image" unless (x, y), in
+// image coordinates, lies inside the frame.
+void require_pixel_inside(const SceneOptions& options, int x, int y, const std::string& spelled);
+
+// Loads and compiles. Throws UsageError (exit 2) for bad usage or unreadable
+// input; compile errors are left in `diagnostics` (exit 1).
+LoadedScene load_scene_input(SceneOptions& options);
+
+// The lecture's Task 1 hint (Gouraud shading, Lambertian reflection), bugs fixed:
+// what glint draws when given no shaders at all.
+extern const char* const kLectureVertexShader;
+extern const char* const kLectureFragmentShader;
+
+// "file:line:col: error: message" for a shader that stopped while drawing.
+std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded);
+
+// Prints diagnostics to stderr, errors and warnings both.
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
+
+}  // namespace glint
