@@ -177,12 +177,11 @@ struct BenchCommand {
     if (!timing) return std::nullopt;
     bench.interp_ms = timing->frame_ms;
 
-    int x = 0, top_row = 0;
-    pixel_to_trace(timing->last.frame, x, top_row);
+    const ImagePixel traced = pixel_to_trace(timing->last.frame);
     std::vector<double> traces;
     for (int run = 0; run < std::min(frames, 3); ++run)
-      traces.push_back(time_pixel_trace(*loaded, render_options(*loaded, options), x, top_row));
-    bench.trace_ms = median_of(traces);
+      traces.push_back(time_pixel_trace(*loaded, render_options(*loaded, options), traced));
+    bench.trace_ms = median(traces);
     bench.peak_rss_mb = peak_rss_mb();
     std::vector<double> samples = timing->samples;
     timing.reset();
@@ -195,18 +194,18 @@ struct BenchCommand {
     timing = time_frames(*loaded, options);
     if (!timing) return std::nullopt;
     samples.insert(samples.end(), timing->samples.begin(), timing->samples.end());
-    bench.interp_ms = median_of(samples);
+    bench.interp_ms = median(samples);
     timing.reset();
     loaded.reset();
     std::vector<std::string> trace_arguments = child_arguments(options, "trace");
-    trace_arguments.insert(trace_arguments.end(), {"--pixel", std::to_string(x) + "," + std::to_string(top_row)});
+    trace_arguments.insert(trace_arguments.end(), {"--pixel", std::to_string(traced.x) + "," + std::to_string(traced.y)});
     std::vector<double> processes;
     for (int run = 0; run < 3; ++run) {
       const ChildOutcome outcome = run_child(trace_arguments, true, false);
       if (outcome.exit_code != 0) break;
       processes.push_back(outcome.wall_ms);
     }
-    if (processes.size() == 3) bench.trace_process_ms = median_of(processes);
+    if (processes.size() == 3) bench.trace_process_ms = median(processes);
     return bench;
   }
 

@@ -7,10 +7,11 @@
 #include <limits>
 #include <memory>
 
+#include "runtime/compare.h"
+#include "tools/invocation/invocation.h"
 #include "tools/scene/reference_input.h"
 #include "interp/trace.h"
 #include "runtime/threejs/geometry.h"
-#include "runtime/pipeline/pixel_history.h"
 #include "runtime/reference/reference_driver.h"
 
 namespace glint {
@@ -24,13 +25,6 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 }
 
 }  // namespace
-
-double median_of(std::vector<double> samples) {
-  if (samples.empty()) return 0;
-  std::sort(samples.begin(), samples.end());
-  const size_t middle = samples.size() / 2;
-  return samples.size() % 2 == 1 ? samples[middle] : 0.5 * (samples[middle - 1] + samples[middle]);
-}
 
 void retessellate_torus_knots(LoadedScene& loaded, int tubular_segments, int radial_segments) {
   std::shared_ptr<Geometry> replacement;
@@ -74,7 +68,7 @@ InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOption
     samples.push_back(elapsed_ms(started));
   }
   timing.last = renderer.take_result();
-  timing.frame_ms = median_of(samples);
+  timing.frame_ms = median(samples);
   timing.samples = samples;
   return timing;
 }
@@ -93,12 +87,11 @@ double time_reference_driver(const LoadedScene& loaded, const std::string& drive
     samples.push_back(reference->draw(input.scene).draw_ms);
     input.scene.warm_up = false;  // the shaders are compiled now
   }
-  return median_of(samples);
+  return median(samples);
 }
 
-void pixel_to_trace(const Framebuffer& frame, int& x, int& top_row) {
-  x = frame.width / 2;
-  top_row = frame.height / 2;
+ImagePixel pixel_to_trace(const Framebuffer& frame) {
+  ImagePixel pixel{frame.width / 2, frame.height / 2};
   int64_t best = std::numeric_limits<int64_t>::max();
   for (int row = 0; row < frame.height; ++row) {
     for (int column = 0; column < frame.width; ++column) {
@@ -106,28 +99,22 @@ void pixel_to_trace(const Framebuffer& frame, int& x, int& top_row) {
       const int64_t dx = column - frame.width / 2, dy = row - frame.height / 2;
       if (dx * dx + dy * dy < best) {
         best = dx * dx + dy * dy;
-        x = column;
-        top_row = row;
+        pixel = ImagePixel{column, row};
       }
     }
   }
+  return pixel;
 }
 
-double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, int x, int top_row) {
+double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, ImagePixel pixel) {
   const auto started = std::chrono::steady_clock::now();
-  PixelProbe probe(x, options.height - 1 - top_row);
-  RenderOptions probed = options;
-  probed.probe = &probe;
-  render(loaded.scene, *loaded.camera, loaded.programs, probed);
-  const int visible = probe.visible();
-  if (visible >= 0) {
-    const ProbedFragment& fragment = probe.fragments()[static_cast<size_t>(visible)];
-    const Program& program = *loaded.programs[fragment.mesh].fragment;
+  const PixelFragments probed = probe_pixel(loaded, options, pixel);
+  if (probed.visible >= 0) {
+    const ProbedFragment& fragment = probed.fragments[static_cast<size_t>(probed.visible)];
     if (!fragment.start_registers.empty()) {
-      Executor executor(program);
-      load_probed_quad(fragment, executor);
-      auto recorder = std::make_unique<TraceRecorder>(executor, fragment.lane);
-      executor.run(LaneMask{0xf}, fragment.execution, recorder.get());
+      FragmentReplay replay(fragment, *loaded.programs[fragment.mesh].fragment);
+      TraceRecorder recorder(replay.executor(), fragment.lane);
+      replay.run(&recorder);
     }
   }
   return elapsed_ms(started);

@@ -4,13 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "tools/invocation/invocation.h"
 #include "tools/scene/scene_input.h"
 #include "runtime/pipeline/render.h"
 
 namespace glint {
 
-// The middle of the samples (the mean of the middle two for an even count); 0 for none.
-double median_of(std::vector<double> samples);
 
 // Replaces every TorusKnotGeometry of the scene with r92's
 // TorusKnotGeometry(1, 0.3, tubular, radial), built as the lecture's is, so
@@ -37,11 +36,11 @@ double time_reference_driver(const LoadedScene& loaded, const std::string& drive
 
 // A covered pixel nearest the image centre, in image coordinates (origin at
 // the top left); the centre when nothing is covered.
-void pixel_to_trace(const Framebuffer& frame, int& x, int& top_row);
+ImagePixel pixel_to_trace(const Framebuffer& frame);
 
 // What `glint trace --pixel` computes in process: the frame drawn with a
 // pixel probe, then the visible fragment's quad run again under a trace
 // recorder. Returns milliseconds.
-double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, int x, int top_row);
+double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, ImagePixel pixel);
 
 }  // namespace glint

@@ -28,19 +28,6 @@ void split_condition(const std::string& arguments, std::string& location, std::s
   }
 }
 
-bool parse_pixel(const std::string& text, int& x, int& y) {
-  const size_t comma = text.find(',');
-  if (comma == std::string::npos) return false;
-  const std::string left = trimmed(text.substr(0, comma)), right = trimmed(text.substr(comma + 1));
-  const auto number = [](const std::string& part) {
-    return !part.empty() && part.size() < 9 && part.find_first_not_of("0123456789") == std::string::npos;
-  };
-  if (!number(left) || !number(right)) return false;
-  x = std::stoi(left);
-  y = std::stoi(right);
-  return true;
-}
-
 }  // namespace
 
 CommandInterpreter::CommandInterpreter(Session& session, std::ostream& out) : session_(session), out_(out) {
@@ -124,14 +111,7 @@ CommandInterpreter::CommandInterpreter(Session& session, std::ostream& out) : se
   add({"fragment", {"back"}, "Return from a vertex to the fragment.", "",
        [&s](const std::string&) { s.switch_to_fragment(); }});
   add({"pixel", {}, "Record the fragment at another pixel: pixel X,Y (image coordinates, top left origin).", "",
-       [this, &s](const std::string& arguments) {
-         int x = 0, y = 0;
-         if (!parse_pixel(arguments, x, y)) {
-           out_ << "Usage: pixel X,Y\n";
-           return;
-         }
-         s.move_to_pixel(x, y);
-       }, false});
+       [&s](const std::string& arguments) { s.move_to_pixel(trimmed(arguments)); }, false});
   add({"set", {}, "set trace-commands on|off: echo each command before its output, as '+command'.", "",
        [this](const std::string& arguments) { set(arguments); }});
   add({"help", {"h"}, "Describe the commands: help [COMMAND].", "",

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/invocation/invocation.h"
 #include "tools/scene/scene_input.h"
 #include "interp/trace.h"
 
@@ -31,6 +32,8 @@ struct Recording {
   size_t mesh = 0;
   std::string mesh_name;
   std::string description;                   // e.g. "fragment at pixel (250, 120)"
+  ImagePixel pixel;                          // fragment: the pixel asked for
+  int layer = -1;                            // fragment: its place in the pixel's history
 
   // The debugged invocation: lane `lane` of the batch it ran in.
   int lane = 0;
@@ -50,10 +53,9 @@ struct Recording {
   uint32_t vertex = 0;
 };
 
-// Records the fragment pixel (x, y) shows (image coordinates, origin top
-// left), or its `layer`-th fragment in draw order when layer >= 0.
-// Throws UsageError when no fragment covers it.
-Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, int x, int y, int layer);
+// Records the fragment `pixel` shows, or its `layer`-th fragment in draw
+// order when layer >= 0. Throws UsageError when no fragment covers it.
+Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel, int layer);
 
 // Records vertex `vertex` of mesh `mesh_index`, run in its batch as in the draw.
 Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh_index, uint32_t vertex);

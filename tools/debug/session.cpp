@@ -15,7 +15,7 @@ Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target,
     : loaded_(loaded), scene_(scene), target_(target), out_(out) {
   primary_ = std::make_unique<Invocation>();
   if (target.fragment) {
-    primary_->recording = record_fragment(loaded_, scene_, target.x, target.y, target.layer);
+    primary_->recording = record_fragment(loaded_, scene_, target.pixel, target.layer);
   } else {
     primary_->recording = record_vertex(loaded_, scene_, target.mesh, target.vertex);
   }

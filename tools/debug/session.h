@@ -38,7 +38,8 @@ class Session {
   // What the debugger starts on: a fragment (pixel X,Y and layer) or a vertex.
   struct Target {
     bool fragment = true;
-    int x = 0, y = 0, layer = -1;
+    ImagePixel pixel;
+    int layer = -1;
     size_t mesh = 0;
     uint32_t vertex = 0;
   };
@@ -77,7 +78,7 @@ class Session {
   // ---- switching invocations ----
   void switch_to_vertex(int corner);
   void switch_to_fragment();
-  void move_to_pixel(int x, int y);
+  void move_to_pixel(const std::string& spelled);
 
  private:
   Invocation& current() { return *current_; }

@@ -216,7 +216,7 @@ void Session::quad(const std::string& expression) {
   }
   for (int lane = 0; lane < kQuadLanes; ++lane) {
     const int x = recording.quad_x + (lane & 1);
-    const int y = recording.image_height - 1 - (recording.quad_y + (lane >> 1));
+    const int y = image_row(recording.quad_y + (lane >> 1), recording.image_height);
     const bool helper = ((recording.coverage >> lane) & 1) == 0;
     out_ << (lane == recording.lane ? "* " : "  ") << "lane " << lane << " pixel (" << x << ", " << y << ")"
          << (helper ? " helper" : "") << ": " << value.text(static_cast<size_t>(lane)) << "\n";
@@ -434,14 +434,14 @@ void Session::switch_to_fragment() {
   }
 }
 
-void Session::move_to_pixel(int x, int y) {
+void Session::move_to_pixel(const std::string& spelled) {
   if (primary_->recording.stage != Stage::Fragment) {
     out_ << "'pixel' needs a fragment session (glint debug … --pixel X,Y).\n";
     return;
   }
   auto invocation = std::make_unique<Invocation>();
   try {
-    invocation->recording = record_fragment(loaded_, scene_, x, y, -1);
+    invocation->recording = record_fragment(loaded_, scene_, parse_image_pixel(spelled, scene_, "pixel"), -1);
   } catch (const std::exception& error) {
     out_ << error.what() << "\n";
     return;

@@ -10,7 +10,6 @@
 #include "tools/scene/reference_input.h"
 #include "frontend/probe_rewrite.h"
 #include "interp/trace.h"
-#include "runtime/pipeline/pixel_history.h"
 
 namespace glint {
 
@@ -141,18 +140,6 @@ std::vector<ProbeCandidate> statement_candidates(const Program& program, const S
   return candidates;
 }
 
-bool parse_pixel(const std::string& text, int& x, int& y) {
-  const size_t comma = text.find(',');
-  if (comma == std::string::npos || comma == 0 || comma + 1 >= text.size()) return false;
-  const std::string left = text.substr(0, comma), right = text.substr(comma + 1);
-  if (left.size() > 6 || right.size() > 6 || left.find_first_not_of("0123456789") != std::string::npos ||
-      right.find_first_not_of("0123456789") != std::string::npos)
-    return false;
-  x = std::stoi(left);
-  y = std::stoi(right);
-  return true;
-}
-
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
   size_t start = 0;
@@ -167,16 +154,13 @@ std::vector<std::string> split_lines(const std::string& text) {
 
 }  // namespace
 
-TracedPixel trace_pixel_candidates(const LoadedScene& loaded, const SceneOptions& scene, int x, int y,
+TracedPixel trace_pixel_candidates(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel at,
                                    const std::optional<ExecutionOptions>& execution) {
-  require_pixel_inside(scene, x, y, "pixel " + std::to_string(x) + "," + std::to_string(y));
-  PixelProbe probe(x, scene.height - 1 - y);
-  RenderResult rendered = loaded.render_probing(scene, probe);
-  if (rendered.error.failed()) throw UsageError(format_execution_error(rendered.error, loaded));
+  const PixelFragments probed = probe_pixel(loaded, scene, at);
+  if (probed.render.error.failed()) throw UsageError(format_execution_error(probed.render.error, loaded));
   TracedPixel pixel;
-  const int visible = probe.visible();
-  if (visible < 0) return pixel;
-  const ProbedFragment& fragment = probe.fragments()[static_cast<size_t>(visible)];
+  if (probed.visible < 0) return pixel;
+  const ProbedFragment& fragment = probed.fragments[static_cast<size_t>(probed.visible)];
   pixel.mesh = fragment.mesh;
   pixel.material = material_of(loaded, fragment.mesh);
   pixel.program = loaded.programs[fragment.mesh].fragment;
@@ -184,10 +168,9 @@ TracedPixel trace_pixel_candidates(const LoadedScene& loaded, const SceneOptions
   pixel.shaded = true;
 
   const Program& program = *pixel.program;
-  Executor executor(program);
-  load_probed_quad(fragment, executor);
-  TraceRecorder recorder(executor, fragment.lane);
-  const ExecutionError error = executor.run(LaneMask{0xf}, execution ? *execution : fragment.execution, &recorder);
+  FragmentReplay replay(fragment, program);
+  TraceRecorder recorder(replay.executor(), fragment.lane);
+  const ExecutionError error = replay.run(&recorder, execution ? &*execution : nullptr);
   if (error.failed()) throw UsageError("the traced fragment shader stopped: " + error.message);
   const Trace& trace = recorder.trace();
 
@@ -260,8 +243,9 @@ FirstDivergenceResult find_first_divergence(const LoadedScene& loaded, const Sce
   }
   const ShadingStatistics& shading = frame.shading.both;
   if (!options.pixel.empty()) {
-    if (!parse_pixel(options.pixel, result.x, result.y))
-      throw UsageError("--divergence-pixel must be X,Y, e.g. 250,120 (got '" + options.pixel + "')");
+    const ImagePixel chosen = parse_image_pixel(options.pixel, scene, "--divergence-pixel");
+    result.x = chosen.x;
+    result.y = chosen.y;
   } else if (shading.max_difference == 0 || shading.worst_x < 0) {
     const bool coverage_differs = frame.coverage.only_glint + frame.coverage.only_reference > 0;
     result.status = coverage_differs ? "no_shading_difference" : "images_agree";
@@ -275,7 +259,7 @@ FirstDivergenceResult find_first_divergence(const LoadedScene& loaded, const Sce
 
   TracedPixel pixel;
   try {
-    pixel = trace_pixel_candidates(loaded, scene, result.x, result.y, execution);
+    pixel = trace_pixel_candidates(loaded, scene, ImagePixel{result.x, result.y}, execution);
   } catch (const UsageError& error) {
     result.status = "failed";
     result.message = error.what();

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/invocation/invocation.h"
 #include "tools/scene/scene_input.h"
 #include "interp/executor.h"
 #include "runtime/compare.h"
@@ -57,7 +58,7 @@ struct TracedPixel {
 // Draws the scene with a probe at image pixel (x, y) and traces the visible
 // fragment. `execution`, when given, replaces the draw's options for the
 // traced re-run (a FloatModel, as a deliberate divergence). Throws UsageError.
-TracedPixel trace_pixel_candidates(const LoadedScene& loaded, const SceneOptions& scene, int x, int y,
+TracedPixel trace_pixel_candidates(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel,
                                    const std::optional<ExecutionOptions>& execution = std::nullopt);
 
 // Draws the pixel's mesh alone with the candidate probed, and reads (x, y).

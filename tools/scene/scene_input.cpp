@@ -119,18 +119,6 @@ RenderOptions LoadedScene::render_options(const SceneOptions& options) const {
   return render;
 }
 
-RenderResult LoadedScene::render_probing(const SceneOptions& options, PixelProbe& probe) const {
-  RenderOptions render_options = this->render_options(options);
-  render_options.probe = &probe;
-  render_options.threads = 1;
-  return render(scene, *camera, programs, render_options);
-}
-
-void require_pixel_inside(const SceneOptions& options, int x, int y, const std::string& spelled) {
-  if (x < 0 || y < 0 || x >= options.width || y >= options.height)
-    throw UsageError(spelled + " is outside the " + options.size + " image");
-}
-
 LoadedScene load_scene_input(SceneOptions& options) {
   parse_size(options);
   if (options.vertex_override.empty() != options.fragment_override.empty())

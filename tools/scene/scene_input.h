@@ -1,5 +1,7 @@
-// The scene options every drawing subcommand shares (render, and later
-// trace, debug, diff, bench), and turning them into compiled, drawable input.
+// tools/scene/: what every tool starts from. The scene options all drawing
+// commands share, turning them into compiled, drawable input, the same
+// input handed to a reference driver, and the files a tool may write. May
+// include runtime/ (reference/ too), frontend/ and interp/.
 #pragma once
 
 #include <memory>
@@ -59,14 +61,7 @@ struct LoadedScene {
   std::vector<std::string> inputs;     // files the user gave, never to be overwritten
   bool ok() const;
   RenderOptions render_options(const SceneOptions& options) const;
-  // Draws the frame on one thread with `probe` recording one pixel's
-  // fragments, as trace, debug and --first-divergence need.
-  RenderResult render_probing(const SceneOptions& options, PixelProbe& probe) const;
 };
-
-// Throws UsageError "<spelled> is outside the WxH image" unless (x, y), in
-// image coordinates, lies inside the frame.
-void require_pixel_inside(const SceneOptions& options, int x, int y, const std::string& spelled);
 
 // Loads and compiles. Throws UsageError (exit 2) for bad usage or unreadable
 // input; compile errors are left in `diagnostics` (exit 1).

@@ -1,0 +1,225 @@
+#include "tools/trace/trace_report.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/glm.hpp>
+
+namespace glint {
+
+namespace {
+
+NamedValue builtin_value(const Program& program, const char* name, uint32_t first, uint8_t components,
+                         const std::vector<Scalar>& registers) {
+  Type type;
+  type.base = Type::Base::Float;
+  type.vector_size = components;
+  return variable_value(program, name, type, first, registers);
+}
+
+// GL ES 2.0 §3.5.1: weights b with sum 1 such that the clip-space point
+// sum(b_k P_k) projects onto the pixel centre (perspective-correct), and the
+// screen-space weights b_k w_k renormalized. Solved by Cramer's rule in double.
+void barycentrics(const glm::vec4 corners[3], double ndc_x, double ndc_y, float screen[3], float perspective[3]) {
+  double rows[3][3];
+  for (int k = 0; k < 3; ++k) {
+    rows[0][k] = corners[k].x - ndc_x * corners[k].w;
+    rows[1][k] = corners[k].y - ndc_y * corners[k].w;
+    rows[2][k] = 1.0;
+  }
+  const auto determinant = [](const double m[3][3]) {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const double whole = determinant(rows);
+  double weights[3] = {0, 0, 0};
+  if (std::fabs(whole) > 1e-30) {
+    for (int k = 0; k < 3; ++k) {
+      double replaced[3][3];
+      std::memcpy(replaced, rows, sizeof rows);
+      for (int r = 0; r < 3; ++r) replaced[r][k] = r == 2 ? 1.0 : 0.0;
+      weights[k] = determinant(replaced) / whole;
+    }
+  }
+  double screen_sum = 0;
+  for (int k = 0; k < 3; ++k) screen_sum += weights[k] * corners[k].w;
+  for (int k = 0; k < 3; ++k) {
+    perspective[k] = static_cast<float>(weights[k]);
+    screen[k] = screen_sum != 0 ? static_cast<float>(weights[k] * corners[k].w / screen_sum) : 0.0f;
+  }
+}
+
+HistoryEntry history_entry(const LoadedScene& loaded, const ProbedFragment& fragment) {
+  HistoryEntry entry;
+  entry.mesh = fragment.mesh;
+  entry.mesh_name = loaded.scene.meshes[fragment.mesh].name;
+  entry.triangle = fragment.triangle;
+  entry.depth = fragment.depth;
+  entry.shaded = fragment.shaded;
+  entry.depth_passed = fragment.depth_passed;
+  entry.discarded = fragment.discarded;
+  entry.written = fragment.written;
+  std::copy(fragment.color, fragment.color + 4, entry.color);
+  return entry;
+}
+
+// The layers a --layer value names.
+std::vector<int> chosen_layers(const PixelFragments& pixel, const std::string& layer) {
+  std::vector<int> chosen;
+  if (layer == "all") {
+    for (size_t i = 0; i < pixel.fragments.size(); ++i) chosen.push_back(static_cast<int>(i));
+  } else if (!layer.empty()) {
+    if (layer.size() > 9 || layer.find_first_not_of("0123456789") != std::string::npos) {
+      throw UsageError("--layer must be a whole number or 'all' (got '" + layer + "')");
+    }
+    chosen.push_back(pixel.choose_layer(std::stoi(layer)));
+  } else if (pixel.default_layer() >= 0) {
+    chosen.push_back(pixel.default_layer());
+  }
+  return chosen;
+}
+
+TraceReport fragment_report(const LoadedScene& loaded, const SceneOptions& scene, const ProbedFragment& fragment,
+                            int layer, const MeshVertices& vertices, TraceResult& result) {
+  const Mesh& mesh = loaded.scene.meshes[fragment.mesh];
+  const Program& program = *loaded.programs[fragment.mesh].fragment;
+  TraceReport report;
+  report.stage = Stage::Fragment;
+  report.program = &program;
+  report.sources = sources_of(loaded, &program);
+  report.mesh = fragment.mesh;
+  report.mesh_name = mesh.name;
+  report.layer = layer;
+  report.triangle = fragment.triangle;
+  report.discarded = fragment.discarded;
+
+  const std::array<uint32_t, 3> corner_vertices = triangle_vertices(*mesh.geometry, fragment.triangle);
+  glm::vec4 corners[3];
+  for (int k = 0; k < 3; ++k) {
+    report.corners[k].vertex = corner_vertices[k];
+    report.corners[k].command = trace_vertex_command(scene, corner_vertices[k], fragment.mesh);
+    const uint32_t slot = vertices.shaded.slot_of(corner_vertices[k]);
+    corners[k] = slot != kNotShaded ? vertices.shaded.positions[slot] : glm::vec4(0.0f);
+  }
+  const double ndc_x = (quad_lane_x(fragment.quad, fragment.lane) + 0.5) / scene.width * 2.0 - 1.0;
+  const double ndc_y = (quad_lane_y(fragment.quad, fragment.lane) + 0.5) / scene.height * 2.0 - 1.0;
+  barycentrics(corners, ndc_x, ndc_y, report.screen_barycentric, report.perspective_barycentric);
+
+  if (fragment.start_registers.empty()) {
+    report.note = "not shaded: the early depth test hid its whole quad";
+    return report;
+  }
+  if (!fragment.depth_passed) {
+    report.note = fragment.early_depth ? "failed the early depth test; its quad ran with it as a helper"
+                                       : "failed the depth test after shading";
+  } else if (fragment.discarded) {
+    report.note = "discarded";
+  }
+  FragmentReplay replay(fragment, program);
+  const Executor& executor = replay.executor();
+  auto recorder = std::make_unique<TraceRecorder>(executor, fragment.lane);
+  const ExecutionError error = replay.run(recorder.get());
+  if (error.failed()) throw ShaderFailure(format_execution_error(error, loaded));
+  result.traces.push_back(std::make_unique<Trace>(recorder->trace()));
+  report.trace = result.traces.back().get();
+  report.discarded = ((executor.discarded() >> fragment.lane) & 1u) != 0;
+
+  const std::vector<Scalar>& start = report.trace->initial;
+  for (const Variable& varying : program.varyings) {
+    if (varying.first_register == kNoRegister) continue;
+    report.inputs.push_back(variable_value(program, varying.name, varying.type, varying.first_register, start));
+  }
+  const BuiltinRegisters& builtins = program.builtins;
+  if (builtins.frag_coord != kNoRegister) {
+    report.inputs.push_back(builtin_value(program, "gl_FragCoord", builtins.frag_coord, 4, start));
+  }
+  if (builtins.front_facing != kNoRegister) {
+    Type boolean;
+    boolean.base = Type::Base::Bool;
+    report.inputs.push_back(variable_value(program, "gl_FrontFacing", boolean, builtins.front_facing, start));
+  }
+  const std::vector<Scalar> end = lane_registers(executor, fragment.lane);
+  const uint32_t color = builtins.frag_color != kNoRegister ? builtins.frag_color : builtins.frag_data;
+  if (color != kNoRegister) {
+    report.outputs.push_back(builtin_value(program, "gl_FragColor", color, 4, end));
+    for (int c = 0; c < 4 && fragment.shaded && !fragment.discarded; ++c) {
+      if (std::memcmp(&end[color + c], &fragment.color[c], sizeof(float)) != 0) {
+        result.warnings.push_back("the traced colour differs from the draw's; please report this");
+        break;
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace
+
+TraceResult trace_pixel(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel,
+                        const std::string& layer) {
+  PixelFragments probed = probe_pixel(loaded, scene, pixel);
+  TraceResult result;
+  result.warnings = probed.render.warnings;
+  if (probed.render.error.failed()) throw ShaderFailure(format_execution_error(probed.render.error, loaded));
+  auto summary = std::make_unique<PixelSummary>();
+  summary->x = pixel.x;
+  summary->y = pixel.y;
+  summary->gl_x = pixel.x;
+  summary->gl_y = window_row(pixel.y, scene.height);
+  summary->width = scene.width;
+  summary->height = scene.height;
+  const size_t pixel_index = static_cast<size_t>(pixel.y) * static_cast<size_t>(scene.width) + pixel.x;
+  for (int c = 0; c < 4; ++c) summary->framebuffer[c] = probed.render.frame.color[pixel_index * 4 + c];
+  summary->visible = probed.visible;
+  for (const ProbedFragment& fragment : probed.fragments) summary->history.push_back(history_entry(loaded, fragment));
+
+  std::vector<std::unique_ptr<MeshVertices>> vertices_of_mesh(loaded.scene.meshes.size());
+  const RenderOptions options = loaded.render_options(scene);
+  for (int index : chosen_layers(probed, layer)) {
+    const ProbedFragment& fragment = probed.fragments[static_cast<size_t>(index)];
+    if (!vertices_of_mesh[fragment.mesh]) {
+      vertices_of_mesh[fragment.mesh] =
+          std::make_unique<MeshVertices>(shade_mesh_vertices(loaded, fragment.mesh, options));
+    }
+    result.reports.push_back(fragment_report(loaded, scene, fragment, index, *vertices_of_mesh[fragment.mesh], result));
+  }
+  result.pixel = std::move(summary);
+  return result;
+}
+
+TraceResult trace_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh_index, uint32_t vertex) {
+  const VertexInvocation found = find_vertex(loaded, scene, mesh_index, vertex);
+  const Program& program = *loaded.programs[mesh_index].vertex;
+  VertexReplay replay(loaded, found.vertices, found.batch);
+  const Executor& executor = replay.executor();
+  auto recorder = std::make_unique<TraceRecorder>(executor, found.batch.lane);
+  const ExecutionError error = replay.run(recorder.get(), found.options.execution);
+  if (error.failed()) throw ShaderFailure(format_execution_error(error, loaded));
+
+  TraceResult result;
+  result.traces.push_back(std::make_unique<Trace>(recorder->trace()));
+  TraceReport report;
+  report.stage = Stage::Vertex;
+  report.program = &program;
+  report.trace = result.traces.back().get();
+  report.sources = sources_of(loaded, &program);
+  report.mesh = mesh_index;
+  report.mesh_name = loaded.scene.meshes[mesh_index].name;
+  report.vertex = vertex;
+  for (const Variable& attribute : program.attributes) {
+    if (attribute.first_register == kNoRegister) continue;
+    report.inputs.push_back(
+        variable_value(program, attribute.name, attribute.type, attribute.first_register, report.trace->initial));
+  }
+  const std::vector<Scalar> end = lane_registers(executor, found.batch.lane);
+  if (program.builtins.position != kNoRegister) {
+    report.outputs.push_back(builtin_value(program, "gl_Position", program.builtins.position, 4, end));
+  }
+  for (const Variable& varying : program.varyings) {
+    if (varying.first_register == kNoRegister) continue;
+    report.outputs.push_back(variable_value(program, varying.name, varying.type, varying.first_register, end));
+  }
+  result.reports.push_back(std::move(report));
+  return result;
+}
+
+}  // namespace glint
