@@ -241,8 +241,9 @@ void DynamicChecker::end_batch(LaneMask finished) {
       entry.finding.where = student_location(pc);
       entry.finding.message = message;
       entry.finding.condition = amplifier.condition;
-      entry.finding.example = (describe_ ? describe_(lane) : "lane " + std::to_string(lane)) +
-                              (amplifier.operands.empty() ? std::string() : ": " + amplifier.operands);
+      const LaneName name = lane_name(lane);
+      entry.finding.example = name.text + (amplifier.operands.empty() ? std::string() : ": " + amplifier.operands);
+      entry.finding.example_tag = name.tag;
     }
     if (worst > entry.finding.departure) {
       entry.finding.departure = worst;
@@ -273,9 +274,15 @@ void DynamicChecker::note_error(const ExecutionError& error) {
     finding.pc = pc;
     finding.where = error.where;
     finding.message = error.message;
-    finding.example = describe_ ? "batch starting at " + describe_(0) : "";
+    const LaneName name = lane_name(0);
+    finding.example = describe_ ? "batch starting at " + name.text : "";
+    finding.example_tag = name.tag;
   }
   finding.count += static_cast<uint64_t>(std::popcount(real_lanes_));
+}
+
+LaneName DynamicChecker::lane_name(int lane) const {
+  return describe_ ? describe_(lane) : LaneName{"lane " + std::to_string(lane), 0};
 }
 
 void DynamicChecker::report(CheckKind kind, uint32_t pc, LaneMask lanes, const std::string& operands,
@@ -292,8 +299,9 @@ void DynamicChecker::report(CheckKind kind, uint32_t pc, LaneMask lanes, const s
     entry.finding.where = student_location(pc);
     entry.finding.message = message;
     const int lane = std::countr_zero(lanes);
-    entry.finding.example = (describe_ ? describe_(lane) : "lane " + std::to_string(lane)) +
-                            (operands.empty() ? std::string() : ": " + operands);
+    const LaneName name = lane_name(lane);
+    entry.finding.example = name.text + (operands.empty() ? std::string() : ": " + operands);
+    entry.finding.example_tag = name.tag;
   }
   entry.batch_lanes |= lanes;
 }

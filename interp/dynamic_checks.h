@@ -45,13 +45,20 @@ struct DynamicFinding {
   SourceLocation where;     // the student's line (out of the prelude, up the inline chain)
   uint64_t count = 0;       // invocations that hit it
   std::string example;      // e.g. "pixel (120, 87): pow(-0.25, 50)"
+  uint64_t example_tag = 0; // the describer's tag of the example's lane
   std::string message;      // what happened, one sentence
   double condition = 0.0;   // PrecisionLoss: estimated condition number of the op
   double departure = 0.0;   // PrecisionLoss: largest fp32-vs-fp64 departure seen (8-bit levels, or relative)
 };
 
-// Names lane `lane` of the coming batch for an example: "pixel (x, y)", "vertex 12".
-using LaneDescriber = std::function<std::string(int lane)>;
+// Names lane `lane` of the coming batch for an example ("pixel (x, y)",
+// "vertex 12") and tags it with a number the caller can map back to the
+// invocation; the checker hands both back in the finding and reads neither.
+struct LaneName {
+  std::string text;
+  uint64_t tag = 0;
+};
+using LaneDescriber = std::function<LaneName(int lane)>;
 
 struct DynamicCheckOptions {
   // Also run every float op in fp64 beside the real one (slower; for --stress).
@@ -108,6 +115,7 @@ class DynamicChecker : public ExecutionObserver {
   void check_reads(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   void shadow_after(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   int32_t index_value(uint32_t reg, int lane) const;
+  LaneName lane_name(int lane) const;
   std::string operand_text(const Instruction& instruction, int lane) const;
   SourceLocation student_location(uint32_t pc) const;
   bool at_call_of(uint32_t pc, const char* function) const;

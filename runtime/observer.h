@@ -20,6 +20,7 @@ struct InvocationBatch {
   LaneMask real_lanes = 0;          // lanes that are invocations (not helpers, not padding)
   uint32_t vertex[kBatchLanes] = {};  // vertex stage: the geometry vertex of each lane
   int x[kBatchLanes] = {}, y[kBatchLanes] = {};  // fragment stage: the pixel (y = 0 the bottom row)
+  uint32_t triangle[kBatchLanes] = {};  // fragment stage: the primitive's number in the geometry, as submitted
 };
 
 // Watches every shader run of a render; the executor's hooks plus the

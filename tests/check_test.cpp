@@ -241,6 +241,40 @@ TEST(CheckTest, StressFindsCookTorranceInstabilities) {
   EXPECT_EQ(outcome.exit_code, 1);
 }
 
+// Every finding whose example is a pixel of the scene gives the command that
+// opens it, in image coordinates, and that command reaches the very
+// invocation: the same mesh and triangle, through the finding's line.
+TEST(CheckTest, EachExamplePixelOpensTheFragmentTheFindingIsAbout) {
+  int opened = 0;
+  for (const char* shader : {"divide_zero.frag", "normalize_zero.frag", "pow_domain.frag", "cook_torrance.frag"}) {
+    const std::string scene = "--size 64x48 --vertex " + (kData / "base.vert").string() + " --fragment " +
+                              (kData / shader).string();
+    const CheckRun run = run_check(scene);
+    for (const nlohmann::json& finding : run.findings) {
+      if (!finding.contains("pixel")) continue;
+      ASSERT_TRUE(finding.contains("command")) << finding.dump();
+      const std::string command = finding["command"];
+      const std::string prefix = "glint debug ";
+      ASSERT_EQ(command.rfind(prefix, 0), 0u) << command;
+      const std::string pixel = std::to_string(finding["pixel"]["x"].get<int>()) + "," +
+                                std::to_string(finding["pixel"]["y"].get<int>());
+      EXPECT_NE(command.find("--pixel " + pixel), std::string::npos) << command;
+      const auto traced = run_command(glint_command("trace " + command.substr(prefix.size()) + " --json") +
+                                      " 2>/dev/null");
+      ASSERT_EQ(traced.exit_code, 0) << command;
+      const nlohmann::json trace = nlohmann::json::parse(traced.output, nullptr, false);
+      ASSERT_TRUE(trace.is_object()) << traced.output;
+      EXPECT_EQ(trace["triangle"], finding["triangle"]) << command;
+      EXPECT_EQ(trace["mesh"], finding["mesh"]) << command;
+      bool reaches_line = false;
+      for (const nlohmann::json& step : trace["steps"]) reaches_line = reaches_line || step["line"] == finding["line"];
+      EXPECT_TRUE(reaches_line) << command << " never reaches line " << finding["line"];
+      ++opened;
+    }
+  }
+  EXPECT_GE(opened, 4);
+}
+
 // Pruning is real: a varying the fragment shader stops reading is no longer
 // interpolated, and --explain says so.
 TEST(CheckTest, PruningChangesTheWorkDone) {

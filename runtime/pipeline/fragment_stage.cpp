@@ -69,6 +69,7 @@ void FragmentStage::quad(const Quad& quad) {
   const SetupTriangle& triangle = *triangle_;
   PendingQuad& pending = pending_[pending_count_];
   pending.quad = quad;
+  pending.triangle = source_triangle_;
 
   int columns[4], rows[4];
   for (int lane = 0; lane < 4; ++lane) {
@@ -127,6 +128,7 @@ const ExecutionError& FragmentStage::flush() {
         const int slot = k * 4 + lane;
         batch.x[slot] = quad_lane_x(pending_[k].quad, lane);
         batch.y[slot] = quad_lane_y(pending_[k].quad, lane);
+        batch.triangle[slot] = pending_[k].triangle;
         if (pending_[k].quad.coverage & (1u << lane)) batch.real_lanes |= LaneMask{1} << slot;
       }
     }

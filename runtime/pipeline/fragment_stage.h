@@ -86,6 +86,7 @@ class alignas(64) FragmentStage : public QuadSink {
     Quad quad;
     float depth[4];
     int probe_record = -1;  // index in probe_'s fragments, or -1
+    uint32_t triangle = 0;  // the primitive's number in the geometry
   };
 
   const Program& program_;

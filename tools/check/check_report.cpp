@@ -112,6 +112,7 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
     if (finding.count > 0) out << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
     out << "\n";
     if (!finding.example.empty()) out << "  e.g. " << finding.example << "\n";
+    if (!finding.command.empty()) out << "  open it: " << finding.command << "\n";
     if (!finding.hint.empty()) out << "  hint: " << finding.hint << "\n";
   }
   for (const std::string& line : extras.explain) out << line << "\n";
@@ -150,6 +151,15 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
     item["message"] = finding.message;
     item["hint"] = finding.hint;
     if (!finding.scenario.empty()) item["case"] = finding.scenario;
+    if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {
+      item["pixel"] = {{"x", finding.invocation.pixel.x}, {"y", finding.invocation.pixel.y}};
+      item["triangle"] = finding.invocation.triangle;
+      item["mesh"] = finding.invocation.mesh;
+    } else if (finding.invocation.known) {
+      item["vertex"] = finding.invocation.vertex;
+      item["mesh"] = finding.invocation.mesh;
+    }
+    if (!finding.command.empty()) item["command"] = finding.command;
     list.push_back(item);
   }
   nlohmann::json root;

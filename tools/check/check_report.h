@@ -10,6 +10,7 @@
 
 #include "frontend/static_checks.h"
 #include "interp/dynamic_checks.h"
+#include "tools/invocation/invocation.h"
 
 namespace glint {
 
@@ -24,6 +25,16 @@ struct CheckFinding {
   std::string message;
   std::string hint;
   std::string scenario;  // the stress case it appeared in; "" for the scene as given
+  // The example's invocation, when a dynamic check names one.
+  struct Invocation {
+    bool known = false;
+    Stage stage = Stage::Fragment;
+    size_t mesh = 0;
+    ImagePixel pixel;       // fragment
+    uint32_t triangle = 0;  // fragment
+    uint32_t vertex = 0;    // vertex
+  } invocation;
+  std::string command;  // `glint debug …` that opens the example; empty when none can
 };
 
 CheckFinding from_static(const StaticFinding& finding);

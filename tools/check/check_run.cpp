@@ -3,18 +3,40 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 
 namespace glint {
 
 namespace {
 
+// The invocations findings name as examples, shared by every observer of a
+// run (bands run at once); a lane's tag is its index here.
+class ExampleInvocations {
+ public:
+  uint64_t add(const CheckFinding::Invocation& invocation) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    invocations_.push_back(invocation);
+    return invocations_.size() - 1;
+  }
+  CheckFinding::Invocation at(uint64_t tag) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return tag < invocations_.size() ? invocations_[tag] : CheckFinding::Invocation{};
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<CheckFinding::Invocation> invocations_;
+};
+
 class CheckObserver : public RenderObserver {
  public:
-  CheckObserver(const Program& program, const DynamicCheckOptions& options) : checker_(program, options) {}
+  CheckObserver(const Program& program, const DynamicCheckOptions& options, int height,
+                ExampleInvocations& examples)
+      : checker_(program, options), height_(height), examples_(examples) {}
 
   void begin_batch(const InvocationBatch& batch) override {
     batch_ = batch;
-    checker_.begin_batch(*batch.executor, batch.real_lanes, [this](int lane) { return describe(lane); });
+    checker_.begin_batch(*batch.executor, batch.real_lanes, [this](int lane) { return name(lane); });
   }
   void end_batch(const InvocationBatch&, LaneMask finished) override { checker_.end_batch(finished); }
   void before_instruction(uint32_t pc, LaneMask active) override { checker_.before_instruction(pc, active); }
@@ -23,13 +45,25 @@ class CheckObserver : public RenderObserver {
   DynamicChecker& checker() { return checker_; }
 
  private:
-  std::string describe(int lane) const {
-    if (batch_.stage == Stage::Vertex) return "vertex " + std::to_string(batch_.vertex[lane]);
-    return "pixel (" + std::to_string(batch_.x[lane]) + ", " + std::to_string(batch_.y[lane]) + ")";
+  // Pixels as users read them: image coordinates, origin top left.
+  LaneName name(int lane) const {
+    CheckFinding::Invocation invocation;
+    invocation.known = true;
+    invocation.stage = batch_.stage;
+    invocation.mesh = batch_.mesh;
+    if (batch_.stage == Stage::Vertex) {
+      invocation.vertex = batch_.vertex[lane];
+      return LaneName{"vertex " + std::to_string(invocation.vertex), examples_.add(invocation)};
+    }
+    invocation.pixel = ImagePixel{batch_.x[lane], image_row(batch_.y[lane], height_)};
+    invocation.triangle = batch_.triangle[lane];
+    return LaneName{"pixel " + pixel_text(invocation.pixel), examples_.add(invocation)};
   }
 
   DynamicChecker checker_;
   InvocationBatch batch_;
+  int height_;
+  ExampleInvocations& examples_;
 };
 
 DynamicCheckOptions checker_options(const Program& program, const DynamicRunOptions& run) {
@@ -62,11 +96,13 @@ DynamicRunResult run_dynamic_checks(const Scene& scene, const Camera& camera, co
                                     RenderOptions options, const DynamicRunOptions& run) {
   std::vector<std::unique_ptr<CheckObserver>> observers;
   std::vector<const Program*> watched;
+  ExampleInvocations examples;
   options.observers = [&](size_t mesh, Stage stage, size_t) -> RenderObserver* {
     if (mesh >= programs.size()) return nullptr;
     const Program* program = stage == Stage::Vertex ? programs[mesh].vertex : programs[mesh].fragment;
     if (program == nullptr) return nullptr;
-    observers.push_back(std::make_unique<CheckObserver>(*program, checker_options(*program, run)));
+    observers.push_back(
+        std::make_unique<CheckObserver>(*program, checker_options(*program, run), options.height, examples));
     watched.push_back(program);
     return observers.back().get();
   };
@@ -82,6 +118,7 @@ DynamicRunResult run_dynamic_checks(const Scene& scene, const Camera& camera, co
   for (const auto& [program, checker] : merged) {
     for (const DynamicFinding& finding : checker->findings()) {
       result.findings.push_back(from_dynamic(finding, *program, run.scenario));
+      if (!finding.example.empty()) result.findings.back().invocation = examples.at(finding.example_tag);
     }
   }
   const ExecutionError& error = result.render.error;

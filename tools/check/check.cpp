@@ -1,0 +1,107 @@
+#include "tools/check/check.h"
+
+#include <algorithm>
+#include <map>
+
+#include "frontend/static_checks.h"
+#include "tools/check/check_extras.h"
+#include "tools/check/check_run.h"
+#include "tools/check/check_stress.h"
+
+namespace glint {
+
+namespace {
+
+RenderOptions stress_options(const RenderOptions& scene_options, const std::string& stress_size) {
+  RenderOptions options = scene_options;
+  const size_t x = stress_size.find_first_of("xX");
+  try {
+    options.width = std::stoi(stress_size.substr(0, x));
+    options.height = std::stoi(stress_size.substr(x + 1));
+  } catch (const std::exception&) {
+    throw UsageError("--stress-size must be WIDTHxHEIGHT, e.g. 160x160 (got '" + stress_size + "')");
+  }
+  if (x == std::string::npos || options.width < 1 || options.height < 1 || options.width > 4096 ||
+      options.height > 4096) {
+    throw UsageError("--stress-size must be WIDTHxHEIGHT with sides 1..4096 (got '" + stress_size + "')");
+  }
+  return options;
+}
+
+void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, const CheckOptions& check,
+                std::vector<CheckFinding>& findings, CheckExtras& extras) {
+  const RenderOptions options = stress_options(scene_options, check.stress_size);
+  for (StressCase& stress : make_stress_cases(loaded.scene, *loaded.camera, loaded.programs, extras.notes)) {
+    DynamicRunOptions run;
+    run.shadow_fp64 = true;
+    run.level_threshold = check.threshold;
+    run.scenario = stress.name;
+    DynamicRunResult result = run_dynamic_checks(stress.scene, stress.camera, stress.programs, options, run);
+    for (CheckFinding& finding : result.findings) {
+      finding.example = finding.example.empty() ? stress.description : finding.example + " [" + stress.description + "]";
+      findings.push_back(finding);
+    }
+  }
+}
+
+}  // namespace
+
+CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, const CheckOptions& check) {
+  CheckResult result;
+  std::vector<CheckFinding>& findings = result.findings;
+  for (const auto& material : loaded.materials) {
+    MaterialOptions options;
+    options.raw = material->material ? material->material->raw : false;
+    options.vertex_colors = material->material ? material->material->vertex_colors : false;
+    for (const StaticFinding& finding : check_static(material->sources, options, material->programs)) {
+      findings.push_back(from_static(finding));
+    }
+  }
+  if (loaded.ok() && !check.static_only) {
+    RenderOptions options = loaded.render_options(scene);
+    options.threads = check.threads;
+    DynamicRunOptions run;
+    run.level_threshold = check.threshold;
+    DynamicRunResult dynamic = run_dynamic_checks(loaded.scene, *loaded.camera, loaded.programs, options, run);
+    findings.insert(findings.end(), dynamic.findings.begin(), dynamic.findings.end());
+    if (check.explain) {
+      Explanation explanation = explain_run(loaded, dynamic.render.statistics);
+      result.extras.explain = explanation.lines;
+      result.extras.explain_json = explanation.json;
+    }
+    if (check.stress) run_stress(loaded, options, check, findings, result.extras);
+    if (check.precision) result.extras.precision = precision_report(loaded, options, check.threshold);
+  } else if (!loaded.ok()) {
+    result.extras.notes.push_back("the shaders do not compile, so they were not run");
+  }
+  merge_duplicates(findings);
+  std::stable_sort(findings.begin(), findings.end(), [](const CheckFinding& a, const CheckFinding& b) {
+    if (a.scenario != b.scenario) return a.scenario < b.scenario;
+    if (a.file != b.file) return a.file < b.file;
+    return a.line < b.line;
+  });
+  attach_debug_commands(findings, loaded, scene);
+  return result;
+}
+
+void attach_debug_commands(std::vector<CheckFinding>& findings, const LoadedScene& loaded, const SceneOptions& scene) {
+  std::map<std::pair<int, int>, PixelFragments> probed;
+  for (CheckFinding& finding : findings) {
+    // A stress case draws another scene: its invocations cannot be opened in this one.
+    if (!finding.invocation.known || !finding.scenario.empty()) continue;
+    const CheckFinding::Invocation& invocation = finding.invocation;
+    if (invocation.stage == Stage::Vertex) {
+      finding.command = debug_vertex_command(scene, invocation.vertex, invocation.mesh);
+      continue;
+    }
+    const std::pair<int, int> key{invocation.pixel.x, invocation.pixel.y};
+    auto found = probed.find(key);
+    if (found == probed.end()) found = probed.emplace(key, probe_pixel(loaded, scene, invocation.pixel)).first;
+    const PixelFragments& pixel = found->second;
+    const int layer = layer_of_triangle(pixel, invocation.mesh, invocation.triangle);
+    if (layer < 0) continue;
+    finding.command = debug_pixel_command(scene, invocation.pixel, layer == pixel.default_layer() ? -1 : layer);
+  }
+}
+
+}  // namespace glint
