@@ -33,14 +33,4 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
 ReferenceFrame draw_with_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,
                                 std::vector<std::string>& warnings);
 
-struct GlintVertexOutputs {
-  VertexOutputTable table;   // gl_Position, then every written varying, arrays element by element
-  std::vector<uint8_t> shaded;    // per geometry vertex: 1 when the draw used (so glint shaded) it
-  ExecutionError error;           // a batch stopped early (step budget)
-};
-
-// Runs glint's vertex stage over one mesh of the scene, keeping every output.
-GlintVertexOutputs glint_vertex_outputs(const LoadedScene& loaded, size_t mesh_index, const ExecutionOptions& options,
-                                        std::vector<std::string>& warnings);
-
 }  // namespace glint
