@@ -1,3 +1,6 @@
+// cli/: the glint program. Parses each subcommand's options, calls the
+// tools, prints and sets the exit code; it includes only cli/ and tools/.
+//
 // Each subcommand registers its options with the app and the action to run
 // once parsing succeeded.
 #pragma once

@@ -1,5 +1,6 @@
 // frontend/: shader sources (files, HTML pages, three.js materials) to
 // checked Programs, with diagnostics in the student's own line numbers.
+// It includes interp/ (for the IR) and glslang, which no other folder may.
 #pragma once
 
 #include <stdexcept>

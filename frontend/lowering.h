@@ -1,5 +1,5 @@
 // Lowering of glslang's checked AST to glint's scalarized, inlined IR.
-// Internal to frontend/: the only header besides compile.cpp that sees glslang.
+// Internal to frontend/, the one folder that includes glslang.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
-// A listing of a Program for humans: `glint --dump-ir`, test failures and the
-// debugger. One instruction a line so a pc can be found with grep.
+// A listing of a Program for humans, which test failures print. One
+// instruction a line, so a pc can be found with grep.
 #include <cstdio>
 #include <cstring>
 #include <string>

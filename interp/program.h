@@ -1,5 +1,7 @@
-// The IR: a checked, scalarized, inlined shader, and its interface.
-// frontend/ produces a Program; interp/ runs it; runtime/ feeds it.
+// interp/: the IR and what runs it. This header is the IR: a checked,
+// scalarized, inlined shader and its interface; frontend/ produces a
+// Program, interp/ runs it, runtime/ feeds it. interp/ includes nothing of
+// glint's outside itself and knows nothing of scenes or pixels.
 #pragma once
 
 #include <cstdint>

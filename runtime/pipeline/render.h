@@ -1,5 +1,8 @@
-// Draws a Scene with the interpreter: vertex stage → clipper → setup →
-// rasterizer → fragment stage → output merge, into a Framebuffer.
+// runtime/pipeline/: the stages of a draw, one file each (vertex stage,
+// clipper, triangle, line and point setup, rasterizer, fragment stage,
+// output merge), and this header's Renderer, the one driver of them all:
+// vertex stage → clipper → setup → rasterizer → fragment stage → output
+// merge, into a Framebuffer. Includes interp/, runtime/'s root and threejs/.
 #pragma once
 
 #include <cstdint>

@@ -5,7 +5,6 @@
 // Mesa keeps per-process state.
 #pragma once
 
-#include <GL/osmesa.h>
 #include <dlfcn.h>
 
 #include <initializer_list>
@@ -24,20 +23,5 @@ void resolve_driver_symbol(void* handle, const std::string& library, const char*
   function = reinterpret_cast<Function>(dlsym(handle, name));
   if (function == nullptr) throw std::runtime_error(library + " lacks " + name);
 }
-
-// The OSMesa entry points glint calls, shared by the image and the float-target drivers.
-struct OsmesaLibrary {
-  decltype(&::OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
-  decltype(&::OSMesaDestroyContext) DestroyContext = nullptr;
-  decltype(&::OSMesaMakeCurrent) MakeCurrent = nullptr;
-  decltype(&::OSMesaGetCurrentContext) GetCurrentContext = nullptr;
-  decltype(&::OSMesaGetIntegerv) GetIntegerv = nullptr;
-  decltype(&::OSMesaGetProcAddress) GetProcAddress = nullptr;
-};
-
-// libOSMesa, opened on the first call; throws std::runtime_error when it cannot be loaded.
-const OsmesaLibrary& osmesa();
-// A GL entry point of the current OSMesa context, for load_gl_functions.
-void* osmesa_proc_address(const char* name);
 
 }  // namespace glint

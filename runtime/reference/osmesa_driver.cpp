@@ -3,29 +3,17 @@
 // (LP_NUM_THREADS) once per process, when it makes its first context.
 //
 // libOSMesa is opened on first use (runtime/reference/driver_library.h).
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 
-#include "runtime/reference/driver_library.h"
+#include "runtime/reference/osmesa_library.h"
 #include "runtime/reference/gl_draw.h"
 #include "runtime/reference/gl_functions.h"
 #include "runtime/reference/reference_driver.h"
 
 namespace glint {
-
-void* open_driver_library(std::initializer_list<const char*> files, const std::string& failure) {
-  std::string reason;
-  for (const char* file : files) {
-    if (void* handle = dlopen(file, RTLD_NOW | RTLD_LOCAL)) return handle;
-    const char* error = dlerror();
-    if (reason.empty() && error != nullptr) reason = error;
-  }
-  throw std::runtime_error(failure + ": " + (reason.empty() ? "not found" : reason));
-}
 
 const OsmesaLibrary& osmesa() {
   static const OsmesaLibrary library = [] {

@@ -5,12 +5,10 @@
 // values are read from OSMesa's memory directly.
 #include "runtime/reference/probe_draw.h"
 
-#include <GL/osmesa.h>
-
 #include <cstring>
 #include <stdexcept>
 
-#include "runtime/reference/driver_library.h"
+#include "runtime/reference/osmesa_library.h"
 #include "runtime/reference/gl_draw.h"
 #include "runtime/reference/gl_functions.h"
 

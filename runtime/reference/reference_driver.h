@@ -1,3 +1,6 @@
+// runtime/reference/: its own library, which may include all of runtime/
+// and interp/, and which nothing in runtime/ includes.
+//
 // Reference drivers: the same scene, shaders and uniforms drawn by a real GL
 // implementation (Mesa's llvmpipe or softpipe through OSMesa), read back as a
 // Framebuffer, with each vertex's outputs captured by transform feedback.

@@ -1,3 +1,6 @@
+// tools/conform/: glint conform, the dEQP GLES2 shader-library runner. May
+// include tools/scene/ and below.
+//
 // Runs dEQP shader-library cases the way VK-GL-CTS glsShaderLibraryCase.cpp
 // does: specialise the sources, build, draw one quad per value row, and
 // check that every pixel came out white.

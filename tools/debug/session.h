@@ -1,3 +1,7 @@
+// tools/debug/: glint debug as a library, the one debugger behind the
+// terminal, the web page and the DAP server. May include tools/trace/,
+// tools/invocation/, tools/scene/ and below.
+//
 // A debugging session: the recordings of the invocation being debugged
 // (and, lazily, the three vertices behind a fragment), the position in the
 // current one, breakpoints and displays. Moving forwards applies recorded
