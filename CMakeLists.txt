@@ -66,8 +66,7 @@ add_library(glint_reference STATIC ${reference_sources})
 target_include_directories(glint_reference PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(glint_reference PUBLIC glint_runtime ${CMAKE_DL_LIBS})
 if(GLINT_WITH_OSMESA)
-  target_include_directories(glint_reference PUBLIC ${OSMESA_INCLUDE_DIRS})
-  target_compile_definitions(glint_reference PUBLIC GLINT_WITH_OSMESA=1)
+  target_include_directories(glint_reference PRIVATE ${OSMESA_INCLUDE_DIRS})
 endif()
 
 # The tools as a library: what every face of glint (the cli, the web page,
@@ -96,10 +95,15 @@ function(glint_add_test module)
   set_tests_properties(${module} PROPERTIES TIMEOUT 900)
 endfunction()
 
+# Tests that compare against llvmpipe or softpipe by name need OSMesa.
+set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence frame_diff reference)
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_file ${test_files})
   get_filename_component(test_name ${test_file} NAME_WE)
   string(REGEX REPLACE "_test$" "" module ${test_name})
+  if(NOT GLINT_WITH_OSMESA AND module IN_LIST GLINT_OSMESA_TESTS)
+    continue()
+  endif()
   glint_add_test(${module})
 endforeach()
 # The debugger's test drives glint under a pseudo-terminal (forkpty).

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs glint's build dependencies from Debian 12 packages, then configures and builds.
-# Usage: scripts/setup.sh [build-dir]   (run as root on a fresh machine, or with the packages present)
+# Usage: scripts/setup.sh [build-dir [target…]]   (run as root on a fresh machine, or with the packages present)
+# With targets, only those are built (scripts/render-lecture.sh builds just glint).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$here/build"}
+shift || true
+targets=("$@")
 
 packages=(
   build-essential cmake pkg-config
@@ -26,4 +29,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j "$(nproc)"
+if [ ${#targets[@]} -gt 0 ]; then
+  cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build" -j "$(nproc)"
+fi
