@@ -58,7 +58,7 @@ void register_trace_command(CLI::App& app, CommandRegistry& registry) {
       ->check(CLI::Range(0, 1 << 30));
   trace_app->add_option("--mesh", command->mesh, "with a vertex: the mesh, by name or index (default: the first)");
   trace_app->add_flag("--json", command->json,
-                      "machine-readable output (schema glint-trace/1, see tools/trace/trace_format.cpp)");
+                      "machine-readable output (schema glint-trace/2, see tools/trace/trace_format.cpp)");
   registry.add(trace_app, [command] { return command->run(); });
 }
 

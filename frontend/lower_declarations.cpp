@@ -272,6 +272,9 @@ void Lowerer::finish_interface() {
       case GlobalVariable::Role::Uniform: program_.uniforms.push_back(variable); break;
       case GlobalVariable::Role::Attribute: program_.attributes.push_back(variable); break;
       case GlobalVariable::Role::Varying: program_.varyings.push_back(variable); break;
+      case GlobalVariable::Role::Global:
+        if (variable.first_register != kNoRegister) program_.globals.push_back(variable);
+        break;
       default: break;
     }
   }

@@ -139,6 +139,7 @@ struct Program {
   std::vector<Variable> attributes;  // vertex inputs
   std::vector<Variable> varyings;    // vertex outputs, or fragment inputs
   std::vector<LocalVariable> locals; // debugger's view of locals and parameters
+  std::vector<Variable> globals;     // file-scope variables the shader uses (its own, not interface ones)
   BuiltinRegisters builtins;
 
   std::vector<std::string> files;          // student file names, for locations

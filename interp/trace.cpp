@@ -209,6 +209,7 @@ NamedValue variable_value(const Program& program, const std::string& name, const
   NamedValue value;
   value.name = name;
   value.type = type;
+  value.first_register = first_register;
   const uint32_t count = std::max<uint32_t>(1, type.register_count());
   for (uint32_t k = 0; k < count; ++k) {
     const uint32_t reg = first_register + k;

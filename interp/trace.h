@@ -85,7 +85,11 @@ struct NamedValue {
   SourceLocation expression;   // where a temporary was computed
   Type type;                   // the leaf type: scalar, vector or matrix
   std::vector<Scalar> values;  // its registers, column-major for a matrix
+  uint32_t first_register = kNoRegister;  // a variable's first register; kNoRegister for a temporary
   std::vector<ScalarKind> kinds;
+  // Per register: 0 where the invocation has not yet written a variable of
+  // its own, so the register holds a leftover; empty when all are its own.
+  std::vector<uint8_t> assigned;
 };
 
 // What a register holds at `pc`: the innermost local in scope, else an

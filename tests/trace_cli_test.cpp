@@ -279,3 +279,74 @@ TEST(TraceCli, LayerAllListsEveryFragmentAndBadRequestsExitTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+// A page of one vertex and one fragment block, written for a test.
+std::string write_page(const std::string& name, const std::string& fragment) {
+  const fs::path path = fs::path(GLINT_BINARY_DIR) / "trace_cli_test_data" / name;
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << "<script type=\"x-shader/x-vertex\" id=\"v\">\n"
+                         "varying vec3 normal_vector;\n"
+                         "void main() {\n"
+                         "    normal_vector = normalMatrix * normal;\n"
+                         "    gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);\n"
+                         "}\n</script>\n<script type=\"x-shader/x-fragment\" id=\"f\">\n"
+                      << fragment << "</script>\n";
+  return path.string() + "#v,f";
+}
+
+json trace_json(const std::string& page, const std::string& pixel) {
+  const Outcome outcome = run_glint("trace " + page + " --size 64x64 --pixel " + pixel + " --json", false);
+  EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
+  return json::parse(outcome.output, nullptr, false);
+}
+
+}  // namespace
+
+// A discarded fragment has no colour, and says where it was discarded.
+TEST(TraceCli, ADiscardedFragmentNamesItsDiscardAndHasNoColour) {
+  const std::string page = write_page("discard.html",
+                                      "varying vec3 normal_vector;\n"
+                                      "void main() {\n"
+                                      "    gl_FragColor = vec4(normalize(normal_vector), 1.0);\n"
+                                      "    if (gl_FragCoord.x < 32.0) discard;\n"
+                                      "}\n");
+  const json discarded = trace_json(page, "24,30");
+  ASSERT_TRUE(discarded.is_object() && discarded.contains("discarded_at")) << discarded.dump();
+  EXPECT_EQ(discarded.at("discarded"), true);
+  EXPECT_FALSE(discarded.at("outputs").contains("gl_FragColor")) << discarded.at("outputs").dump();
+  // The page's line 12 holds the discard (the fragment block's text starts on line 9).
+  EXPECT_EQ(discarded.at("discarded_at").at("line"), 12);
+  EXPECT_EQ(discarded.value("note", ""), "discarded at line 12");
+  const json kept = trace_json(page, "40,30");
+  ASSERT_TRUE(kept.is_object() && kept.contains("outputs")) << kept.dump();
+  EXPECT_EQ(kept.at("discarded"), false);
+  EXPECT_TRUE(kept.at("outputs").contains("gl_FragColor"));
+}
+
+// NaN and the infinities are spelled so a reader tells them apart; a
+// component the invocation has not assigned is null, never a leftover.
+TEST(TraceCli, NonFiniteValuesAreSpelledAndUnassignedOnesAreNull) {
+  const std::string page = write_page("nonfinite.html",
+                                      "varying vec3 normal_vector;\n"
+                                      "void main() {\n"
+                                      "    float zero = normal_vector.x - normal_vector.x;\n"
+                                      "    vec3 c;\n"
+                                      "    c.x = 0.5;\n"
+                                      "    gl_FragColor = vec4(zero / zero, 1.0 / zero, -1.0 / zero, c.x);\n"
+                                      "}\n");
+  const json trace = trace_json(page, "40,30");
+  ASSERT_TRUE(trace.is_object() && trace.contains("steps")) << trace.dump();
+  EXPECT_EQ(trace.at("schema"), "glint-trace/2");
+  EXPECT_EQ(trace.at("outputs").value("gl_FragColor", json()), json::parse(R"(["NaN", "Infinity", "-Infinity", 0.5])"));
+  bool saw_partial = false;
+  for (const json& step : trace.at("steps")) {
+    for (const json& value : step.at("values")) {
+      if (value.at("name") != "c") continue;
+      EXPECT_EQ(value.at("value"), json::parse("[0.5, null, null]"));
+      saw_partial = true;
+    }
+  }
+  EXPECT_TRUE(saw_partial) << trace.at("steps").dump();
+}

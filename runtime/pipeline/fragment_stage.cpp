@@ -81,6 +81,17 @@ void FragmentStage::quad(const Quad& quad) {
   }
 
   pending.probe_record = probe_ ? probe_->begin_fragment(quad, source_triangle_, pending.depth, early_depth_) : -1;
+  if (pending.probe_record >= 0) {
+    // As load_inputs computes them, for a debugger that shows built-ins the shader does not read.
+    float frag_coord[4][4];
+    for (int lane = 0; lane < 4; ++lane) {
+      frag_coord[lane][0] = static_cast<float>(columns[lane]) + 0.5f;
+      frag_coord[lane][1] = static_cast<float>(quad_lane_y(quad, lane)) + 0.5f;
+      frag_coord[lane][2] = triangle.depth.at(columns[lane], rows[lane]);
+      frag_coord[lane][3] = triangle.inverse_w.at(columns[lane], rows[lane]);
+    }
+    probe_->built_in_inputs(pending.probe_record, frag_coord, triangle.front_facing);
+  }
   if (early_depth_) {
     for (int lane = 0; lane < 4; ++lane) {
       if ((pending.quad.coverage & (1u << lane)) == 0) continue;

@@ -1,6 +1,8 @@
 // Pixel history: the fragment stage's record of one pixel.
 #include "runtime/pipeline/pixel_history.h"
 
+#include <cstring>
+
 namespace glint {
 
 int PixelProbe::begin_fragment(const Quad& quad, uint32_t triangle, const float depth[4], bool early_depth) {
@@ -19,6 +21,12 @@ int PixelProbe::begin_fragment(const Quad& quad, uint32_t triangle, const float 
     return static_cast<int>(fragments_.size() - 1);
   }
   return -1;
+}
+
+void PixelProbe::built_in_inputs(int record, const float frag_coord[4][4], bool front_facing) {
+  ProbedFragment& fragment = fragments_[static_cast<size_t>(record)];
+  std::memcpy(fragment.frag_coord, frag_coord, sizeof fragment.frag_coord);
+  fragment.front_facing = front_facing;
 }
 
 void PixelProbe::depth_tested(int record, bool passed) {

@@ -26,6 +26,10 @@ struct ProbedFragment {
   bool discarded = false;
   bool written = false;     // reached the colour buffer
   float color[4] = {0, 0, 0, 0};  // the shader's output, before clamping and blending
+  // gl_FragCoord of each of the quad's lanes and gl_FrontFacing, as the
+  // stage loads them, kept even when the shader reads neither.
+  float frag_coord[4][4] = {};
+  bool front_facing = false;
   // Every register of the four lanes as the run started: register r, lane l
   // is start_registers[r * 4 + l]. Uniforms, constants and inputs included.
   std::vector<Scalar> start_registers;
@@ -47,6 +51,8 @@ class PixelProbe {
   // The fragment stage's hooks. begin_fragment returns the record's index,
   // or -1 when the quad does not cover the probed pixel.
   int begin_fragment(const Quad& quad, uint32_t triangle, const float depth[4], bool early_depth);
+  // The fragment's built-in inputs, for every lane of its quad.
+  void built_in_inputs(int record, const float frag_coord[4][4], bool front_facing);
   void depth_tested(int record, bool passed);
   void capture_start(int record, const Executor& executor, int first_slot, uint8_t coverage,
                      const ExecutionOptions& execution);

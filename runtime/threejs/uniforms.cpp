@@ -269,53 +269,59 @@ bool read_uniform_value(const json& value, const Type& type, std::vector<Scalar>
   return false;
 }
 
+std::vector<Scalar> uniform_value(const Variable& uniform, const Material& material, const MeshTransforms& transforms,
+                                  const std::map<std::string, int>& sampler_units, std::vector<std::string>& warnings) {
+  const std::string& name = uniform.name;
+  std::vector<Scalar> values(uniform.type.register_count(), Scalar{});
+  const json* entry = nullptr;
+  if (material.uniforms.is_object()) {
+    auto found = material.uniforms.find(name);
+    if (found != material.uniforms.end()) entry = &*found;
+  }
+  // r92 uploads modelMatrix, modelViewMatrix and normalMatrix after the
+  // material's uniforms, so those always win; the other built-ins are
+  // uploaded first and a material value of the same name replaces them.
+  const bool builtin_wins = name == "modelMatrix" || name == "modelViewMatrix" || name == "normalMatrix";
+  Type builtin_type;
+  std::vector<Scalar> builtin;
+  const bool is_builtin = builtin_value(name, transforms, builtin_type, builtin);
+
+  if (is_builtin && (builtin_wins || entry == nullptr)) {
+    if (same_shape(builtin_type, uniform.type)) {
+      values = builtin;
+    } else {
+      warnings.push_back("uniform '" + name + "' is declared " + uniform.type.glsl_name() + ", but three.js sets it as " +
+                         builtin_type.glsl_name() + "; it reads 0");
+    }
+  } else if (entry == nullptr) {
+    if (!uniform.type.is_sampler()) {
+      warnings.push_back("uniform '" + name + "' is not set by the material; it reads 0");
+    }
+  } else if (!entry->is_object() || !entry->contains("value")) {
+    warnings.push_back("uniform '" + name + "' in the material has no 'value'; it reads 0");
+  } else {
+    std::string reason;
+    if (!read_uniform_value((*entry)["value"], uniform.type, values, reason)) {
+      warnings.push_back("uniform '" + name + "' (" + uniform.type.glsl_name() + "): " + reason + "; it reads 0");
+    }
+  }
+  if (uniform.type.is_sampler()) {
+    // A sampler's register holds its texture unit, one per array element.
+    const auto unit = sampler_units.find(name);
+    const int first = unit != sampler_units.end() ? unit->second : 0;
+    for (size_t i = 0; i < values.size(); ++i) values[i].i = first + static_cast<int32_t>(i);
+  }
+  return values;
+}
+
 std::vector<UniformAssignment> resolve_uniforms(const Program& program, const Material& material,
                                                 const MeshTransforms& transforms,
                                                 std::vector<std::string>& warnings) {
   std::vector<UniformAssignment> assignments;
-  std::map<std::string, int> units = sampler_units(program);
+  const std::map<std::string, int> units = sampler_units(program);
   for (const Variable& uniform : program.uniforms) {
     if (uniform.first_register == kNoRegister) continue;
-    const std::string& name = uniform.name;
-    std::vector<Scalar> values(uniform.type.register_count(), Scalar{});
-
-    const json* entry = nullptr;
-    if (material.uniforms.is_object()) {
-      auto found = material.uniforms.find(name);
-      if (found != material.uniforms.end()) entry = &*found;
-    }
-    // r92 uploads modelMatrix, modelViewMatrix and normalMatrix after the
-    // material's uniforms, so those always win; the other built-ins are
-    // uploaded first and a material value of the same name replaces them.
-    const bool builtin_wins = name == "modelMatrix" || name == "modelViewMatrix" || name == "normalMatrix";
-    Type builtin_type;
-    std::vector<Scalar> builtin;
-    const bool is_builtin = builtin_value(name, transforms, builtin_type, builtin);
-
-    if (is_builtin && (builtin_wins || entry == nullptr)) {
-      if (same_shape(builtin_type, uniform.type)) {
-        values = builtin;
-      } else {
-        warnings.push_back("uniform '" + name + "' is declared " + uniform.type.glsl_name() + ", but three.js sets it as " +
-                           builtin_type.glsl_name() + "; it reads 0");
-      }
-    } else if (entry == nullptr) {
-      if (!uniform.type.is_sampler()) {
-        warnings.push_back("uniform '" + name + "' is not set by the material; it reads 0");
-      }
-    } else if (!entry->is_object() || !entry->contains("value")) {
-      warnings.push_back("uniform '" + name + "' in the material has no 'value'; it reads 0");
-    } else {
-      std::string reason;
-      if (!read_uniform_value((*entry)["value"], uniform.type, values, reason)) {
-        warnings.push_back("uniform '" + name + "' (" + uniform.type.glsl_name() + "): " + reason + "; it reads 0");
-      }
-    }
-
-    if (uniform.type.is_sampler()) {
-      // A sampler's register holds its texture unit, one per array element.
-      for (size_t i = 0; i < values.size(); ++i) values[i].i = units[name] + static_cast<int32_t>(i);
-    }
+    const std::vector<Scalar> values = uniform_value(uniform, material, transforms, units, warnings);
     for (size_t i = 0; i < values.size(); ++i) {
       assignments.push_back({uniform.first_register + static_cast<uint32_t>(i), values[i]});
     }

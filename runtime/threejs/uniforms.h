@@ -3,6 +3,7 @@
 // GLSL type the program declares.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ MeshTransforms mesh_transforms(const Mesh& mesh, const Camera& camera);
 // when the value cannot be read as that type; `out` then holds zeros.
 bool read_uniform_value(const nlohmann::json& value, const Type& type, std::vector<Scalar>& out,
                         std::string& reason);
+
+// The registers' values of one uniform, as three.js would set it for this
+// mesh: a built-in from `transforms`, else the material's value; a sampler
+// holds its unit. What cannot be read is 0, with a warning appended.
+std::vector<Scalar> uniform_value(const Variable& uniform, const Material& material, const MeshTransforms& transforms,
+                                  const std::map<std::string, int>& sampler_units, std::vector<std::string>& warnings);
 
 // Every register of every uniform the program reads, with its value. A
 // uniform the material lacks reads zero, with a warning appended.

@@ -61,13 +61,44 @@ Scope scope_at(const Program& program, uint32_t pc, uint32_t call) {
     if (a_begun != b_begun) return a_begun;
     return a_begun ? a->first_pc > b->first_pc : a->first_pc < b->first_pc;
   });
+  scope.builtins = program.builtins;
   for (const LocalVariable* local : locals) add(scope, local->variable);
-  for (const std::vector<Variable>* list : {&program.uniforms, &program.varyings, &program.attributes}) {
+  for (const std::vector<Variable>* list :
+       {&program.globals, &program.uniforms, &program.varyings, &program.attributes}) {
     for (const Variable& variable : *list) {
       if (variable.first_register != kNoRegister) add(scope, variable);
     }
   }
   return scope;
+}
+
+void add_unread_inputs(Scope& scope, const std::vector<UnreadInput>& unread, uint32_t first_register) {
+  uint32_t next = first_register;
+  for (const UnreadInput& input : unread) {
+    if (!input.known()) continue;
+    if (input.role == UnreadInput::Role::BuiltIn) {
+      // Built-ins are not declared to the expression; their registers are copied across.
+      if (input.name == "gl_FragCoord") scope.builtins.frag_coord = next;
+      if (input.name == "gl_FrontFacing") scope.builtins.front_facing = next;
+      if (input.name == "gl_PointCoord") scope.builtins.point_coord = next;
+      next += input.type.register_count();
+      continue;
+    }
+    Variable variable;
+    variable.name = input.name;
+    variable.type = input.type;
+    variable.first_register = next;
+    add(scope, variable);
+    next += input.type.register_count();
+  }
+}
+
+void append_unread_values(std::vector<Scalar>& registers, const std::vector<UnreadInput>& unread, int lane) {
+  for (const UnreadInput& input : unread) {
+    if (!input.known()) continue;
+    const std::vector<Scalar>& values = input.lanes[std::min<size_t>(static_cast<size_t>(lane), input.lanes.size() - 1)];
+    registers.insert(registers.end(), values.begin(), values.end());
+  }
 }
 
 std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds) {
@@ -108,6 +139,19 @@ const CompiledExpression& Evaluator::compiled(const std::string& expression, Sta
   return *cache_.emplace(key, std::move(compiled)).first->second;
 }
 
+std::vector<size_t> Evaluator::variables_read(const std::string& expression, Stage stage, const Scope& scope) {
+  std::vector<size_t> read;
+  const CompiledExpression& expression_program = compiled(expression, stage, scope);
+  if (!expression_program.ok()) return read;
+  for (const Variable& uniform : expression_program.program.uniforms) {
+    if (uniform.first_register == kNoRegister) continue;
+    for (size_t i = 0; i < scope.variables.size(); ++i) {
+      if (scope.variables[i].name == uniform.name) read.push_back(i);
+    }
+  }
+  return read;
+}
+
 Evaluation Evaluator::evaluate(const std::string& expression, const Program& program, const Scope& scope,
                                const std::vector<const std::vector<Scalar>*>& lane_registers,
                                const ExecutionOptions& execution) {
@@ -119,7 +163,7 @@ Evaluation Evaluator::evaluate(const std::string& expression, const Program& pro
   }
   const Program& evaluated = expression_program.program;
   Executor executor(evaluated);
-  const std::vector<BuiltinPair> builtins = builtin_pairs(program.builtins, evaluated.builtins);
+  const std::vector<BuiltinPair> builtins = builtin_pairs(scope.builtins, evaluated.builtins);
   for (size_t lane = 0; lane < lane_registers.size(); ++lane) {
     const std::vector<Scalar>& registers = *lane_registers[lane];
     const auto copy = [&](uint32_t from, uint32_t to, uint32_t count) {

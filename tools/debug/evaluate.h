@@ -10,6 +10,7 @@
 
 #include "frontend/frontend.h"
 #include "interp/executor.h"
+#include "tools/invocation/unread_inputs.h"
 
 namespace glint {
 
@@ -18,12 +19,20 @@ namespace glint {
 struct Scope {
   std::vector<ScopeVariable> variables;
   std::vector<uint32_t> first_registers;
+  BuiltinRegisters builtins;  // where the built-in inputs are in the lanes' registers
   std::string key;  // tells scopes apart, for the compiled-expression cache
 };
 
-// Locals and parameters of inline call `call` in scope at `pc`, then
-// uniforms, varyings and attributes the program reads.
+// Locals and parameters of inline call `call` in scope at `pc`, then the
+// file-scope globals, then uniforms, varyings and attributes the program reads.
 Scope scope_at(const Program& program, uint32_t pc, uint32_t call);
+
+// Adds the inputs the program does not hold (unread_inputs.h) whose value
+// is known, as registers from `first_register` on, in the order
+// append_unread_values lays them out. A name the scope has already wins.
+void add_unread_inputs(Scope& scope, const std::vector<UnreadInput>& unread, uint32_t first_register);
+// Appends lane `lane`'s values of those inputs to a register file.
+void append_unread_values(std::vector<Scalar>& registers, const std::vector<UnreadInput>& unread, int lane);
 
 // Text of a value of `type` laid out in registers from `values`: numbers
 // and vectors as `glint trace` shows them, structs {a = 1, b = (0, 1)},
@@ -51,6 +60,8 @@ class Evaluator {
   std::string check(const std::string& expression, Stage stage, const Scope& scope) {
     return compiled(expression, stage, scope).error;
   }
+  // The scope's variables `expression` reads (empty when it does not compile).
+  std::vector<size_t> variables_read(const std::string& expression, Stage stage, const Scope& scope);
 
  private:
   const CompiledExpression& compiled(const std::string& expression, Stage stage, const Scope& scope);

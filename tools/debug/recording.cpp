@@ -88,6 +88,7 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
   recording.triangle = fragment.triangle;
   recording.image_height = scene.height;
   recording.corner_vertices = triangle_vertices(*mesh.geometry, fragment.triangle);
+  recording.unread = unread_fragment_inputs(loaded, scene, fragment);
 
   FragmentReplay replay(fragment, *recording.program);
   QuadObserver observer(replay.executor(), fragment.lane);
@@ -112,6 +113,7 @@ Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, si
   recording.vertex = vertex;
   recording.lane = found.batch.lane;
   recording.description = "vertex " + std::to_string(vertex) + " of mesh " + std::to_string(mesh_index);
+  recording.unread = unread_vertex_inputs(loaded, mesh_index, vertex);
   VertexReplay replay(loaded, found.vertices, found.batch);
   TraceRecorder recorder(replay.executor(), recording.lane);
   const ExecutionError error = replay.run(&recorder, found.options.execution);

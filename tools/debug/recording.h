@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tools/invocation/invocation.h"
+#include "tools/invocation/unread_inputs.h"
 #include "tools/scene/scene_input.h"
 #include "interp/trace.h"
 
@@ -51,6 +52,10 @@ struct Recording {
 
   // Vertex only.
   uint32_t vertex = 0;
+
+  // What the shader may read but does not hold (built-ins, uniforms,
+  // varyings or attributes it does not read), for the debugger's scope.
+  std::vector<UnreadInput> unread;
 };
 
 // Records the fragment `pixel` shows, or its `layer`-th fragment in draw

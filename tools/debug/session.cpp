@@ -13,13 +13,9 @@ namespace glint {
 
 Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target, std::ostream& out)
     : loaded_(loaded), scene_(scene), target_(target), out_(out) {
-  primary_ = std::make_unique<Invocation>();
-  if (target.fragment) {
-    primary_->recording = record_fragment(loaded_, scene_, target.pixel, target.layer);
-  } else {
-    primary_->recording = record_vertex(loaded_, scene_, target.mesh, target.vertex);
-  }
-  primary_->registers = primary_->recording.trace.initial;
+  primary_ = std::make_unique<Invocation>(target.fragment
+                                              ? record_fragment(loaded_, scene_, target.pixel, target.layer)
+                                              : record_vertex(loaded_, scene_, target.mesh, target.vertex));
   current_ = primary_.get();
   announce();
 }
@@ -27,7 +23,9 @@ Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target,
 bool Session::forward() {
   Invocation& invocation = current();
   if (invocation.position >= invocation.steps()) return false;
-  apply_step(invocation.recording.trace.steps[invocation.position], invocation.registers);
+  const TraceStep& step = invocation.recording.trace.steps[invocation.position];
+  apply_step(step, invocation.registers);
+  invocation.assignments.apply(step);
   ++invocation.position;
   return true;
 }
@@ -36,7 +34,9 @@ bool Session::backward() {
   Invocation& invocation = current();
   if (invocation.position == 0) return false;
   --invocation.position;
-  undo_step(invocation.recording.trace.steps[invocation.position], invocation.registers);
+  const TraceStep& step = invocation.recording.trace.steps[invocation.position];
+  undo_step(step, invocation.registers);
+  invocation.assignments.undo(step);
   return true;
 }
 

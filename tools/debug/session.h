@@ -16,6 +16,7 @@
 
 #include "tools/debug/evaluate.h"
 #include "tools/debug/recording.h"
+#include "tools/trace/assignments.h"
 #include "tools/scene/scene_input.h"
 
 namespace glint {
@@ -30,8 +31,11 @@ struct Breakpoint {
 
 // One recording and where the debugger stands in it.
 struct Invocation {
+  explicit Invocation(Recording taken)
+      : recording(std::move(taken)), registers(recording.trace.initial), assignments(*recording.program) {}
   Recording recording;
   std::vector<Scalar> registers;  // the lane's state before step `position` runs
+  Assignments assignments;        // which of its own variables the lane has written by then
   size_t position = 0;            // 0..steps; steps means the shader finished
   bool running = false;           // `run` (or `start`) was given
   size_t steps() const { return recording.trace.steps.size(); }
@@ -106,6 +110,12 @@ class Session {
   std::string file_of(size_t position);
   // Evaluates at the current position; `whole_quad` runs the neighbours' own values too.
   Evaluation evaluate(const std::string& expression, bool whole_quad = false);
+  // " (line N assigns it)": where the current invocation first writes a register of [first, first + count).
+  std::string first_assignment_text(uint32_t first, uint32_t count);
+  // A variable of the shader's own as it stands: "<not yet assigned>" before the invocation writes it.
+  std::string own_value_text(const std::string& name, const Type& type, uint32_t first);
+  // An input the shader does not read, with how glint had its value (or why it has none).
+  std::string unread_text(const UnreadInput& input);
   std::vector<std::vector<Scalar>> quad_registers();
   std::string returned_value(uint32_t call, size_t before);
   // Which of the lanes handed to the Evaluator is the debugged one.

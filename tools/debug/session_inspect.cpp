@@ -136,19 +136,82 @@ std::vector<std::vector<Scalar>> Session::quad_registers() {
 
 Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
   Invocation& invocation = current();
-  const Scope scope = scope_at(program(), pc_at(invocation.position), call_at(invocation.position));
+  const Recording& recording = invocation.recording;
+  Scope scope = scope_at(program(), pc_at(invocation.position), call_at(invocation.position));
+  const uint32_t own_registers = program().register_count();
+  add_unread_inputs(scope, recording.unread, own_registers);
+
+  // A variable the invocation has not assigned holds another pixel's leftover, not a value of its own.
+  for (size_t index : evaluator_.variables_read(expression, program().stage, scope)) {
+    const uint32_t first = scope.first_registers[index];
+    const uint32_t count = std::max<uint32_t>(1, scope.variables[index].type.register_count());
+    if (first >= own_registers) continue;
+    bool any = false;
+    for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
+    if (any) continue;
+    Evaluation unassigned;
+    unassigned.error = "'" + scope.variables[index].name + "' has not been assigned yet at this point" +
+                       first_assignment_text(first, count) + ".";
+    return unassigned;
+  }
+
   // Only derivatives look at the neighbours; rebuilding their registers is skipped otherwise.
   const bool neighbours = whole_quad || expression.find("dFd") != std::string::npos ||
                           expression.find("fwidth") != std::string::npos;
-  const std::vector<std::vector<Scalar>> lanes =
+  std::vector<std::vector<Scalar>> lanes =
       neighbours ? quad_registers() : std::vector<std::vector<Scalar>>{invocation.registers};
+  for (size_t lane = 0; lane < lanes.size(); ++lane) {
+    append_unread_values(lanes[lane], recording.unread, lanes.size() == 1 ? evaluation_lane() : static_cast<int>(lane));
+  }
   std::vector<const std::vector<Scalar>*> pointers;
   for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
   // A fragment's lane is evaluated where it sits in its quad; a vertex alone.
-  if (lanes.size() == 1 && invocation.recording.stage == Stage::Fragment) {
+  if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
     while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
   }
-  return evaluator_.evaluate(expression, program(), scope, pointers, invocation.recording.execution);
+  Evaluation evaluation = evaluator_.evaluate(expression, program(), scope, pointers, recording.execution);
+  // A name glint did not compute for this invocation is not unknown to the shader: say why it has no value.
+  for (const UnreadInput& input : recording.unread) {
+    if (!input.known() && evaluation.error.find("'" + input.name + "' : undeclared identifier") != std::string::npos) {
+      evaluation.error = "'" + input.name + "' has no value here: " + input.note + ".";
+    }
+  }
+  return evaluation;
+}
+
+std::string Session::own_value_text(const std::string& name, const Type& type, uint32_t first) {
+  const Invocation& invocation = *current_;
+  const Program& shader = program();
+  const uint32_t count = std::max<uint32_t>(1, type.register_count());
+  bool any = false;
+  for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
+  if (!any) return "<not yet assigned>";
+  if (type.is_array() || type.base == Type::Base::Struct) {
+    return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first);
+  }
+  NamedValue value = variable_value(shader, name, type, first, invocation.registers);
+  invocation.assignments.mark(value, first);
+  return value_text(value);
+}
+
+std::string Session::unread_text(const UnreadInput& input) {
+  if (!input.known()) return "<no value: " + input.note + ">";
+  const int lane = std::min<int>(evaluation_lane(), static_cast<int>(input.lanes.size()) - 1);
+  const std::string text = format_value(input.type, input.lanes[static_cast<size_t>(lane)].data(), input.kinds.data());
+  return input.note.empty() ? text : text + "  (" + input.note + ")";
+}
+
+std::string Session::first_assignment_text(uint32_t first, uint32_t count) {
+  const Invocation& invocation = *current_;
+  const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
+  for (size_t position = invocation.position; position < steps.size(); ++position) {
+    for (const TraceWrite& write : steps[position].writes) {
+      if (write.reg >= first && write.reg < first + count) {
+        return " (line " + std::to_string(steps[position].where.line) + " assigns it)";
+      }
+    }
+  }
+  return " (this invocation never assigns it)";
 }
 
 std::string Session::returned_value(uint32_t call, size_t before) {
@@ -242,9 +305,8 @@ void Session::info_locals(bool parameters) {
     if (std::find(shown.begin(), shown.end(), local.variable.name) != shown.end()) continue;
     shown.push_back(local.variable.name);
     const uint32_t first = local.variable.first_register;
-    out_ << local.variable.name << " = "
-         << format_value(local.variable.type, invocation.registers.data() + first, shader.register_kinds.data() + first)
-         << "\n";
+    const uint32_t count = std::max<uint32_t>(1, local.variable.type.register_count());
+    out_ << local.variable.name << " = " << own_value_text(local.variable.name, local.variable.type, first) << "\n";
     any = true;
   }
   if (!any) out_ << (parameters ? "No arguments.\n" : "No locals.\n");
@@ -272,24 +334,38 @@ void Session::info_varyings() {
     if (shader.builtins.frag_coord != kNoRegister) show("gl_FragCoord", vec4, shader.builtins.frag_coord);
     if (shader.builtins.front_facing != kNoRegister) show("gl_FrontFacing", boolean, shader.builtins.front_facing);
   }
+  for (const UnreadInput& input : invocation.recording.unread) {
+    if (input.role != UnreadInput::Role::Varying && input.role != UnreadInput::Role::BuiltIn) continue;
+    out_ << input.name << " = " << unread_text(input) << "\n";
+    any = true;
+  }
   if (!any) out_ << "No varyings.\n";
 }
 
 void Session::info_uniforms() {
   Invocation& invocation = current();
   const Program& shader = program();
-  std::string unused;
   for (const Variable& uniform : shader.uniforms) {
-    if (uniform.first_register == kNoRegister) {
-      if (!uniform.from_prelude) unused += (unused.empty() ? "" : ", ") + uniform.name;
-      continue;
-    }
+    if (uniform.first_register == kNoRegister) continue;
     const uint32_t first = uniform.first_register;
     out_ << uniform.name << " = "
          << format_value(uniform.type, invocation.registers.data() + first, shader.register_kinds.data() + first)
          << "\n";
   }
-  if (!unused.empty()) out_ << "(declared but never read, so not kept: " << unused << ")\n";
+  // Uniforms the shader does not read still have the values three.js sets; print shows them too.
+  std::string unread;
+  for (const UnreadInput& input : invocation.recording.unread) {
+    if (input.role != UnreadInput::Role::Uniform) continue;
+    const bool student = std::any_of(shader.uniforms.begin(), shader.uniforms.end(), [&](const Variable& uniform) {
+      return uniform.name == input.name && !uniform.from_prelude;
+    });
+    if (student) {
+      out_ << input.name << " = " << unread_text(input) << "  (declared, not read by the shader)\n";
+    } else {
+      unread += (unread.empty() ? "" : ", ") + input.name;
+    }
+  }
+  if (!unread.empty()) out_ << "(three.js also sets, unread by the shader: " << unread << ")\n";
 }
 
 void Session::backtrace() {
@@ -401,16 +477,15 @@ void Session::switch_to_vertex(int corner) {
   }
   std::unique_ptr<Invocation>& slot = vertices_[static_cast<size_t>(corner)];
   if (!slot) {
-    auto invocation = std::make_unique<Invocation>();
+    std::unique_ptr<Invocation> invocation;
     const Recording& fragment = primary_->recording;
     try {
-      invocation->recording =
-          record_vertex(loaded_, scene_, fragment.mesh, fragment.corner_vertices[static_cast<size_t>(corner)]);
+      invocation = std::make_unique<Invocation>(
+          record_vertex(loaded_, scene_, fragment.mesh, fragment.corner_vertices[static_cast<size_t>(corner)]));
     } catch (const std::exception& error) {
       out_ << error.what() << "\n";
       return;
     }
-    invocation->registers = invocation->recording.trace.initial;
     invocation->running = true;
     slot = std::move(invocation);
   }
@@ -439,14 +514,14 @@ void Session::move_to_pixel(const std::string& spelled) {
     out_ << "'pixel' needs a fragment session (glint debug … --pixel X,Y).\n";
     return;
   }
-  auto invocation = std::make_unique<Invocation>();
+  std::unique_ptr<Invocation> invocation;
   try {
-    invocation->recording = record_fragment(loaded_, scene_, parse_image_pixel(spelled, scene_, "pixel"), -1);
+    invocation = std::make_unique<Invocation>(
+        record_fragment(loaded_, scene_, parse_image_pixel(spelled, scene_, "pixel"), -1));
   } catch (const std::exception& error) {
     out_ << error.what() << "\n";
     return;
   }
-  invocation->registers = invocation->recording.trace.initial;
   primary_ = std::move(invocation);
   for (auto& vertex : vertices_) vertex.reset();
   current_ = primary_.get();

@@ -1,11 +1,15 @@
 // Text and JSON output of `glint trace`.
 //
-// JSON SCHEMA ("schema": "glint-trace/1"). Stable: fields are only ever added.
+// JSON SCHEMA ("schema": "glint-trace/2"). Stable: fields are only ever added.
 // Floats are printed so that reading them back as float gives the very bits
-// glint computed; NaN and infinity are null.
+// glint computed. NaN and the infinities, which JSON cannot spell, are the
+// strings "NaN", "Infinity" and "-Infinity" (what JavaScript's Number()
+// reads back); null is a value the invocation has not assigned yet (a
+// local before its first assignment), never a number. (glint-trace/1 wrote
+// NaN and infinities as null.)
 //
 //   {
-//     "schema": "glint-trace/1",
+//     "schema": "glint-trace/2",
 //     "stage": "fragment" | "vertex",
 //     "pixel": {                        // --pixel only
 //       "x", "y",                       // image coordinates, origin top left (as in the PNG)
@@ -37,8 +41,10 @@
 //       "values": [VALUE],                       // variables written, their value after the statement
 //       "temporaries": [ {"line", "column", "value"} ],  // unnamed intermediate results
 //       "discarded": bool, "returned": bool } ],
-//     "outputs": { NAME: value, … },    // fragment: "gl_FragColor" (4 floats); vertex: "gl_Position" and varyings
+//     "outputs": { NAME: value, … },    // fragment: "gl_FragColor" (4 floats); vertex: "gl_Position" and varyings;
+//                                       // a discarded fragment has none
 //     "discarded": bool,
+//     "discarded_at": {"line", "column"},  // where it was discarded, when it was
 //     "note": string                    // present when there is no trace, saying why
 //   }
 //   VALUE = {"name": string, "value": v}, v: number | bool | [numbers] (vector) | [[column], …] (matrix)
@@ -48,6 +54,8 @@
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
+
+#include "tools/trace/assignments.h"
 
 namespace glint {
 
@@ -63,11 +71,25 @@ std::string number_text(Scalar scalar, ScalarKind kind) {
   return text;
 }
 
+// JSON has no NaN or infinity: they are the strings "NaN", "Infinity" and
+// "-Infinity" (as JavaScript's Number() reads them), and null is a value the
+// invocation has not assigned.
 json number_json(Scalar scalar, ScalarKind kind) {
   if (kind == ScalarKind::Bool) return scalar.i != 0;
   if (kind == ScalarKind::Int) return scalar.i;
-  if (!std::isfinite(scalar.f)) return nullptr;
+  if (std::isnan(scalar.f)) return "NaN";
+  if (std::isinf(scalar.f)) return scalar.f > 0 ? "Infinity" : "-Infinity";
   return static_cast<double>(scalar.f);
+}
+
+bool component_assigned(const NamedValue& value, size_t k) { return value.assigned.empty() || value.assigned[k] != 0; }
+
+bool nothing_assigned(const NamedValue& value) {
+  if (value.assigned.empty()) return false;
+  for (uint8_t assigned : value.assigned) {
+    if (assigned) return false;
+  }
+  return true;
 }
 
 // Components per column and columns of a leaf value.
@@ -83,13 +105,14 @@ void shape(const NamedValue& value, size_t& rows, size_t& columns) {
 json value_json(const NamedValue& value) {
   size_t rows, columns;
   shape(value, rows, columns);
+  if (nothing_assigned(value)) return nullptr;
   if (value.values.size() == 1) return number_json(value.values[0], value.kinds[0]);
   json result = json::array();
   for (size_t column = 0; column < columns; ++column) {
     json part = json::array();
     for (size_t row = 0; row < rows; ++row) {
       const size_t k = column * rows + row;
-      part.push_back(number_json(value.values[k], value.kinds[k]));
+      part.push_back(component_assigned(value, k) ? number_json(value.values[k], value.kinds[k]) : json());
     }
     if (columns == 1) return part;
     result.push_back(part);
@@ -143,7 +166,8 @@ SourceLocation location_of_pc(const Program& program, uint32_t pc) {
   return index < program.locations.size() ? program.locations[index] : SourceLocation{};
 }
 
-json step_json(const TraceReport& report, const TraceStep& step, size_t index, const std::vector<Scalar>& after) {
+json step_json(const TraceReport& report, const TraceStep& step, size_t index, const std::vector<Scalar>& after,
+               const Assignments& assignments) {
   const Program& program = *report.program;
   json object{{"index", index},
               {"file", file_name(program, step.where)},
@@ -167,8 +191,9 @@ json step_json(const TraceReport& report, const TraceStep& step, size_t index, c
   }
   object["branches"] = branches;
   json values = json::array(), temporaries = json::array();
-  for (const NamedValue& value : step_values(program, step, after, true)) {
+  for (NamedValue value : step_values(program, step, after, true)) {
     if (!value.name.empty()) {
+      assignments.mark(value, value.first_register);
       values.push_back(named_json(value));
     } else {
       temporaries.push_back(
@@ -204,10 +229,12 @@ json report_json(const TraceReport& report) {
   json steps = json::array();
   if (report.trace != nullptr && report.program != nullptr) {
     std::vector<Scalar> registers = report.trace->initial;
+    Assignments assignments(*report.program);
     for (size_t i = 0; i < report.trace->steps.size(); ++i) {
       const TraceStep& step = report.trace->steps[i];
       apply_step(step, registers);
-      steps.push_back(step_json(report, step, i, registers));
+      assignments.apply(step);
+      steps.push_back(step_json(report, step, i, registers, assignments));
     }
   }
   object["steps"] = steps;
@@ -215,6 +242,9 @@ json report_json(const TraceReport& report) {
   for (const NamedValue& output : report.outputs) outputs[output.name] = value_json(output);
   object["outputs"] = outputs;
   object["discarded"] = report.discarded;
+  if (report.discarded && report.discarded_at.line != 0) {
+    object["discarded_at"] = json{{"line", report.discarded_at.line}, {"column", report.discarded_at.column}};
+  }
   if (!report.note.empty()) object["note"] = report.note;
   return object;
 }
@@ -260,9 +290,11 @@ std::string report_text(const TraceReport& report) {
     const Program& program = *report.program;
     text += std::string("\n") + stage_name(program.stage) + " shader, step by step:\n";
     std::vector<Scalar> registers = report.trace->initial;
+    Assignments assignments(program);
     uint32_t shown_file = 0xffffffffu;
     for (const TraceStep& step : report.trace->steps) {
       apply_step(step, registers);
+      assignments.apply(step);
       if (step.where.file != shown_file) {
         text += "  -- " + std::string(file_name(program, step.where)) + "\n";
         shown_file = step.where.file;
@@ -285,7 +317,8 @@ std::string report_text(const TraceReport& report) {
       for (const TraceBranch& branch : step.branches) {
         text += indent + "-> " + (branch.took_then ? "then" : "else") + " branch\n";
       }
-      for (const NamedValue& value : step_values(program, step, registers, false)) {
+      for (NamedValue value : step_values(program, step, registers, false)) {
+        assignments.mark(value, value.first_register);
         text += indent + value.name + " = " + value_text(value) + "\n";
       }
       if (step.discarded) text += indent + "discard: the fragment is dropped\n";
@@ -294,7 +327,11 @@ std::string report_text(const TraceReport& report) {
   }
   text += "  outputs:\n";
   for (const NamedValue& output : report.outputs) text += "    " + output.name + " = " + value_text(output) + "\n";
-  if (report.discarded) text += "    (discarded)\n";
+  if (report.discarded) {
+    text += "    none: discarded" +
+            (report.discarded_at.line != 0 ? " at line " + std::to_string(report.discarded_at.line) : std::string()) +
+            "\n";
+  }
   return text;
 }
 
@@ -303,6 +340,7 @@ std::string report_text(const TraceReport& report) {
 std::string value_text(const NamedValue& value) {
   size_t rows, columns;
   shape(value, rows, columns);
+  if (nothing_assigned(value)) return "<not yet assigned>";
   if (value.values.size() == 1) return number_text(value.values[0], value.kinds[0]);
   std::string text = columns > 1 ? "[" : "";
   for (size_t column = 0; column < columns; ++column) {
@@ -311,7 +349,7 @@ std::string value_text(const NamedValue& value) {
     for (size_t row = 0; row < rows; ++row) {
       const size_t k = column * rows + row;
       if (row > 0) text += ", ";
-      text += number_text(value.values[k], value.kinds[k]);
+      text += component_assigned(value, k) ? number_text(value.values[k], value.kinds[k]) : "<unassigned>";
     }
     text += ")";
   }
@@ -337,7 +375,7 @@ std::string format_trace_text(const PixelSummary* pixel, const std::vector<Trace
 }
 
 std::string format_trace_json(const PixelSummary* pixel, const std::vector<TraceReport>& reports) {
-  json document{{"schema", "glint-trace/1"}};
+  json document{{"schema", "glint-trace/2"}};
   document["stage"] = pixel != nullptr ? "fragment" : "vertex";
   if (pixel != nullptr) {
     json history = json::array();

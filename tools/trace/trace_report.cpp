@@ -5,6 +5,9 @@
 
 #include <glm/glm.hpp>
 
+#include "tools/invocation/unread_inputs.h"
+#include "tools/trace/assignments.h"
+
 namespace glint {
 
 namespace {
@@ -17,36 +20,10 @@ NamedValue builtin_value(const Program& program, const char* name, uint32_t firs
   return variable_value(program, name, type, first, registers);
 }
 
-// GL ES 2.0 §3.5.1: weights b with sum 1 such that the clip-space point
-// sum(b_k P_k) projects onto the pixel centre (perspective-correct), and the
-// screen-space weights b_k w_k renormalized. Solved by Cramer's rule in double.
-void barycentrics(const glm::vec4 corners[3], double ndc_x, double ndc_y, float screen[3], float perspective[3]) {
-  double rows[3][3];
-  for (int k = 0; k < 3; ++k) {
-    rows[0][k] = corners[k].x - ndc_x * corners[k].w;
-    rows[1][k] = corners[k].y - ndc_y * corners[k].w;
-    rows[2][k] = 1.0;
-  }
-  const auto determinant = [](const double m[3][3]) {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  };
-  const double whole = determinant(rows);
-  double weights[3] = {0, 0, 0};
-  if (std::fabs(whole) > 1e-30) {
-    for (int k = 0; k < 3; ++k) {
-      double replaced[3][3];
-      std::memcpy(replaced, rows, sizeof rows);
-      for (int r = 0; r < 3; ++r) replaced[r][k] = r == 2 ? 1.0 : 0.0;
-      weights[k] = determinant(replaced) / whole;
-    }
-  }
-  double screen_sum = 0;
-  for (int k = 0; k < 3; ++k) screen_sum += weights[k] * corners[k].w;
-  for (int k = 0; k < 3; ++k) {
-    perspective[k] = static_cast<float>(weights[k]);
-    screen[k] = screen_sum != 0 ? static_cast<float>(weights[k] * corners[k].w / screen_sum) : 0.0f;
-  }
+Assignments assignments_at_end(const Program& program, const Trace& trace) {
+  Assignments assignments(program);
+  for (const TraceStep& step : trace.steps) assignments.apply(step);
+  return assignments;
 }
 
 HistoryEntry history_entry(const LoadedScene& loaded, const ProbedFragment& fragment) {
@@ -140,8 +117,15 @@ TraceReport fragment_report(const LoadedScene& loaded, const SceneOptions& scene
   }
   const std::vector<Scalar> end = lane_registers(executor, fragment.lane);
   const uint32_t color = builtins.frag_color != kNoRegister ? builtins.frag_color : builtins.frag_data;
-  if (color != kNoRegister) {
+  if (report.discarded) {
+    // A discarded fragment writes no colour: whatever its registers hold is not an output.
+    for (const TraceStep& step : report.trace->steps) {
+      if (step.discarded) report.discarded_at = step.where;
+    }
+    report.note = "discarded at line " + std::to_string(report.discarded_at.line);
+  } else if (color != kNoRegister) {
     report.outputs.push_back(builtin_value(program, "gl_FragColor", color, 4, end));
+    assignments_at_end(program, *report.trace).mark(report.outputs.back(), color);
     for (int c = 0; c < 4 && fragment.shaded && !fragment.discarded; ++c) {
       if (std::memcmp(&end[color + c], &fragment.color[c], sizeof(float)) != 0) {
         result.warnings.push_back("the traced colour differs from the draw's; please report this");
@@ -211,12 +195,15 @@ TraceResult trace_vertex(const LoadedScene& loaded, const SceneOptions& scene, s
         variable_value(program, attribute.name, attribute.type, attribute.first_register, report.trace->initial));
   }
   const std::vector<Scalar> end = lane_registers(executor, found.batch.lane);
+  const Assignments assignments = assignments_at_end(program, *report.trace);
   if (program.builtins.position != kNoRegister) {
     report.outputs.push_back(builtin_value(program, "gl_Position", program.builtins.position, 4, end));
+    assignments.mark(report.outputs.back(), program.builtins.position);
   }
   for (const Variable& varying : program.varyings) {
     if (varying.first_register == kNoRegister) continue;
     report.outputs.push_back(variable_value(program, varying.name, varying.type, varying.first_register, end));
+    assignments.mark(report.outputs.back(), varying.first_register);
   }
   result.reports.push_back(std::move(report));
   return result;

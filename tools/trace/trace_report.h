@@ -44,6 +44,7 @@ struct TraceReport {
   std::vector<NamedValue> inputs;         // varyings and built-ins as the invocation read them (or attributes)
   std::vector<NamedValue> outputs;        // gl_FragColor, or gl_Position and the varyings
   bool discarded = false;
+  SourceLocation discarded_at;            // the `discard` that dropped it, when it was discarded
   std::string note;                       // e.g. why there is no trace
 
   // Fragment only.

@@ -33,3 +33,7 @@ next
 print nosuch + 1.0
 print N +
 print
+print cameraPosition
+print viewMatrix[3]
+print gl_FrontFacing
+print gl_FragCoord.z
