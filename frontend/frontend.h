@@ -77,6 +77,61 @@ struct CompiledPair {
 // lowers both stages and checks their interface against each other.
 CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& options);
 
+// One parameter of a user function as the student declared it.
+struct FunctionParameter {
+  std::string qualifier;  // "in", "out", "inout" or "const in"
+  std::string type;       // "vec3", "float", a struct's name; arrays as "float[4]"
+  std::string name;       // "" for an unnamed parameter
+};
+
+// A call inside a function body: a user function, or a built-in by its GLSL name.
+struct FunctionCall {
+  std::string name;  // "pow", "dot", "PhongReflection", ...
+  uint32_t line = 0;  // the student's line
+};
+
+// A global the function reads (directly or through the functions it calls).
+struct GlobalRead {
+  std::string name;
+  std::string storage;  // "uniform", "attribute", "varying" or "global"
+};
+
+// One user function definition (prototypes are not definitions), from glslang's AST.
+struct FunctionDefinition {
+  std::string name, return_type;
+  std::vector<FunctionParameter> parameters;
+  uint32_t line = 0;                      // the student's line of the name
+  uint32_t first_line = 0, last_line = 0;  // the student's lines from the return type to the closing brace
+  size_t begin = 0, end = 0;              // that range as bytes [begin, end) of the source's text
+  size_t name_offset = 0;                 // byte of the name in the source's text
+  std::vector<FunctionCall> calls;        // in the order the AST holds them
+  std::vector<GlobalRead> globals;        // each name once
+  // "vec3 PhongReflection(vec3 C, const in vec3 L)", as declared (qualifier "in" left out).
+  std::string signature() const;
+};
+
+struct FunctionListing {
+  std::vector<FunctionDefinition> functions;  // in the order of the text
+  std::string error;                          // "" when glslang found no error in the stage
+};
+
+// The user functions `source` defines as `stage` (with the prelude `options`
+// says), comments, line breaks and overloads as the student wrote them.
+// After a compile error, the functions glslang read up to its first error of
+// syntax (all of them when there is none).
+FunctionListing list_functions(const ShaderSource& source, Stage stage, const MaterialOptions& options);
+
+struct RenamedMain {
+  std::string text;   // the source's text with main's name replaced; every line kept
+  std::string error;  // "" when main was found
+};
+
+// `source`'s text with its main() definition renamed to `name`, found
+// through glslang, so comments and line breaks anywhere in the definition do
+// not hide it (and a main in a comment is never renamed).
+RenamedMain rename_main(const ShaderSource& source, Stage stage, const MaterialOptions& options,
+                        const std::string& name);
+
 // A variable in scope where the debugger stopped, for compile_expression.
 struct ScopeVariable {
   std::string name;

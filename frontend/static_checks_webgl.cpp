@@ -5,18 +5,14 @@
 // indices), except uniforms in the vertex shader. glslang can enforce these
 // too, but stops at the first one; this walk reports every one.
 #include <map>
-#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
 
 #include <glslang/Include/intermediate.h>
-#include <glslang/MachineIndependent/localintermediate.h>
-#include <glslang/Public/ResourceLimits.h>
-#include <glslang/Public/ShaderLang.h>
 
 #include "frontend/diagnostics.h"
-#include "frontend/prelude.h"
+#include "frontend/parsed_stage.h"
 #include "frontend/static_checks.h"
 
 namespace glint {
@@ -311,35 +307,12 @@ class LimitationWalk : public glslang::TIntermTraverser {
 
 std::vector<StaticFinding> check_webgl_limitations(const ShaderSource& source, Stage stage,
                                                    const MaterialOptions& options) {
-  static std::once_flag once;
-  std::call_once(once, [] { glslang::InitializeProcess(); });
   // GLSL ES 3.00 (WebGL 2) has no Appendix A limits.
-  const int version = find_version_directive(source.text).version;
-  if (version >= 300) return {};
-  const std::string prelude = prelude_text(stage, options);
-  const EShLanguage language = stage == Stage::Vertex ? EShLangVertex : EShLangFragment;
-  glslang::TShader shader(language);
-  std::vector<const char*> strings;
-  std::vector<int> lengths;
-  int student_string = 0;
-  if (!prelude.empty() && version != 0) {
-    shader.setPreamble(prelude.c_str());
-  } else if (!prelude.empty()) {
-    strings.push_back(prelude.c_str());
-    lengths.push_back(static_cast<int>(prelude.size()));
-    student_string = 1;
-  }
-  strings.push_back(source.text.c_str());
-  lengths.push_back(static_cast<int>(source.text.size()));
-  shader.setStringsWithLengths(strings.data(), lengths.data(), static_cast<int>(strings.size()));
-  shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientNone, 100);
-  TBuiltInResource resources = *GetDefaultResources();
-  resources.maxDrawBuffers = 1;
-  if (!shader.parse(&resources, 100, ENoProfile, false, false, EShMsgDefault)) return {};
-  glslang::TIntermediate* intermediate = shader.getIntermediate();
-  if (intermediate == nullptr || intermediate->getTreeRoot() == nullptr) return {};
-  LimitationWalk walk(source, stage, student_string);
-  intermediate->getTreeRoot()->traverse(&walk);
+  if (find_version_directive(source.text).version >= 300) return {};
+  const ParsedStage parsed(source.text, stage, options);
+  if (!parsed.ok() || parsed.root() == nullptr) return {};
+  LimitationWalk walk(source, stage, parsed.student_string());
+  parsed.root()->traverse(&walk);
   return walk.findings;
 }
 

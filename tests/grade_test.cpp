@@ -1,5 +1,6 @@
 // glint grade end to end: graded fixtures (a correct solution, the classic
 // mistakes, messy and malformed submissions), batch mode, resuming, time limits.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -7,7 +8,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "frontend/frontend.h"
 #include "tests/glint_process.h"
+#include "tools/grade/assignment.h"
+#include "tools/grade/function_check.h"
 
 namespace fs = std::filesystem;
 using glint::testing_support::glint_command;
@@ -63,7 +67,142 @@ Graded grade_one(const std::string& name, const std::string& submission, const s
   return graded;
 }
 
+glint::ShaderSource fragment_source(const std::string& text) {
+  glint::ShaderSource source;
+  source.file = "student.frag";
+  source.text = text;
+  return source;
+}
+
+glint::MaterialOptions shader_material() {
+  glint::MaterialOptions options;
+  options.vertex_colors = true;
+  return options;
+}
+
+const glint::FunctionDefinition* find_definition(const glint::FunctionListing& listing, const std::string& name,
+                                                 size_t parameters) {
+  for (const glint::FunctionDefinition& function : listing.functions)
+    if (function.name == name && function.parameters.size() == parameters) return &function;
+  return nullptr;
+}
+
+// A Phong shader a student might write: every piece of a definition where
+// the regex over raw text did not look for it.
+const char* const kAwkwardShader = R"(varying vec3 point_color;
+varying vec4 point_position;
+varying vec3 normal_vector;
+uniform vec3 light_position;
+vec3 PhongReflection( vec3 C, vec3 L, vec3 N, vec3 V );
+float Shine( const in float x ) /* the shininess */ { return pow( max( x, 0.0 ), 50.0 ); }
+vec3
+PhongReflection(
+    vec3 C,   // colour
+    vec3 L,
+    vec3 N,
+    vec3 V )  // 視線
+// the body follows
+{
+    vec3 R = reflect( -L, N );
+    float dd = max( dot( N, L ), 0.0 );
+    return C * ( 0.3 + 0.5 * dd + 0.8 * Shine( dot( R, V ) ) * step( 0.0, dd ) );
+}
+vec3 PhongReflection( vec3 C, vec3 L, vec3 N )
+{
+    return PhongReflection( C, L, N, normalize( -point_position.xyz ) );
+}
+// void main() { gl_FragColor = vec4( 1.0 ); }
+void /* entry */ main
+( )
+{
+    vec3 L = normalize( light_position - point_position.xyz );
+    gl_FragColor = vec4( PhongReflection( point_color, L, normalize( normal_vector ) ), 1.0 );
+}
+)";
+
 }  // namespace
+
+TEST(FunctionSignatures, FromTheAstWhateverTheLayout) {
+  const glint::FunctionListing listing =
+      glint::list_functions(fragment_source(kAwkwardShader), glint::Stage::Fragment, shader_material());
+  ASSERT_TRUE(listing.error.empty()) << listing.error;
+  // The prototype is no definition: four functions, each defined once.
+  ASSERT_EQ(listing.functions.size(), 4u);
+
+  const glint::FunctionDefinition* shine = find_definition(listing, "Shine", 1);
+  ASSERT_NE(shine, nullptr);
+  EXPECT_EQ(shine->return_type, "float");
+  EXPECT_EQ(shine->parameters[0].qualifier, "const in");
+  EXPECT_EQ(shine->parameters[0].type, "float");
+  EXPECT_EQ(shine->signature(), "float Shine(const in float x)");
+  EXPECT_EQ(shine->line, 6u);
+
+  // Split over lines, with comments between ) and { and in the parameter list.
+  const glint::FunctionDefinition* phong = find_definition(listing, "PhongReflection", 4);
+  ASSERT_NE(phong, nullptr);
+  EXPECT_EQ(phong->signature(), "vec3 PhongReflection(vec3 C, vec3 L, vec3 N, vec3 V)");
+  EXPECT_EQ(phong->line, 8u);
+  EXPECT_EQ(phong->first_line, 7u);
+  EXPECT_EQ(phong->last_line, 18u);
+  const std::string text = kAwkwardShader;
+  EXPECT_EQ(text.substr(phong->begin, 4), "vec3");
+  EXPECT_EQ(text.substr(phong->end - 1, 1), "}");
+  EXPECT_EQ(text.substr(phong->name_offset, 15), "PhongReflection");
+  bool calls_shine = false, calls_pow = false;
+  for (const glint::FunctionCall& call : phong->calls) {
+    calls_shine = calls_shine || (call.name == "Shine" && call.line == 17);
+    calls_pow = calls_pow || call.name == "pow";
+  }
+  EXPECT_TRUE(calls_shine);
+  EXPECT_FALSE(calls_pow) << "pow is Shine's call, not PhongReflection's";
+
+  // The overload that computes V itself reads the varying (and Shine reads nothing).
+  const glint::FunctionDefinition* overload = find_definition(listing, "PhongReflection", 3);
+  ASSERT_NE(overload, nullptr);
+  EXPECT_EQ(overload->line, 19u);
+  ASSERT_EQ(overload->globals.size(), 1u);
+  EXPECT_EQ(overload->globals[0].name, "point_position");
+  EXPECT_EQ(overload->globals[0].storage, "varying");
+  EXPECT_TRUE(shine->globals.empty());
+}
+
+TEST(FunctionSignatures, MainIsRenamedWhereGlslangSeesIt) {
+  const glint::RenamedMain renamed =
+      glint::rename_main(fragment_source(kAwkwardShader), glint::Stage::Fragment, shader_material(), "student_main");
+  ASSERT_TRUE(renamed.error.empty()) << renamed.error;
+  const std::string original = kAwkwardShader;
+  // The commented-out main stays as it was; the real one is renamed; every line kept.
+  EXPECT_NE(renamed.text.find("// void main() { gl_FragColor"), std::string::npos);
+  EXPECT_NE(renamed.text.find("void /* entry */ student_main\n( )"), std::string::npos) << renamed.text;
+  EXPECT_EQ(std::count(renamed.text.begin(), renamed.text.end(), '\n'),
+            std::count(original.begin(), original.end(), '\n'));
+  const glint::RenamedMain missing = glint::rename_main(fragment_source("float f() { return 1.0; }\n"),
+                                                        glint::Stage::Fragment, shader_material(), "student_main");
+  EXPECT_NE(missing.error.find("no main()"), std::string::npos) << missing.error;
+}
+
+TEST(FunctionSignatures, FunctionCheckCallsTheAwkwardDefinition) {
+  glint::grade::Check check;
+  check.name = "PhongReflection";
+  check.function = "PhongReflection";
+  check.return_type = "vec3";
+  check.arguments = {{"vec3", "C", "color"}, {"vec3", "L", "direction"}, {"vec3", "N", "direction"},
+                     {"vec3", "V", "direction"}};
+  check.samples = 16;
+  glint::ShaderPair pair;
+  pair.vertex.file = "student.vert";
+  pair.vertex.text =
+      "varying vec3 point_color;\nvarying vec4 point_position;\nvarying vec3 normal_vector;\n"
+      "void main() {\n  point_color = color;\n  point_position = modelViewMatrix * vec4(position, 1.0);\n"
+      "  normal_vector = normalMatrix * normal;\n  gl_Position = projectionMatrix * point_position;\n}\n";
+  pair.fragment = fragment_source(kAwkwardShader);
+  const std::vector<glint::grade::FunctionSample> samples = glint::grade::function_samples(check);
+  const glint::grade::FunctionRun run = glint::grade::run_function(pair, check, samples, 1'000'000);
+  ASSERT_TRUE(run.ran) << run.failure;
+  ASSERT_EQ(run.results.size(), samples.size());
+  // Light and viewer along the normal, white: ka + kd + ks.
+  EXPECT_NEAR(run.results[0][0], 0.3f + 0.5f + 0.8f, 1e-4f);
+}
 
 TEST(Grade, CorrectSolutionScoresFullMarks) {
   Graded graded = grade_one("correct", kFixtures + "/correct");

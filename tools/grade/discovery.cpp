@@ -246,6 +246,18 @@ int missing_varyings(const std::string& vertex, const std::string& fragment) {
   return missing;
 }
 
+bool defines(const ShaderBlock& block, const std::string& function) {
+  return std::find(block.functions.begin(), block.functions.end(), function) != block.functions.end();
+}
+
+// The names of the functions a block defines, as glslang reads them.
+void list_block_functions(ShaderBlock& block) {
+  MaterialOptions options;
+  options.vertex_colors = true;
+  for (const FunctionDefinition& function : list_functions(block.source, block.stage, options).functions)
+    block.functions.push_back(function.name);
+}
+
 }  // namespace
 
 bool tolerant_match(const std::string& pattern, const std::string& text) {
@@ -259,11 +271,6 @@ bool tolerant_match(const std::string& pattern, const std::string& text) {
   if (word.size() < 5 || word.find_first_of("?0123456789") != std::string::npos) return false;
   if (folded_pattern.front() != '*' || folded_pattern.back() != '*') return false;
   return substring_distance(word, folded_text) <= 1;
-}
-
-bool defines_function(const std::string& text, const std::string& name) {
-  std::regex definition("\\b" + name + R"(\s*\([^;{})]*\)\s*\{)");
-  return std::regex_search(text, definition);
 }
 
 Submission discover_submission(const std::vector<std::string>& paths) {
@@ -301,6 +308,7 @@ Submission discover_submission(const std::vector<std::string>& paths) {
       submission.notes.push_back(given + ": no such file or folder");
     }
   }
+  for (ShaderBlock& block : submission.blocks) list_block_functions(block);
   return submission;
 }
 
@@ -335,7 +343,7 @@ PairChoice choose_pair(const Submission& submission, const Task& task) {
         candidate.evidence = true;
       }
       for (const std::string& function : rules.functions)
-        if (defines_function(vertex.source.text, function) || defines_function(fragment.source.text, function)) {
+        if (defines(vertex, function) || defines(fragment, function)) {
           candidate.score += 8;
           candidate.evidence = true;
         }

@@ -14,6 +14,7 @@ namespace glint::grade {
 struct ShaderBlock {
   ShaderSource source;  // file is the path relative to the submission
   Stage stage = Stage::Vertex;
+  std::vector<std::string> functions;  // names of the functions it defines, from the frontend
 };
 
 struct Submission {
@@ -39,8 +40,5 @@ PairChoice choose_pair(const Submission& submission, const Task& task);
 // Case-insensitive glob with '*' and '?' that forgives one typo in a word of
 // five or more letters (e.g. "gouraud" matches "gourard").
 bool tolerant_match(const std::string& pattern, const std::string& text);
-
-// True when `text` defines a function named `name` (a body, not only a prototype).
-bool defines_function(const std::string& text, const std::string& name);
 
 }  // namespace glint::grade

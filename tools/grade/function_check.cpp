@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <regex>
 #include <sstream>
 
 #include "interp/executor.h"
@@ -53,33 +52,30 @@ struct Extreme {
   const char* label;
 };
 
-struct StudentFunction {
-  std::string return_type;
-  std::vector<std::pair<std::string, std::string>> parameters;  // type, name
-};
-
-bool find_function(const std::string& text, const std::string& name, StudentFunction& function) {
-  std::regex definition(R"((\w+)\s+)" + name + R"(\s*\(([^;{})]*)\)\s*\{)");
-  std::smatch match;
-  if (!std::regex_search(text, match, definition)) return false;
-  function.return_type = match[1].str();
-  std::string list = match[2].str();
-  std::stringstream parts(list);
-  std::string part;
-  static const std::regex parameter(R"(^\s*(?:(?:const|in|highp|mediump|lowp)\s+)*(\w+)\s*(\w*)\s*$)");
-  while (std::getline(parts, part, ',')) {
-    std::smatch words;
-    if (!std::regex_match(part, words, parameter)) return false;
-    if (words[1].str() == "void" && words[2].str().empty()) continue;
-    function.parameters.emplace_back(words[1].str(), words[2].str());
-  }
-  return true;
+MaterialOptions grading_options() {
+  MaterialOptions options;
+  options.vertex_colors = true;
+  return options;
 }
 
-std::string signature(const std::string& name, const std::vector<std::pair<std::string, std::string>>& parameters) {
-  std::string text = name + "(";
-  for (size_t i = 0; i < parameters.size(); ++i)
-    text += (i ? ", " : "") + parameters[i].first + (parameters[i].second.empty() ? "" : " " + parameters[i].second);
+// The definition of `name` in `source` that the check can call: the overload
+// whose parameter types are the check's, else the first of that name.
+const FunctionDefinition* find_function(const FunctionListing& listing, const std::string& name, const Check& check) {
+  const FunctionDefinition* first = nullptr;
+  for (const FunctionDefinition& function : listing.functions) {
+    if (function.name != name) continue;
+    if (first == nullptr) first = &function;
+    bool same = function.parameters.size() == check.arguments.size();
+    for (size_t i = 0; same && i < check.arguments.size(); ++i) same = function.parameters[i].type == check.arguments[i].type;
+    if (same) return &function;
+  }
+  return first;
+}
+
+std::string expected_signature(const Check& check) {
+  std::string text = check.return_type + " " + check.function + "(";
+  for (size_t i = 0; i < check.arguments.size(); ++i)
+    text += (i ? ", " : "") + check.arguments[i].type + " " + check.arguments[i].name;
   return text + ")";
 }
 
@@ -179,39 +175,44 @@ namespace {
 FunctionRun run_named_function(const ShaderPair& pair, const Check& check, const std::vector<FunctionSample>& samples,
                                uint64_t step_budget) {
   FunctionRun run;
-  StudentFunction probe;
-  const bool in_fragment = find_function(pair.fragment.text, check.function, probe);
-  StudentFunction function;
-  const std::string& text = in_fragment ? pair.fragment.text : pair.vertex.text;
-  if (!find_function(text, check.function, function)) {
+  const MaterialOptions options = grading_options();
+  const FunctionListing fragment_functions = list_functions(pair.fragment, Stage::Fragment, options);
+  const FunctionDefinition* function = find_function(fragment_functions, check.function, check);
+  const bool in_fragment = function != nullptr;
+  FunctionListing vertex_functions;
+  if (!in_fragment) {
+    vertex_functions = list_functions(pair.vertex, Stage::Vertex, options);
+    function = find_function(vertex_functions, check.function, check);
+  }
+  const ShaderSource& source = in_fragment ? pair.fragment : pair.vertex;
+  if (function == nullptr) {
     run.failure = "no function " + check.function + " is defined in the chosen shaders (" + pair.vertex.file +
                   (pair.vertex.id.empty() ? "" : "#" + pair.vertex.id + ", " + pair.fragment.id) + ")";
     return run;
   }
-  if (function.return_type != check.return_type) {
-    run.failure = check.function + " returns " + function.return_type + "; the check expects " + check.return_type;
+  if (function->return_type != check.return_type) {
+    run.failure = check.function + " returns " + function->return_type + " (line " + std::to_string(function->line) +
+                  "); the check expects " + check.return_type;
     return run;
   }
   // Arguments by position when the types agree; else by the lecture's names.
   std::vector<int> argument_of_parameter;
-  bool positional = function.parameters.size() == check.arguments.size();
+  bool positional = function->parameters.size() == check.arguments.size();
   for (size_t i = 0; positional && i < check.arguments.size(); ++i)
-    positional = function.parameters[i].first == check.arguments[i].type;
-  for (size_t p = 0; p < function.parameters.size(); ++p) {
+    positional = function->parameters[i].type == check.arguments[i].type;
+  for (size_t p = 0; p < function->parameters.size(); ++p) {
+    const FunctionParameter& parameter = function->parameters[p];
     int found = -1;
     if (positional) {
       found = static_cast<int>(p);
     } else {
       for (size_t a = 0; a < check.arguments.size(); ++a)
-        if (lower(check.arguments[a].name) == lower(function.parameters[p].second) &&
-            check.arguments[a].type == function.parameters[p].first)
+        if (lower(check.arguments[a].name) == lower(parameter.name) && check.arguments[a].type == parameter.type)
           found = static_cast<int>(a);
     }
-    if (found < 0) {
-      std::vector<std::pair<std::string, std::string>> expected;
-      for (const Argument& argument : check.arguments) expected.emplace_back(argument.type, argument.name);
-      run.failure = "the submission's " + signature(check.function, function.parameters) +
-                    " does not take the inputs this check passes, " + signature(check.function, expected);
+    if (found < 0 || parameter.qualifier == "out" || parameter.qualifier == "inout") {
+      run.failure = "the submission's " + function->signature() + " (line " + std::to_string(function->line) +
+                    ") does not take the inputs this check passes, " + expected_signature(check);
       return run;
     }
     argument_of_parameter.push_back(found);
@@ -219,8 +220,13 @@ FunctionRun run_named_function(const ShaderPair& pair, const Check& check, const
 
   // The wrapper: the student's text with its main renamed (line numbers
   // kept), then inputs and a main that returns the function's value.
-  static const std::regex student_main(R"(\bvoid\s+main\s*\()");
-  std::string wrapped = std::regex_replace(text, student_main, "void glint_student_main(");
+  const RenamedMain renamed = rename_main(source, in_fragment ? Stage::Fragment : Stage::Vertex, options,
+                                          "glint_student_main");
+  if (!renamed.error.empty()) {
+    run.failure = "cannot call " + check.function + ": " + renamed.error;
+    return run;
+  }
+  std::string wrapped = renamed.text;
   std::string declarations, call = check.function + "(";
   for (size_t a = 0; a < check.arguments.size(); ++a)
     declarations += std::string(in_fragment ? "varying " : "attribute ") + check.arguments[a].type +
@@ -242,8 +248,6 @@ FunctionRun run_named_function(const ShaderPair& pair, const Check& check, const
   } else {
     wrapper.vertex.text = wrapped;
   }
-  MaterialOptions options;
-  options.vertex_colors = true;
   CompiledPair compiled;
   try {
     compiled = compile_pair(wrapper, options);
@@ -313,9 +317,11 @@ FunctionRun run_function(const ShaderPair& pair, const Check& check, const std::
     if (!name.empty()) names.push_back(name);
   Check named = check;
   named.function = names.empty() ? check.function : names.front();
-  StudentFunction probe;
+  const MaterialOptions options = grading_options();
+  const FunctionListing fragment_functions = list_functions(pair.fragment, Stage::Fragment, options);
+  const FunctionListing vertex_functions = list_functions(pair.vertex, Stage::Vertex, options);
   for (const std::string& name : names)
-    if (find_function(pair.fragment.text, name, probe) || find_function(pair.vertex.text, name, probe)) {
+    if (find_function(fragment_functions, name, check) || find_function(vertex_functions, name, check)) {
       named.function = name;
       break;
     }
