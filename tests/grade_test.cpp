@@ -67,6 +67,13 @@ Graded grade_one(const std::string& name, const std::string& submission, const s
   return graded;
 }
 
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
 glint::ShaderSource fragment_source(const std::string& text) {
   glint::ShaderSource source;
   source.file = "student.frag";
@@ -245,15 +252,19 @@ TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
   EXPECT_NE(coarse.at("output").get<std::string>().find("normalize the interpolated normal"), std::string::npos);
   EXPECT_EQ(find_test(results, "Task 3", "BlinnPhongReflection").at("score"), 2);
 
-  // Task 4, a compile error: every check 0, the diagnostic on the student's own line.
+  // Task 4, a compile error: every check 0, the diagnostic once, on the student's own line.
   EXPECT_EQ(task_score(results, "Task 4"), 0);
   const std::string compile_output = find_test(results, "Task 4", "compile").at("output").get<std::string>();
   EXPECT_NE(compile_output.find("w06.html:138:18"), std::string::npos) << compile_output;
+  for (const nlohmann::json& test : results.at("tests"))
+    if (contains(test.at("name").get<std::string>(), "Task 4") && !contains(test.at("name").get<std::string>(), "compile"))
+      EXPECT_EQ(test.at("output").get<std::string>(),
+                "not graded: the shaders do not compile in a browser (the errors are under 'shaders compile')");
 
-  // Task 5, an endless loop: stopped by the step budget, named, the rest graded.
-  const std::string loop_output = find_test(results, "Task 5", "bands").at("output").get<std::string>();
-  EXPECT_NE(loop_output.find("step budget"), std::string::npos) << loop_output;
-  EXPECT_EQ(find_test(results, "Task 5", "compile").at("score"), 1);
+  // Task 5, a while loop: WebGL 1 refuses it, so it does not compile.
+  const std::string loop_output = find_test(results, "Task 5", "compile").at("output").get<std::string>();
+  EXPECT_TRUE(contains(loop_output, "w06.html:177:5: error: while loops are not allowed in WebGL 1")) << loop_output;
+  EXPECT_EQ(task_score(results, "Task 5"), 0);
 
   const double score = results.at("score").get<double>();
   EXPECT_LT(score, 24.0);
@@ -278,8 +289,49 @@ TEST(Grade, MessySubmissionIsFound) {
   EXPECT_EQ(task_score(results, "Task 2"), 9);
   EXPECT_EQ(task_score(results, "Task 3"), 7);
   EXPECT_EQ(task_score(results, "Task 4"), 0);
-  EXPECT_NE(find_test(results, "Task 4", "compile").at("output").get<std::string>().find("no shader pair"),
-            std::string::npos);
+  // No pair is no compile error, and the other checks say why they did not run.
+  const std::string missing = find_test(results, "Task 4", "compile").at("output").get<std::string>();
+  EXPECT_TRUE(contains(missing, "no shader pair")) << missing;
+  EXPECT_FALSE(contains(missing, "compile errors")) << missing;
+  EXPECT_EQ(find_test(results, "Task 4", "image, frame 120").at("output"), "not graded: no shader pair was found for this task");
+  EXPECT_NE(notes.find("each hold one stage"), std::string::npos) << notes;
+}
+
+TEST(Grade, WebGLInvalidLoopsFailCompiles) {
+  const std::string folder = fresh_folder("webgl_loops");
+  // Compiles as GLSL ES 1.00, but WebGL 1 wants a constant loop bound (Appendix A §4).
+  const std::string page =
+      "<script type=\"x-shader/x-vertex\" id=\"phong.vert\">\nvarying vec3 n;\nvoid main() {\n"
+      "  n = normalMatrix * normal;\n  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);\n}\n"
+      "</script>\n<script type=\"x-shader/x-fragment\" id=\"phong.frag\">\nvarying vec3 n;\nuniform int steps;\n"
+      "void main() {\n  float sum = 0.0;\n  for (int i = 0; i < steps; i++) { sum += 0.1; }\n"
+      "  gl_FragColor = vec4(normalize(n) * sum, 1.0);\n}\n</script>\n";
+  write_text(fs::path(folder) / "student" / "task2.html", page);
+  Graded graded = grade_one("webgl_loops_out", folder + "/student");
+  const nlohmann::json& compiles = find_test(graded.results, "Task 2", "compile");
+  EXPECT_EQ(compiles.at("score"), 0);
+  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "task2.html:13:3")) << compiles.at("output");
+  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "[webgl-loop-form]")) << compiles.at("output");
+  EXPECT_EQ(task_score(graded.results, "Task 2"), 0);
+}
+
+TEST(Grade, APairComesFromOnePageAndEarnsPointsInOneTask) {
+  const std::string folder = fresh_folder("pairs");
+  const std::string vertex = "varying vec3 point_color;\nvoid main() { point_color = color; "
+                             "gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }\n";
+  const std::string fragment = "varying vec3 point_color;\nvoid main() { gl_FragColor = vec4(point_color, 1.0); }\n";
+  auto block = [](const char* stage, const char* id, const std::string& text) {
+    return std::string("<script type=\"x-shader/x-") + stage + "\" id=\"" + id + "\">\n" + text + "</script>\n";
+  };
+  // The lecture's Task 2 ids, but on two pages that each hold a pair of their own.
+  write_text(fs::path(folder) / "student" / "a.html", block("vertex", "phong.vert", vertex) + block("fragment", "test.frag", fragment));
+  write_text(fs::path(folder) / "student" / "b.html", block("vertex", "gouraud.vert", vertex) + block("fragment", "phong.frag", fragment));
+  Graded graded = grade_one("pairs_out", folder + "/student");
+  const std::string notes = graded.results.at("output").get<std::string>();
+  EXPECT_FALSE(contains(notes, "a.html#phong.vert with b.html#phong.frag")) << notes;
+  EXPECT_TRUE(contains(notes, "Task 2: Phong shading: graded b.html#gouraud.vert with b.html#phong.frag")) << notes;
+  // The one Gouraud pair is graded as Task 2 (where its ids fit) and nowhere else.
+  EXPECT_TRUE(contains(notes, "Task 1: Gouraud shading: no shader pair found")) << notes;
 }
 
 TEST(Grade, MalformedPagesGradeWithoutCrashing) {

@@ -319,13 +319,14 @@ int grade_in_child(const std::string& assignment_path, const std::vector<std::st
   try {
     const Assignment assignment = load_assignment(assignment_path);
     const Submission submission = discover_submission(paths);
+    std::vector<PairChoice> choices = choose_pairs(submission, assignment.tasks);
     if (first_index == 0) {
       for (const std::string& note : submission.notes) append_line(descriptor, {{"note", note}});
-      for (const Task& task : assignment.tasks)
-        append_line(descriptor, {{"note", task.name + ": " + choose_pair(submission, task).explanation}});
+      for (size_t t = 0; t < assignment.tasks.size(); ++t)
+        append_line(descriptor, {{"note", assignment.tasks[t].name + ": " + choices[t].explanation}});
     }
     ReferenceFrames references(assignment, cache_folder, true);
-    SubmissionGrader grader(assignment, submission, references, image_folder);
+    SubmissionGrader grader(assignment, submission, std::move(choices), references, image_folder);
     grader.run(
         first_index, [&](size_t index) { append_line(descriptor, {{"begin", index}}); },
         [&](const CheckOutcome& outcome) { append_line(descriptor, outcome_to_json(outcome)); });

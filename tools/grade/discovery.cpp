@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -140,6 +141,15 @@ void add_script_blocks(const std::string& text, const std::string& file, Submiss
   }
 }
 
+const std::set<std::string> kPages = {".html", ".htm", ".xhtml"};
+const std::set<std::string> kScripts = {".js", ".mjs"};
+const std::set<std::string> kShaders = {".vert", ".frag", ".glsl", ".vs", ".fs", ".vsh", ".fsh", ".shader"};
+
+bool is_read_by_discovery(const fs::path& path) {
+  const std::string extension = lower(path.extension().string());
+  return kPages.count(extension) || kScripts.count(extension) || kShaders.count(extension);
+}
+
 void add_file(const fs::path& path, const std::string& shown, Submission& submission) {
   std::error_code error;
   const uintmax_t size = fs::file_size(path, error);
@@ -147,11 +157,10 @@ void add_file(const fs::path& path, const std::string& shown, Submission& submis
     submission.notes.push_back(shown + ": cannot read (" + error.message() + ")");
     return;
   }
-  std::string extension = lower(path.extension().string());
-  static const std::set<std::string> pages = {".html", ".htm", ".xhtml"};
-  static const std::set<std::string> scripts = {".js", ".mjs"};
-  static const std::set<std::string> shaders = {".vert", ".frag", ".glsl", ".vs", ".fs", ".vsh", ".fsh", ".shader"};
-  if (!pages.count(extension) && !scripts.count(extension) && !shaders.count(extension)) return;
+  const std::string extension = lower(path.extension().string());
+  const std::set<std::string>& pages = kPages;
+  const std::set<std::string>& scripts = kScripts;
+  if (!is_read_by_discovery(path)) return;
   if (size > kMaxFileBytes) {
     submission.notes.push_back(shown + ": skipped, larger than 4 MiB");
     return;
@@ -246,10 +255,6 @@ int missing_varyings(const std::string& vertex, const std::string& fragment) {
   return missing;
 }
 
-bool defines(const ShaderBlock& block, const std::string& function) {
-  return std::find(block.functions.begin(), block.functions.end(), function) != block.functions.end();
-}
-
 // The names of the functions a block defines, as glslang reads them.
 void list_block_functions(ShaderBlock& block) {
   MaterialOptions options;
@@ -273,12 +278,12 @@ bool tolerant_match(const std::string& pattern, const std::string& text) {
   return substring_distance(word, folded_text) <= 1;
 }
 
-Submission discover_submission(const std::vector<std::string>& paths) {
-  Submission submission;
-  submission.paths = paths;
-  if (!paths.empty()) submission.name = fs::path(paths.front()).lexically_normal().filename().string();
-  if (submission.name.empty() && !paths.empty())
-    submission.name = fs::path(paths.front()).lexically_normal().parent_path().filename().string();
+namespace {
+
+// Every file discovery reads, in a fixed order, with the name it is shown by;
+// `visit` gets each file; what cannot be walked goes to `notes`.
+template <class Visit>
+void walk_submission(const std::vector<std::string>& paths, std::vector<std::string>& notes, Visit visit) {
   size_t files = 0;
   for (const std::string& given : paths) {
     std::error_code error;
@@ -300,26 +305,51 @@ Submission discover_submission(const std::vector<std::string>& paths) {
       std::sort(found.begin(), found.end());
       for (const fs::path& path : found) {
         if (++files > kMaxFiles) break;
-        add_file(path, fs::relative(path, root, error).string(), submission);
+        visit(path, fs::relative(path, root, error).string());
       }
     } else if (fs::is_regular_file(root, error)) {
-      add_file(root, root.filename().string(), submission);
+      visit(root, root.filename().string());
     } else {
-      submission.notes.push_back(given + ": no such file or folder");
+      notes.push_back(given + ": no such file or folder");
     }
   }
+}
+
+}  // namespace
+
+Submission discover_submission(const std::vector<std::string>& paths) {
+  Submission submission;
+  submission.paths = paths;
+  if (!paths.empty()) submission.name = fs::path(paths.front()).lexically_normal().filename().string();
+  if (submission.name.empty() && !paths.empty())
+    submission.name = fs::path(paths.front()).lexically_normal().parent_path().filename().string();
+  walk_submission(paths, submission.notes,
+                  [&](const fs::path& path, const std::string& shown) { add_file(path, shown, submission); });
   for (ShaderBlock& block : submission.blocks) list_block_functions(block);
   return submission;
 }
 
-PairChoice choose_pair(const Submission& submission, const Task& task) {
-  PairChoice choice;
+namespace {
+
+// The candidates of one task: every pair a page (or two one-stage files)
+// makes, scored by how well its ids, file and functions fit the task.
+std::vector<Candidate> task_candidates(const Submission& submission, const Task& task) {
+  std::map<std::string, std::pair<int, int>> stages_of_file;  // vertex blocks, fragment blocks
+  for (const ShaderBlock& block : submission.blocks)
+    (block.stage == Stage::Vertex ? stages_of_file[block.source.file].first : stages_of_file[block.source.file].second)++;
+  auto one_stage = [&](const std::string& file) {
+    const auto& [vertices, fragments] = stages_of_file[file];
+    return vertices == 0 || fragments == 0;
+  };
   std::vector<Candidate> candidates;
   const FindRules& rules = task.find;
   for (const ShaderBlock& vertex : submission.blocks) {
     if (vertex.stage != Stage::Vertex) continue;
     for (const ShaderBlock& fragment : submission.blocks) {
       if (fragment.stage != Stage::Fragment) continue;
+      // A page that holds both stages pairs them with each other only.
+      const bool same_file = vertex.source.file == fragment.source.file;
+      if (!same_file && !(one_stage(vertex.source.file) && one_stage(fragment.source.file))) continue;
       Candidate candidate;
       candidate.vertex = &vertex;
       candidate.fragment = &fragment;
@@ -342,12 +372,20 @@ PairChoice choose_pair(const Submission& submission, const Task& task) {
         candidate.score += 5;
         candidate.evidence = true;
       }
-      for (const std::string& function : rules.functions)
-        if (defines(vertex, function) || defines(fragment, function)) {
+      for (const std::string& function : rules.functions) {
+        bool defined = false;
+        for (const ShaderBlock* block : {&vertex, &fragment})
+          for (const std::string& name : block->functions) defined = defined || tolerant_match(function, name);
+        if (defined) {
           candidate.score += 8;
           candidate.evidence = true;
+          break;
         }
-      if (vertex.source.file == fragment.source.file) candidate.score += 2;
+      }
+      if (same_file) candidate.score += 2;
+      // One-stage files side by side (task3/blinn.vert with task3/blinn.frag) belong together.
+      if (!same_file && fs::path(vertex.source.file).parent_path() == fs::path(fragment.source.file).parent_path())
+        candidate.score += 1;
       candidate.score -= 4 * missing_varyings(vertex.source.text, fragment.source.text);
       if (candidate.evidence) candidates.push_back(candidate);
     }
@@ -374,29 +412,74 @@ PairChoice choose_pair(const Submission& submission, const Task& task) {
       candidates.push_back(only);
     }
   }
-  if (candidates.empty()) {
+  return candidates;
+}
+
+std::string describe_pair(const Candidate& candidate) {
+  std::string text = "graded " + describe(*candidate.vertex) + " with " + describe(*candidate.fragment);
+  if (candidate.vertex->source.file != candidate.fragment->source.file)
+    text += " (from two files: " + candidate.vertex->source.file + " and " + candidate.fragment->source.file +
+            " each hold one stage)";
+  return text;
+}
+
+}  // namespace
+
+std::vector<PairChoice> choose_pairs(const Submission& submission, const std::vector<Task>& tasks) {
+  std::vector<PairChoice> choices(tasks.size());
+  struct Scored {
+    size_t task;
+    Candidate candidate;
+    size_t order;
+  };
+  std::vector<Scored> all;
+  std::vector<size_t> candidate_count(tasks.size(), 0);
+  for (size_t t = 0; t < tasks.size(); ++t)
+    for (const Candidate& candidate : task_candidates(submission, tasks[t])) {
+      all.push_back({t, candidate, all.size()});
+      ++candidate_count[t];
+    }
+  // The best fits first; a pair earns points in one task only, the one it fits best.
+  std::stable_sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) { return a.candidate.score > b.candidate.score; });
+  std::set<std::pair<const ShaderBlock*, const ShaderBlock*>> used;
+  std::map<std::pair<const ShaderBlock*, const ShaderBlock*>, size_t> taken_by;
+  for (const Scored& scored : all) {
+    const auto key = std::make_pair(scored.candidate.vertex, scored.candidate.fragment);
+    PairChoice& choice = choices[scored.task];
+    if (choice.found || used.count(key)) continue;
+    used.insert(key);
+    taken_by[key] = scored.task;
+    choice.found = true;
+    choice.pair.vertex = scored.candidate.vertex->source;
+    choice.pair.fragment = scored.candidate.fragment->source;
+    choice.explanation = describe_pair(scored.candidate);
+    if (candidate_count[scored.task] > 1)
+      choice.explanation += " (best of " + std::to_string(candidate_count[scored.task]) + " pairs)";
+  }
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    if (choices[t].found) continue;
+    const Task& task = tasks[t];
     size_t vertex = 0, fragment = 0;
     for (const ShaderBlock& block : submission.blocks) (block.stage == Stage::Vertex ? vertex : fragment)++;
     std::string ids;
     for (const ShaderBlock& block : submission.blocks) ids += (ids.empty() ? "" : ", ") + describe(block);
     std::string wanted;
-    for (const std::string& pattern : rules.fragment_patterns) wanted += (wanted.empty() ? "" : " ") + pattern;
-    for (const std::string& function : rules.functions) wanted += " " + function + "()";
-    choice.explanation = "no shader pair found for " + task.name + ": looked for a fragment shader named " + wanted +
-                         "; the submission has " + std::to_string(vertex) + " vertex and " + std::to_string(fragment) +
-                         " fragment shaders" + (ids.empty() ? "" : " (" + ids + ")");
-    return choice;
+    for (const std::string& pattern : task.find.fragment_patterns) wanted += (wanted.empty() ? "" : " ") + pattern;
+    for (const std::string& function : task.find.functions) wanted += " " + function + "()";
+    std::string taken;
+    for (const Scored& scored : all)
+      if (scored.task == t) {
+        const auto key = std::make_pair(scored.candidate.vertex, scored.candidate.fragment);
+        if (taken_by.count(key))
+          taken = "; " + describe(*scored.candidate.vertex) + " with " + describe(*scored.candidate.fragment) +
+                  " fits " + tasks[taken_by[key]].name + " better and is graded there";
+        break;
+      }
+    choices[t].explanation = "no shader pair found for " + task.name + ": looked for a fragment shader named " + wanted +
+                             "; the submission has " + std::to_string(vertex) + " vertex and " + std::to_string(fragment) +
+                             " fragment shaders" + (ids.empty() ? "" : " (" + ids + ")") + taken;
   }
-  // Stable: on a tie the pair that comes first in the submission wins.
-  const Candidate* best = &candidates.front();
-  for (const Candidate& candidate : candidates)
-    if (candidate.score > best->score) best = &candidate;
-  choice.found = true;
-  choice.pair.vertex = best->vertex->source;
-  choice.pair.fragment = best->fragment->source;
-  choice.explanation = "graded " + describe(*best->vertex) + " with " + describe(*best->fragment);
-  if (candidates.size() > 1) choice.explanation += " (best of " + std::to_string(candidates.size()) + " pairs)";
-  return choice;
+  return choices;
 }
 
 }  // namespace glint::grade

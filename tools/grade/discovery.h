@@ -34,8 +34,11 @@ struct PairChoice {
   std::string explanation;  // which shaders were chosen and why, or why none
 };
 
-// The best vertex/fragment pair for a task by its find rules.
-PairChoice choose_pair(const Submission& submission, const Task& task);
+// The pair of each task, by its find rules, for all tasks at once: a page
+// that holds both stages pairs them with each other only (two files pair
+// only when each holds one stage), and a pair goes to the one task it fits
+// best. One choice per task, in the tasks' order.
+std::vector<PairChoice> choose_pairs(const Submission& submission, const std::vector<Task>& tasks);
 
 // Case-insensitive glob with '*' and '?' that forgives one typo in a word of
 // five or more letters (e.g. "gouraud" matches "gourard").

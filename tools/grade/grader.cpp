@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "frontend/static_checks.h"
 #include "tools/grade/function_check.h"
 #include "runtime/compare.h"
 #include "runtime/image.h"
@@ -59,6 +60,23 @@ double mean_brightness(const Framebuffer& frame) {
   return count ? sum / double(count) : 0.0;
 }
 
+// What a browser refuses, once, in the student's lines: compile and link
+// errors, then WebGL 1's limits (Appendix A loops and indexing) and every
+// other error glint check reports without running the shaders.
+std::string browser_errors(const ShaderPair& pair, const CompiledPair& programs) {
+  MaterialOptions options;
+  options.vertex_colors = true;
+  std::string text;
+  for (const StaticFinding& finding : check_static(pair, options, programs)) {
+    if (finding.severity != Diagnostic::Severity::Error) continue;
+    text += finding.file + (finding.line ? ":" + std::to_string(finding.line) : "") +
+            (finding.line && finding.column ? ":" + std::to_string(finding.column) : "") + ": error: " + finding.message +
+            (finding.kind == "compile-error" ? "" : " [" + finding.kind + "]") + "\n";
+    if (!finding.hint.empty()) text += "  hint: " + finding.hint + "\n";
+  }
+  return text;
+}
+
 }  // namespace
 
 ReferenceFrames::ReferenceFrames(const Assignment& assignment, std::string folder, bool read_files)
@@ -103,8 +121,9 @@ struct SubmissionGrader::TaskState {
 };
 
 SubmissionGrader::SubmissionGrader(const Assignment& assignment, const Submission& submission,
-                                   ReferenceFrames& references, std::string image_folder)
-    : assignment_(assignment), submission_(submission), references_(references),
+                                   std::vector<PairChoice> choices, ReferenceFrames& references,
+                                   std::string image_folder)
+    : assignment_(assignment), submission_(submission), choices_(std::move(choices)), references_(references),
       image_folder_(std::move(image_folder)) {}
 
 SubmissionGrader::~SubmissionGrader() = default;
@@ -113,16 +132,15 @@ SubmissionGrader::TaskState& SubmissionGrader::state_of(const Task& task) {
   auto found = states_.find(task.id);
   if (found != states_.end()) return *found->second;
   auto state = std::make_unique<TaskState>();
-  state->choice = choose_pair(submission_, task);
+  for (size_t t = 0; t < assignment_.tasks.size(); ++t)
+    if (assignment_.tasks[t].id == task.id && t < choices_.size()) state->choice = choices_[t];
   if (state->choice.found) {
     MaterialOptions options;
     options.vertex_colors = true;
     try {
       state->programs = compile_pair(state->choice.pair, options);
-      state->compiled = state->programs.ok();
-      for (const Diagnostic& diagnostic : state->programs.diagnostics)
-        if (diagnostic.severity == Diagnostic::Severity::Error)
-          state->compile_failure += format_diagnostic(diagnostic) + "\n";
+      state->compile_failure = browser_errors(state->choice.pair, state->programs);
+      state->compiled = state->programs.ok() && state->compile_failure.empty();
     } catch (const std::exception& error) {
       state->compile_failure = std::string("cannot compile: ") + error.what() + "\n";
     }
@@ -176,11 +194,21 @@ CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, s
     outcome.output = why;
     return outcome;
   };
-  if (!state.choice.found) return fail(state.choice.explanation);
-  if (!state.compiled)
-    return fail(state.choice.explanation + "; they do not compile, so this check gives 0 points:\n" +
-                state.compile_failure);
-  if (check.kind == CheckKind::Compiles) return pass(state.choice.explanation + "; both compile.");
+  // No pair, or none a browser compiles: said once, in the compile check; the others say why they did not run.
+  if (!state.choice.found) {
+    outcome.output = check.kind == CheckKind::Compiles ? state.choice.explanation
+                                                       : "not graded: no shader pair was found for this task";
+    return outcome;
+  }
+  if (!state.compiled) {
+    if (check.kind != CheckKind::Compiles) {
+      outcome.output = "not graded: the shaders do not compile in a browser (the errors are under '" +
+                       task.checks.front().name + "')";
+      return outcome;
+    }
+    return fail(state.choice.explanation + "; a browser refuses them:\n" + state.compile_failure);
+  }
+  if (check.kind == CheckKind::Compiles) return pass(state.choice.explanation + "; both compile, WebGL 1's rules included");
 
   if (check.kind == CheckKind::Function) {
     const std::vector<FunctionSample> samples = function_samples(check);

@@ -52,8 +52,9 @@ class ReferenceFrames {
 class SubmissionGrader {
  public:
   // `image_folder`: where images of failed checks go (absolute); empty writes none.
-  SubmissionGrader(const Assignment& assignment, const Submission& submission, ReferenceFrames& references,
-                   std::string image_folder);
+  // `choices`: each task's pair, chosen for all tasks at once (choose_pairs).
+  SubmissionGrader(const Assignment& assignment, const Submission& submission, std::vector<PairChoice> choices,
+                   ReferenceFrames& references, std::string image_folder);
   ~SubmissionGrader();
   // Runs checks from `first_index` on; `before` is told each check's index
   // before it runs, `after` gets its outcome.
@@ -69,6 +70,7 @@ class SubmissionGrader {
 
   const Assignment& assignment_;
   const Submission& submission_;
+  std::vector<PairChoice> choices_;
   ReferenceFrames& references_;
   std::string image_folder_;
   std::map<std::string, std::unique_ptr<TaskState>> states_;
