@@ -1,8 +1,11 @@
-// glint grade end to end: graded fixtures (a correct solution, the classic
-// mistakes, messy and malformed submissions), batch mode, resuming, time limits.
+// glint grade: the frontend's function signatures it relies on; end to end on
+// graded fixtures (a correct solution, the classic mistakes, messy and
+// malformed submissions) and on the labelled class in tests/data/grade/labelled;
+// results that belong to one submission; batch mode, time limits, the class page.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,8 +13,10 @@
 
 #include "frontend/frontend.h"
 #include "tests/glint_process.h"
+#include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/function_check.h"
+#include "tools/grade/reflection_check.h"
 
 namespace fs = std::filesystem;
 using glint::testing_support::glint_command;
@@ -56,6 +61,7 @@ struct Graded {
   int exit_code = -1;
   nlohmann::json results;
   std::string folder;
+  std::string printed;
 };
 
 Graded grade_one(const std::string& name, const std::string& submission, const std::string& assignment = kAssignment) {
@@ -64,6 +70,17 @@ Graded grade_one(const std::string& name, const std::string& submission, const s
   graded.exit_code = run_command(glint_command("grade " + assignment + " " + submission + " --out " + graded.folder +
                                                " -q 2>&1")).exit_code;
   graded.results = read_json(graded.folder + "/results.json");
+  return graded;
+}
+
+// Grades into an existing folder (the stale-result cases), keeping what it printed.
+Graded grade_into(const std::string& folder, const std::string& submission) {
+  Graded graded;
+  graded.folder = folder;
+  auto run = run_command(glint_command("grade " + kAssignment + " " + submission + " --out " + folder + " 2>&1"));
+  graded.exit_code = run.exit_code;
+  graded.printed = run.output;
+  graded.results = read_json(folder + "/results.json");
   return graded;
 }
 
@@ -204,22 +221,127 @@ TEST(FunctionSignatures, FunctionCheckCallsTheAwkwardDefinition) {
       "  normal_vector = normalMatrix * normal;\n  gl_Position = projectionMatrix * point_position;\n}\n";
   pair.fragment = fragment_source(kAwkwardShader);
   const std::vector<glint::grade::FunctionSample> samples = glint::grade::function_samples(check);
-  const glint::grade::FunctionRun run = glint::grade::run_function(pair, check, samples, 1'000'000);
+  const glint::grade::GenericRun run = glint::grade::run_function(pair, check, samples, 1'000'000);
   ASSERT_TRUE(run.ran) << run.failure;
   ASSERT_EQ(run.results.size(), samples.size());
   // Light and viewer along the normal, white: ka + kd + ks.
   EXPECT_NEAR(run.results[0][0], 0.3f + 0.5f + 0.8f, 1e-4f);
 }
 
+TEST(FunctionSignatures, FunctionsThatComputeVInsideGetConsistentInputs) {
+  // V from the varying, from a camera uniform, and from three.js's cameraPosition: with the
+  // inputs set from one point, each is the V the check passes, never a normalize of zeros.
+  for (const char* view : {"normalize( -point_position.xyz )", "normalize( camera_position - point_position.xyz )",
+                           "normalize( cameraPosition - point_position.xyz )"}) {
+    glint::ShaderPair pair;
+    pair.vertex.file = "student.vert";
+    pair.vertex.text =
+        "varying vec3 point_color;\nvarying vec4 point_position;\nvarying vec3 normal_vector;\n"
+        "void main() {\n  point_color = color;\n  point_position = modelViewMatrix * vec4(position, 1.0);\n"
+        "  normal_vector = normalMatrix * normal;\n  gl_Position = projectionMatrix * point_position;\n}\n";
+    pair.fragment = fragment_source(std::string("varying vec3 point_color;\nvarying vec4 point_position;\n"
+                                                "varying vec3 normal_vector;\nuniform vec3 light_position;\n"
+                                                "uniform vec3 camera_position;\n"
+                                                "vec3 PhongReflection( vec3 C, vec3 L, vec3 N ) {\n"
+                                                "  vec3 V = ") + view + ";\n"
+                                    "  vec3 R = reflect( -L, N );\n  float dd = max( dot( N, L ), 0.0 );\n"
+                                    "  float ds = pow( max( dot( R, V ), 0.0 ), 50.0 );\n"
+                                    "  if ( dd <= 0.0 ) ds = 0.0;\n  return C * ( 0.3 + 0.5 * dd + 0.8 * ds );\n}\n"
+                                    "void main() {\n  vec3 L = normalize( light_position - point_position.xyz );\n"
+                                    "  gl_FragColor = vec4( PhongReflection( point_color, L, normalize( normal_vector ) ), 1.0 );\n}\n");
+    const glint::grade::ReflectionFunction function = glint::grade::find_reflection_function(pair, {"PhongReflection"});
+    ASSERT_TRUE(function.found) << function.failure;
+    EXPECT_EQ(function.call_line, 16u);
+    const std::vector<glint::grade::ShadingPoint> points = glint::grade::shading_points(64, 7);
+    const glint::grade::FunctionRun run = glint::grade::run_reflection_function(pair, function, points, 1'000'000);
+    ASSERT_TRUE(run.ran) << run.failure;
+    const glint::grade::ReflectionVariant phong = glint::grade::accepted_variants("phong").front();
+    double worst = 0;
+    for (size_t p = 0; p < points.size(); ++p) {
+      const glm::dvec3 expected = glint::grade::evaluate(phong, {0.3, 0.5, 0.8, 50, 0}, points[p]);
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(run.results[p][c] - expected[c]));
+    }
+    EXPECT_LT(worst, 1e-4) << view;
+  }
+}
+
+TEST(FunctionSignatures, NaNIsNamedWhereItComesFrom) {
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  glint::ShaderPair pair;
+  pair.vertex.file = "student.vert";
+  pair.vertex.text = "varying vec3 n;\nvoid main() { n = normal; gl_Position = vec4(position, 1.0); }\n";
+  pair.fragment = fragment_source(
+      "varying vec3 n;\nvec3 PhongReflection( vec3 C, vec3 L, vec3 N, vec3 V ) {\n"
+      "  vec3 R = reflect( -L, N );\n"
+      "  float ds = pow( dot( R, V ), 50.0 );\n"
+      "  return C * ( 0.3 + 0.5 * max( dot( N, L ), 0.0 ) + 0.8 * ds );\n}\n"
+      "void main() { gl_FragColor = vec4( PhongReflection( vec3(1.0), n, n, n ), 1.0 ); }\n");
+  const glint::grade::ReflectionAnalysis analysis =
+      glint::grade::analyse_reflection(pair, assignment.tasks[1], 2e-3, 1'000'000);
+  ASSERT_TRUE(analysis.ran) << analysis.failure;
+  const glint::grade::Verdict verdict = glint::grade::judge_reflection(analysis, assignment.tasks[1]);
+  EXPECT_FALSE(verdict.passed);
+  // pow of a negative R·V: said as glint check says it, with the student's line; never "-nan".
+  EXPECT_TRUE(contains(verdict.text, "returns NaN or Inf")) << verdict.text;
+  EXPECT_TRUE(contains(verdict.text, "student.frag:4:")) << verdict.text;
+  EXPECT_TRUE(contains(verdict.text, "[pow-domain]")) << verdict.text;
+  EXPECT_FALSE(contains(verdict.text, "-nan")) << verdict.text;
+  EXPECT_FALSE(contains(verdict.text, "nan,")) << verdict.text;
+}
+
+TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {
+  // Without a function of the student's, the coefficients come from the image: an answer
+  // drawn with coefficients of its own gives them back.
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  glint::grade::AcceptedDrawer drawer(assignment);
+  struct Case {
+    const char* model;
+    bool per_vertex;
+    glint::grade::Coefficients coefficients;
+  };
+  for (const Case& given : {Case{"phong", false, {0.2, 0.6, 0.7, 30, 0}}, Case{"blinn_phong", true, {0.25, 0.55, 0.9, 40, 0}},
+                            Case{"cook_torrance", false, {0.3, 0.5, 0.8, 0.3, 0.8}}}) {
+    glint::grade::AcceptedAnswer drawn;
+    drawn.model = given.model;
+    drawn.per_vertex = given.per_vertex;
+    drawn.camera_view = true;
+    drawn.coefficients = given.coefficients;
+    const glint::Framebuffer image = drawer.frame(drawn, "lecture");
+    glint::grade::AcceptedAnswer fitted = drawn;
+    fitted.coefficients = {};
+    ASSERT_TRUE(glint::grade::fit_to_image(drawer, image, "lecture", fitted)) << given.model;
+    EXPECT_NEAR(fitted.coefficients.ka, given.coefficients.ka, 0.01) << given.model;
+    EXPECT_NEAR(fitted.coefficients.kd, given.coefficients.kd, 0.01) << given.model;
+    EXPECT_NEAR(fitted.coefficients.ks, given.coefficients.ks, 0.05 * given.coefficients.ks) << given.model;
+    EXPECT_NEAR(fitted.coefficients.n, given.coefficients.n, 0.05 * given.coefficients.n) << given.model;
+  }
+}
+
+TEST(AcceptedSet, ToonBandsAreJudgedFromAnImage) {
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  glint::grade::AcceptedDrawer drawer(assignment);
+  glint::grade::AcceptedAnswer toon, lambert;
+  toon.model = "toon";
+  lambert.model = "lambert";
+  lambert.coefficients = {0.3, 0.7, 0, 0, 0};
+  const glint::Framebuffer& terms = drawer.terms(lambert, "lecture");
+  const glint::grade::Verdict banded = glint::grade::judge_toon_image(drawer.frame(toon, "lecture"), terms);
+  EXPECT_EQ(banded.fraction, 1.0) << banded.text;
+  const glint::grade::Verdict smooth = glint::grade::judge_toon_image(drawer.frame(lambert, "lecture"), terms);
+  EXPECT_EQ(smooth.fraction, 0.0) << smooth.text;
+  EXPECT_TRUE(contains(smooth.text, "a continuous gradient")) << smooth.text;
+}
+
 TEST(Grade, CorrectSolutionScoresFullMarks) {
   Graded graded = grade_one("correct", kFixtures + "/correct");
   const nlohmann::json& results = graded.results;
-  EXPECT_EQ(results.at("max_score").get<double>(), 31.0);
+  const double most = glint::grade::load_assignment(kAssignment).max_score();
+  EXPECT_EQ(results.at("max_score").get<double>(), most);
   for (const nlohmann::json& test : results.at("tests")) {
     EXPECT_EQ(test.at("score"), test.at("max_score")) << test.at("name") << ": " << test.at("output");
     EXPECT_EQ(test.at("visibility"), "visible");
   }
-  EXPECT_EQ(results.at("score").get<double>(), 31.0);
+  EXPECT_EQ(results.at("score").get<double>(), most);
   EXPECT_EQ(graded.exit_code, 0);
   // The pairs were chosen by the lecture's ids from one page holding all five tasks.
   EXPECT_NE(results.at("output").get<std::string>().find("w06.html#phong.vert with w06.html#phong.frag"),
@@ -233,29 +355,34 @@ TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
   const nlohmann::json& results = graded.results;
   EXPECT_EQ(graded.exit_code, 1);
 
-  // Task 1, normal in object space: right at frame 0 (no rotation yet), wrong later.
-  EXPECT_EQ(find_test(results, "Task 1", "frame 0").at("score"), 2);
+  // Task 1, normal in object space: right at frame 0 (no rotation yet), wrong later, and the vector named.
+  EXPECT_EQ(find_test(results, "Task 1", "frame 0").at("score"), 1);
   const nlohmann::json& rotated = find_test(results, "Task 1", "light on the left");
   EXPECT_EQ(rotated.at("score"), 0);
-  EXPECT_NE(rotated.at("output").get<std::string>().find("view space"), std::string::npos);
-  EXPECT_EQ(find_test(results, "Task 1", "LambertianReflection").at("score"), 2);
+  EXPECT_TRUE(contains(rotated.at("output").get<std::string>(), "view space"));
+  const std::string vectors = find_test(results, "Task 1", "N, L and V").at("output").get<std::string>();
+  EXPECT_TRUE(contains(vectors, "N points another way than the interpolated normal (normalMatrix * normal)")) << vectors;
+  EXPECT_EQ(find_test(results, "Task 1", "reflection model").at("score"), 2);
 
-  // Task 2, Gouraud instead of Phong: the per-fragment property fails.
+  // Task 2, Gouraud instead of Phong: said so, with the line where the colour is computed.
   const nlohmann::json& per_fragment = find_test(results, "Task 2", "per fragment");
   EXPECT_EQ(per_fragment.at("score"), 0);
-  EXPECT_NE(per_fragment.at("output").get<std::string>().find("per-vertex lighting"), std::string::npos);
-  EXPECT_EQ(find_test(results, "Task 2", "PhongReflection").at("score"), 2);
+  EXPECT_TRUE(contains(per_fragment.at("output").get<std::string>(),
+                       "this is Gouraud shading: the colour is computed per vertex (line 82)"))
+      << per_fragment.at("output");
+  EXPECT_EQ(find_test(results, "Task 2", "reflection model").at("score"), 2);
 
-  // Task 3, the interpolated normal not normalized: the image is off, the function is right.
-  const nlohmann::json& coarse = find_test(results, "Task 3", "coarse sphere");
-  EXPECT_EQ(coarse.at("score"), 0);
-  EXPECT_NE(coarse.at("output").get<std::string>().find("normalize the interpolated normal"), std::string::npos);
-  EXPECT_EQ(find_test(results, "Task 3", "BlinnPhongReflection").at("score"), 2);
+  // Task 3, the interpolated normal not normalized and an already shaded colour (its vertex
+  // shader is Task 2's Gouraud one): both named at the call, the function itself right.
+  const std::string inputs = find_test(results, "Task 3", "N, L and V").at("output").get<std::string>();
+  EXPECT_TRUE(contains(inputs, "normalize the interpolated normal")) << inputs;
+  EXPECT_TRUE(contains(inputs, "C is not the vertex colour")) << inputs;
+  EXPECT_EQ(find_test(results, "Task 3", "reflection model").at("score"), 2);
 
   // Task 4, a compile error: every check 0, the diagnostic once, on the student's own line.
   EXPECT_EQ(task_score(results, "Task 4"), 0);
   const std::string compile_output = find_test(results, "Task 4", "compile").at("output").get<std::string>();
-  EXPECT_NE(compile_output.find("w06.html:138:18"), std::string::npos) << compile_output;
+  EXPECT_TRUE(contains(compile_output, "w06.html:138:18")) << compile_output;
   for (const nlohmann::json& test : results.at("tests"))
     if (contains(test.at("name").get<std::string>(), "Task 4") && !contains(test.at("name").get<std::string>(), "compile"))
       EXPECT_EQ(test.at("output").get<std::string>(),
@@ -266,14 +393,12 @@ TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
   EXPECT_TRUE(contains(loop_output, "w06.html:177:5: error: while loops are not allowed in WebGL 1")) << loop_output;
   EXPECT_EQ(task_score(results, "Task 5"), 0);
 
-  const double score = results.at("score").get<double>();
-  EXPECT_LT(score, 24.0);
-  EXPECT_GT(score, 8.0);
-  // Failed image checks come with the student's image, the reference and a heat map.
+  // Failed image checks come with the student's image, the reference and a heat map, and their pixel.
   std::ifstream report(graded.folder + "/report.html");
   const std::string html((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
-  EXPECT_NE(html.find("_difference.png"), std::string::npos);
+  EXPECT_TRUE(contains(html, "_difference.png"));
   EXPECT_TRUE(fs::exists(graded.folder + "/images"));
+  EXPECT_EQ(rotated.at("extra_data").at("pixels").at(0).at("pixel").size(), 2u);
 }
 
 TEST(Grade, MessySubmissionIsFound) {
@@ -284,54 +409,17 @@ TEST(Grade, MessySubmissionIsFound) {
   EXPECT_NE(notes.find("task1/index.html#gourand.vert"), std::string::npos) << notes;
   EXPECT_NE(notes.find("task2/main.js#phongVertexShader"), std::string::npos) << notes;
   EXPECT_NE(notes.find("task3/blinn.frag"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("each hold one stage"), std::string::npos) << notes;
   EXPECT_EQ(notes.find("__MACOSX"), std::string::npos) << notes;
-  EXPECT_EQ(task_score(results, "Task 1"), 7);
-  EXPECT_EQ(task_score(results, "Task 2"), 9);
-  EXPECT_EQ(task_score(results, "Task 3"), 7);
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  for (int task = 0; task < 3; ++task)
+    EXPECT_EQ(task_score(results, "Task " + std::to_string(task + 1)), assignment.tasks[task].max_score()) << task;
   EXPECT_EQ(task_score(results, "Task 4"), 0);
   // No pair is no compile error, and the other checks say why they did not run.
   const std::string missing = find_test(results, "Task 4", "compile").at("output").get<std::string>();
   EXPECT_TRUE(contains(missing, "no shader pair")) << missing;
   EXPECT_FALSE(contains(missing, "compile errors")) << missing;
-  EXPECT_EQ(find_test(results, "Task 4", "image, frame 120").at("output"), "not graded: no shader pair was found for this task");
-  EXPECT_NE(notes.find("each hold one stage"), std::string::npos) << notes;
-}
-
-TEST(Grade, WebGLInvalidLoopsFailCompiles) {
-  const std::string folder = fresh_folder("webgl_loops");
-  // Compiles as GLSL ES 1.00, but WebGL 1 wants a constant loop bound (Appendix A §4).
-  const std::string page =
-      "<script type=\"x-shader/x-vertex\" id=\"phong.vert\">\nvarying vec3 n;\nvoid main() {\n"
-      "  n = normalMatrix * normal;\n  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);\n}\n"
-      "</script>\n<script type=\"x-shader/x-fragment\" id=\"phong.frag\">\nvarying vec3 n;\nuniform int steps;\n"
-      "void main() {\n  float sum = 0.0;\n  for (int i = 0; i < steps; i++) { sum += 0.1; }\n"
-      "  gl_FragColor = vec4(normalize(n) * sum, 1.0);\n}\n</script>\n";
-  write_text(fs::path(folder) / "student" / "task2.html", page);
-  Graded graded = grade_one("webgl_loops_out", folder + "/student");
-  const nlohmann::json& compiles = find_test(graded.results, "Task 2", "compile");
-  EXPECT_EQ(compiles.at("score"), 0);
-  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "task2.html:13:3")) << compiles.at("output");
-  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "[webgl-loop-form]")) << compiles.at("output");
-  EXPECT_EQ(task_score(graded.results, "Task 2"), 0);
-}
-
-TEST(Grade, APairComesFromOnePageAndEarnsPointsInOneTask) {
-  const std::string folder = fresh_folder("pairs");
-  const std::string vertex = "varying vec3 point_color;\nvoid main() { point_color = color; "
-                             "gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }\n";
-  const std::string fragment = "varying vec3 point_color;\nvoid main() { gl_FragColor = vec4(point_color, 1.0); }\n";
-  auto block = [](const char* stage, const char* id, const std::string& text) {
-    return std::string("<script type=\"x-shader/x-") + stage + "\" id=\"" + id + "\">\n" + text + "</script>\n";
-  };
-  // The lecture's Task 2 ids, but on two pages that each hold a pair of their own.
-  write_text(fs::path(folder) / "student" / "a.html", block("vertex", "phong.vert", vertex) + block("fragment", "test.frag", fragment));
-  write_text(fs::path(folder) / "student" / "b.html", block("vertex", "gouraud.vert", vertex) + block("fragment", "phong.frag", fragment));
-  Graded graded = grade_one("pairs_out", folder + "/student");
-  const std::string notes = graded.results.at("output").get<std::string>();
-  EXPECT_FALSE(contains(notes, "a.html#phong.vert with b.html#phong.frag")) << notes;
-  EXPECT_TRUE(contains(notes, "Task 2: Phong shading: graded b.html#gouraud.vert with b.html#phong.frag")) << notes;
-  // The one Gouraud pair is graded as Task 2 (where its ids fit) and nowhere else.
-  EXPECT_TRUE(contains(notes, "Task 1: Gouraud shading: no shader pair found")) << notes;
+  EXPECT_EQ(find_test(results, "Task 4", "reflection model").at("output"), "not graded: no shader pair was found for this task");
 }
 
 TEST(Grade, MalformedPagesGradeWithoutCrashing) {
@@ -351,6 +439,95 @@ TEST(Grade, MalformedPagesGradeWithoutCrashing) {
             std::string::npos);
 }
 
+TEST(Grade, WebGLInvalidLoopsFailCompiles) {
+  const std::string folder = fresh_folder("webgl_loops");
+  // Compiles as GLSL ES 1.00, but WebGL 1 wants a constant loop bound (Appendix A §4).
+  const std::string page =
+      "<script type=\"x-shader/x-vertex\" id=\"phong.vert\">\nvarying vec3 n;\nvoid main() {\n"
+      "  n = normalMatrix * normal;\n  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);\n}\n"
+      "</script>\n<script type=\"x-shader/x-fragment\" id=\"phong.frag\">\nvarying vec3 n;\nuniform int steps;\n"
+      "void main() {\n  float sum = 0.0;\n  for (int i = 0; i < steps; i++) { sum += 0.1; }\n"
+      "  gl_FragColor = vec4(normalize(n) * sum, 1.0);\n}\n</script>\n";
+  write_text(fs::path(folder) / "student" / "task2.html", page);
+  Graded graded = grade_into(folder + "/out", folder + "/student");
+  const nlohmann::json& compiles = find_test(graded.results, "Task 2", "compile");
+  EXPECT_EQ(compiles.at("score"), 0);
+  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "task2.html:13:3")) << compiles.at("output");
+  EXPECT_TRUE(contains(compiles.at("output").get<std::string>(), "[webgl-loop-form]")) << compiles.at("output");
+  EXPECT_EQ(task_score(graded.results, "Task 2"), 0);
+}
+
+TEST(Grade, APairComesFromOnePageAndEarnsPointsInOneTask) {
+  const std::string folder = fresh_folder("pairs");
+  const std::string vertex = "varying vec3 point_color;\nvoid main() { point_color = color; "
+                             "gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }\n";
+  const std::string fragment = "varying vec3 point_color;\nvoid main() { gl_FragColor = vec4(point_color, 1.0); }\n";
+  auto block = [](const char* stage, const char* id, const std::string& text) {
+    return std::string("<script type=\"x-shader/x-") + stage + "\" id=\"" + id + "\">\n" + text + "</script>\n";
+  };
+  // The lecture's Task 2 ids, but on two pages that each hold a pair of their own.
+  write_text(fs::path(folder) / "student" / "a.html", block("vertex", "phong.vert", vertex) + block("fragment", "test.frag", fragment));
+  write_text(fs::path(folder) / "student" / "b.html", block("vertex", "gouraud.vert", vertex) + block("fragment", "phong.frag", fragment));
+  Graded graded = grade_into(folder + "/out", folder + "/student");
+  const std::string notes = graded.results.at("output").get<std::string>();
+  EXPECT_FALSE(contains(notes, "a.html#phong.vert with b.html#phong.frag")) << notes;
+  EXPECT_TRUE(contains(notes, "Task 2: Phong shading: graded b.html#gouraud.vert with b.html#phong.frag")) << notes;
+  // The one Gouraud pair is graded as Task 2 (where its ids fit) and nowhere else.
+  EXPECT_TRUE(contains(notes, "Task 1: Gouraud shading: no shader pair found")) << notes;
+}
+
+TEST(Grade, LabelledClassGradesAsATeacherJudged) {
+  const std::string labelled = kFixtures + "/labelled";
+  const std::string out = fresh_folder("labelled");
+  std::string submissions;
+  size_t count = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(labelled))
+    if (entry.is_directory()) {
+      submissions += " " + entry.path().string();
+      ++count;
+    }
+  ASSERT_GE(count, 60u);
+  auto run = run_command(glint_command("grade " + kAssignment + submissions + " -j 2 -q --out " + out + " 2>&1"));
+  ASSERT_EQ(run.exit_code, 1) << run.output;
+  const nlohmann::json manifest = read_json(labelled + "/manifest.json");
+  std::map<std::string, int> labels_of;
+  for (const nlohmann::json& entry : manifest.at("labels")) ++labels_of[entry.at("submission").get<std::string>()];
+  std::string misgraded;
+  for (const nlohmann::json& entry : manifest.at("labels")) {
+    const std::string name = entry.at("submission"), task = entry.at("task"), label = entry.at("label");
+    const nlohmann::json results = read_json(out + "/" + name + "/results.json");
+    const std::string title = "Task " + task.substr(4) + ":";
+    double score = 0, most = 0;
+    for (const nlohmann::json& test : results.at("tests"))
+      if (test.at("name").get<std::string>().rfind(title, 0) == 0) {
+        score += test.at("score").get<double>();
+        most += test.at("max_score").get<double>();
+      }
+    const double fraction = score / most;
+    const bool right = label == "correct" ? fraction >= 0.9 : label == "wrong" ? fraction <= 0.6 : fraction > 0.6 && fraction < 0.9;
+    if (!right) misgraded += "\n  " + name + " (" + task + ", " + label + "): " + std::to_string(fraction * 100) + "%";
+    // A pair earns points in one task only: a one-task submission scores nothing elsewhere.
+    if (labels_of[name] == 1)
+      for (const nlohmann::json& test : results.at("tests"))
+        if (test.at("name").get<std::string>().rfind(title, 0) != 0 && test.at("score").get<double>() > 0)
+          misgraded += "\n  " + name + ": points outside " + task + " in " + test.at("name").get<std::string>();
+  }
+  EXPECT_TRUE(misgraded.empty()) << "graded against the labels:" << misgraded;
+
+  // The feedback names the real cause, with the student's line.
+  auto output_of = [&](const std::string& name, const std::string& task, const std::string& check) {
+    return find_test(read_json(out + "/" + name + "/results.json"), task, check).at("output").get<std::string>();
+  };
+  EXPECT_TRUE(contains(output_of("t2_phong_RdotL", "Task 2", "reflection model"), "your specular uses R·L where the lecture uses R·V (line 29)"));
+  EXPECT_TRUE(contains(output_of("t3_blinn_is_phong", "Task 3", "reflection model"), "it implements Phong reflection, not Blinn-Phong"));
+  EXPECT_TRUE(contains(output_of("t1_phong_not_zeroed", "Task 1", "reflection model"), "your highlight is not removed where N·L <= 0"));
+  EXPECT_TRUE(contains(output_of("t4_cook_fresnel_minus", "Task 4", "reflection model"), "c(g − c) − 1 in the denominator"));
+  EXPECT_TRUE(contains(output_of("t2_phong_constant_V", "Task 2", "N, L and V"), "V is the same everywhere"));
+  EXPECT_TRUE(contains(output_of("t2_gouraud_as_phong", "Task 2", "per fragment"), "this is Gouraud shading"));
+  EXPECT_TRUE(contains(output_of("t5_toon_gradient_bands", "Task 5", "quantized"), "bands that keep a gradient"));
+  EXPECT_TRUE(contains(output_of("t1_lambert_own_coefficients", "Task 1", "coefficients"), "ka 0.2, kd 0.8"));
+}
+
 TEST(Grade, BatchWritesSummaryAndResumes) {
   const std::string folder = fresh_folder("batch");
   const std::string submissions = kFixtures + "/correct " + kFixtures + "/mistakes " + kFixtures + "/malformed/broken.html";
@@ -363,7 +540,7 @@ TEST(Grade, BatchWritesSummaryAndResumes) {
   std::vector<std::string> rows;
   while (std::getline(csv, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[0].substr(0, 16), "correct,31,31,7,");
+  EXPECT_EQ(rows[0].substr(0, 17), "correct,47,47,12,");
   EXPECT_EQ(read_json(folder + "/mistakes/results.json").at("score"),
             grade_one("mistakes_single", kFixtures + "/mistakes").results.at("score"));
 

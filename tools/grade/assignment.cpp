@@ -109,12 +109,17 @@ class Reader {
 CheckKind check_kind(const Reader& reader, const std::string& where, const std::string& name) {
   static const std::map<std::string, CheckKind> kinds = {
       {"compiles", CheckKind::Compiles},         {"image", CheckKind::Image},
-      {"function", CheckKind::Function},         {"per_fragment", CheckKind::PerFragment},
-      {"per_vertex", CheckKind::PerVertex},      {"distinct_colors", CheckKind::DistinctColors}};
+      {"function", CheckKind::Function},         {"reflection", CheckKind::Reflection},
+      {"coefficients", CheckKind::Coefficients}, {"vectors", CheckKind::Vectors},
+      {"per_fragment", CheckKind::PerFragment},  {"per_vertex", CheckKind::PerVertex},
+      {"distinct_colors", CheckKind::DistinctColors}, {"quantization", CheckKind::Quantization},
+      {"follows_diffuse", CheckKind::FollowsDiffuse}};
   auto found = kinds.find(name);
-  if (found == kinds.end())
-    reader.fail(where + ".kind",
-                "unknown check kind '" + name + "' (compiles, image, function, per_fragment, per_vertex, distinct_colors)");
+  if (found == kinds.end()) {
+    std::string known;
+    for (const auto& [kind, value] : kinds) known += (known.empty() ? "" : ", ") + kind;
+    reader.fail(where + ".kind", "unknown check kind '" + name + "' (" + known + ")");
+  }
   return found->second;
 }
 
@@ -149,8 +154,6 @@ Check parse_check(const Reader& reader, const toml::table& table, const std::str
   check.min_psnr = reader.number(table, where, "min_psnr", 0);
   check.min_ssim = reader.number(table, where, "min_ssim", 0);
   check.max_coverage_mismatch = reader.number(table, where, "max_coverage_mismatch", 1);
-  check.baselines = reader.texts(table, where, "baselines");
-  check.min_ratio = reader.number(table, where, "min_ratio", 0.5);
   check.max_colors = static_cast<int>(reader.number(table, where, "max_colors", 0));
   check.function = reader.text(table, where, "function");
   check.return_type = reader.text(table, where, "returns", "vec3");
@@ -182,6 +185,15 @@ size_t Assignment::check_count() const {
   size_t count = 0;
   for (const Task& task : tasks) count += task.checks.size();
   return count;
+}
+
+std::vector<std::string> assignment_files(const Assignment& assignment) {
+  std::vector<std::string> files = {assignment.path};
+  for (const auto& [name, reference] : assignment.references)
+    for (const std::string& path : {reference.page, reference.vertex_file, reference.fragment_file})
+      if (!path.empty()) files.push_back(path);
+  if (!assignment.accepted.page.empty()) files.push_back(assignment.accepted.page);
+  return files;
 }
 
 Assignment load_assignment(const std::string& path) {
@@ -239,7 +251,18 @@ Assignment load_assignment(const std::string& path) {
       assignment.references[name] = shaders;
     }
   }
-  if (assignment.references.empty()) reader.fail("references", "the assignment declares no reference shaders");
+  if (const toml::table* accepted = root["accepted"].as_table()) {
+    assignment.accepted.name = "accepted";
+    assignment.accepted.page = reader.path(reader.text(*accepted, "accepted", "page"));
+    assignment.accepted.vertex_id = reader.text(*accepted, "accepted", "vertex");
+    assignment.accepted.fragment_id = reader.text(*accepted, "accepted", "fragment");
+    assignment.accepted.shared_id = reader.text(*accepted, "accepted", "shared");
+    if (assignment.accepted.page.empty() || assignment.accepted.vertex_id.empty() ||
+        assignment.accepted.fragment_id.empty())
+      reader.fail("accepted", "needs 'page', 'vertex' and 'fragment'");
+  }
+  if (assignment.references.empty() && assignment.accepted.page.empty())
+    reader.fail("references", "the assignment declares no reference shaders");
 
   if (const toml::table* scenes = root["scenes"].as_table()) {
     for (const auto& [key, node] : *scenes) {
@@ -275,7 +298,28 @@ Assignment load_assignment(const std::string& path) {
     if (!task_ids.insert(task.id).second) reader.fail(where + ".id", "'" + task.id + "' is used twice");
     task.name = reader.text(*table, where, "name", task.id);
     task.reference = reader.text(*table, where, "reference");
-    if (!assignment.references.count(task.reference))
+    task.models = reader.texts(*table, where, "models");
+    static const std::set<std::string> models = {"lambert", "phong", "blinn_phong", "cook_torrance", "toon"};
+    for (const std::string& model : task.models)
+      if (!models.count(model))
+        reader.fail(where + ".models", "unknown model '" + model + "' (lambert, phong, blinn_phong, cook_torrance, toon)");
+    if (!task.models.empty() && assignment.accepted.page.empty())
+      reader.fail(where + ".models", "an accepted set needs the [accepted] shaders");
+    task.shading = reader.text(*table, where, "shading", "either");
+    if (task.shading != "either" && task.shading != "per_vertex" && task.shading != "per_fragment")
+      reader.fail(where + ".shading", "must be per_vertex, per_fragment or either");
+    if (table->get("views")) task.views = reader.texts(*table, where, "views");
+    for (const std::string& view : task.views)
+      if (view != "eye" && view != "camera") reader.fail(where + ".views", "each view is eye or camera");
+    if (const toml::table* hint = (*table)["hint"].as_table())
+      for (const auto& [key, node] : *hint) {
+        const std::string model(key.str()), at = where + ".hint." + model;
+        const toml::table* values = node.as_table();
+        if (!values) reader.fail(at, "must be a table of ka, kd, ks, n");
+        task.hint[model] = {reader.number(*values, at, "ka", 0), reader.number(*values, at, "kd", 0),
+                            reader.number(*values, at, "ks", 0), reader.number(*values, at, "n", 0)};
+      }
+    if (task.models.empty() && !assignment.references.count(task.reference))
       reader.fail(where + ".reference", "names no [references] entry ('" + task.reference + "')");
     if (const toml::table* find = (*table)["find"].as_table()) {
       const std::string at = where + ".find";
@@ -298,18 +342,21 @@ Assignment load_assignment(const std::string& path) {
       if (!check_table) reader.fail(at, "must be a table");
       Check check = parse_check(reader, *check_table, at);
       if (check.kind != CheckKind::Compiles && check.kind != CheckKind::Function) {
-        if (check.scene.empty()) check.scene = "lecture";
+        if (check.scene.empty()) check.scene = check.kind == CheckKind::PerFragment || check.kind == CheckKind::PerVertex
+                                                   ? (assignment.scenes.count("coarse_sphere") ? "coarse_sphere" : "lecture")
+                                                   : "lecture";
         if (!assignment.scenes.count(check.scene)) reader.fail(at + ".scene", "names no scene '" + check.scene + "'");
       }
-      if (check.references.empty()) check.references = {task.reference};
+      const bool needs_models = check.kind == CheckKind::Reflection || check.kind == CheckKind::Coefficients ||
+                                check.kind == CheckKind::Vectors || check.kind == CheckKind::Quantization ||
+                                check.kind == CheckKind::FollowsDiffuse;
+      if (needs_models && task.models.empty()) reader.fail(at + ".kind", "this kind of check needs the task's 'models'");
+      if (check.kind == CheckKind::Coefficients && task.hint.empty()) reader.fail(at + ".kind", "needs the task's [hint]");
+      if (check.references.empty() && task.models.empty()) check.references = {task.reference};
       for (const std::string& name : check.references)
         if (!assignment.references.count(name)) reader.fail(at + ".references", "names no reference '" + name + "'");
-      if (check.kind == CheckKind::PerFragment || check.kind == CheckKind::PerVertex) {
-        if (check.baselines.size() != check.references.size())
-          reader.fail(at + ".baselines", "needs one baseline reference for each of 'references'");
-        for (const std::string& name : check.baselines)
-          if (!assignment.references.count(name)) reader.fail(at + ".baselines", "names no reference '" + name + "'");
-      }
+      if (check.kind == CheckKind::Function && check.references.empty())
+        reader.fail(at + ".references", "a function check needs a reference to compare with");
       task.checks.push_back(check);
     }
     assignment.tasks.push_back(task);

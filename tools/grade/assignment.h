@@ -24,6 +24,7 @@ struct ReferenceShaders {
   std::string page;            // absolute path, or empty
   std::string vertex_id, fragment_id;
   std::string vertex_file, fragment_file;  // absolute paths when not from a page
+  std::string shared_id;  // a block of the page put in front of both shaders (declarations, functions); may be empty
 };
 
 // What to draw: the lecture scene at a frame, or its variations.
@@ -43,7 +44,19 @@ struct Argument {
   std::string kind;  // "color" (in [0,1]), "direction" (unit vector), "scalar" (in [0,1])
 };
 
-enum class CheckKind { Compiles, Image, Function, PerFragment, PerVertex, DistinctColors };
+enum class CheckKind {
+  Compiles,        // the browser compiles both shaders (WebGL 1's rules included)
+  Image,           // the image against the accepted set (or the check's references)
+  Function,        // a function against the same function of a reference
+  Reflection,      // the reflection function is one of the task's models, any coefficients
+  Coefficients,    // ... with the lecture's hint coefficients
+  Vectors,         // N, L and V where main calls it, in an accepted convention
+  PerFragment,     // the colour is computed per fragment (Phong shading)
+  PerVertex,       // the colour is computed per vertex (Gouraud shading)
+  DistinctColors,  // a few flat colours cover the object
+  Quantization,    // the reflection is quantized into flat bands (toon)
+  FollowsDiffuse,  // the bands follow the diffuse term N·L
+};
 
 struct Check {
   std::string name;
@@ -59,9 +72,6 @@ struct Check {
   double min_psnr = 0;
   double min_ssim = 0;
   double max_coverage_mismatch = 1;
-  // PerFragment / PerVertex: the shading to tell apart.
-  std::vector<std::string> baselines;   // per reference: drawn the other way (Gouraud for a Phong task)
-  double min_ratio = 0.5;               // student's difference from baseline / reference's
   // DistinctColors: at most this many distinct colours on covered pixels.
   int max_colors = 0;
   // Function checks.
@@ -82,10 +92,22 @@ struct FindRules {
   std::vector<std::string> functions;                           // functions the pair should define
 };
 
+// The lecture's coefficients for a model, as its hint gives them.
+struct HintCoefficients {
+  double ka = 0, kd = 0, ks = 0, n = 0;
+};
+
 struct Task {
   std::string id, name;
-  std::string reference;
+  std::string reference;  // the reference of image and function checks without `models`
   FindRules find;
+  // The accepted set: the reflection models, the shading ("per_vertex",
+  // "per_fragment" or "either") and the view vectors ("eye": normalize(-p),
+  // "camera": normalize(cameraPosition - p)) a teacher accepts.
+  std::vector<std::string> models;
+  std::string shading = "either";
+  std::vector<std::string> views = {"eye", "camera"};
+  std::map<std::string, HintCoefficients> hint;  // by model; empty: coefficients are the student's choice
   std::vector<Check> checks;
   double max_score() const;
 };
@@ -101,11 +123,16 @@ struct Assignment {
   std::string path, name;
   Limits limits;
   std::map<std::string, ReferenceShaders> references;
+  // The pair that draws any answer of an accepted set (reference.html's accepted.vert/.frag).
+  ReferenceShaders accepted;
   std::map<std::string, SceneSpec> scenes;
   std::vector<Task> tasks;
   double max_score() const;
   size_t check_count() const;
 };
+
+// The files an assignment is made of: itself and its reference pages or shaders.
+std::vector<std::string> assignment_files(const Assignment& assignment);
 
 // Reads TOML (or JSON, by extension .json). Paths are relative to the file.
 // Throws AssignmentError naming the file and the offending key.

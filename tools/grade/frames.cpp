@@ -36,7 +36,7 @@ std::shared_ptr<Geometry> scene_geometry(const SceneSpec& spec) {
   return geometry;
 }
 
-Scene build_scene(const SceneSpec& spec, const ShaderPair& sources) {
+Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatUniforms& uniforms) {
   Scene scene = lecture_scene(spec.frame, sources.vertex.text, sources.fragment.text);
   if (spec.geometry != "torus_knot" || spec.tubular_segments != 100 || spec.radial_segments != 20) {
     auto geometry = scene_geometry(spec);
@@ -49,6 +49,7 @@ Scene build_scene(const SceneSpec& spec, const ShaderPair& sources) {
     // Students hand the camera to their shaders under these names as well.
     material->uniforms["camera_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
     material->uniforms["eye_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
+    for (const auto& [name, value] : uniforms) material->uniforms[name] = {{"type", "f"}, {"value", value}};
   }
   for (Light& light : scene.lights) light.world[3] = glm::vec4(spec.light_position, 1.0f);
   for (Camera& camera : scene.cameras) {
@@ -65,16 +66,23 @@ std::string stopped_message(const ExecutionError& error) {
 
 }  // namespace
 
+MaterialOptions grading_material() {
+  MaterialOptions options;
+  options.vertex_colors = true;
+  return options;
+}
+
 DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources, const SceneSpec& spec,
-                         const Limits& limits) {
+                         const Limits& limits, const FloatUniforms& uniforms, const RenderObserverFactory& observers) {
   DrawnFrame drawn;
   try {
-    Scene scene = build_scene(spec, sources);
+    Scene scene = build_scene(spec, sources, uniforms);
     std::vector<MeshPrograms> mesh_programs(scene.meshes.size(), MeshPrograms{&programs.vertex, &programs.fragment});
     RenderOptions options;
     options.width = limits.width;
     options.height = limits.height;
     options.execution.step_budget = limits.step_budget;
+    options.observers = observers;
     RenderResult result = render(scene, scene.cameras.front(), mesh_programs, options);
     drawn.frame = std::move(result.frame);
     if (result.error.failed()) {
@@ -89,9 +97,7 @@ DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources
 }
 
 DrawnFrame draw_pair(const ShaderPair& pair, const SceneSpec& spec, const Limits& limits) {
-  MaterialOptions options;
-  options.vertex_colors = true;
-  CompiledPair compiled = compile_pair(pair, options);
+  CompiledPair compiled = compile_pair(pair, grading_material());
   if (!compiled.ok()) {
     DrawnFrame drawn;
     for (const Diagnostic& diagnostic : compiled.diagnostics)
@@ -103,8 +109,17 @@ DrawnFrame draw_pair(const ShaderPair& pair, const SceneSpec& spec, const Limits
 
 ShaderPair load_reference(const ReferenceShaders& reference) {
   try {
-    if (!reference.page.empty())
-      return load_page(reference.page + "#" + reference.vertex_id + "," + reference.fragment_id);
+    if (!reference.page.empty()) {
+      ShaderPair pair = load_page(reference.page + "#" + reference.vertex_id + "," + reference.fragment_id);
+      if (!reference.shared_id.empty()) {
+        const std::string shared = load_page_block(reference.page, reference.shared_id).text + "\n";
+        pair.vertex.text = shared + pair.vertex.text;
+        pair.fragment.text = shared + pair.fragment.text;
+        pair.vertex.first_line = pair.fragment.first_line = 1;
+        pair.vertex.first_column = pair.fragment.first_column = 1;
+      }
+      return pair;
+    }
     return ShaderPair{load_shader_file(reference.vertex_file), load_shader_file(reference.fragment_file)};
   } catch (const SourceError& error) {
     throw AssignmentError("reference '" + reference.name + "': " + error.what());

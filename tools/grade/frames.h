@@ -3,6 +3,7 @@
 // cache of reference frames shared by every submission of a batch.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "tools/grade/assignment.h"
@@ -17,11 +18,18 @@ struct DrawnFrame {
   std::string failure;  // compile errors or where a shader stopped, in the student's lines
 };
 
-// Compiles `pair` (as a ShaderMaterial with vertex colours) and draws it.
+// Float uniforms a draw sets besides the scene's own (the accepted pair's grade_* parameters).
+using FloatUniforms = std::map<std::string, float>;
+
+// The material options every grading compile uses: a ShaderMaterial with vertex colours.
+MaterialOptions grading_material();
+
+// Compiles `pair` and draws it.
 DrawnFrame draw_pair(const ShaderPair& pair, const SceneSpec& scene, const Limits& limits);
-// Draws already compiled programs.
+// Draws already compiled programs, watched by `observers` when given.
 DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources, const SceneSpec& scene,
-                         const Limits& limits);
+                         const Limits& limits, const FloatUniforms& uniforms = {},
+                         const RenderObserverFactory& observers = {});
 
 // The reference's shaders as the assignment names them; throws AssignmentError.
 ShaderPair load_reference(const ReferenceShaders& reference);

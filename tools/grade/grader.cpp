@@ -1,13 +1,16 @@
 #include "tools/grade/grader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "frontend/static_checks.h"
-#include "tools/grade/function_check.h"
 #include "runtime/compare.h"
 #include "runtime/image.h"
+#include "tools/grade/function_check.h"
+#include "tools/grade/reflection_check.h"
+#include "tools/grade/scene_probes.h"
 
 namespace glint::grade {
 
@@ -25,20 +28,6 @@ std::string fixed(double value, int digits = 2) {
   char text[32];
   std::snprintf(text, sizeof text, "%.*f", digits, value);
   return text;
-}
-
-std::string vector_text(const std::array<float, 4>& value, int components) {
-  std::string text = "(";
-  char number[32];
-  for (int i = 0; i < components; ++i) {
-    std::snprintf(number, sizeof number, "%.4g", value[i]);
-    text += (i ? ", " : "") + std::string(number);
-  }
-  return text + ")";
-}
-
-int components_of(const std::string& type) {
-  return type == "float" ? 1 : type == "vec2" ? 2 : type == "vec3" ? 3 : 4;
 }
 
 std::string file_safe(const std::string& text) {
@@ -64,10 +53,8 @@ double mean_brightness(const Framebuffer& frame) {
 // errors, then WebGL 1's limits (Appendix A loops and indexing) and every
 // other error glint check reports without running the shaders.
 std::string browser_errors(const ShaderPair& pair, const CompiledPair& programs) {
-  MaterialOptions options;
-  options.vertex_colors = true;
   std::string text;
-  for (const StaticFinding& finding : check_static(pair, options, programs)) {
+  for (const StaticFinding& finding : check_static(pair, grading_material(), programs)) {
     if (finding.severity != Diagnostic::Severity::Error) continue;
     text += finding.file + (finding.line ? ":" + std::to_string(finding.line) : "") +
             (finding.line && finding.column ? ":" + std::to_string(finding.column) : "") + ": error: " + finding.message +
@@ -75,6 +62,19 @@ std::string browser_errors(const ShaderPair& pair, const CompiledPair& programs)
     if (!finding.hint.empty()) text += "  hint: " + finding.hint + "\n";
   }
   return text;
+}
+
+// The first call main makes to a function the same shader defines: where its colour is computed.
+uint32_t reflection_call_line(const ShaderSource& source, Stage stage) {
+  const FunctionListing listing = list_functions(source, stage, grading_material());
+  for (const FunctionDefinition& main : listing.functions) {
+    if (main.name != "main") continue;
+    for (const FunctionCall& call : main.calls)
+      for (const FunctionDefinition& function : listing.functions)
+        if (function.name == call.name) return call.line;
+    return main.line;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -106,9 +106,8 @@ const Framebuffer& ReferenceFrames::get(const std::string& reference, const std:
 void ReferenceFrames::prepare_all() {
   for (const Task& task : assignment_.tasks)
     for (const Check& check : task.checks) {
-      if (check.kind == CheckKind::Compiles || check.kind == CheckKind::Function) continue;
+      if (check.kind != CheckKind::Image && check.kind != CheckKind::DistinctColors) continue;
       for (const std::string& reference : check.references) get(reference, check.scene);
-      for (const std::string& baseline : check.baselines) get(baseline, check.scene);
     }
 }
 
@@ -118,13 +117,15 @@ struct SubmissionGrader::TaskState {
   CompiledPair programs;
   std::string compile_failure;
   std::map<std::string, DrawnFrame> frames;
+  std::unique_ptr<ReflectionAnalysis> analysis;
+  std::map<std::string, AcceptedAnswer> image_fits;
 };
 
 SubmissionGrader::SubmissionGrader(const Assignment& assignment, const Submission& submission,
                                    std::vector<PairChoice> choices, ReferenceFrames& references,
                                    std::string image_folder)
     : assignment_(assignment), submission_(submission), choices_(std::move(choices)), references_(references),
-      image_folder_(std::move(image_folder)) {}
+      accepted_(assignment), image_folder_(std::move(image_folder)) {}
 
 SubmissionGrader::~SubmissionGrader() = default;
 
@@ -135,10 +136,8 @@ SubmissionGrader::TaskState& SubmissionGrader::state_of(const Task& task) {
   for (size_t t = 0; t < assignment_.tasks.size(); ++t)
     if (assignment_.tasks[t].id == task.id && t < choices_.size()) state->choice = choices_[t];
   if (state->choice.found) {
-    MaterialOptions options;
-    options.vertex_colors = true;
     try {
-      state->programs = compile_pair(state->choice.pair, options);
+      state->programs = compile_pair(state->choice.pair, grading_material());
       state->compile_failure = browser_errors(state->choice.pair, state->programs);
       state->compiled = state->programs.ok() && state->compile_failure.empty();
     } catch (const std::exception& error) {
@@ -173,6 +172,338 @@ void SubmissionGrader::write_images(CheckOutcome& outcome, const Framebuffer& st
   }
 }
 
+const ReflectionAnalysis& SubmissionGrader::analysis(const Task& task, const Check& check, TaskState& state) {
+  if (!state.analysis) {
+    double tolerance = check.function_tolerance;
+    for (const Check& other : task.checks)
+      if (other.kind == CheckKind::Reflection) tolerance = other.function_tolerance;
+    state.analysis = std::make_unique<ReflectionAnalysis>(
+        analyse_reflection(state.choice.pair, task, tolerance, assignment_.limits.step_budget));
+  }
+  return *state.analysis;
+}
+
+AcceptedAnswer SubmissionGrader::answer_for(const Task& task, TaskState& state, const std::string& model,
+                                            bool per_vertex, bool camera_view, const std::string& scene) {
+  AcceptedAnswer answer;
+  answer.model = model;
+  answer.per_vertex = per_vertex;
+  answer.camera_view = camera_view;
+  if (model == "toon") return answer;
+  const ReflectionAnalysis& found = analysis(task, task.checks.front(), state);
+  // The function main calls gives the coefficients; without one they are fitted to the image.
+  if (found.ran && found.function.called)
+    if (const VariantFit* fit = found.closest_of(model)) {
+      answer.coefficients = fit->coefficients;
+      answer.full_fresnel = fit->variant.specular == SpecularTerm::CookTorranceFresnel ||
+                            fit->variant.specular == SpecularTerm::CookTorranceFresnelMinusOne ||
+                            fit->variant.specular == SpecularTerm::CookTorranceFresnelLinear;
+      return answer;
+    }
+  const std::string key = model + "|" + std::to_string(per_vertex) + "|" + std::to_string(camera_view) + "|" + scene;
+  auto cached = state.image_fits.find(key);
+  if (cached != state.image_fits.end()) return cached->second;
+  const DrawnFrame& drawn = student_frame(state, scene);
+  if (drawn.ok) fit_to_image(accepted_, drawn.frame, scene, answer);
+  return state.image_fits[key] = answer;
+}
+
+void SubmissionGrader::reference_image_check(const Check& check, TaskState& state, CheckOutcome& outcome) {
+  const DrawnFrame& drawn = student_frame(state, check.scene);
+  if (!drawn.ok) {
+    outcome.output = "drawing scene '" + check.scene + "' failed: " + drawn.failure;
+    return;
+  }
+  const Framebuffer& student = drawn.frame;
+  size_t best = 0;
+  double best_within = -1;
+  std::vector<FrameComparison> comparisons;
+  for (size_t i = 0; i < check.references.size(); ++i) {
+    comparisons.push_back(compare_frames(student, references_.get(check.references[i], check.scene), check.tolerance));
+    const FrameComparison& comparison = comparisons.back();
+    const double within = comparison.coverage.covered_either
+                              ? double(comparison.shading.both.within_tolerance) / double(comparison.coverage.covered_either)
+                              : 1.0;
+    if (within > best_within) {
+      best_within = within;
+      best = i;
+    }
+  }
+  const Framebuffer& reference = references_.get(check.references[best], check.scene);
+  std::string measured = percent(best_within) + " of pixels within " + std::to_string(check.tolerance) + " levels";
+  bool passed = check.min_within <= 0 || best_within >= check.min_within;
+  if (check.min_within > 0) measured += " (needs " + percent(check.min_within) + ")";
+  if (check.min_ssim > 0) {
+    const double value = ssim(student, reference);
+    measured += ", SSIM " + fixed(value, 3) + " (needs " + fixed(check.min_ssim, 3) + ")";
+    passed = passed && value >= check.min_ssim;
+  }
+  outcome.output = measured;
+  if (passed) {
+    outcome.score = check.points;
+    outcome.status = "passed";
+    return;
+  }
+  write_images(outcome, student, reference);
+}
+
+void SubmissionGrader::image_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome) {
+  if (task.models.empty()) return reference_image_check(check, state, outcome);
+  const DrawnFrame& drawn = student_frame(state, check.scene);
+  if (!drawn.ok) {
+    outcome.output = "drawing scene '" + check.scene + "' failed: " + drawn.failure;
+    return;
+  }
+  const Framebuffer& student = drawn.frame;
+  struct Candidate {
+    AcceptedAnswer answer;
+    double within = -1;
+    FrameComparison comparison;
+  };
+  Candidate best, best_other;
+  for (const std::string& model : task.models)
+    for (const bool per_vertex : {false, true}) {
+      const bool named = task.shading == "either" || (task.shading == "per_vertex") == per_vertex;
+      for (const std::string& view : task.views) {
+        const bool camera = view == "camera";
+        if ((model == "lambert" || model == "toon") && camera && task.views.size() > 1) continue;
+        const AcceptedAnswer answer = answer_for(task, state, model, per_vertex, camera, check.scene);
+        Candidate candidate;
+        candidate.answer = answer;
+        candidate.comparison = compare_frames(student, accepted_.frame(answer, check.scene), check.tolerance);
+        const uint64_t either = candidate.comparison.coverage.covered_either;
+        candidate.within = either ? double(candidate.comparison.shading.both.within_tolerance) / double(either) : 1.0;
+        Candidate& slot = named ? best : best_other;
+        if (candidate.within > slot.within) slot = candidate;
+      }
+    }
+  const Framebuffer& reference = accepted_.frame(best.answer, check.scene);
+  std::string measured = "closest accepted answer: " + best.answer.describe() + "; " + percent(best.within) +
+                         " of pixels within " + std::to_string(check.tolerance) + " levels";
+  bool passed = true;
+  if (check.min_within > 0) {
+    measured += " (needs " + percent(check.min_within) + ")";
+    passed = best.within >= check.min_within;
+  }
+  if (check.min_ssim > 0) {
+    const double value = ssim(student, reference);
+    measured += ", SSIM " + fixed(value, 3) + " (needs " + fixed(check.min_ssim, 3) + ")";
+    passed = passed && value >= check.min_ssim;
+  }
+  const double mismatch = best.comparison.coverage.mismatch_fraction;
+  if (check.max_coverage_mismatch < 1) {
+    measured += ", coverage mismatch " + percent(mismatch) + " (at most " + percent(check.max_coverage_mismatch) + ")";
+    passed = passed && mismatch <= check.max_coverage_mismatch;
+  }
+  // Where the task names the shading, an image the other shading draws (and the named one does not) is not an answer.
+  if (best_other.within >= check.min_within && best_other.within > best.within + 0.003) {
+    passed = false;
+    measured += "; the image is closer to " + best_other.answer.describe() + " (" + percent(best_other.within) +
+                " within), which " + task.name + " does not accept";
+  }
+  outcome.output = measured;
+  if (passed) {
+    outcome.score = check.points;
+    outcome.status = "passed";
+    return;
+  }
+  write_images(outcome, student, reference);
+  const ShadingStatistics& shading = best.comparison.shading.both;
+  if (best.comparison.coverage.covered_glint == 0) {
+    outcome.output += "; nothing was drawn";
+  } else if (shading.worst_x >= 0) {
+    char text[200];
+    std::snprintf(text, sizeof text, "; the largest difference is at pixel (%d, %d): yours (%d, %d, %d), the answer's (%d, %d, %d)",
+                  shading.worst_x, shading.worst_y, shading.worst_glint.rgba[0], shading.worst_glint.rgba[1],
+                  shading.worst_glint.rgba[2], shading.worst_reference.rgba[0], shading.worst_reference.rgba[1],
+                  shading.worst_reference.rgba[2]);
+    outcome.output += text;
+    PixelNote note;
+    note.scene = check.scene;
+    note.x = shading.worst_x;
+    note.y = shading.worst_y;
+    note.what = "largest difference from the closest accepted answer";
+    outcome.pixels.push_back(note);
+    const double brightness = mean_brightness(student) - mean_brightness(reference);
+    if (std::abs(brightness) >= 3)
+      outcome.output += "; the object is on average " + fixed(std::abs(brightness), 1) + " levels " +
+                        (brightness < 0 ? "darker" : "brighter");
+  }
+}
+
+void SubmissionGrader::function_check(const Check& check, TaskState& state, CheckOutcome& outcome) {
+  const std::vector<FunctionSample> samples = function_samples(check);
+  GenericRun student = run_function(state.choice.pair, check, samples, assignment_.limits.step_budget);
+  if (!student.ran) {
+    outcome.output = student.failure;
+    return;
+  }
+  GenericRun reference =
+      run_function(references_.sources(check.references.front()), check, samples, assignment_.limits.step_budget);
+  if (!reference.ran) throw AssignmentError("reference function check '" + check.name + "': " + reference.failure);
+  const int components = check.return_type == "float" ? 1 : check.return_type == "vec2" ? 2 : check.return_type == "vec3" ? 3 : 4;
+  const std::string function = check.function.substr(0, check.function.find('|'));
+  size_t wrong = 0, worst = 0, first_extreme = samples.size(), first_undefined = samples.size();
+  double worst_error = -1;
+  for (size_t s = 0; s < samples.size(); ++s) {
+    double error = 0;
+    for (int c = 0; c < components; ++c) {
+      const double expected = reference.results[s][c], got = student.results[s][c];
+      if (!std::isfinite(got) && first_undefined == samples.size()) first_undefined = s;
+      error = std::isfinite(got) ? std::max(error, std::abs(got - expected) / std::max(1.0, std::abs(expected))) : 1e30;
+    }
+    if (error > check.function_tolerance) {
+      ++wrong;
+      if (!samples[s].label.empty() && first_extreme == samples.size()) first_extreme = s;
+    }
+    if (error > worst_error) {
+      worst_error = error;
+      worst = s;
+    }
+  }
+  const std::string count = std::to_string(samples.size()) + " inputs";
+  if (wrong == 0) {
+    outcome.score = check.points;
+    outcome.status = "passed";
+    outcome.output = function + " agrees with the reference on all " + count + " (within " + fixed(check.function_tolerance, 4) + ")";
+    return;
+  }
+  const size_t shown = first_extreme < samples.size() ? first_extreme : worst;
+  auto as_double = [&](const std::array<float, 4>& value) {
+    return std::array<double, 4>{value[0], value[1], value[2], value[3]};
+  };
+  const std::array<double, 4> expected = as_double(reference.results[shown]), got = as_double(student.results[shown]);
+  outcome.output = function + " differs from the reference on " + std::to_string(wrong) + " of " + count + ", e.g. at " +
+                   describe_sample(check, samples[shown]) +
+                   (samples[shown].label.empty() ? "" : " (" + samples[shown].label + ")") + ": expected " +
+                   vector_text(expected.data(), components) + ", got " + vector_text(got.data(), components);
+  if (first_undefined < samples.size())
+    outcome.output += student.undefined.empty() ? "; the NaN comes from no operation glint check flags"
+                                                : "; the NaN comes from " + student.undefined.front();
+}
+
+void SubmissionGrader::shading_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome) {
+  const ProbedDraw probed = probed_draw(state.programs, state.choice.pair, assignment_.scenes.at(check.scene),
+                                        assignment_.limits, {}, nullptr, true);
+  if (!probed.drawn.ok) {
+    outcome.output = "drawing scene '" + check.scene + "' failed: " + probed.drawn.failure;
+    return;
+  }
+  const double nonlinearity = colour_nonlinearity(probed.fragments);
+  if (nonlinearity < 0) {
+    outcome.output = "the colour hardly changes over the object on scene '" + check.scene +
+                     "', so whether it is computed per vertex cannot be told";
+    return;
+  }
+  const bool per_vertex = nonlinearity < 0.02;
+  const bool wanted_per_vertex = check.kind == CheckKind::PerVertex;
+  const uint32_t vertex_line = reflection_call_line(state.choice.pair.vertex, Stage::Vertex);
+  const uint32_t fragment_line = reflection_call_line(state.choice.pair.fragment, Stage::Fragment);
+  const std::string evidence = " (on scene '" + check.scene + "', the colour of " +
+                               std::to_string(probed.fragments.colors.size()) + " fragments is " +
+                               (per_vertex ? "an affine function of the varyings: it was only interpolated)"
+                                           : "no affine function of the varyings: residual " + fixed(nonlinearity * 100, 1) +
+                                                 "% of its variation)");
+  const std::string gouraud = "this is Gouraud shading: the colour is computed per vertex" +
+                              std::string(vertex_line ? " (line " + std::to_string(vertex_line) + ")" : "") +
+                              " and interpolated";
+  const std::string phong = "this is Phong shading: the normal is interpolated and the colour computed per fragment" +
+                            std::string(fragment_line ? " (line " + std::to_string(fragment_line) + ")" : "");
+  outcome.output = (per_vertex ? gouraud : phong) + evidence;
+  if (per_vertex == wanted_per_vertex) {
+    outcome.score = check.points;
+    outcome.status = "passed";
+  } else {
+    outcome.output += "; " + task.name + " asks for " + (wanted_per_vertex ? "Gouraud" : "Phong") + " shading";
+  }
+}
+
+void SubmissionGrader::vectors_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome) {
+  const ReflectionAnalysis& found = analysis(task, check, state);
+  if (!found.function.found) {
+    outcome.output = found.function.failure;
+    return;
+  }
+  if (!found.function.called) {
+    outcome.output = "main never calls " + found.function.definition.name + ", so its inputs cannot be compared";
+    return;
+  }
+  CaptureRequest request;
+  request.stage = found.function.stage;
+  ReflectionFunction watched = found.function;
+  if (watched.whole_shader) {
+    // No function to watch: main's own N, L, V (and colour) when it has run, in the fragment
+    // shader, or in the vertex shader when the colour is computed there.
+    watched.definition.parameters.clear();
+    watched.roles.clear();
+    for (const Program* program : {&state.programs.fragment, &state.programs.vertex}) {
+      for (const LocalVariable& local : program->locals) {
+        const char role = role_by_name(local.variable.name);
+        // A colour in main is often the result, not the input: only N, L and V are compared.
+        if (local.call != 0 || local.is_parameter || role == 0 || role == 'H' || role == 'C' ||
+            local.variable.type.glsl_name() != "vec3" ||
+            std::find(watched.roles.begin(), watched.roles.end(), role) != watched.roles.end())
+          continue;
+        watched.roles.push_back(role);
+        watched.definition.parameters.push_back({"in", "vec3", local.variable.name});
+        request.main_locals.push_back(local.variable.name);
+      }
+      request.stage = program->stage;
+      watched.stage = program->stage;
+      if (!watched.roles.empty()) break;
+      watched.definition.parameters.clear();
+      watched.roles.clear();
+      request.main_locals.clear();
+    }
+    watched.definition.name = "main";
+    if (request.main_locals.empty()) {
+      outcome.output = "main computes the colour without a reflection function or variables named for N, L or V, so "
+                       "only the images judge them";
+      return;
+    }
+  } else {
+    request.function = watched.definition.name;
+    for (const FunctionParameter& parameter : watched.definition.parameters) request.parameters.push_back(parameter.name);
+  }
+  const ProbedDraw student = probed_draw(state.programs, state.choice.pair, assignment_.scenes.at(check.scene),
+                                         assignment_.limits, {}, &request, false);
+  if (!student.drawn.ok) {
+    outcome.output = "drawing scene '" + check.scene + "' failed: " + student.drawn.failure;
+    return;
+  }
+  AcceptedAnswer answer;
+  answer.per_vertex = request.stage == Stage::Vertex;
+  answer.coefficients = Coefficients{0.3, 0.5, 0.8, 50, 0};
+  const ProbedDraw reference = accepted_.vectors(answer, check.scene);
+  const Verdict verdict = judge_vectors(watched, student.capture, reference.capture, check.scene, outcome.pixels);
+  outcome.output = verdict.text;
+  outcome.score = check.points * verdict.fraction;
+  if (verdict.passed) outcome.status = "passed";
+}
+
+void SubmissionGrader::toon_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome) {
+  const DrawnFrame& drawn = student_frame(state, check.scene);
+  if (!drawn.ok) {
+    outcome.output = "drawing scene '" + check.scene + "' failed: " + drawn.failure;
+    return;
+  }
+  AcceptedAnswer diffuse;
+  diffuse.model = "lambert";
+  const Framebuffer& terms = accepted_.terms(diffuse, check.scene);
+  Verdict verdict;
+  if (check.kind == CheckKind::FollowsDiffuse) {
+    verdict = judge_follows_diffuse(drawn.frame, terms);
+  } else {
+    const ReflectionAnalysis& found = analysis(task, check, state);
+    verdict = found.function.found && found.function.called
+                  ? judge_toon_function(state.choice.pair, found.function, assignment_.limits.step_budget)
+                  : judge_toon_image(drawn.frame, terms);
+  }
+  outcome.output = verdict.text;
+  outcome.score = check.points * verdict.fraction;
+  if (verdict.passed) outcome.status = "passed";
+}
+
 CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, size_t index) {
   CheckOutcome outcome;
   outcome.index = index;
@@ -183,17 +514,6 @@ CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, s
   outcome.visibility = check.visibility;
   outcome.status = "failed";
   TaskState& state = state_of(task);
-  auto fail = [&](const std::string& why) {
-    outcome.output = why;
-    if (!check.feedback.empty()) outcome.output += "\n" + check.feedback;
-    return outcome;
-  };
-  auto pass = [&](const std::string& why) {
-    outcome.status = "passed";
-    outcome.score = check.points;
-    outcome.output = why;
-    return outcome;
-  };
   // No pair, or none a browser compiles: said once, in the compile check; the others say why they did not run.
   if (!state.choice.found) {
     outcome.output = check.kind == CheckKind::Compiles ? state.choice.explanation
@@ -201,145 +521,67 @@ CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, s
     return outcome;
   }
   if (!state.compiled) {
-    if (check.kind != CheckKind::Compiles) {
+    if (check.kind == CheckKind::Compiles) {
+      outcome.output = state.choice.explanation + "; a browser refuses them:\n" + state.compile_failure;
+      if (!check.feedback.empty()) outcome.output += check.feedback;
+    } else {
       outcome.output = "not graded: the shaders do not compile in a browser (the errors are under '" +
                        task.checks.front().name + "')";
+    }
+    return outcome;
+  }
+  switch (check.kind) {
+    case CheckKind::Compiles:
+      outcome.score = check.points;
+      outcome.status = "passed";
+      outcome.output = state.choice.explanation + "; both compile, WebGL 1's rules included";
       return outcome;
-    }
-    return fail(state.choice.explanation + "; a browser refuses them:\n" + state.compile_failure);
-  }
-  if (check.kind == CheckKind::Compiles) return pass(state.choice.explanation + "; both compile, WebGL 1's rules included");
-
-  if (check.kind == CheckKind::Function) {
-    const std::vector<FunctionSample> samples = function_samples(check);
-    FunctionRun student = run_function(state.choice.pair, check, samples, assignment_.limits.step_budget);
-    if (!student.ran) return fail(student.failure);
-    FunctionRun reference =
-        run_function(references_.sources(check.references.front()), check, samples, assignment_.limits.step_budget);
-    if (!reference.ran) throw AssignmentError("reference function check '" + check.name + "': " + reference.failure);
-    const int components = components_of(check.return_type);
-    const std::string function = check.function.substr(0, check.function.find('|'));
-    size_t wrong = 0, worst = 0, first_extreme = samples.size();
-    double worst_error = -1;
-    for (size_t s = 0; s < samples.size(); ++s) {
-      double error = 0;
-      for (int c = 0; c < components; ++c) {
-        const double expected = reference.results[s][c], got = student.results[s][c];
-        const double scale = std::max(1.0, std::abs(expected));
-        error = std::isfinite(got) ? std::max(error, std::abs(got - expected) / scale) : 1e30;
+    case CheckKind::Function: function_check(check, state, outcome); break;
+    case CheckKind::Image: image_check(task, check, state, outcome); break;
+    case CheckKind::PerFragment:
+    case CheckKind::PerVertex: shading_check(task, check, state, outcome); break;
+    case CheckKind::Reflection:
+    case CheckKind::Coefficients: {
+      const ReflectionAnalysis& found = analysis(task, check, state);
+      Verdict verdict;
+      if (check.kind == CheckKind::Reflection) {
+        verdict = judge_reflection(found, task);
+      } else {
+        std::vector<std::pair<std::string, Coefficients>> image_fits;
+        if (!found.ran || !found.function.called)
+          for (const auto& [model, hint] : task.hint) {
+            const AcceptedAnswer answer = answer_for(task, state, model, task.shading == "per_vertex", false, "lecture");
+            image_fits.emplace_back(model, answer.coefficients);
+          }
+        verdict = judge_coefficients(found, task, image_fits);
       }
-      if (error > check.function_tolerance) {
-        ++wrong;
-        if (!samples[s].label.empty() && first_extreme == samples.size()) first_extreme = s;
-      }
-      if (error > worst_error) {
-        worst_error = error;
-        worst = s;
-      }
+      outcome.output = verdict.text;
+      outcome.score = check.points * verdict.fraction;
+      if (verdict.passed) outcome.status = "passed";
+      break;
     }
-    const std::string count = std::to_string(samples.size()) + " inputs";
-    if (wrong == 0)
-      return pass(function + " agrees with the reference on all " + count + " (within " +
-                  fixed(check.function_tolerance, 4) + ")");
-    // Name an extreme case when one fails: it says more than a random input.
-    const size_t shown = first_extreme < samples.size() ? first_extreme : worst;
-    std::string where = samples[shown].label.empty() ? "" : " (" + samples[shown].label + ")";
-    return fail(function + " differs from the reference on " + std::to_string(wrong) + " of " + count +
-                ", e.g. at " + describe_sample(check, samples[shown]) + where + ": expected " +
-                vector_text(reference.results[shown], components) + ", got " +
-                vector_text(student.results[shown], components));
-  }
-
-  const DrawnFrame& drawn = student_frame(state, check.scene);
-  if (!drawn.ok) return fail("drawing scene '" + check.scene + "' failed: " + drawn.failure);
-  const Framebuffer& student = drawn.frame;
-
-  if (check.kind == CheckKind::DistinctColors) {
-    double fraction = 0;
-    const int colors = major_colors(student, fraction);
-    const std::string measured = std::to_string(colors) + " major colours covering " + percent(fraction) +
-                                 " of the object (at most " + std::to_string(check.max_colors) + " covering 90%)";
-    if (colors >= 2 && colors <= check.max_colors && fraction >= 0.9) return pass(measured);
-    return fail(measured);
-  }
-
-  if (check.kind == CheckKind::PerFragment || check.kind == CheckKind::PerVertex) {
-    size_t best = 0;
-    double best_distance = 1e30;
-    for (size_t i = 0; i < check.references.size(); ++i) {
-      const double distance = mean_difference(student, references_.get(check.references[i], check.scene));
-      if (distance < best_distance) {
-        best_distance = distance;
-        best = i;
+    case CheckKind::Vectors: vectors_check(task, check, state, outcome); break;
+    case CheckKind::DistinctColors: {
+      const DrawnFrame& drawn = student_frame(state, check.scene);
+      if (!drawn.ok) {
+        outcome.output = "drawing scene '" + check.scene + "' failed: " + drawn.failure;
+        break;
       }
+      double fraction = 0;
+      const int colors = major_colors(drawn.frame, fraction);
+      outcome.output = std::to_string(colors) + " major colours covering " + percent(fraction) +
+                       " of the object (at most " + std::to_string(check.max_colors) + " covering 90%)";
+      if (colors >= 2 && colors <= check.max_colors && fraction >= 0.9) {
+        outcome.score = check.points;
+        outcome.status = "passed";
+      }
+      break;
     }
-    const Framebuffer& reference = references_.get(check.references[best], check.scene);
-    const Framebuffer& baseline = references_.get(check.baselines[best], check.scene);
-    const double student_from_baseline = mean_difference(student, baseline);
-    const double reference_from_baseline = mean_difference(reference, baseline);
-    const bool passed = student_from_baseline >= check.min_ratio * reference_from_baseline &&
-                        best_distance < student_from_baseline;
-    const char* expected = check.kind == CheckKind::PerFragment ? "per fragment (Phong shading)"
-                                                                : "per vertex (Gouraud shading)";
-    const char* other = check.kind == CheckKind::PerFragment ? "per-vertex" : "per-fragment";
-    const std::string measured = "mean difference from the " + std::string(other) + " image: yours " +
-                                 fixed(student_from_baseline) + " levels, the reference's " +
-                                 fixed(reference_from_baseline) + "; from the reference: " + fixed(best_distance);
-    if (passed) return pass("lighting is evaluated " + std::string(expected) + ": " + measured);
-    write_images(outcome, student, reference);
-    return fail("the image looks like " + std::string(other) + " lighting, not " + expected + ": " + measured);
+    case CheckKind::Quantization:
+    case CheckKind::FollowsDiffuse: toon_check(task, check, state, outcome); break;
   }
-
-  // Image checks: the best of the accepted references counts.
-  size_t best = 0;
-  double best_within = -1;
-  std::vector<FrameComparison> comparisons;
-  for (size_t i = 0; i < check.references.size(); ++i) {
-    comparisons.push_back(compare_frames(student, references_.get(check.references[i], check.scene), check.tolerance));
-    const FrameComparison& comparison = comparisons.back();
-    // Pixels only one side covers are not within tolerance.
-    const double within = comparison.coverage.covered_either
-                              ? double(comparison.shading.both.within_tolerance) / double(comparison.coverage.covered_either)
-                              : 1.0;
-    if (within > best_within) {
-      best_within = within;
-      best = i;
-    }
-  }
-  const Framebuffer& reference = references_.get(check.references[best], check.scene);
-  const FrameComparison& comparison = comparisons[best];
-  std::string measured = percent(best_within) + " of pixels within " + std::to_string(check.tolerance) + " levels";
-  bool passed = true;
-  if (check.min_within > 0) {
-    measured += " (needs " + percent(check.min_within) + ")";
-    passed = passed && best_within >= check.min_within;
-  }
-  if (check.min_psnr > 0) {
-    const double value = psnr(student, reference);
-    measured += ", PSNR " + fixed(value, 1) + " dB (needs " + fixed(check.min_psnr, 1) + ")";
-    passed = passed && value >= check.min_psnr;
-  }
-  if (check.min_ssim > 0) {
-    const double value = ssim(student, reference);
-    measured += ", SSIM " + fixed(value, 3) + " (needs " + fixed(check.min_ssim, 3) + ")";
-    passed = passed && value >= check.min_ssim;
-  }
-  const double mismatch = comparison.coverage.mismatch_fraction;
-  if (check.max_coverage_mismatch < 1) {
-    measured += ", coverage mismatch " + percent(mismatch) + " (at most " + percent(check.max_coverage_mismatch) + ")";
-    passed = passed && mismatch <= check.max_coverage_mismatch;
-  }
-  if (check.references.size() > 1) measured += "; closest reference: " + check.references[best];
-  if (passed) return pass(measured);
-  write_images(outcome, student, reference);
-  const double brightness = mean_brightness(student) - mean_brightness(reference);
-  if (comparison.coverage.covered_glint == 0) {
-    measured += "; nothing was drawn";
-  } else if (std::abs(brightness) >= 3) {
-    measured += "; the object is on average " + fixed(std::abs(brightness), 1) + " levels " +
-                (brightness < 0 ? "darker" : "brighter") + " than the reference";
-  }
-  return fail(measured);
+  if (outcome.status != "passed" && !check.feedback.empty()) outcome.output += "\n" + check.feedback;
+  return outcome;
 }
 
 void SubmissionGrader::run(size_t first_index, const std::function<void(size_t)>& before,

@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/discovery.h"
 #include "tools/grade/frames.h"
+#include "tools/grade/vector_check.h"
 
 namespace glint::grade {
 
@@ -27,6 +29,7 @@ struct CheckOutcome {
   std::string output;   // feedback text
   std::string visibility = "visible";
   std::vector<CheckImage> images;
+  std::vector<PixelNote> pixels;  // the pixels (image coordinates) or vertices the feedback names
 };
 
 // Reference frames by reference and scene: drawn once, kept in memory and,
@@ -67,11 +70,24 @@ class SubmissionGrader {
   CheckOutcome run_check(const Task& task, const Check& check, size_t index);
   const DrawnFrame& student_frame(TaskState& state, const std::string& scene);
   void write_images(CheckOutcome& outcome, const Framebuffer& student, const Framebuffer& reference);
+  // The checks by kind; each fills `outcome` (score, status, output).
+  void image_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome);
+  void reference_image_check(const Check& check, TaskState& state, CheckOutcome& outcome);
+  void function_check(const Check& check, TaskState& state, CheckOutcome& outcome);
+  void shading_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome);
+  void vectors_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome);
+  void toon_check(const Task& task, const Check& check, TaskState& state, CheckOutcome& outcome);
+  const ReflectionAnalysis& analysis(const Task& task, const Check& check, TaskState& state);
+  // The coefficients of `model` that its answers are drawn with: the
+  // student's function's, else fitted to the student's image of `scene`.
+  AcceptedAnswer answer_for(const Task& task, TaskState& state, const std::string& model, bool per_vertex,
+                            bool camera_view, const std::string& scene);
 
   const Assignment& assignment_;
   const Submission& submission_;
   std::vector<PairChoice> choices_;
   ReferenceFrames& references_;
+  AcceptedDrawer accepted_;
   std::string image_folder_;
   std::map<std::string, std::unique_ptr<TaskState>> states_;
 };

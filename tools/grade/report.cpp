@@ -60,13 +60,24 @@ std::string valid_utf8(const std::string& text) {
 
 }  // namespace
 
+nlohmann::json pixels_to_json(const std::vector<PixelNote>& pixels) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const PixelNote& pixel : pixels) {
+    nlohmann::json entry = {{"scene", pixel.scene}, {"stage", stage_name(pixel.stage)}, {"what", valid_utf8(pixel.what)}};
+    if (pixel.vertex >= 0) entry["vertex"] = pixel.vertex;
+    else entry["pixel"] = {pixel.x, pixel.y};  // image coordinates, origin top left
+    list.push_back(entry);
+  }
+  return list;
+}
+
 nlohmann::json outcome_to_json(const CheckOutcome& outcome) {
   nlohmann::json images = nlohmann::json::array();
   for (const CheckImage& image : outcome.images) images.push_back({{"caption", image.caption}, {"path", image.path}});
   return {{"index", outcome.index},         {"task_id", outcome.task_id}, {"task_name", valid_utf8(outcome.task_name)},
           {"name", valid_utf8(outcome.name)}, {"score", outcome.score},    {"max_score", outcome.max_score},
           {"status", outcome.status},       {"output", valid_utf8(outcome.output)},
-          {"visibility", outcome.visibility}, {"images", images}};
+          {"visibility", outcome.visibility}, {"images", images}, {"pixels", pixels_to_json(outcome.pixels)}};
 }
 
 CheckOutcome outcome_from_json(const nlohmann::json& record) {
@@ -82,6 +93,19 @@ CheckOutcome outcome_from_json(const nlohmann::json& record) {
   outcome.visibility = record.at("visibility").get<std::string>();
   for (const nlohmann::json& image : record.at("images"))
     outcome.images.push_back({image.at("caption").get<std::string>(), image.at("path").get<std::string>()});
+  if (record.contains("pixels"))
+    for (const nlohmann::json& entry : record.at("pixels")) {
+      PixelNote pixel;
+      pixel.scene = entry.at("scene").get<std::string>();
+      pixel.stage = entry.at("stage").get<std::string>() == "vertex" ? Stage::Vertex : Stage::Fragment;
+      pixel.what = entry.at("what").get<std::string>();
+      if (entry.contains("vertex")) pixel.vertex = entry.at("vertex").get<int>();
+      if (entry.contains("pixel")) {
+        pixel.x = entry.at("pixel").at(0).get<int>();
+        pixel.y = entry.at("pixel").at(1).get<int>();
+      }
+      outcome.pixels.push_back(pixel);
+    }
   return outcome;
 }
 
@@ -99,13 +123,16 @@ double SubmissionResult::max_score() const {
 
 nlohmann::json results_json(const Assignment& assignment, const SubmissionResult& result) {
   nlohmann::json tests = nlohmann::json::array();
-  for (const CheckOutcome& outcome : result.outcomes)
-    tests.push_back({{"name", valid_utf8(outcome.task_name + ": " + outcome.name)},
-                     {"score", outcome.score},
-                     {"max_score", outcome.max_score},
-                     {"output", valid_utf8(outcome.output)},
-                     {"visibility", outcome.visibility},
-                     {"status", outcome.status == "passed" ? "passed" : "failed"}});
+  for (const CheckOutcome& outcome : result.outcomes) {
+    nlohmann::json test = {{"name", valid_utf8(outcome.task_name + ": " + outcome.name)},
+                           {"score", outcome.score},
+                           {"max_score", outcome.max_score},
+                           {"output", valid_utf8(outcome.output)},
+                           {"visibility", outcome.visibility},
+                           {"status", outcome.status == "passed" ? "passed" : "failed"}};
+    if (!outcome.pixels.empty()) test["extra_data"] = {{"pixels", pixels_to_json(outcome.pixels)}};
+    tests.push_back(test);
+  }
   std::string notes;
   for (const std::string& note : result.notes) notes += valid_utf8(note) + "\n";
   return {{"score", result.score()},
