@@ -1,6 +1,6 @@
 // glint grade: marks students' submissions against an assignment file, one
-// child process per submission, writing results.json, report.html and, for a
-// batch, summary.csv.
+// child process per submission, writing results.json and report.html per
+// student, and summary.csv and the class's index.html.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -62,7 +62,11 @@ struct GradeCommand {
     }
     bool all_full = true;
     for (const grade::SubmissionResult& result : results) {
-      if (!quiet) std::cout << result.name << ": " << result.score() << " / " << assignment.max_score() << "\n";
+      if (!quiet)
+        std::cout << result.name << ": " << result.score() << " / " << assignment.max_score()
+                  << (result.reused ? "  (reused: nothing it was graded from has changed since " + result.graded_at + ")"
+                                    : "")
+                  << "\n";
       all_full = all_full && result.score() >= assignment.max_score();
     }
     return all_full ? 0 : 1;
@@ -78,12 +82,13 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   command->add_option("assignment", state->assignment_path, "ASSIGNMENT.toml (or .json)")->required();
   command->add_option("submissions", state->submissions, "submission folders or pages, one submission each")
       ->required();
-  command->add_option("--out", state->out, "folder for results.json, report.html and summary.csv")
+  command->add_option("--out", state->out, "folder for results.json, report.html, summary.csv and index.html")
       ->capture_default_str();
   command->add_option("-j,--jobs", state->jobs, "submissions graded at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  command->add_flag("--force", state->force, "regrade submissions already graded with this assignment");
+  command->add_flag("--force", state->force,
+                    "regrade submissions whose files, assignment and glint are unchanged since they were graded");
   command->add_flag("--together", state->together, "all the given paths are one submission");
   command->add_flag("-q,--quiet", state->quiet, "print no scores and no progress bar");
   command->add_option("--child-progress", state->child_progress)->group("");

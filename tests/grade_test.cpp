@@ -84,6 +84,11 @@ Graded grade_into(const std::string& folder, const std::string& submission) {
   return graded;
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream stream(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+}
+
 void write_text(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << text;
@@ -348,6 +353,9 @@ TEST(Grade, CorrectSolutionScoresFullMarks) {
             std::string::npos)
       << results.at("output");
   EXPECT_TRUE(fs::exists(graded.folder + "/report.html"));
+  // One submission writes the class files too.
+  EXPECT_TRUE(contains(read_text(graded.folder + "/summary.csv"), "\ncorrect,"));
+  EXPECT_TRUE(contains(read_text(graded.folder + "/index.html"), ">correct</a>"));
 }
 
 TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
@@ -383,10 +391,13 @@ TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
   EXPECT_EQ(task_score(results, "Task 4"), 0);
   const std::string compile_output = find_test(results, "Task 4", "compile").at("output").get<std::string>();
   EXPECT_TRUE(contains(compile_output, "w06.html:138:18")) << compile_output;
-  for (const nlohmann::json& test : results.at("tests"))
-    if (contains(test.at("name").get<std::string>(), "Task 4") && !contains(test.at("name").get<std::string>(), "compile"))
+  for (const nlohmann::json& test : results.at("tests")) {
+    const std::string name = test.at("name").get<std::string>();
+    if (contains(name, "Task 4") && !contains(name, "compile")) {
       EXPECT_EQ(test.at("output").get<std::string>(),
                 "not graded: the shaders do not compile in a browser (the errors are under 'shaders compile')");
+    }
+  }
 
   // Task 5, a while loop: WebGL 1 refuses it, so it does not compile.
   const std::string loop_output = find_test(results, "Task 5", "compile").at("output").get<std::string>();
@@ -526,32 +537,127 @@ TEST(Grade, LabelledClassGradesAsATeacherJudged) {
   EXPECT_TRUE(contains(output_of("t2_gouraud_as_phong", "Task 2", "per fragment"), "this is Gouraud shading"));
   EXPECT_TRUE(contains(output_of("t5_toon_gradient_bands", "Task 5", "quantized"), "bands that keep a gradient"));
   EXPECT_TRUE(contains(output_of("t1_lambert_own_coefficients", "Task 1", "coefficients"), "ka 0.2, kd 0.8"));
+
+  // The class page: every student, a link to each report, a histogram per task.
+  const std::string index = read_text(out + "/index.html");
+  for (const auto& [name, labels] : labels_of)
+    EXPECT_TRUE(contains(index, "<a href=\"" + name + "/report.html\">" + name + "</a>")) << name;
+  size_t charts = 0;
+  for (size_t at = index.find("<svg"); at != std::string::npos; at = index.find("<svg", at + 1)) ++charts;
+  EXPECT_EQ(charts, 5u);
 }
 
-TEST(Grade, BatchWritesSummaryAndResumes) {
+TEST(Grade, ClassPageRendersAndSortsInChromium) {
+  const fs::path modules = fs::path(GLINT_SOURCE_DIR) / "tests" / "browser" / "node_modules" / "playwright-core";
+  ASSERT_TRUE(fs::exists(modules)) << "playwright-core is not installed: run scripts/setup-browser.sh";
+  const std::string folder = fresh_folder("class_page");
+  const std::string submissions = kFixtures + "/labelled/t2_phong_eye " + kFixtures + "/labelled/t2_phong_RdotL " +
+                                  kFixtures + "/labelled/t5_toon_floor";
+  ASSERT_EQ(run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 -q --out " + folder + " 2>&1")).exit_code, 1);
+  // Click "Total" twice (highest first), then read the first row; a screenshot for people to look at.
+  const std::string script =
+      "import { chromium } from '" + (modules / "index.mjs").string() + "';\n"
+      "const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', headless: true, args: "
+      "['--no-sandbox', '--disable-gpu', '--disable-background-networking'] });\n"
+      "const page = await browser.newPage({ viewport: { width: 1100, height: 800 } });\n"
+      "await page.goto('file://" + folder + "/index.html');\n"
+      "const header = page.locator('#scores th', { hasText: 'Total' });\n"
+      "await header.click(); await header.click();\n"
+      "const first = await page.locator('#scores tbody tr').first().locator('td').first().innerText();\n"
+      "const charts = await page.locator('svg rect').count();\n"
+      "await page.screenshot({ path: '" + folder + "/index.png', fullPage: true });\n"
+      "console.log(JSON.stringify({ first, charts }));\nawait browser.close();\n";
+  write_text(fs::path(folder) / "check.mjs", script);
+  auto run = run_command("timeout 120 node " + folder + "/check.mjs 2>&1");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json seen = nlohmann::json::parse(run.output.substr(run.output.find('{')));
+  EXPECT_EQ(seen.at("first"), "t2_phong_eye");
+  EXPECT_EQ(seen.at("charts").get<int>(), 50);
+  EXPECT_TRUE(fs::exists(folder + "/index.png"));
+}
+
+TEST(Grade, EachStudentGetsTheirOwnResult) {
+  const std::string folder = fresh_folder("stale");
+  const std::string out = folder + "/out";
+  // A correct submission, then another student's that does not compile, into the same --out.
+  Graded first = grade_into(out, kFixtures + "/labelled/t2_phong_eye");
+  EXPECT_EQ(task_score(first.results, "Task 2"), glint::grade::load_assignment(kAssignment).tasks[1].max_score());
+  Graded second = grade_into(out, kFixtures + "/malformed/broken.html");
+  EXPECT_EQ(second.results.at("score").get<double>(), 0.0);
+  EXPECT_FALSE(contains(second.printed, "reused")) << second.printed;
+  EXPECT_TRUE(contains(read_text(out + "/summary.csv"), "\nbroken.html,0,")) << read_text(out + "/summary.csv");
+
+  // One student's resubmissions: unchanged is reused (and says so); changed is graded again.
+  const fs::path alice = fs::path(folder) / "class" / "alice";
+  fs::create_directories(alice);
+  fs::copy(kFixtures + "/labelled/t2_phong_eye", alice, fs::copy_options::recursive);
+  const std::string student_out = folder + "/alice_out";
+  Graded good = grade_into(student_out, alice.string());
+  const double full = task_score(good.results, "Task 2");
+  Graded again = grade_into(student_out, alice.string());
+  EXPECT_TRUE(contains(again.printed, "alice: ")) << again.printed;
+  EXPECT_TRUE(contains(again.printed, "(reused: nothing it was graded from has changed since")) << again.printed;
+  EXPECT_TRUE(contains(read_text(student_out + "/summary.csv"), ",reused\n"));
+  std::string page = read_text((alice / "task2.html").string());
+  page.replace(page.find("float ka = 0.3;"), 15, "float ka = 0.1;");
+  write_text(alice / "task2.html", page);
+  Graded changed = grade_into(student_out, alice.string());
+  EXPECT_FALSE(contains(changed.printed, "reused")) << changed.printed;
+  EXPECT_LT(task_score(changed.results, "Task 2"), full);
+  EXPECT_EQ(find_test(changed.results, "Task 2", "coefficients").at("score"), 0);
+  // Then a version that does not compile: nothing of the good one's score is left.
+  page.replace(page.find("float kd = 0.5;"), 15, "float kd = 0.5 ");
+  write_text(alice / "task2.html", page);
+  Graded broken = grade_into(student_out, alice.string());
+  EXPECT_EQ(task_score(broken.results, "Task 2"), 0);
+  EXPECT_TRUE(contains(find_test(broken.results, "Task 2", "compile").at("output").get<std::string>(), "task2.html:"));
+}
+
+TEST(Grade, BatchNamesStudentsAndResumes) {
   const std::string folder = fresh_folder("batch");
-  const std::string submissions = kFixtures + "/correct " + kFixtures + "/mistakes " + kFixtures + "/malformed/broken.html";
-  auto run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --out " + folder + " 2>&1"));
+  // Two students both called alice in two sections, and a clone whose owner names it.
+  for (const char* section : {"section1", "section2"}) {
+    fs::create_directories(fs::path(folder) / "class" / section / "alice");
+    fs::copy(kFixtures + "/labelled/t1_lambert_hint", fs::path(folder) / "class" / section / "alice",
+             fs::copy_options::recursive);
+  }
+  const fs::path clone = fs::path(folder) / "class" / "repo-w06";
+  fs::create_directories(clone);
+  fs::copy(kFixtures + "/labelled/t5_toon_step", clone, fs::copy_options::recursive);
+  write_text(clone / ".git" / "config", "[remote \"origin\"]\n\turl = git@github.com:bobsmith/w06.git\n");
+  fs::copy(kFixtures + "/malformed/broken.html", fs::path(folder) / "class" / "broken.html");
+  const std::string submissions = folder + "/class/section1/alice " + folder + "/class/section2/alice " + clone.string() +
+                                  " " + folder + "/class/broken.html";
+  const std::string out = folder + "/out";
+  auto run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --out " + out + " 2>&1"));
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  std::ifstream csv(folder + "/summary.csv");
+  std::ifstream csv(out + "/summary.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "submission,score,max_score,task1,task2,task3,task4,task5,failed_checks");
+  EXPECT_EQ(header, "submission,score,max_score,task1,task2,task3,task4,task5,failed_checks,graded");
   std::vector<std::string> rows;
-  while (std::getline(csv, line)) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[0].substr(0, 17), "correct,47,47,12,");
-  EXPECT_EQ(read_json(folder + "/mistakes/results.json").at("score"),
-            grade_one("mistakes_single", kFixtures + "/mistakes").results.at("score"));
+  while (std::getline(csv, line)) rows.push_back(line.substr(0, line.find(',')));
+  // Names below the folder all submissions are in, not basename-2; the clone by its owner.
+  EXPECT_EQ(rows, (std::vector<std::string>{"section1/alice", "section2/alice", "bobsmith", "broken.html"}));
+  EXPECT_TRUE(fs::exists(out + "/section1/alice/results.json"));
+  EXPECT_TRUE(fs::exists(out + "/section2/alice/results.json"));
+  EXPECT_TRUE(fs::exists(out + "/bobsmith/results.json"));
 
-  // A second run keeps finished results; --force grades again, to the same scores.
-  const auto written = fs::last_write_time(folder + "/correct/results.json");
-  run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --out " + folder + " 2>&1"));
-  EXPECT_EQ(fs::last_write_time(folder + "/correct/results.json"), written);
-  const nlohmann::json before = read_json(folder + "/mistakes/results.json");
-  run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --force --out " + folder + " 2>&1"));
-  EXPECT_NE(fs::last_write_time(folder + "/correct/results.json"), written);
-  EXPECT_EQ(read_json(folder + "/mistakes/results.json"), before);
+  // A second run keeps finished results and says so; --force grades again, to the same scores.
+  const std::string result = out + "/section1/alice/results.json";
+  const auto written = fs::last_write_time(result);
+  const nlohmann::json before = read_json(result);
+  run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --out " + out + " 2>&1"));
+  EXPECT_EQ(fs::last_write_time(result), written);
+  EXPECT_TRUE(contains(run.output, "section1/alice: ")) << run.output;
+  EXPECT_TRUE(contains(run.output, "(reused")) << run.output;
+  run = run_command(glint_command("grade " + kAssignment + " " + submissions + " -j 2 --force --out " + out + " 2>&1"));
+  EXPECT_NE(fs::last_write_time(result), written);
+  EXPECT_FALSE(contains(run.output, "(reused")) << run.output;
+  const nlohmann::json after = read_json(result);
+  ASSERT_EQ(after.at("tests").size(), before.at("tests").size());
+  for (size_t i = 0; i < after.at("tests").size(); ++i)
+    EXPECT_EQ(after.at("tests")[i].at("score"), before.at("tests")[i].at("score")) << after.at("tests")[i].at("name");
 }
 
 TEST(Grade, WallClockLimitStopsOneCheckAndTheRestStillRun) {

@@ -1,6 +1,7 @@
 #include "tools/grade/batch.h"
 
 #include <chrono>
+#include <ctime>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -32,25 +33,55 @@ std::string read_text(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
 }
 
-// What the results were made from: the assignment and its references. A
-// change to either regrades everything.
-std::string fingerprint(const Assignment& assignment) {
-  std::string material = read_text(assignment.path);
-  for (const auto& [name, reference] : assignment.references)
-    for (const std::string& path : {reference.page, reference.vertex_file, reference.fragment_file})
-      if (!path.empty()) material += read_text(path);
-  uint64_t hash = 1469598103934665603ull;
-  for (char c : material) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+uint64_t hash_text(uint64_t hash, const std::string& text) {
+  for (char c : text) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return hash;
+}
+
+std::string hex(uint64_t hash) {
   char text[24];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;
 }
 
-std::string safe_name(const std::string& name) {
+// What every result of this run is made from besides the submission: the
+// assignment with its reference pages, and this very glint (its program's
+// bytes, so a rebuilt grader grades again).
+std::string grader_fingerprint(const Assignment& assignment) {
+  uint64_t hash = 1469598103934665603ull;
+  for (const std::string& path : assignment_files(assignment)) hash = hash_text(hash_text(hash, path), read_text(path));
+  hash = hash_text(hash, read_text("/proc/self/exe"));
+  return hex(hash);
+}
+
+std::string now_utc() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+std::string safe_component(const std::string& name) {
   std::string safe;
   for (char c : name) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   if (safe.empty() || safe[0] == '.') safe = "submission" + safe;
+  // The batch's own files keep their names.
+  if (safe == "index.html" || safe == "summary.csv" || safe == "images") safe += "_";
   return safe;
+}
+
+// The owner of the repository a submission folder was cloned from, from
+// its .git/config ("github.com/alice/w06" or "git@github.com:alice/w06.git" give "alice").
+std::string repository_owner(const std::string& folder) {
+  const std::string config = read_text((fs::path(folder) / ".git" / "config").string());
+  const size_t url = config.find("url = ");
+  if (url == std::string::npos) return "";
+  std::string address = config.substr(url + 6, config.find('\n', url) - url - 6);
+  while (!address.empty() && (address.back() == '/' || std::isspace(static_cast<unsigned char>(address.back())))) address.pop_back();
+  const size_t repository = address.find_last_of("/:");
+  if (repository == std::string::npos || repository == 0) return "";
+  const size_t owner = address.find_last_of("/:", repository - 1);
+  return address.substr(owner == std::string::npos ? 0 : owner + 1, repository - (owner == std::string::npos ? 0 : owner + 1));
 }
 
 void append_line(int descriptor, const nlohmann::json& record) {
@@ -151,26 +182,34 @@ std::string stop_reason(int status, bool killed_for_time, const Assignment& assi
 }
 
 void write_outputs(const Assignment& assignment, const SubmissionJob& job, const SubmissionResult& result,
-                   const std::string& print) {
+                   const std::string& key) {
   write_text_file((fs::path(job.folder) / "results.json").string(), results_json(assignment, result).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   write_text_file((fs::path(job.folder) / "report.html").string(), report_html(assignment, result));
-  nlohmann::json state = {{"fingerprint", print}, {"name", result.name}, {"notes", result.notes},
+  nlohmann::json state = {{"key", key},           {"identity", job.identity}, {"name", result.name},
+                          {"graded_at", result.graded_at}, {"notes", result.notes},
                           {"outcomes", nlohmann::json::array()}};
   for (const CheckOutcome& outcome : result.outcomes) state["outcomes"].push_back(outcome_to_json(outcome));
   // Written last: its presence says the submission is finished.
   write_text_file((fs::path(job.folder) / ".grade_state.json").string(), state.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
-bool load_finished(const SubmissionJob& job, const std::string& print, SubmissionResult& result) {
+// The result in the job's folder, when it is this submission's (the same
+// student's files, unchanged) graded by this assignment and this glint.
+bool load_finished(const SubmissionJob& job, const std::string& key, SubmissionResult& result) {
   const std::string path = (fs::path(job.folder) / ".grade_state.json").string();
   std::error_code error;
   if (!fs::exists(path, error)) return false;
   try {
     nlohmann::json state = nlohmann::json::parse(read_text(path));
-    if (state.at("fingerprint").get<std::string>() != print) return false;
-    result.name = job.name;
-    result.notes = state.at("notes").get<std::vector<std::string>>();
-    for (const nlohmann::json& record : state.at("outcomes")) result.outcomes.push_back(outcome_from_json(record));
+    if (state.at("key").get<std::string>() != key || state.at("identity").get<std::string>() != job.identity)
+      return false;
+    SubmissionResult loaded;
+    loaded.name = job.name;
+    loaded.notes = state.at("notes").get<std::vector<std::string>>();
+    loaded.graded_at = state.at("graded_at").get<std::string>();
+    for (const nlohmann::json& record : state.at("outcomes")) loaded.outcomes.push_back(outcome_from_json(record));
+    loaded.reused = true;
+    result = std::move(loaded);
     return true;
   } catch (const std::exception&) {
     return false;
@@ -188,25 +227,48 @@ void draw_progress(size_t done, size_t total, size_t running) {
 
 std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>& submissions, const std::string& out) {
   std::vector<SubmissionJob> jobs;
-  std::set<std::string> used;
+  std::vector<fs::path> roots;
   for (const std::vector<std::string>& paths : submissions) {
     SubmissionJob job;
     job.paths = paths;
-    std::string base = fs::path(paths.front()).lexically_normal().filename().string();
-    if (base.empty()) base = fs::path(paths.front()).lexically_normal().parent_path().filename().string();
-    base = safe_name(base);
-    job.name = base;
-    for (int suffix = 2; used.count(job.name); ++suffix) job.name = base + "-" + std::to_string(suffix);
-    used.insert(job.name);
-    job.folder = submissions.size() == 1 ? out : (fs::path(out) / job.name).string();
+    for (const std::string& path : paths) {
+      std::error_code error;
+      fs::path absolute = fs::weakly_canonical(fs::absolute(path), error);
+      job.identity += (job.identity.empty() ? "" : "\n") + (error ? fs::absolute(path).lexically_normal() : absolute).string();
+    }
+    roots.push_back(fs::path(job.identity.substr(0, job.identity.find('\n'))));
     jobs.push_back(job);
+  }
+  // The folder all submissions are in: a student is their path below it.
+  fs::path common = roots.empty() ? fs::path() : roots.front().parent_path();
+  for (const fs::path& root : roots) {
+    while (!common.empty() && std::mismatch(common.begin(), common.end(), root.begin(), root.end()).first != common.end())
+      common = common.parent_path();
+  }
+  std::map<std::string, int> owners;
+  std::vector<std::string> owner_of(jobs.size());
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    owner_of[j] = repository_owner(roots[j].string());
+    if (!owner_of[j].empty()) ++owners[owner_of[j]];
+  }
+  std::set<std::string> folders;
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    SubmissionJob& job = jobs[j];
+    const std::string relative = roots[j].lexically_relative(common).string();
+    job.name = !owner_of[j].empty() && owners[owner_of[j]] == 1 ? owner_of[j] : relative.empty() ? roots[j].filename().string() : relative;
+    fs::path folder;
+    for (const fs::path& part : fs::path(job.name)) folder /= safe_component(part.string());
+    // Two names that differ only in characters a folder cannot hold keep apart by their path's hash.
+    if (!folders.insert(folder.string()).second) folder += "_" + hex(hash_text(1469598103934665603ull, job.identity)).substr(0, 8);
+    folders.insert(folder.string());
+    job.folder = submissions.size() == 1 ? out : (fs::path(out) / folder).string();
   }
   return jobs;
 }
 
 std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& jobs,
                                          const BatchOptions& options) {
-  const std::string print = fingerprint(assignment);
+  const std::string grader = grader_fingerprint(assignment);
   const size_t total_checks = assignment.check_count();
   const std::string cache_folder = (fs::path(options.out) / ".reference_frames").string();
   fs::create_directories(cache_folder);
@@ -217,10 +279,14 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   }
 
   std::vector<SubmissionResult> results(jobs.size());
+  std::vector<std::string> keys(jobs.size());
   std::vector<size_t> waiting;
   size_t done = 0;
   for (size_t j = 0; j < jobs.size(); ++j) {
-    if (!options.force && load_finished(jobs[j], print, results[j])) {
+    keys[j] = grader + "-" + submission_fingerprint(jobs[j].paths);
+    const bool reused = !options.force && load_finished(jobs[j], keys[j], results[j]);
+    results[j].folder = jobs.size() == 1 ? "" : fs::path(jobs[j].folder).lexically_relative(options.out).string();
+    if (reused) {
       ++done;
       continue;
     }
@@ -289,11 +355,12 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
       SubmissionResult& result = results[run.job];
       result.name = jobs[run.job].name;
       result.notes = run.progress.notes;
+      result.graded_at = now_utc();
       for (size_t index = 0; index < total_checks; ++index)
         result.outcomes.push_back(run.progress.outcomes.count(index)
                                       ? run.progress.outcomes[index]
                                       : unrun_outcome(assignment, index, "crashed", "this check never ran"));
-      write_outputs(assignment, jobs[run.job], result, print);
+      write_outputs(assignment, jobs[run.job], result, keys[run.job]);
       std::error_code ignored;
       fs::remove(run.progress_file, ignored);
       ++done;
@@ -304,7 +371,8 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
     draw_progress(done, jobs.size(), 0);
     std::cerr << "\n";
   }
-  if (jobs.size() > 1) write_text_file((fs::path(options.out) / "summary.csv").string(), summary_csv(assignment, results));
+  write_text_file((fs::path(options.out) / "summary.csv").string(), summary_csv(assignment, results));
+  write_text_file((fs::path(options.out) / "index.html").string(), class_index_html(assignment, results));
   return results;
 }
 

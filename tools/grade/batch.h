@@ -13,8 +13,9 @@
 namespace glint::grade {
 
 struct SubmissionJob {
-  std::string name;                // unique, safe as a folder name
+  std::string name;                // the student: the path below the submissions' common folder, or the repository owner
   std::vector<std::string> paths;  // the folder or pages it is made of
+  std::string identity;            // their absolute paths: whose result a folder holds
   std::string folder;              // where its results go
 };
 
@@ -26,12 +27,15 @@ struct BatchOptions {
   bool progress = false; // draw a progress bar on stderr
 };
 
-// The jobs for the given submissions: one folder each under `out`, or `out`
-// itself when there is only one.
+// The jobs for the given submissions: one folder each under `out`, named
+// for the student, or `out` itself when there is only one.
 std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>& submissions, const std::string& out);
 
-// Grades every job (resuming finished ones), writes each one's results.json,
-// report.html and images, then summary.csv. Returns the results in job order.
+// Grades every job, writes each one's results.json, report.html and images,
+// then summary.csv and the class's index.html. A job whose folder holds the
+// result of the same submission (every file discovery reads), assignment
+// and glint is not graded again, and its result says it was reused.
+// Returns the results in job order.
 std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& jobs,
                                          const BatchOptions& options);
 

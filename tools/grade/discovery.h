@@ -40,6 +40,10 @@ struct PairChoice {
 // best. One choice per task, in the tasks' order.
 std::vector<PairChoice> choose_pairs(const Submission& submission, const std::vector<Task>& tasks);
 
+// A hash of every file discovery reads under `paths` (names, sizes and
+// bytes) and of what it could not read: equal hashes, the same submission.
+std::string submission_fingerprint(const std::vector<std::string>& paths);
+
 // Case-insensitive glob with '*' and '?' that forgives one typo in a word of
 // five or more letters (e.g. "gouraud" matches "gourard").
 bool tolerant_match(const std::string& pattern, const std::string& text);

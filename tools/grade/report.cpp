@@ -1,5 +1,6 @@
 #include "tools/grade/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -115,6 +116,19 @@ double SubmissionResult::score() const {
   return total;
 }
 
+double SubmissionResult::task_score(const std::string& task_id) const {
+  double total = 0;
+  for (const CheckOutcome& outcome : outcomes)
+    if (outcome.task_id == task_id) total += outcome.score;
+  return total;
+}
+
+int SubmissionResult::failed_checks() const {
+  int failed = 0;
+  for (const CheckOutcome& outcome : outcomes) failed += outcome.status != "passed";
+  return failed;
+}
+
 double SubmissionResult::max_score() const {
   double total = 0;
   for (const CheckOutcome& outcome : outcomes) total += outcome.max_score;
@@ -133,7 +147,7 @@ nlohmann::json results_json(const Assignment& assignment, const SubmissionResult
     if (!outcome.pixels.empty()) test["extra_data"] = {{"pixels", pixels_to_json(outcome.pixels)}};
     tests.push_back(test);
   }
-  std::string notes;
+  std::string notes = result.graded_at.empty() ? "" : "graded " + result.graded_at + "\n";
   for (const std::string& note : result.notes) notes += valid_utf8(note) + "\n";
   return {{"score", result.score()},
           {"max_score", assignment.max_score()},
@@ -150,7 +164,9 @@ std::string report_html(const Assignment& assignment, const SubmissionResult& re
        << ".passed{background:#e8f6e8}.failed{background:#fbe9e9}pre{white-space:pre-wrap;margin:0}"
        << "figure{display:inline-block;margin:4px}img{image-rendering:pixelated;width:240px}</style></head><body>\n";
   html << "<h1>" << escape_html(assignment.name) << ": " << escape_html(result.name) << "</h1>\n";
-  html << "<p>Score: <b>" << number(result.score()) << " / " << number(assignment.max_score()) << "</b></p>\n";
+  html << "<p>Score: <b>" << number(result.score()) << " / " << number(assignment.max_score()) << "</b>";
+  if (!result.graded_at.empty()) html << " (graded " << escape_html(result.graded_at) << ")";
+  html << "</p>\n";
   if (!result.notes.empty()) {
     html << "<ul>";
     for (const std::string& note : result.notes) html << "<li>" << escape_html(valid_utf8(note)) << "</li>";
@@ -175,19 +191,115 @@ std::string summary_csv(const Assignment& assignment, const std::vector<Submissi
   std::ostringstream csv;
   csv << "submission,score,max_score";
   for (const Task& task : assignment.tasks) csv << "," << escape_csv(task.id);
-  csv << ",failed_checks\n";
+  csv << ",failed_checks,graded\n";
   for (const SubmissionResult& result : results) {
-    std::map<std::string, double> by_task;
-    int failed = 0;
-    for (const CheckOutcome& outcome : result.outcomes) {
-      by_task[outcome.task_id] += outcome.score;
-      if (outcome.status != "passed") ++failed;
-    }
     csv << escape_csv(result.name) << "," << number(result.score()) << "," << number(assignment.max_score());
-    for (const Task& task : assignment.tasks) csv << "," << number(by_task[task.id]);
-    csv << "," << failed << "\n";
+    for (const Task& task : assignment.tasks) csv << "," << number(result.task_score(task.id));
+    csv << "," << result.failed_checks() << "," << (result.reused ? "reused" : "now") << "\n";
   }
   return csv.str();
+}
+
+namespace {
+
+std::string fixed_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", value);
+  return text;
+}
+
+// One task's scores as an inline SVG histogram: ten bins of the task's points.
+std::string histogram_svg(const std::string& title, const std::vector<double>& scores, double max_score) {
+  const int bins = 10, width = 300, height = 172, left = 30, bottom = 30, top = 46;
+  std::vector<int> counts(bins, 0);
+  double sum = 0;
+  for (double score : scores) {
+    const double fraction = max_score > 0 ? score / max_score : 0;
+    counts[std::clamp(static_cast<int>(fraction * bins), 0, bins - 1)]++;
+    sum += score;
+  }
+  const int most = std::max(1, *std::max_element(counts.begin(), counts.end()));
+  std::ostringstream svg;
+  const double bar = double(width - left - 10) / bins;
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" role=\"img\" aria-label=\"" << escape_html(title) << "\">";
+  svg << "<text x=\"" << left << "\" y=\"14\" font-size=\"12\" font-family=\"sans-serif\">" << escape_html(title)
+      << "</text><text x=\"" << left << "\" y=\"27\" font-size=\"10\" font-family=\"sans-serif\">mean "
+      << fixed_number(scores.empty() ? 0 : sum / double(scores.size())) << " of " << number(max_score) << " points, "
+      << scores.size() << " submission" << (scores.size() == 1 ? "" : "s") << "</text>";
+  const int plot = height - bottom - top;
+  for (int b = 0; b < bins; ++b) {
+    const double bar_height = double(plot) * counts[b] / most;
+    const double x = left + b * bar;
+    svg << "<rect x=\"" << x + 1 << "\" y=\"" << top + plot - bar_height << "\" width=\"" << bar - 2 << "\" height=\""
+        << bar_height << "\" fill=\"" << (b >= 9 ? "#3a8f3a" : b >= 6 ? "#c9a227" : "#c0504d") << "\"><title>"
+        << b * 10 << "–" << (b + 1) * 10 << "%: " << counts[b] << "</title></rect>";
+    if (counts[b] > 0)
+      svg << "<text x=\"" << x + bar / 2 << "\" y=\"" << top + plot - bar_height - 2
+          << "\" font-size=\"10\" text-anchor=\"middle\" font-family=\"sans-serif\">" << counts[b] << "</text>";
+  }
+  svg << "<line x1=\"" << left << "\" y1=\"" << top + plot << "\" x2=\"" << width - 10 << "\" y2=\"" << top + plot
+      << "\" stroke=\"#333\"/>";
+  for (int b = 0; b <= bins; b += 5)
+    svg << "<text x=\"" << left + b * bar << "\" y=\"" << top + plot + 14
+        << "\" font-size=\"10\" text-anchor=\"middle\" font-family=\"sans-serif\">" << number(max_score * b / bins)
+        << "</text>";
+  svg << "<text x=\"" << (width + left) / 2 << "\" y=\"" << height - 2
+      << "\" font-size=\"10\" text-anchor=\"middle\" font-family=\"sans-serif\">points</text></svg>";
+  return svg.str();
+}
+
+}  // namespace
+
+std::string class_index_html(const Assignment& assignment, const std::vector<SubmissionResult>& results) {
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(assignment.name)
+       << " — class</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+       << "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child,th:first-child{text-align:left}"
+       << "th{cursor:pointer;background:#f3f3f3;user-select:none}th[data-order=ascending]::after{content:' ▲'}"
+       << "th[data-order=descending]::after{content:' ▼'}.full{background:#e8f6e8}.part{background:#fdf6dc}"
+       << ".none{background:#fbe9e9}.charts{display:flex;flex-wrap:wrap;gap:1em;margin:1em 0}</style></head><body>\n";
+  html << "<h1>" << escape_html(assignment.name) << "</h1>\n<p>" << results.size() << " submission"
+       << (results.size() == 1 ? "" : "s") << ", " << number(assignment.max_score()) << " points in all.</p>\n";
+  html << "<div class=\"charts\">";
+  for (const Task& task : assignment.tasks) {
+    std::vector<double> scores;
+    for (const SubmissionResult& result : results) scores.push_back(result.task_score(task.id));
+    html << histogram_svg(task.name, scores, task.max_score());
+  }
+  html << "</div>\n<table id=\"scores\"><thead><tr><th>Student</th><th>Total</th>";
+  for (const Task& task : assignment.tasks) html << "<th title=\"" << escape_html(task.name) << "\">" << escape_html(task.id) << "</th>";
+  html << "<th>Failed checks</th><th>Graded</th></tr></thead><tbody>\n";
+  for (const SubmissionResult& result : results) {
+    const std::string report = (result.folder.empty() ? "" : result.folder + "/") + "report.html";
+    html << "<tr><td><a href=\"" << escape_html(report) << "\">" << escape_html(valid_utf8(result.name)) << "</a></td><td data-value=\""
+         << result.score() << "\">" << number(result.score()) << " / " << number(assignment.max_score()) << "</td>";
+    for (const Task& task : assignment.tasks) {
+      const double score = result.task_score(task.id), most = task.max_score();
+      const char* kind = score >= most ? "full" : score > 0 ? "part" : "none";
+      html << "<td class=\"" << kind << "\" data-value=\"" << score << "\">" << number(score) << "</td>";
+    }
+    html << "<td data-value=\"" << result.failed_checks() << "\">" << result.failed_checks() << "</td><td>"
+         << (result.reused ? "reused (" + escape_html(result.graded_at) + ")" : "now") << "</td></tr>\n";
+  }
+  html << "</tbody></table>\n<script>\n"
+       << "// Click a column to sort by it; click again to reverse.\n"
+       << "document.querySelectorAll('#scores th').forEach((header, column) => {\n"
+       << "  header.addEventListener('click', () => {\n"
+       << "    const body = document.querySelector('#scores tbody');\n"
+       << "    const ascending = header.dataset.order !== 'ascending';\n"
+       << "    document.querySelectorAll('#scores th').forEach(other => delete other.dataset.order);\n"
+       << "    header.dataset.order = ascending ? 'ascending' : 'descending';\n"
+       << "    const key = row => row.cells[column].dataset.value ?? row.cells[column].textContent.trim();\n"
+       << "    const rows = Array.from(body.rows).sort((a, b) => {\n"
+       << "      const x = key(a), y = key(b), nx = parseFloat(x), ny = parseFloat(y);\n"
+       << "      const order = !isNaN(nx) && !isNaN(ny) ? nx - ny : x.localeCompare(y);\n"
+       << "      return ascending ? order : -order;\n"
+       << "    });\n"
+       << "    rows.forEach(row => body.appendChild(row));\n"
+       << "  });\n"
+       << "});\n</script>\n</body></html>\n";
+  return html.str();
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
