@@ -14,6 +14,7 @@ namespace glint::grade {
 struct ShaderBlock {
   ShaderSource source;  // file is the path relative to the submission
   Stage stage = Stage::Vertex;
+  std::vector<std::string> functions;  // names of the functions it defines, from the frontend
 };
 
 struct Submission {
@@ -33,14 +34,18 @@ struct PairChoice {
   std::string explanation;  // which shaders were chosen and why, or why none
 };
 
-// The best vertex/fragment pair for a task by its find rules.
-PairChoice choose_pair(const Submission& submission, const Task& task);
+// The pair of each task, by its find rules, for all tasks at once: a page
+// that holds both stages pairs them with each other only (two files pair
+// only when each holds one stage), and a pair goes to the one task it fits
+// best. One choice per task, in the tasks' order.
+std::vector<PairChoice> choose_pairs(const Submission& submission, const std::vector<Task>& tasks);
+
+// A hash of every file discovery reads under `paths` (names, sizes and
+// bytes) and of what it could not read: equal hashes, the same submission.
+std::string submission_fingerprint(const std::vector<std::string>& paths);
 
 // Case-insensitive glob with '*' and '?' that forgives one typo in a word of
 // five or more letters (e.g. "gouraud" matches "gourard").
 bool tolerant_match(const std::string& pattern, const std::string& text);
-
-// True when `text` defines a function named `name` (a body, not only a prototype).
-bool defines_function(const std::string& text, const std::string& name);
 
 }  // namespace glint::grade
