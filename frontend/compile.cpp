@@ -3,6 +3,7 @@
 // and the two stages' interfaces are checked against each other.
 #include <chrono>
 #include <mutex>
+#include <span>
 #include <sstream>
 
 #include <glslang/Public/ResourceLimits.h>
@@ -250,8 +251,19 @@ CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& opti
   StageQualifiers vertex_qualifiers, fragment_qualifiers;
   bool vertex_ok =
       compile_stage(sources.vertex, Stage::Vertex, options, result.vertex, vertex_qualifiers, result.diagnostics);
+  const size_t first_fragment_diagnostic = result.diagnostics.size();
   bool fragment_ok =
       compile_stage(sources.fragment, Stage::Fragment, options, result.fragment, fragment_qualifiers, result.diagnostics);
+  // A varying one stage uses without declaring it is best fixed by copying the other stage's declaration.
+  std::span<Diagnostic> all(result.diagnostics);
+  if (vertex_ok && !fragment_ok) {
+    hint_varyings_of_other_stage(all.subspan(first_fragment_diagnostic), Stage::Fragment, sources.fragment,
+                                 result.vertex, sources.vertex);
+  }
+  if (fragment_ok && !vertex_ok) {
+    hint_varyings_of_other_stage(all.first(first_fragment_diagnostic), Stage::Vertex, sources.vertex, result.fragment,
+                                 sources.fragment);
+  }
   if (vertex_ok && fragment_ok) {
     append(result.diagnostics, check_interface(result.vertex, result.fragment, sources));
     append(result.diagnostics,

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,13 @@ void add_hints(std::vector<Diagnostic>& diagnostics, const ShaderSource& source,
 // declares (warning).
 std::vector<Diagnostic> check_interface(const Program& vertex, const Program& fragment,
                                         const ShaderPair& sources);
+
+// For each undeclared identifier among `diagnostics` (of `stage`, whose text
+// is `source`) that the other stage, compiled as `other` from
+// `other_source`, declares as a varying: a hint with the declaration to copy,
+// in the other stage's type, array size and written precision.
+void hint_varyings_of_other_stage(std::span<Diagnostic> diagnostics, Stage stage, const ShaderSource& source,
+                                  const Program& other, const ShaderSource& other_source);
 
 // One scalar, vector or matrix member of a struct uniform, by its path
 // ("light.color"), with its precision qualifier as glslang resolved it

@@ -10,6 +10,9 @@
 //   'float' : type requires declaration of default precision qualifier
 //   '=' :  cannot convert from ' const int' to ' temp highp float'
 //   '<byte>' : unexpected token   (a full-width space or other non-ASCII in code)
+//   'in for stage inputs' : not supported for this version or the enabled extensions
+//   'varying' : Reserved word.      (then: no longer supported in es profile; removed in version 300)
+//   #version: versions 300, 310, and 320 require specifying the 'es' profile
 // glslang 12 never says "No precision specified for (float)" (that is
 // ANGLE's wording, what a browser shows); both are matched.
 #include <algorithm>
@@ -18,30 +21,16 @@
 #include <vector>
 
 #include "frontend/diagnostics.h"
+#include "frontend/hint_names.h"
 
 namespace glint {
 
 namespace {
 
-bool is_identifier_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-
 std::string trim_copy(const std::string& text) {
   size_t begin = text.find_first_not_of(" \t");
   size_t end = text.find_last_not_of(" \t");
   return begin == std::string::npos ? "" : text.substr(begin, end - begin + 1);
-}
-
-// A function definition found by scanning the (comment-free) text.
-struct FunctionSpan {
-  std::string name;
-  std::string parameters;  // the text between the parentheses
-  uint32_t name_line = 0;                  // student line of the name
-  uint32_t first_line = 0, last_line = 0;  // student lines of the body's braces
-};
-
-// Byte offset to student line, for a text whose first line is `first_line`.
-uint32_t line_of_offset(const std::string& text, size_t offset, uint32_t first_line) {
-  return first_line + static_cast<uint32_t>(std::count(text.begin(), text.begin() + std::min(offset, text.size()), '\n'));
 }
 
 size_t offset_of_line(const std::string& text, uint32_t line, uint32_t first_line) {
@@ -53,235 +42,6 @@ size_t offset_of_line(const std::string& text, uint32_t line, uint32_t first_lin
     }
   }
   return at == std::string::npos ? text.size() : at;
-}
-
-std::vector<FunctionSpan> find_functions(const std::string& code, uint32_t first_line) {
-  std::vector<FunctionSpan> functions;
-  int depth = 0;
-  size_t body_start = 0;
-  FunctionSpan current;
-  for (size_t i = 0; i < code.size(); ++i) {
-    if (code[i] == '{') {
-      if (depth == 0) {
-        // The name is the identifier before the '(' matching the last ')'.
-        size_t close = code.find_last_not_of(" \t\n", i == 0 ? 0 : i - 1);
-        current = FunctionSpan{};
-        if (close != std::string::npos && code[close] == ')') {
-          int parens = 0;
-          size_t open = close;
-          for (size_t k = close + 1; k-- > 0;) {
-            parens += code[k] == ')' ? 1 : code[k] == '(' ? -1 : 0;
-            if (parens == 0) {
-              open = k;
-              break;
-            }
-          }
-          size_t name_end = code.find_last_not_of(" \t\n", open == 0 ? 0 : open - 1);
-          if (name_end != std::string::npos && is_identifier_char(code[name_end])) {
-            size_t name_begin = name_end;
-            while (name_begin > 0 && is_identifier_char(code[name_begin - 1])) {
-              --name_begin;
-            }
-            current.name = code.substr(name_begin, name_end - name_begin + 1);
-            current.name_line = line_of_offset(code, name_begin, first_line);
-            current.parameters = code.substr(open + 1, close - open - 1);
-          }
-        }
-        body_start = i;
-      }
-      ++depth;
-    } else if (code[i] == '}' && depth > 0) {
-      --depth;
-      if (depth == 0 && !current.name.empty()) {
-        current.first_line = line_of_offset(code, body_start, first_line);
-        current.last_line = line_of_offset(code, i, first_line);
-        functions.push_back(current);
-      }
-    }
-  }
-  return functions;
-}
-
-const FunctionSpan* enclosing_function(const std::vector<FunctionSpan>& functions, uint32_t line) {
-  for (const FunctionSpan& function : functions) {
-    if (line >= function.first_line && line <= function.last_line) {
-      return &function;
-    }
-  }
-  return nullptr;
-}
-
-// What three.js r92 declares for a ShaderMaterial, and where.
-struct PreludeName {
-  const char* name;
-  const char* declaration;
-  bool vertex, fragment;
-};
-
-constexpr PreludeName kPreludeNames[] = {
-    {"modelMatrix", "uniform mat4 modelMatrix;", true, false},
-    {"modelViewMatrix", "uniform mat4 modelViewMatrix;", true, false},
-    {"projectionMatrix", "uniform mat4 projectionMatrix;", true, false},
-    {"viewMatrix", "uniform mat4 viewMatrix;", true, true},
-    {"normalMatrix", "uniform mat3 normalMatrix;", true, false},
-    {"cameraPosition", "uniform vec3 cameraPosition;", true, true},
-    {"position", "attribute vec3 position;", true, false},
-    {"normal", "attribute vec3 normal;", true, false},
-    {"uv", "attribute vec2 uv;", true, false},
-    {"color", "attribute vec3 color;", true, false},
-};
-
-const PreludeName* find_prelude_name(const std::string& name) {
-  for (const PreludeName& entry : kPreludeNames) {
-    if (name == entry.name) {
-      return &entry;
-    }
-  }
-  return nullptr;
-}
-
-// Every identifier in the code, for "did you mean".
-std::vector<std::string> identifiers_in(const std::string& code) {
-  std::vector<std::string> names;
-  for (size_t i = 0; i < code.size();) {
-    if (is_identifier_char(code[i]) && !std::isdigit(static_cast<unsigned char>(code[i]))) {
-      size_t begin = i;
-      while (i < code.size() && is_identifier_char(code[i])) {
-        ++i;
-      }
-      std::string name = code.substr(begin, i - begin);
-      if (std::find(names.begin(), names.end(), name) == names.end()) {
-        names.push_back(name);
-      }
-    } else {
-      ++i;
-    }
-  }
-  return names;
-}
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) {
-    row[j] = j;
-  }
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      size_t above = row[j];
-      bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// A close spelling among the shader's own names, three.js's and GLSL's.
-std::string similar_name(const std::string& name, const std::vector<std::string>& own_names, Stage stage) {
-  static const char* const kBuiltins[] = {
-      "gl_Position", "gl_PointSize", "gl_FragColor", "gl_FragCoord", "gl_FrontFacing", "gl_PointCoord",
-      "normalize", "reflect", "dot", "cross", "length", "distance", "max", "min", "clamp", "mix", "pow",
-      "texture2D", "smoothstep", "step", "sqrt", "inversesqrt", "abs", "floor", "ceil", "fract", "mod"};
-  std::vector<std::string> candidates = own_names;
-  for (const PreludeName& entry : kPreludeNames) {
-    if (stage == Stage::Vertex ? entry.vertex : entry.fragment) {
-      candidates.push_back(entry.name);
-    }
-  }
-  candidates.insert(candidates.end(), std::begin(kBuiltins), std::end(kBuiltins));
-  std::string best;
-  size_t best_distance = name.size() <= 3 ? 1 : 2;
-  // Only a differing case counts for very short names ("v" for "V").
-  bool short_name = name.size() <= 2;
-  for (const std::string& candidate : candidates) {
-    if (candidate == name) {
-      continue;
-    }
-    size_t distance = edit_distance(name, candidate);
-    bool case_only = candidate.size() == name.size() && distance == 0;
-    if (case_only || (!short_name && distance <= best_distance && distance > 0 && candidate.size() > 2)) {
-      if (case_only) {
-        return candidate;
-      }
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
-}
-
-std::string undeclared_hint(const std::string& name, const Diagnostic& diagnostic, const std::string& code,
-                            const std::vector<FunctionSpan>& functions, Stage stage) {
-  if (name == "gl_FragColor" && stage == Stage::Vertex) {
-    return "gl_FragColor exists only in the fragment shader; a vertex shader writes gl_Position (and varyings)";
-  }
-  if (name == "gl_Position" && stage == Stage::Fragment) {
-    return "gl_Position exists only in the vertex shader; a fragment shader writes gl_FragColor";
-  }
-  if (name == "texture") {
-    return "GLSL ES 1.00 (WebGL 1) has no texture(); use texture2D(sampler, uv)";
-  }
-  if (const PreludeName* prelude = find_prelude_name(name)) {
-    std::string where = std::string(prelude->declaration);
-    if (name == "color" && stage == Stage::Vertex) {
-      return "three.js declares 'attribute vec3 color;' only when the material has vertexColors: THREE.VertexColors "
-             "(and never for a RawShaderMaterial)";
-    }
-    if (stage == Stage::Fragment && !prelude->fragment) {
-      if (where.rfind("attribute", 0) == 0) {
-        return "attributes exist only in the vertex shader: copy '" + name + "' into a varying there (e.g. varying " +
-               where.substr(10, where.find(' ', 10) - 10) + " " + name + "_varying;) and read that here";
-      }
-      return "three.js declares '" + where + "' only in the vertex shader; declare it in the fragment shader too "
-             "(three.js sets it for both)";
-    }
-    return "three.js declares '" + where + "' for a ShaderMaterial, not for a RawShaderMaterial: declare it yourself";
-  }
-  std::string similar = similar_name(name, identifiers_in(code), stage);
-  if (!similar.empty()) {
-    return "did you mean '" + similar + "'? (names are case-sensitive)";
-  }
-  std::string hint;
-  const FunctionSpan* function = enclosing_function(functions, diagnostic.line);
-  // The lecture's vectors are single capitals (C, L, N, R, V); V is the view direction.
-  bool has_point_position = code.find("point_position") != std::string::npos;
-  std::string example = name == "V" ? (has_point_position ? "vec3 V = normalize( -point_position.xyz );"
-                                                          : "vec3 V = normalize( -P.xyz ); with P the view-space position")
-                        : name.size() == 1 && std::isupper(static_cast<unsigned char>(name[0])) ? "vec3 " + name + " = ...;"
-                                                                                                 : "float " + name + " = ...;";
-  if (function != nullptr) {
-    hint = "'" + name + "' is used in " + function->name + " but never declared: declare it as a parameter or a local, e.g. " +
-           example;
-    if (name == "V" && function->name != "main") {
-      hint += " (or pass it in: " + function->name + "( ..., vec3 V ))";
-    }
-  } else {
-    hint = "'" + name + "' is never declared: declare it before this line, e.g. " + example;
-  }
-  return hint;
-}
-
-// The definition of function `name`, if the student wrote one.
-const FunctionSpan* find_function(const std::vector<FunctionSpan>& functions, const std::string& name) {
-  for (const FunctionSpan& function : functions) {
-    if (function.name == name) {
-      return &function;
-    }
-  }
-  return nullptr;
-}
-
-bool is_builtin_function(const std::string& name) {
-  static const char* const kNames[] = {"radians", "degrees", "sin", "cos", "tan", "asin", "acos", "atan", "pow",
-                                       "exp", "log", "exp2", "log2", "sqrt", "inversesqrt", "abs", "sign", "floor",
-                                       "ceil", "fract", "mod", "min", "max", "clamp", "mix", "step", "smoothstep",
-                                       "length", "distance", "dot", "cross", "normalize", "faceforward", "reflect",
-                                       "refract", "matrixCompMult", "lessThan", "lessThanEqual", "greaterThan",
-                                       "greaterThanEqual", "equal", "notEqual", "any", "all", "not", "texture2D",
-                                       "textureCube", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4"};
-  return std::find_if(std::begin(kNames), std::end(kNames), [&](const char* n) { return name == n; }) != std::end(kNames);
 }
 
 // An integer literal such as `2` (not `2.0`, not part of a name).
@@ -299,16 +59,6 @@ bool has_integer_literal(const std::string& code_line) {
     }
   }
   return false;
-}
-
-std::string quoted_name(const std::string& message) {
-  if (message.size() > 2 && message[0] == '\'') {
-    size_t close = message.find('\'', 1);
-    if (close != std::string::npos) {
-      return message.substr(1, close - 1);
-    }
-  }
-  return "";
 }
 
 std::string unexpected_token(const std::string& message) {
@@ -448,35 +198,6 @@ void hint_syntax_error(Diagnostic& diagnostic, const ShaderSource& source, const
   }
 }
 
-// Where the type of `name` is written in `code` ("uniform vec3 light_position"), or "".
-std::string declared_type(const std::string& code, const std::string& name) {
-  if (const PreludeName* prelude = find_prelude_name(name)) {
-    std::string declaration = prelude->declaration;
-    size_t space = declaration.find(' ');
-    return declaration.substr(space + 1, declaration.find(' ', space + 1) - space - 1);
-  }
-  for (size_t at = code.find(name); at != std::string::npos; at = code.find(name, at + 1)) {
-    size_t end = at + name.size();
-    if ((at > 0 && is_identifier_char(code[at - 1])) || (end < code.size() && is_identifier_char(code[end]))) {
-      continue;
-    }
-    size_t type_end = code.find_last_not_of(" \t\n", at == 0 ? 0 : at - 1);
-    if (type_end == std::string::npos || !is_identifier_char(code[type_end])) {
-      continue;
-    }
-    size_t type_begin = type_end;
-    while (type_begin > 0 && is_identifier_char(code[type_begin - 1])) {
-      --type_begin;
-    }
-    std::string type = code.substr(type_begin, type_end - type_begin + 1);
-    if (type.find("vec") != std::string::npos || type.find("mat") != std::string::npos || type == "float" ||
-        type == "int" || type == "bool") {
-      return type;
-    }
-  }
-  return "";
-}
-
 void hint_read_only(Diagnostic& diagnostic, const std::string& code, Stage stage) {
   const std::string& message = diagnostic.message;
   size_t open = message.find('"');
@@ -486,8 +207,11 @@ void hint_read_only(Diagnostic& diagnostic, const std::string& code, Stage stage
   }
   std::string name = message.substr(open + 1, close - open - 1);
   std::string type = declared_type(code, name);
-  std::string copy = "copy it into a local and change that, e.g. " + (type.empty() ? std::string("vec3") : type) +
-                     " my_" + name + " = " + name + ";";
+  // GLSL ES 1.00 §4.1.7: a sampler can only be a uniform or a parameter, never a local.
+  std::string copy = type.rfind("sampler", 0) == 0
+                         ? "choose another texture in the material's uniforms instead"
+                         : "copy it into a local and change that, e.g. " + (type.empty() ? std::string("vec3") : type) +
+                               " my_" + name + " = " + name + ";";
   if (message.find("can't modify a uniform") != std::string::npos) {
     diagnostic.hint = "'" + name + "' is a uniform: JavaScript sets it and the shader may only read it; " + copy;
   } else if (message.find("can't modify shader input") != std::string::npos) {
@@ -544,26 +268,165 @@ void hint_swizzle(Diagnostic& diagnostic, const std::string& code_line, const st
   }
 }
 
+// The declaration on `code_line` that starts with the word `keyword`, with
+// that word replaced by `replacement` ("in vec3 v;" -> "varying vec3 v;"),
+// or "" when the line holds none. Moves the caret to the keyword.
+std::string redeclared_with(Diagnostic& diagnostic, const std::string& code_line, const std::string& keyword,
+                            const std::string& replacement) {
+  for (size_t at = code_line.find(keyword); at != std::string::npos; at = code_line.find(keyword, at + 1)) {
+    size_t end = at + keyword.size();
+    if (!is_whole_word(code_line, at, keyword.size())) {
+      continue;
+    }
+    diagnostic.column = column_of_byte(diagnostic.source_line, at);
+    size_t semicolon = code_line.find(';', end);
+    if (semicolon == std::string::npos) {
+      return "";
+    }
+    return replacement + code_line.substr(end, semicolon + 1 - end);
+  }
+  return "";
+}
+
+// The variable a declaration such as "out vec4 fragColor;" declares.
+std::string declared_name(const std::string& declaration) {
+  size_t end = declaration.find_last_of(";[=,");
+  size_t last = declaration.find_last_not_of(" \t", end == std::string::npos ? std::string::npos : end - 1);
+  if (last == std::string::npos || !is_identifier_char(declaration[last])) {
+    return "";
+  }
+  size_t first = last;
+  while (first > 0 && is_identifier_char(declaration[first - 1])) {
+    --first;
+  }
+  return declaration.substr(first, last - first + 1);
+}
+
+const char* const kWebGl1 = "three.js r92 draws with WebGL 1, whose GLSL ES 1.00 ";
+
+// GLSL ES 1.00 names in a shader that says '#version 300 es', and GLSL ES
+// 3.00 words in one without it (three.js r92 compiles only GLSL ES 1.00):
+// glslang reports a name it does not know; the message says which version
+// lacks it and the hint how to write it in either. False when the
+// diagnostic is about something else.
+bool hint_version_mismatch(Diagnostic& diagnostic, const ShaderText& shader, const std::string& code_line) {
+  const std::string& message = diagnostic.message;
+  const std::string name = quoted_name(message);
+  const bool vertex = shader.stage == Stage::Vertex;
+  if (shader.version >= 300) {
+    const std::string cause = "; GLSL ES 3.00, which '#version 300 es' on line " + std::to_string(shader.version_line) +
+                              " selects, has no ";
+    const std::string delete_version = "delete the '#version 300 es' line; to stay with GLSL ES 3.00, ";
+    static const std::pair<const char*, const char*> kLookups[] = {
+        {"texture2D", "texture"}, {"texture2DProj", "textureProj"}, {"texture2DLod", "textureLod"},
+        {"texture2DProjLod", "textureProjLod"}, {"textureCube", "texture"}, {"textureCubeLod", "textureLod"}};
+    if (message.find("undeclared identifier") != std::string::npos && (name == "gl_FragColor" || name == "gl_FragData")) {
+      diagnostic.message += cause + name;
+      diagnostic.hint = kWebGl1 + std::string("has ") + name + ": " + delete_version +
+                        "declare `out vec4 fragColor;` and write fragColor instead of " +
+                        (name == "gl_FragData" ? "gl_FragData[0]" : "gl_FragColor");
+      return true;
+    }
+    for (const auto& [old_name, new_name] : kLookups) {
+      if (name == old_name && message.find("no matching overloaded function") != std::string::npos) {
+        diagnostic.message += cause + name + "()";
+        diagnostic.hint = kWebGl1 + std::string("has ") + name + "(): " + delete_version + "call " + new_name + "() instead";
+        return true;
+      }
+    }
+    if ((name == "varying" || name == "attribute") && message.find("Reserved word") != std::string::npos) {
+      const std::string keyword = name == "attribute" || !vertex ? "in" : "out";
+      const std::string declaration = redeclared_with(diagnostic, code_line, name, keyword);
+      diagnostic.message = "'" + name + "': reserved word" + cause + name;
+      diagnostic.hint = kWebGl1 + std::string("has ") + name + ": " + delete_version + "write " +
+                        (declaration.empty() ? "'" + keyword + "' instead" : "`" + declaration + "` instead");
+      return true;
+    }
+    return false;
+  }
+  const std::string cause = " GLSL ES 3.00, and without '#version 300 es' this shader is GLSL ES 1.00";
+  const bool input = name == "in for stage inputs";
+  if (input || name == "out for stage outputs") {
+    const std::string keyword = input ? "in" : "out";
+    diagnostic.message = "'" + keyword + "': not supported for this version; 'in' and 'out' declarations are" + cause;
+    if (!vertex && !input) {
+      const std::string variable = declared_name(redeclared_with(diagnostic, code_line, keyword, ""));
+      diagnostic.hint = kWebGl1 + std::string("writes its colour to the built-in gl_FragColor: delete this line and "
+                                              "write gl_FragColor where you wrote ") +
+                        (variable.empty() ? std::string("this output") : variable);
+      return true;
+    }
+    const std::string qualifier = vertex && input ? "attribute" : "varying";
+    const std::string declaration = redeclared_with(diagnostic, code_line, keyword, qualifier);
+    diagnostic.hint = kWebGl1 + std::string("declares a ") + (vertex ? "vertex" : "fragment") + " shader's " +
+                      (input ? "inputs" : "outputs") + " as " + qualifier + "s: write " +
+                      (declaration.empty() ? "'" + qualifier + "' instead" : "`" + declaration + "`");
+    const PreludeName* prelude = find_prelude_name(declared_name(declaration));
+    if (vertex && input && prelude != nullptr && prelude->vertex) {
+      diagnostic.hint += ", or for a ShaderMaterial delete the line: three.js declares '" +
+                         std::string(prelude->declaration) + "' already";
+    } else if (!vertex) {
+      diagnostic.hint += " (the vertex shader declares it as a varying too)";
+    }
+    return true;
+  }
+  static const std::pair<const char*, const char*> kLookups[] = {
+      {"texture", "texture2D"}, {"textureProj", "texture2DProj"}, {"textureLod", "texture2DLod"}};
+  for (const auto& [new_name, old_name] : kLookups) {
+    if (name == new_name && message.find("no matching overloaded function") != std::string::npos) {
+      // texture( sampler, ... ): a samplerCube argument needs textureCube. The column is the call's
+      // (a byte offset of source_line is one of the comment-free line too).
+      size_t call = diagnostic.column == 0 ? std::string::npos : byte_of_column(diagnostic.source_line, diagnostic.column);
+      size_t argument = call >= code_line.size() ? std::string::npos : code_line.find_first_not_of(" \t(", call + name.size());
+      size_t argument_end = argument;
+      while (argument_end < code_line.size() && is_identifier_char(code_line[argument_end])) {
+        ++argument_end;
+      }
+      const bool cube = argument != std::string::npos &&
+                        declared_type(shader.code, code_line.substr(argument, argument_end - argument)) == "samplerCube";
+      const std::string replacement = cube ? (name == "textureLod" ? "textureCubeLod" : "textureCube") : old_name;
+      diagnostic.message += "; " + name + "() is" + cause;
+      diagnostic.hint = kWebGl1 + std::string("has no ") + name + "(): call " + replacement + "() instead";
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void add_hints(std::vector<Diagnostic>& diagnostics, const ShaderSource& source, Stage stage) {
   ShaderSource code = source;
   code.text = blank_comments(source.text);
   std::vector<FunctionSpan> functions = find_functions(code.text, source.first_line);
+  const VersionDirective directive = find_version_directive(source.text);
+  const uint32_t version_line =
+      directive.line_length == 0 ? 0 : line_of_offset(source.text, directive.line_length - 1, source.first_line);
+  const ShaderText shader{code.text, functions, stage, directive.version >= 300 ? 300 : 100, version_line};
 
   // An undeclared name (or an unknown function) makes glslang report every
   // expression around it as well; only the first message on the line says
   // what is wrong.
-  std::vector<uint32_t> undeclared_lines;
+  std::vector<uint32_t> undeclared_lines, version_lines;
   std::vector<Diagnostic> kept;
   for (Diagnostic& diagnostic : diagnostics) {
     bool cascaded = diagnostic.severity == Diagnostic::Severity::Error && diagnostic.line != 0 &&
                     std::find(undeclared_lines.begin(), undeclared_lines.end(), diagnostic.line) != undeclared_lines.end() &&
                     (diagnostic.message.find("no matching overloaded function") != std::string::npos ||
                      diagnostic.message.find("wrong operand types") != std::string::npos ||
-                     diagnostic.message.find("cannot convert") != std::string::npos);
-    if (cascaded) {
+                     diagnostic.message.find("cannot convert") != std::string::npos ||
+                     diagnostic.message.find("'scalar swizzle'") != std::string::npos);
+    // A word of the other GLSL version gets a second message on its line.
+    bool version_repeat = diagnostic.line != 0 &&
+                          std::find(version_lines.begin(), version_lines.end(), diagnostic.line) != version_lines.end() &&
+                          (diagnostic.message.find("no longer supported in es profile") != std::string::npos ||
+                           diagnostic.message.find("'fragment shader output'") != std::string::npos);
+    if (cascaded || version_repeat) {
       continue;
+    }
+    if (diagnostic.message.find("Reserved word") != std::string::npos ||
+        diagnostic.message.find("for stage outputs") != std::string::npos) {
+      version_lines.push_back(diagnostic.line);
     }
     if (diagnostic.message.find("undeclared identifier") != std::string::npos ||
         diagnostic.message.find("no matching overloaded function") != std::string::npos ||
@@ -578,7 +441,10 @@ void add_hints(std::vector<Diagnostic>& diagnostics, const ShaderSource& source,
 
   for (Diagnostic& diagnostic : diagnostics) {
     if (!diagnostic.hint.empty() || diagnostic.line == 0) {
-      if (diagnostic.line == 0 && diagnostic.message.find("#version") != std::string::npos) {
+      if (diagnostic.line == 0 && diagnostic.message.find("require specifying the 'es' profile") != std::string::npos) {
+        diagnostic.hint = "write '#version 300 es' for GLSL ES 3.00, or delete the line: three.js r92 (WebGL 1) "
+                          "uses GLSL ES 1.00, which needs no #version";
+      } else if (diagnostic.line == 0 && diagnostic.message.find("#version") != std::string::npos) {
         diagnostic.hint = "'#version 300 es' must be the very first line of the shader; three.js r92 (WebGL 1) "
                           "uses GLSL ES 1.00, which needs no #version";
       } else if (diagnostic.line == 0 && diagnostic.message.find("Missing entry point") != std::string::npos) {
@@ -596,8 +462,11 @@ void add_hints(std::vector<Diagnostic>& diagnostics, const ShaderSource& source,
     const std::string& message = diagnostic.message;
     std::string name = quoted_name(message);
     std::string code_line = student_line_text(code, diagnostic.line);
+    if (hint_version_mismatch(diagnostic, shader, code_line)) {
+      continue;
+    }
     if (message.find("undeclared identifier") != std::string::npos && !name.empty()) {
-      diagnostic.hint = undeclared_hint(name, diagnostic, code.text, functions, stage);
+      diagnostic.hint = undeclared_hint(name, diagnostic.line, shader);
     } else if (message.find("syntax error") != std::string::npos) {
       hint_syntax_error(diagnostic, source, code);
     } else if (message.find("l-value required") != std::string::npos) {
@@ -631,12 +500,12 @@ void add_hints(std::vector<Diagnostic>& diagnostics, const ShaderSource& source,
       } else if (definition != nullptr) {
         diagnostic.hint = "'" + name + "' takes (" + trim_copy(definition->parameters) +
                           "): check the number and types of the arguments";
-      } else if (is_builtin_function(name)) {
+      } else if (is_builtin_function(name, shader.version)) {
         diagnostic.hint = has_integer_literal(code_line)
                               ? "GLSL ES never converts int to float: write 2.0 rather than 2 in the arguments"
                               : "the arguments do not fit any form of " + name + "(): check their types and count";
       } else {
-        std::string similar = similar_name(name, identifiers_in(code.text), stage);
+        std::string similar = similar_function(name, shader);
         diagnostic.hint = "there is no function '" + name + "'" +
                           (similar.empty() ? std::string(": define it above its first use") : "; did you mean '" + similar + "'?");
       }

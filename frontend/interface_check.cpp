@@ -1,9 +1,12 @@
 // The link step WebGL runs on a vertex/fragment pair (GLSL ES 1.00 §4.3.5
-// varyings, §4.3.4 uniforms, §4.5.3 uniform precision), with hints.
+// varyings, §4.3.4 uniforms, §4.5.3 uniform precision), with hints, and the
+// hint for a varying that only the other stage declares.
+#include <span>
 #include <string>
 #include <vector>
 
 #include "frontend/diagnostics.h"
+#include "frontend/hint_names.h"
 
 namespace glint {
 
@@ -88,7 +91,50 @@ std::string where(const ShaderSource& source, const Variable& variable) {
   return id + " (line " + std::to_string(variable.declared.line) + ")";
 }
 
+// The precision qualifier the declaration of `variable` spells, or "" when
+// it takes the default: the resolved precision says nothing about the text.
+std::string written_precision(const ShaderSource& source, const Variable& variable) {
+  const std::string line = blank_comments(student_line_text(source, variable.declared.line));
+  size_t at = line.find(variable.name);
+  while (at != std::string::npos && !is_whole_word(line, at, variable.name.size())) at = line.find(variable.name, at + 1);
+  if (at == std::string::npos) return "";
+  // Only this declaration's words count: "varying highp vec3 a; varying vec3 b;".
+  const size_t semicolon = line.rfind(';', at);
+  const size_t statement = semicolon == std::string::npos ? 0 : semicolon + 1;
+  for (const std::string precision : {"lowp", "mediump", "highp"}) {
+    const size_t found = line.find(precision, statement);
+    if (found < at && is_whole_word(line, found, precision.size())) return precision;
+  }
+  return "";
+}
+
 }  // namespace
+
+void hint_varyings_of_other_stage(std::span<Diagnostic> diagnostics, Stage stage, const ShaderSource& source,
+                                  const Program& other, const ShaderSource& other_source) {
+  const bool version_300 = find_version_directive(source.text).version >= 300;
+  for (Diagnostic& diagnostic : diagnostics) {
+    if (diagnostic.severity != Diagnostic::Severity::Error ||
+        diagnostic.message.find("undeclared identifier") == std::string::npos) {
+      continue;
+    }
+    const Variable* varying = find_named(other.varyings, quoted_name(diagnostic.message));
+    if (varying == nullptr || varying->from_prelude) {
+      continue;
+    }
+    // GLSL ES 3.00 spells a varying 'out' in the vertex shader and 'in' in the fragment shader.
+    const std::string qualifier = !version_300 ? "varying" : stage == Stage::Fragment ? "in" : "out";
+    const std::string precision = written_precision(other_source, *varying);
+    Type element = varying->type;
+    element.array_size = 0;
+    const std::string declaration =
+        qualifier + " " + (precision.empty() ? "" : precision + " ") + type_spelling(element) + " " + varying->name +
+        (varying->type.is_array() ? "[" + std::to_string(varying->type.array_size) + "]" : "") + ";";
+    diagnostic.hint = "declare `" + declaration + "` here too, at the top: the " +
+                      (stage == Stage::Fragment ? "vertex" : "fragment") + " shader" + where(other_source, *varying) +
+                      " declares it, and a varying is declared in both shaders (GLSL ES 1.00 §4.3.5)";
+  }
+}
 
 std::vector<Diagnostic> check_interface(const Program& vertex, const Program& fragment, const ShaderPair& sources) {
   std::vector<Diagnostic> diagnostics;

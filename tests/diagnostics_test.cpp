@@ -699,3 +699,113 @@ TEST(AddHints, UndeclaredExampleFitsTheShader) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// --- hints that name the fix, through compile_pair (real glslang) ----------
+
+const char* const kRawVertex = "attribute vec3 position;\nvoid main() { gl_Position = vec4( position, 1.0 ); }\n";
+const char* const kRawFragment = "precision mediump float;\nvoid main() { gl_FragColor = vec4( 1.0 ); }\n";
+
+// The first error of the pair, compiled as a RawShaderMaterial unless `shader_material`.
+Diagnostic first_error_of(const std::string& vertex, const std::string& fragment, bool shader_material = false) {
+  ShaderPair pair;
+  pair.vertex = file_source("s.vert", vertex);
+  pair.fragment = file_source("s.frag", fragment);
+  MaterialOptions options;
+  options.raw = !shader_material;
+  CompiledPair compiled = compile_pair(pair, options);
+  for (const Diagnostic& diagnostic : compiled.diagnostics)
+    if (diagnostic.severity == Diagnostic::Severity::Error) return diagnostic;
+  ADD_FAILURE() << "no error";
+  return {};
+}
+
+TEST(Hints, VaryingDeclaredOnlyByTheOtherStageIsCopiedFromIt) {
+  const std::string vertex = "attribute vec3 position;\nvarying highp vec3 normal_vector;\nvarying vec2 uvs[2];\n"
+                             "void main() { normal_vector = position; uvs[0] = uvs[1] = position.xy;\n"
+                             "  gl_Position = vec4( position, 1.0 ); }\n";
+  Diagnostic error = first_error_of(vertex, "precision mediump float;\nvoid main() {\n"
+                                            "  gl_FragColor = vec4( normal_vector, 1.0 ); }\n");
+  EXPECT_EQ(error.line, 3u);
+  EXPECT_TRUE(contains(error.hint, "declare `varying highp vec3 normal_vector;` here")) << error.hint;
+  EXPECT_TRUE(contains(error.hint, "the vertex shader (line 2) declares it")) << error.hint;
+  error = first_error_of(vertex, "precision mediump float;\nvoid main() { gl_FragColor = vec4( uvs[1], 0.0, 1.0 ); }\n");
+  EXPECT_TRUE(contains(error.hint, "declare `varying vec2 uvs[2];` here")) << error.hint;
+
+  // The other way round, and in GLSL ES 3.00's words.
+  error = first_error_of("attribute vec3 position;\nvoid main() { point_color = vec4( 1.0 ); gl_Position = vec4( position, 1.0 ); }\n",
+                         "precision mediump float;\nvarying lowp vec4 point_color;\nvoid main() { gl_FragColor = point_color; }\n");
+  EXPECT_TRUE(contains(error.hint, "declare `varying lowp vec4 point_color;` here")) << error.hint;
+  error = first_error_of("#version 300 es\nin vec3 position;\nout vec3 v;\nvoid main() { v = position; gl_Position = vec4( position, 1.0 ); }\n",
+                         "#version 300 es\nprecision mediump float;\nout vec4 color;\nvoid main() { color = vec4( v, 1.0 ); }\n");
+  EXPECT_TRUE(contains(error.hint, "declare `in vec3 v;` here")) << error.hint;
+}
+
+TEST(Hints, UndeclaredSamplerGetsItsUniform) {
+  Diagnostic error = first_error_of(kRawVertex, "precision mediump float;\nvoid main() { gl_FragColor = texture2D( tex, vec2( 0.5 ) ); }\n");
+  EXPECT_TRUE(contains(error.hint, "declare `uniform sampler2D tex;`")) << error.hint;
+  error = first_error_of(kRawVertex, "precision mediump float;\nvoid main() { gl_FragColor = textureCube( env, vec3( 1.0 ) ); }\n");
+  EXPECT_TRUE(contains(error.hint, "declare `uniform samplerCube env;`")) << error.hint;
+}
+
+TEST(Hints, TheOtherGlslVersionIsNamedWithWhatToWrite) {
+  struct Case {
+    std::string vertex, fragment, hint;
+  };
+  const std::string es3_vertex = "#version 300 es\nin vec3 position;\nvoid main() { gl_Position = vec4( position, 1.0 ); }\n";
+  const Case cases[] = {
+      {es3_vertex, "#version 300 es\nprecision mediump float;\nvoid main() { gl_FragColor = vec4( 1.0 ); }\n",
+       "delete the '#version 300 es' line; to stay with GLSL ES 3.00, declare `out vec4 fragColor;`"},
+      {es3_vertex, "#version 300 es\nprecision mediump float;\nuniform sampler2D map;\nout vec4 c;\n"
+                   "void main() { c = texture2D( map, vec2( 0.5 ) ); }\n",
+       "call texture() instead"},
+      {es3_vertex, "#version 300 es\nprecision mediump float;\nvarying vec3 v_pos;\nout vec4 c;\nvoid main() { c = vec4( v_pos, 1.0 ); }\n",
+       "write `in vec3 v_pos;` instead"},
+      {kRawVertex, "precision mediump float;\nin vec3 v_pos;\nvoid main() { gl_FragColor = vec4( v_pos, 1.0 ); }\n",
+       "write `varying vec3 v_pos;`"},
+      {kRawVertex, "precision mediump float;\nout vec4 fragColor;\nvoid main() { fragColor = vec4( 1.0 ); }\n",
+       "delete this line and write gl_FragColor where you wrote fragColor"},
+      {"in vec3 position;\nvoid main() { gl_Position = vec4( position, 1.0 ); }\n", kRawFragment,
+       "write `attribute vec3 position;`, or for a ShaderMaterial delete the line"},
+      {"attribute vec3 position;\nout vec3 v;\nvoid main() { v = position; gl_Position = vec4( position, 1.0 ); }\n",
+       kRawFragment, "write `varying vec3 v;`"},
+      {kRawVertex, "precision mediump float;\nuniform samplerCube env;\nvoid main() { gl_FragColor = texture( env, vec3( 1.0 ) ); }\n",
+       "call textureCube() instead"},
+      {kRawVertex, "#version 300\nprecision mediump float;\nout vec4 c;\nvoid main() { c = vec4( 1.0 ); }\n",
+       "write '#version 300 es' for GLSL ES 3.00, or delete the line"},
+  };
+  for (const Case& shader_case : cases) {
+    Diagnostic error = first_error_of(shader_case.vertex, shader_case.fragment);
+    EXPECT_TRUE(contains(error.hint, shader_case.hint)) << error.message << "\n" << error.hint;
+    EXPECT_TRUE(contains(error.hint, "three.js r92")) << error.hint;
+    EXPECT_FALSE(contains(error.hint, "did you mean")) << error.hint;
+  }
+}
+
+TEST(Hints, NoSuggestionThatCannotBeTheFix) {
+  // gl_FragCoord is the fragment shader's: the vertex shader cannot use it.
+  Diagnostic error = first_error_of("attribute vec3 position;\nvoid main() { vec4 c = gl_FragCord; gl_Position = c; }\n", kRawFragment);
+  EXPECT_FALSE(contains(error.hint, "did you mean")) << error.hint;
+  EXPECT_TRUE(contains(error.hint, "gl_FragCoord exists only in the fragment shader")) << error.hint;
+  error = first_error_of(kRawVertex, "precision mediump float;\nvoid main() { gl_FragColor = vec4( gl_PointSiz ); }\n");
+  EXPECT_FALSE(contains(error.hint, "did you mean")) << error.hint;
+  // normal_ is never declared either, so it cannot replace Normal.
+  ShaderPair pair;
+  pair.vertex = file_source("s.vert", kRawVertex);
+  pair.fragment = file_source("s.frag", "precision mediump float;\nvoid main() {\n  float a = Normal.x;\n"
+                                        "  float b = normal_.y;\n  gl_FragColor = vec4( a + b );\n}\n");
+  MaterialOptions raw;
+  raw.raw = true;
+  CompiledPair compiled = compile_pair(pair, raw);
+  ASSERT_EQ(compiled.diagnostics.size(), 1u) << compiled.diagnostics.back().message;  // the 'scalar swizzle' follow-on is dropped
+  EXPECT_FALSE(contains(compiled.diagnostics[0].hint, "normal_")) << compiled.diagnostics[0].hint;
+  // A declared name still is one.
+  error = first_error_of(kRawVertex, "precision mediump float;\nuniform vec3 light_color;\n"
+                                     "void main() { gl_FragColor = vec4( light_colour, 1.0 ); }\n");
+  EXPECT_TRUE(contains(error.hint, "did you mean 'light_color'?")) << error.hint;
+}
+
+}  // namespace
+}  // namespace glint
