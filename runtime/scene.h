@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,12 +28,22 @@ struct VertexAttribute {
 
 enum class PrimitiveKind : uint8_t { Triangles, Lines, LineStrip, LineLoop, Points };
 
+// three.js's Sphere, in double as JavaScript computes it.
+struct BoundingSphere {
+  glm::dvec3 center{0.0};
+  double radius = 0.0;
+};
+
 struct Geometry {
   std::string uuid;
   std::string type;          // "TorusKnotGeometry", "BufferGeometry", …
   std::vector<VertexAttribute> attributes;
   std::vector<uint32_t> index;  // empty: vertices are drawn in order
   uint32_t vertex_count = 0;    // vertices per attribute
+  // geometry.boundingSphere in object space, as r92's computeBoundingSphere
+  // leaves it or the file gives it: what frustum culling tests. Unset for
+  // geometry built by hand, which is never culled.
+  std::optional<BoundingSphere> bounding_sphere;
 
   const VertexAttribute* find(const std::string& name) const;
 };
@@ -97,6 +108,7 @@ struct Mesh {
   std::shared_ptr<const Geometry> geometry;
   std::shared_ptr<const Material> material;
   bool visible = true;
+  bool frustum_culled = true;   // Object3D.frustumCulled: left out when its bounding sphere is out of view
 };
 
 struct Scene {

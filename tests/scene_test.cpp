@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/scene.h"
+#include "runtime/threejs/frustum.h"
 #include "runtime/threejs/scene_loader.h"
 
 namespace glint {
@@ -270,9 +271,10 @@ TEST(SceneBad, EachProblemNamesTheObject) {
       R"({"uuid": "GEO", "type": "BufferGeometry", "data": {"attributes": {"position": {"itemSize": 7, "type": "Float32Array", "array": [1]}}}})"));
   EXPECT_NE(message.find("itemSize"), std::string::npos) << message;
 
-  message = error_for(one_mesh_scene(
-      R"({"uuid": "GEO", "type": "BufferGeometry", "data": {"attributes": {"normal": {"itemSize": 3, "array": [1, 2, 3]}}}})"));
-  EXPECT_NE(message.find("position"), std::string::npos) << message;
+  message = error_for(one_mesh_scene(R"({"uuid": "GEO", "type": "BufferGeometry", "data": {"attributes": {},
+                                        "boundingSphere": {"center": [0, "x", 0], "radius": 1}}})"));
+  EXPECT_NE(message.find("GEO"), std::string::npos) << message;
+  EXPECT_NE(message.find("boundingSphere"), std::string::npos) << message;
 
   message = error_for(R"({"geometries": [], "materials": [{"uuid": "MAT", "type": "ShaderMaterial", "side": 5}],
                           "object": {"type": "Scene"}})");
@@ -387,6 +389,77 @@ TEST(ScenePrimitives, OwnShadersOfAPointsMaterialAreKept) {
                "\"type\": \"PointsMaterial\", \"vertexShader\": \"void main() {}\"");
   const Scene scene = load_scene_json(nlohmann::json::parse(text), "own.json");
   EXPECT_EQ(scene.meshes.front().material->vertex_shader, "void main() {}");
+}
+
+// ---- BufferGeometry without 'position', and frustum culling ----
+
+TEST(SceneWithoutPosition, IndexedGeometryCountsItsVerticesByItsAttributes) {
+  const Scene scene = load_scene_file(own_scene("indexed_quad_without_position.json"));
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const Mesh& mesh = scene.meshes[0];
+  EXPECT_FALSE(mesh.frustum_culled);
+  const Geometry& geometry = *mesh.geometry;
+  EXPECT_EQ(geometry.find("position"), nullptr);
+  ASSERT_NE(geometry.find("a_position"), nullptr);
+  EXPECT_EQ(geometry.find("a_position")->item_size, 2);
+  EXPECT_EQ(geometry.index, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+  EXPECT_EQ(geometry.vertex_count, 4u);
+}
+
+TEST(SceneWithoutPosition, NonIndexedGeometryHasNoVerticesToDraw) {
+  const Scene scene = load_scene_file(own_scene("non_indexed_without_position.json"));
+  const Geometry& geometry = *mesh_named(scene, "triangles without position").geometry;
+  EXPECT_TRUE(geometry.index.empty());
+  EXPECT_EQ(geometry.find("corner")->data.size(), 12u);
+  // renderBufferDirect counts by 'position' when there is no index, and WebGL draws 0 for its Infinity.
+  EXPECT_EQ(geometry.vertex_count, 0u);
+}
+
+TEST(SceneFrustum, ObjectsAreCulledUnlessTheySayOtherwise) {
+  const Scene scene = load_scene_file(own_scene("quads_without_position_culled.json"));
+  EXPECT_TRUE(mesh_named(scene, "origin in view").frustum_culled);
+  EXPECT_TRUE(mesh_named(scene, "origin behind the camera").frustum_culled);
+  EXPECT_FALSE(mesh_named(scene, "origin behind the camera, not culled").frustum_culled);
+  // Without 'position', computeBoundingSphere leaves new Sphere(): the origin, radius 0.
+  const auto& sphere = mesh_named(scene, "origin in view").geometry->bounding_sphere;
+  ASSERT_TRUE(sphere.has_value());
+  EXPECT_EQ(sphere->center, glm::dvec3(0.0));
+  EXPECT_EQ(sphere->radius, 0.0);
+  const Camera& camera = scene.cameras.front();
+  EXPECT_FALSE(culled_by_frustum(mesh_named(scene, "origin in view"), camera));
+  EXPECT_TRUE(culled_by_frustum(mesh_named(scene, "origin behind the camera"), camera));
+  EXPECT_FALSE(culled_by_frustum(mesh_named(scene, "origin behind the camera, not culled"), camera));
+  // Meshes built by hand have no bounding sphere and are always drawn.
+  Mesh by_hand = mesh_named(scene, "origin behind the camera");
+  by_hand.geometry = std::make_shared<Geometry>();
+  EXPECT_FALSE(culled_by_frustum(by_hand, camera));
+}
+
+TEST(SceneFrustum, BoundingSpheresAsR92ComputesThem) {
+  // BufferGeometry: the centre of the box around 'position', the farthest vertex's distance.
+  const std::string attributes =
+      R"("attributes": {"position": {"itemSize": 3, "type": "Float32Array", "array": [0,0,0, 4,0,0, 0,2,0, 1,1,6]}})";
+  Scene scene = load_scene_json(nlohmann::json::parse(one_mesh_scene(
+                                    R"({"uuid": "GEO", "type": "BufferGeometry", "data": {)" + attributes + "}}")),
+                                "buffer.json");
+  auto sphere = *scene.meshes[0].geometry->bounding_sphere;
+  EXPECT_EQ(sphere.center, glm::dvec3(2, 1, 3));
+  EXPECT_DOUBLE_EQ(sphere.radius, std::sqrt(4.0 + 1 + 9));
+  // The file's own boundingSphere wins, as BufferGeometryLoader reads it.
+  scene = load_scene_json(nlohmann::json::parse(one_mesh_scene(
+                              R"({"uuid": "GEO", "type": "BufferGeometry", "data": {)" + attributes +
+                              R"(, "boundingSphere": {"center": [1, 2, 3], "radius": 0.5}}})")),
+                          "given.json");
+  sphere = *scene.meshes[0].geometry->bounding_sphere;
+  EXPECT_EQ(sphere.center, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(sphere.radius, 0.5);
+  // Legacy Geometry: Sphere.setFromPoints over its merged vertices.
+  scene = load_scene_json(nlohmann::json::parse(one_mesh_scene(
+                              R"({"uuid": "GEO", "type": "BoxGeometry", "width": 2, "height": 4, "depth": 6})")),
+                          "box.json");
+  sphere = *scene.meshes[0].geometry->bounding_sphere;
+  EXPECT_EQ(sphere.center, glm::dvec3(0.0));
+  EXPECT_DOUBLE_EQ(sphere.radius, std::sqrt(1.0 + 4 + 9));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "runtime/pipeline/point_setup.h"
 #include "runtime/pipeline/rasterizer.h"
 #include "runtime/pipeline/triangle_setup.h"
+#include "runtime/threejs/frustum.h"
 #include "runtime/threejs/texture.h"
 #include "runtime/threejs/uniforms.h"
 #include "runtime/pipeline/vertex_stage.h"
@@ -529,6 +530,21 @@ const RenderResult& Renderer::draw(const Scene& scene, const Camera& camera, con
     if (!mesh.geometry || !mesh.material) {
       result_.warnings.push_back(mesh_label(mesh, i) + " has no geometry or material; it is not drawn");
       continue;
+    }
+    // What three.js r92 does not draw, said where it surprises: a geometry without 'position'.
+    const bool has_position = mesh.geometry->find("position") != nullptr;
+    if (culled_by_frustum(mesh, camera)) {
+      if (!has_position) {
+        result_.warnings.push_back(mesh_label(mesh, i) + " is not drawn: three.js r92 frustum-culls it, and without "
+                                   "a 'position' attribute its bounding sphere is the point at its origin, which the "
+                                   "camera does not see (set frustumCulled to false to draw it)");
+      }
+      continue;
+    }
+    if (!has_position && mesh.geometry->index.empty()) {
+      result_.warnings.push_back(mesh_label(mesh, i) + " has no 'position' attribute and no index: three.js r92 "
+                                 "counts the vertices to draw by 'position', so it draws nothing (add an index, "
+                                 "or call the attribute 'position')");
     }
     if (options_.probe != nullptr) options_.probe->begin_mesh(i);
     // Points and lines draw into a cleared frame; triangles clear it stripe by stripe.

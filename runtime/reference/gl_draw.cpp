@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "runtime/threejs/frustum.h"
 #include "runtime/threejs/uniforms.h"
 
 namespace glint {
@@ -677,7 +678,9 @@ ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene&
   GlObjects objects(gl);
   std::vector<PreparedMesh> prepared;
   for (size_t index = 0; index < scene.meshes.size(); ++index)
-    if (scene.meshes[index].mesh->visible) prepared.push_back(prepare_mesh(gl, objects, scene, index, warnings));
+    // three.js leaves a frustum-culled object out before any GL call.
+    if (scene.meshes[index].mesh->visible && !culled_by_frustum(*scene.meshes[index].mesh, *scene.camera))
+      prepared.push_back(prepare_mesh(gl, objects, scene, index, warnings));
   for (PreparedMesh& mesh : prepared) {
     if (!mesh.captures) continue;
     capture_vertex_outputs(gl, objects, mesh, warnings);

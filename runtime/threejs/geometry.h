@@ -151,6 +151,9 @@ glm::dvec3 three_cross(const glm::dvec3& a, const glm::dvec3& b);
 // Matrices are glm column-major, so element i of three.js's `elements` is
 // matrix[i / 4][i % 4].
 glm::dmat4 three_matrix_from_elements(const double* elements16);
+// The float64 matrix when it is what the float32 one was rounded from;
+// otherwise (a Mesh or Camera built by hand) the float32 one.
+glm::dmat4 three_exact_or(const glm::dmat4& exact, const glm::mat4& rounded);
 glm::dmat4 three_multiply(const glm::dmat4& a, const glm::dmat4& b);  // multiplyMatrices(a, b)
 glm::dmat4 three_inverse(const glm::dmat4& matrix);                   // getInverse; identity if singular
 glm::dmat3 three_normal_matrix(const glm::dmat4& matrix);             // Matrix3.getNormalMatrix

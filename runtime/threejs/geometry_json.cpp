@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "runtime/threejs/frustum.h"
 #include "runtime/threejs/geometry.h"
 
 namespace glint {
@@ -146,6 +147,21 @@ void apply_draw_range(Geometry& geometry, const json& entry, const json& data, c
   geometry.vertex_count = static_cast<uint32_t>(std::max(first, end) - first);
 }
 
+// BufferGeometryLoader takes the file's data.boundingSphere as it is:
+// new Sphere( center (or the origin), radius (or 0) ).
+void read_bounding_sphere(Geometry& geometry, const json& data, const std::string& what) {
+  auto given = data.find("boundingSphere");
+  if (given == data.end() || given->is_null()) return;
+  const std::string where = what + ": boundingSphere";
+  if (!given->is_object()) throw SceneError(where + " must be {center, radius}");
+  BoundingSphere sphere;
+  const std::vector<double> center = number_array(*given, "center", where);
+  if (given->contains("center") && center.size() != 3) throw SceneError(where + ": 'center' must hold 3 numbers");
+  if (center.size() == 3) sphere.center = glm::dvec3(center[0], center[1], center[2]);
+  sphere.radius = defined_or(json_number(*given, "radius", where), 0);
+  geometry.bounding_sphere = sphere;
+}
+
 std::shared_ptr<Geometry> load_buffer_geometry(const json& entry, const std::string& what) {
   auto data = entry.find("data");
   if (data == entry.end() || !data->is_object()) throw SceneError(what + ": 'data' must be an object");
@@ -155,6 +171,10 @@ std::shared_ptr<Geometry> load_buffer_geometry(const json& entry, const std::str
   }
 
   auto geometry = std::make_shared<Geometry>();
+  // 'position' as its typed array holds it (getX of a normalized attribute is the stored integer).
+  std::vector<double> stored_positions;
+  int position_item_size = 0;
+  size_t most_vertices = 0;
   for (auto item = attributes->begin(); item != attributes->end(); ++item) {
     const std::string where = what + ": attribute '" + item.key() + "'";
     const json& attribute = item.value();
@@ -180,15 +200,21 @@ std::shared_ptr<Geometry> load_buffer_geometry(const json& entry, const std::str
     const size_t count = values.size() / result.item_size;
     result.data.reserve(count * result.item_size);
     const bool integer = kind != ArrayKind::Float32 && kind != ArrayKind::Float64;
+    const bool position = result.name == "position";
     for (size_t i = 0; i < count * result.item_size; ++i) {
       const double stored = stored_value(values[i], kind, bits, is_signed);
+      if (position) stored_positions.push_back(stored);
       result.data.push_back(integer && normalized ? normalized_to_float(stored, bits, is_signed)
                                                   : static_cast<float>(stored));
     }
-    if (result.name == "position") geometry->vertex_count = static_cast<uint32_t>(count);
+    if (position) {
+      geometry->vertex_count = static_cast<uint32_t>(count);
+      position_item_size = result.item_size;
+    }
+    most_vertices = std::max(most_vertices, count);
     geometry->attributes.push_back(std::move(result));
   }
-  if (geometry->find("position") == nullptr) throw SceneError(what + " has no 'position' attribute");
+  const bool has_position = position_item_size != 0;
 
   auto index = data->find("index");
   if (index != data->end() && !index->is_null()) {
@@ -206,6 +232,13 @@ std::shared_ptr<Geometry> load_buffer_geometry(const json& entry, const std::str
       geometry->index.push_back(static_cast<uint32_t>(stored_value(value, kind, bits, is_signed)));
     }
   }
+  // r92's renderBufferDirect counts an indexed draw by its index and any
+  // other by 'position' (Infinity without one, which WebGL takes as 0), so
+  // without 'position' the vertices are all that the attributes hold.
+  if (!has_position) geometry->vertex_count = geometry->index.empty() ? 0 : static_cast<uint32_t>(most_vertices);
+  geometry->bounding_sphere = has_position ? three_attribute_bounding_sphere(stored_positions, position_item_size)
+                                           : BoundingSphere{};
+  read_bounding_sphere(*geometry, *data, what);
   apply_draw_range(*geometry, entry, *data, what);
   return geometry;
 }
@@ -282,16 +315,21 @@ LoadedGeometry load_geometry_json(const json& entry) {
       throw SceneError(what + ": geometry type '" + type + "' is not supported");
     }
 
+    BoundingSphere sphere;
     if (buffer) {
       loaded.triangles = std::make_shared<Geometry>(buffer_geometry(buffers));
       loaded.vertex_list = loaded.triangles;
+      sphere = three_attribute_bounding_sphere(std::vector<double>(buffers.positions.begin(), buffers.positions.end()), 3);
     } else {
       loaded.legacy = true;
       LegacyGeometry legacy = legacy_from_buffers(buffers);
       merge_vertices(legacy);
       loaded.triangles = std::make_shared<Geometry>(legacy_triangle_geometry(legacy));
       loaded.vertex_list = std::make_shared<Geometry>(legacy_vertex_list_geometry(legacy));
+      sphere = three_points_bounding_sphere(legacy.vertices);
     }
+    loaded.triangles->bounding_sphere = sphere;
+    loaded.vertex_list->bounding_sphere = sphere;
   }
   for (const auto& geometry : {loaded.triangles, loaded.vertex_list}) {
     geometry->uuid = json_string(entry, "uuid", "", what);

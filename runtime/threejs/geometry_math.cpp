@@ -53,6 +53,10 @@ glm::dmat4 three_matrix_from_elements(const double* elements16) {
   return matrix;
 }
 
+glm::dmat4 three_exact_or(const glm::dmat4& exact, const glm::mat4& rounded) {
+  return glm::mat4(exact) == rounded ? exact : glm::dmat4(rounded);
+}
+
 glm::dmat4 three_multiply(const glm::dmat4& a, const glm::dmat4& b) {
   // Row r of a times column c of b, summed left to right as Matrix4.multiplyMatrices does.
   glm::dmat4 result(0.0);

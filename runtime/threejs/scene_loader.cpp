@@ -10,6 +10,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "runtime/threejs/frustum.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/texture.h"
@@ -429,6 +430,7 @@ class SceneLoader {
     mesh.world_exact = world;
     mesh.world = glm::mat4(world);
     mesh.visible = shown && material.visible;
+    mesh.frustum_culled = json_bool(node, "frustumCulled", true, what);
     if (!mesh.visible) return;
 
     const double render_order = json_number(node, "renderOrder", what);
@@ -443,11 +445,7 @@ class SceneLoader {
   // to front; the object id breaks ties. Depth is measured from the default
   // (first) camera.
   void order_meshes() {
-    glm::dmat4 screen(1.0);
-    if (!scene_.cameras.empty()) {
-      const Camera& camera = scene_.cameras.front();
-      screen = three_multiply(camera.projection_exact, three_inverse(camera.world_exact));
-    }
+    const glm::dmat4 screen = scene_.cameras.empty() ? glm::dmat4(1.0) : three_screen_matrix(scene_.cameras.front());
     for (RenderItem& item : items_) {
       const glm::dvec3 p(item.mesh.world_exact[3]);
       // Vector3.applyMatrix4, with its divide by w.

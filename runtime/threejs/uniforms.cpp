@@ -14,12 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-// The float64 matrix when it is what the float32 one was rounded from;
-// otherwise (a Mesh or Camera built by hand) the float32 one.
-glm::dmat4 exact_or(const glm::dmat4& exact, const glm::mat4& rounded) {
-  return glm::mat4(exact) == rounded ? exact : glm::dmat4(rounded);
-}
-
 // WebIDL's conversion of a JS number to GLint (ECMAScript ToInt32).
 int32_t to_int32(double value) {
   if (!std::isfinite(value)) return 0;
@@ -243,9 +237,9 @@ bool same_shape(const Type& a, const Type& b) {
 }  // namespace
 
 MeshTransforms mesh_transforms(const Mesh& mesh, const Camera& camera) {
-  const glm::dmat4 model = exact_or(mesh.world_exact, mesh.world);
-  const glm::dmat4 camera_world = exact_or(camera.world_exact, camera.world);
-  const glm::dmat4 projection = exact_or(camera.projection_exact, camera.projection);
+  const glm::dmat4 model = three_exact_or(mesh.world_exact, mesh.world);
+  const glm::dmat4 camera_world = three_exact_or(camera.world_exact, camera.world);
+  const glm::dmat4 projection = three_exact_or(camera.projection_exact, camera.projection);
   // camera.matrixWorldInverse, then modelViewMatrix and normalMatrix as WebGLRenderer computes them.
   const glm::dmat4 view = three_inverse(camera_world);
   const glm::dmat4 model_view = three_multiply(view, model);
