@@ -265,7 +265,7 @@ WrappedResult run_wrapped(const WrappedCall& call) {
     for (size_t first = 0; first < samples; first += kBatchLanes) {
       const int count = static_cast<int>(std::min<size_t>(kBatchLanes, samples - first));
       const LaneMask present = first_lanes(count);
-      auto describe = [&](int lane) { return "input " + std::to_string(first + static_cast<size_t>(lane)); };
+      auto describe = [&](int lane) { return LaneName{"input " + std::to_string(first + static_cast<size_t>(lane)), first + static_cast<uint64_t>(lane)}; };
       if (with_point) {
         for (int lane = 0; lane < count; ++lane) set_point_inputs(executor, program, lane, call.points[first + lane]);
         if (vertex_executor) {
