@@ -9,6 +9,7 @@
 
 #include "frontend/diagnostics.h"
 #include "frontend/static_checks.h"
+#include "interp/op_writes.h"
 
 namespace glint {
 
@@ -193,9 +194,12 @@ class FlowWalk {
   }
 
   void write(const Instruction& instruction, FlowState& state) const {
-    if (instruction.dst >= state.written.size() || instruction.op == Op::StoreIndexed) return;
-    const uint32_t count = op_group(instruction.op) == OpGroup::Texture ? 4 : 1;
-    for (uint32_t r = 0; r < count && instruction.dst + r < state.written.size(); ++r) state.written[instruction.dst + r] = true;
+    const WrittenRegisters written = registers_written(instruction);
+    // An indexed store writes one of its elements, so none is written on every path.
+    if (written.one_per_lane) return;
+    written.for_each([&](uint32_t reg) {
+      if (reg < state.written.size()) state.written[reg] = true;
+    });
   }
 
   void check_reads(uint32_t, const Instruction& instruction, const FlowState& state) {

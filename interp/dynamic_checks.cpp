@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "interp/op_writes.h"
+
 namespace glint {
 
 namespace {
@@ -88,6 +90,21 @@ double exact(Op op, double a, double b, double c) {
       return t * t * (3.0 - 2.0 * t);
     }
     default: return std::nan("");
+  }
+}
+
+// Calls visit(reg, lanes) for each register the instruction writes with the
+// active lanes that write it: all of them, or for an indexed store each lane
+// its own element, which `index_of(lane)` names.
+template <class IndexOf, class Visit>
+void for_each_write(const Instruction& instruction, LaneMask active, IndexOf index_of, Visit visit) {
+  if (op_writes(instruction.op) != OpWrites::Indexed) {
+    registers_written(instruction).for_each([&](uint32_t reg) { visit(reg, active); });
+    return;
+  }
+  for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
+    const int lane = std::countr_zero(lanes);
+    visit(registers_written(instruction, index_of(lane)).first, LaneMask{1} << lane);
   }
 }
 
@@ -303,6 +320,11 @@ int32_t DynamicChecker::index_value(uint32_t reg, int lane) const {
   return program_.register_kinds[reg] == ScalarKind::Float ? static_cast<int32_t>(value.f) : value.i;
 }
 
+uint32_t DynamicChecker::loaded_register(const Instruction& instruction, int lane) const {
+  const uint32_t element = clamped_element(index_value(instruction.b, lane), instruction.c);
+  return instruction.a + element * static_cast<uint32_t>(instruction.imm);
+}
+
 std::string DynamicChecker::operand_text(const Instruction& instruction, int lane) const {
   const int sources = op_source_count(instruction.op);
   std::string text = op_mnemonic(instruction.op);
@@ -354,8 +376,7 @@ void DynamicChecker::check_reads(uint32_t pc, const Instruction& instruction, La
     LaneMask unwritten = 0;
     for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
       const int lane = std::countr_zero(lanes);
-      const int32_t index = std::clamp<int32_t>(index_value(instruction.b, lane), 0, static_cast<int32_t>(instruction.c) - 1);
-      const uint32_t reg = instruction.a + static_cast<uint32_t>(index) * static_cast<uint32_t>(instruction.imm);
+      const uint32_t reg = loaded_register(instruction, lane);
       if (reg < count && local_register_[reg] && ((written_[reg] >> lane) & 1u) == 0) unwritten |= LaneMask{1} << lane;
     }
     if (unwritten != 0) {
@@ -469,20 +490,10 @@ void DynamicChecker::after_instruction(uint32_t pc, LaneMask active) {
   if (executor_ == nullptr) return;
   const Instruction& instruction = program_.code[pc];
   const uint32_t count = program_.register_count();
-  if (instruction.dst < count && op_group(instruction.op) != OpGroup::Control) {
-    if (instruction.op == Op::StoreIndexed) {
-      for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
-        const int lane = std::countr_zero(lanes);
-        const int32_t index =
-            std::clamp<int32_t>(index_value(instruction.b, lane), 0, std::max<int32_t>(0, static_cast<int32_t>(instruction.c) - 1));
-        const uint32_t reg = instruction.dst + static_cast<uint32_t>(index) * static_cast<uint32_t>(instruction.imm);
-        if (reg < count) written_[reg] |= LaneMask{1} << lane;
-      }
-    } else {
-      const uint32_t written = op_group(instruction.op) == OpGroup::Texture ? 4 : 1;
-      for (uint32_t r = 0; r < written && instruction.dst + r < count; ++r) written_[instruction.dst + r] |= active;
-    }
-  }
+  const auto index_of = [&](int lane) { return index_value(instruction.b, lane); };
+  for_each_write(instruction, active, index_of, [&](uint32_t reg, LaneMask lanes) {
+    if (reg < count) written_[reg] |= lanes;
+  });
   if (options_.shadow_fp64) shadow_after(pc, instruction, active);
   if (!is_float_op(instruction.op) || program_.register_kinds[instruction.dst] != ScalarKind::Float) return;
   const Scalar* result = executor_->lanes(instruction.dst);
@@ -510,6 +521,7 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
   const uint32_t count = program_.register_count();
   if (instruction.dst >= count) return;
   const auto shadow_of = [&](uint32_t reg) { return &shadow_[static_cast<size_t>(reg) * kBatchLanes]; };
+  const auto index_of = [&](int lane) { return index_value(instruction.b, lane); };
   const Scalar* result = executor_->lanes(instruction.dst);
   double* out = shadow_of(instruction.dst);
   const auto copy_result = [&] {
@@ -535,18 +547,17 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
       }
       return;
     case Op::LoadIndexed:
-    case Op::StoreIndexed:
       for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
         const int lane = std::countr_zero(lanes);
-        const int32_t index = std::clamp<int32_t>(index_value(instruction.b, lane), 0,
-                                                  std::max<int32_t>(0, static_cast<int32_t>(instruction.c) - 1));
-        const uint32_t offset = static_cast<uint32_t>(index) * static_cast<uint32_t>(instruction.imm);
-        if (instruction.op == Op::LoadIndexed) {
-          if (instruction.a + offset < count) out[lane] = shadow_of(instruction.a + offset)[lane];
-        } else if (instruction.dst + offset < count) {
-          shadow_of(instruction.dst + offset)[lane] = shadow_of(instruction.a)[lane];
-        }
+        const uint32_t reg = loaded_register(instruction, lane);
+        if (reg < count) out[lane] = shadow_of(reg)[lane];
       }
+      return;
+    case Op::StoreIndexed:
+      for_each_write(instruction, active, index_of, [&](uint32_t reg, LaneMask lanes) {
+        const int lane = std::countr_zero(lanes);
+        if (reg < count) shadow_of(reg)[lane] = shadow_of(instruction.a)[lane];
+      });
       return;
     case Op::IntToFloat:
     case Op::BoolToFloat: copy_result(); return;
@@ -554,16 +565,16 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
   }
   if (!is_float_op(instruction.op) || program_.register_kinds[instruction.dst] != ScalarKind::Float) {
     // Ints, bools, textures and derivatives: the shadow takes the fp32 value.
-    const uint32_t written = op_group(instruction.op) == OpGroup::Texture ? 4 : 1;
-    for (uint32_t r = 0; r < written && instruction.dst + r < count; ++r) {
-      const Scalar* values = executor_->lanes(instruction.dst + r);
-      double* target = shadow_of(instruction.dst + r);
-      const bool is_float = program_.register_kinds[instruction.dst + r] == ScalarKind::Float;
-      for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
+    for_each_write(instruction, active, index_of, [&](uint32_t reg, LaneMask lanes) {
+      if (reg >= count) return;
+      const Scalar* values = executor_->lanes(reg);
+      double* target = shadow_of(reg);
+      const bool is_float = program_.register_kinds[reg] == ScalarKind::Float;
+      for (; lanes != 0; lanes &= lanes - 1) {
         const int lane = std::countr_zero(lanes);
         target[lane] = is_float ? values[lane].f : values[lane].i;
       }
-    }
+    });
     return;
   }
   const int sources = op_source_count(instruction.op);

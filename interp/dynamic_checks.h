@@ -108,6 +108,8 @@ class DynamicChecker : public ExecutionObserver {
   void check_reads(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   void shadow_after(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   int32_t index_value(uint32_t reg, int lane) const;
+  // The register an indexed load reads in `lane`.
+  uint32_t loaded_register(const Instruction& instruction, int lane) const;
   std::string operand_text(const Instruction& instruction, int lane) const;
   SourceLocation student_location(uint32_t pc) const;
   bool at_call_of(uint32_t pc, const char* function) const;

@@ -6,6 +6,7 @@
 
 #include "interp/executor.h"
 #include "interp/float_kernels.h"
+#include "interp/op_writes.h"
 
 namespace glint {
 
@@ -107,20 +108,16 @@ void Executor::check_program() {
         }
       }
       if (op_group(op) == OpGroup::Texture) {
-        // Four results and two or three coordinates in consecutive registers.
-        check_register(instruction.dst + 3, "dst + 3");
+        // Two or three coordinates in consecutive registers.
         check_register(instruction.b + (op == Op::TextureCube ? 2 : 1), "b (last coordinate)");
-        for (uint32_t component = 1; component < 4; ++component) {
-          if (is_constant[instruction.dst + component]) fail("writes constant register r" + std::to_string(instruction.dst + component));
-        }
       }
-      if (op == Op::StoreIndexed) {
-        for (uint64_t element = 0; element < instruction.c; ++element) {
-          uint64_t reg = instruction.dst + element * static_cast<uint64_t>(instruction.imm);
-          if (is_constant[reg]) fail("stores into constant register r" + std::to_string(reg));
-        }
-      } else if (is_constant[instruction.dst]) {
-        fail("writes constant register r" + std::to_string(instruction.dst));
+      const WrittenRegisters written = registers_written(instruction);
+      if (written.last() >= register_count) {
+        fail("writes r" + std::to_string(written.last()) + " but there are " + std::to_string(register_count) +
+             " registers");
+      }
+      for (uint32_t k = 0; k < written.count; ++k) {
+        if (is_constant[written.at(k)]) fail("writes constant register r" + std::to_string(written.at(k)));
       }
       continue;
     }

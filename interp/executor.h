@@ -167,10 +167,6 @@ class Executor {
   void narrow_registers();
   void narrow_register(uint32_t reg);
   void widen_register(uint32_t reg);
-  // Registers a data op writes: dst, dst..dst+3 for textures, every
-  // element of an indexed store (for the Fp64 observer's narrowing).
-  template <class Visit>
-  void for_each_written_register(const Instruction& instruction, Visit visit) const;
   void round_half_inputs();
   template <bool kWide>
   void texture(const Instruction& instruction, const ExecutionOptions& options);

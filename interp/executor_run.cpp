@@ -13,6 +13,7 @@
 
 #include "interp/executor.h"
 #include "interp/lane_kernels.h"
+#include "interp/op_writes.h"
 #include "interp/texture.h"
 
 // A control op missing from the switch below is a build error, not a silent no-op.
@@ -69,28 +70,14 @@ constexpr auto kRoundsToHalf = [] {
     bool value[static_cast<size_t>(Op::Count)];
     constexpr bool operator[](size_t op) const { return value[op]; }
   } table{};
-  size_t op = 0;
-#define GLINT_OP(name, mnemonic, sources, group) \
-  table.value[op++] = OpGroup::group != OpGroup::Control && Op::name != Op::StoreIndexed;
-#include "interp/ops.def"
-#undef GLINT_OP
+  for (size_t op = 0; op < static_cast<size_t>(Op::Count); ++op) {
+    const OpWrites writes = op_writes(static_cast<Op>(op));
+    table.value[op] = writes == OpWrites::One || writes == OpWrites::Four;
+  }
   return table;
 }();
 
 }  // namespace
-
-template <class Visit>
-void Executor::for_each_written_register(const Instruction& instruction, Visit visit) const {
-  if (op_group(instruction.op) == OpGroup::Texture) {
-    for (uint32_t component = 0; component < 4; ++component) visit(instruction.dst + component);
-  } else if (instruction.op == Op::StoreIndexed) {
-    for (uint32_t element = 0; element < instruction.c; ++element) {
-      visit(instruction.dst + element * static_cast<uint32_t>(instruction.imm));
-    }
-  } else {
-    visit(instruction.dst);
-  }
-}
 
 // Texture filtering stays in float: an Fp64 run narrows the sampler,
 // coordinates, lod and destination (whose inactive lanes must survive),
@@ -326,7 +313,7 @@ ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObse
     texture<kWide>(instruction, options); \
     break;
 #define GLINT_CASE_OF_GROUP_Derivative(name) GLINT_DATA_CASE(name)
-#define GLINT_OP(name, mnemonic, sources, group) GLINT_CASE_OF_GROUP_##group(name)
+#define GLINT_OP(name, mnemonic, sources, group, writes) GLINT_CASE_OF_GROUP_##group(name)
 #include "interp/ops.def"
 #undef GLINT_OP
 #undef GLINT_DATA_CASE
@@ -338,7 +325,7 @@ ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObse
       if (kRoundsToHalf[static_cast<size_t>(instruction.op)] &&
           (instruction.precision == Precision::Medium || instruction.precision == Precision::Low)) {
         lanes::LaneContext<Scalar> narrow{registers_.data(), active_bits_, all_active_, options.derivatives};
-        for_each_written_register(instruction, [&](uint32_t reg) {
+        registers_written(instruction).for_each([&](uint32_t reg) {
           if (program_.register_kinds[reg] == ScalarKind::Float) lanes::round_register_to_half(narrow, reg);
         });
       }
@@ -346,9 +333,7 @@ ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObse
     if constexpr (kObserve) {
       // Observers read lanes(), so a wide result is narrowed as soon as it is written.
       if constexpr (kWide) {
-        if (op_group(instruction.op) != OpGroup::Control) {
-          for_each_written_register(instruction, [&](uint32_t reg) { narrow_register(reg); });
-        }
+        registers_written(instruction).for_each([&](uint32_t reg) { narrow_register(reg); });
       }
       observer->after_instruction(pc, ran_with);
     }

@@ -11,6 +11,7 @@
 
 #include "interp/executor.h"
 #include "interp/float_kernels.h"
+#include "interp/op_writes.h"
 
 namespace glint::lanes {
 
@@ -140,13 +141,6 @@ inline void store_computed(const LaneContext<Storage>& context, uint32_t dst_reg
   } else {
     blend_into(context, dst, result);
   }
-}
-
-// Clamps each lane's element index to [0, count - 1] (GLSL ES 1.00 §4.1.9
-// leaves out-of-range indexing undefined; clamping never reads outside the array).
-inline uint32_t clamped_element(int32_t index, uint32_t count) {
-  int32_t last = static_cast<int32_t>(count) - 1;
-  return static_cast<uint32_t>(index < 0 ? 0 : (index > last ? last : index));
 }
 
 template <class Storage>

@@ -8,22 +8,17 @@ namespace glint {
 
 namespace {
 
-struct OpFacts {
-  const char* mnemonic;
-  int source_count;
-  OpGroup group;
-};
-
-constexpr OpFacts kOpFacts[] = {
-#define GLINT_OP(name, mnemonic, sources, group) {mnemonic, sources, OpGroup::group},
+// What ops.def's `writes` column may say of each group; an op added with a
+// contradicting column stops the build here.
+#define GLINT_OP(name, mnemonic, sources, group, writes)                                                  \
+  static_assert((OpGroup::group == OpGroup::Control) == (OpWrites::writes == OpWrites::None),             \
+                "ops.def: " #name ": control ops write no register and every data op writes dst");        \
+  static_assert((OpGroup::group == OpGroup::Texture) == (OpWrites::writes == OpWrites::Four),             \
+                "ops.def: " #name ": texture lookups, and only they, write the four registers of RGBA"); \
+  static_assert(OpWrites::writes != OpWrites::Indexed || OpGroup::group == OpGroup::Index,                \
+                "ops.def: " #name ": only indexing ops write an element chosen by an index");
 #include "interp/ops.def"
 #undef GLINT_OP
-};
-
-static_assert(sizeof(kOpFacts) / sizeof(kOpFacts[0]) == static_cast<size_t>(Op::Count),
-              "every op in ops.def has one row of facts");
-
-bool is_known_op(Op op) { return static_cast<size_t>(op) < static_cast<size_t>(Op::Count); }
 
 const Variable* find_by_name(const std::vector<Variable>& variables, const std::string& name) {
   for (const Variable& variable : variables) {
@@ -33,14 +28,6 @@ const Variable* find_by_name(const std::vector<Variable>& variables, const std::
 }
 
 }  // namespace
-
-const char* op_mnemonic(Op op) { return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].mnemonic : "?"; }
-
-int op_source_count(Op op) { return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].source_count : 0; }
-
-OpGroup op_group(Op op) {
-  return is_known_op(op) ? kOpFacts[static_cast<size_t>(op)].group : OpGroup::Control;
-}
 
 const char* stage_name(Stage stage) {
   switch (stage) {

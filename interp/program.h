@@ -2,6 +2,7 @@
 // frontend/ produces a Program; interp/ runs it; runtime/ feeds it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -9,7 +10,7 @@
 namespace glint {
 
 enum class Op : uint16_t {
-#define GLINT_OP(name, mnemonic, sources, group) name,
+#define GLINT_OP(name, mnemonic, sources, group, writes) name,
 #include "interp/ops.def"
 #undef GLINT_OP
   Count
@@ -17,9 +18,51 @@ enum class Op : uint16_t {
 
 enum class OpGroup : uint8_t { Control, Move, Float, Int, Bool, Convert, Index, Texture, Derivative };
 
-const char* op_mnemonic(Op op);
-int op_source_count(Op op);
-OpGroup op_group(Op op);
+// The registers an op's dst names (ops.def's `writes` column); the registers
+// themselves are enumerated by interp/op_writes.h.
+enum class OpWrites : uint8_t {
+  None,     // control ops
+  One,      // dst
+  Four,     // dst .. dst + 3 (a texture lookup's RGBA)
+  Indexed,  // one element of an array: dst + clamp(index) * imm, per lane
+};
+
+namespace op_table {
+
+struct OpFacts {
+  const char* mnemonic;
+  int source_count;
+  OpGroup group;
+  OpWrites writes;
+};
+
+// Expanded from ops.def, so the facts cannot drift from the enum; constexpr
+// so that the executor's tables and compile-time checks can read them.
+inline constexpr OpFacts kOpFacts[] = {
+#define GLINT_OP(name, mnemonic, sources, group, writes) {mnemonic, sources, OpGroup::group, OpWrites::writes},
+#include "interp/ops.def"
+#undef GLINT_OP
+};
+
+static_assert(sizeof(kOpFacts) / sizeof(kOpFacts[0]) == static_cast<size_t>(Op::Count),
+              "every op in ops.def has one row of facts");
+
+constexpr bool is_known_op(Op op) { return static_cast<size_t>(op) < static_cast<size_t>(Op::Count); }
+
+}  // namespace op_table
+
+constexpr const char* op_mnemonic(Op op) {
+  return op_table::is_known_op(op) ? op_table::kOpFacts[static_cast<size_t>(op)].mnemonic : "?";
+}
+constexpr int op_source_count(Op op) {
+  return op_table::is_known_op(op) ? op_table::kOpFacts[static_cast<size_t>(op)].source_count : 0;
+}
+constexpr OpGroup op_group(Op op) {
+  return op_table::is_known_op(op) ? op_table::kOpFacts[static_cast<size_t>(op)].group : OpGroup::Control;
+}
+constexpr OpWrites op_writes(Op op) {
+  return op_table::is_known_op(op) ? op_table::kOpFacts[static_cast<size_t>(op)].writes : OpWrites::None;
+}
 
 enum class Stage : uint8_t { Vertex, Fragment };
 const char* stage_name(Stage stage);

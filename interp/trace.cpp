@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "interp/op_writes.h"
+
 namespace glint {
 
 void apply_step(const TraceStep& step, std::vector<Scalar>& registers) {
@@ -76,23 +78,13 @@ void TraceRecorder::after_instruction(uint32_t pc, LaneMask active) {
       return;
     case Op::Discard: step.discarded = true; return;
     case Op::Return: step.returned = true; return;
-    case Op::StoreIndexed: {
-      // The element written is the clamped index's (see ops.def).
-      const int32_t count = static_cast<int32_t>(instruction.c);
-      int32_t index = executor_.lanes(instruction.b)[trace_.lane].i;
-      index = std::clamp(index, 0, std::max(0, count - 1));
-      const uint32_t stride = static_cast<uint32_t>(instruction.imm);
-      for (uint32_t k = 0; k < std::max<uint32_t>(1, stride); ++k) {
-        record_write(pc, instruction.dst + static_cast<uint32_t>(index) * stride + k);
-      }
-      return;
-    }
     default: break;
   }
-  if (op_group(instruction.op) == OpGroup::Control || instruction.dst == kNoRegister) return;
-  // A texture lookup writes RGBA to dst..dst+3 (ops.def); every other op one register.
-  const uint32_t written = op_group(instruction.op) == OpGroup::Texture ? 4 : 1;
-  for (uint32_t k = 0; k < written; ++k) record_write(pc, instruction.dst + k);
+  if (op_writes(instruction.op) == OpWrites::None || instruction.dst == kNoRegister) return;
+  // An indexed store writes the one element this lane's index names.
+  const int32_t index =
+      op_writes(instruction.op) == OpWrites::Indexed ? executor_.lanes(instruction.b)[trace_.lane].i : 0;
+  registers_written(instruction, index).for_each([&](uint32_t reg) { record_write(pc, reg); });
 }
 
 namespace {

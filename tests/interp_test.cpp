@@ -13,91 +13,16 @@
 
 #include "interp/executor.h"
 #include "interp/float_kernels.h"
+#include "interp/op_writes.h"
 #include "interp/program.h"
+#include "tests/program_builder.h"
 
 namespace glint {
 namespace {
 
+using testing_support::ProgramBuilder;
+
 constexpr LaneMask kAllLanes = ~LaneMask{0};
-
-// Appends instructions and allocates registers; fills in the jump immediates
-// of structured control flow the way the frontend does.
-class ProgramBuilder {
- public:
-  explicit ProgramBuilder(Stage stage = Stage::Fragment) {
-    program.stage = stage;
-    program.files = {"test.frag"};
-    program.locations.push_back(SourceLocation{});
-    program.calls.push_back(InlineCall{"main(", "main", {}, 0});
-  }
-
-  uint32_t reg(ScalarKind kind, uint32_t count = 1) {
-    uint32_t first = program.register_count();
-    for (uint32_t i = 0; i < count; ++i) program.register_kinds.push_back(kind);
-    return first;
-  }
-  uint32_t float_reg() { return reg(ScalarKind::Float); }
-  uint32_t int_reg() { return reg(ScalarKind::Int); }
-  uint32_t bool_reg() { return reg(ScalarKind::Bool); }
-
-  uint32_t float_constant(float value) {
-    uint32_t r = float_reg();
-    uint32_t bits;
-    std::memcpy(&bits, &value, sizeof bits);
-    program.constants.push_back({r, bits});
-    return r;
-  }
-  uint32_t int_constant(int32_t value) {
-    uint32_t r = int_reg();
-    program.constants.push_back({r, static_cast<uint32_t>(value)});
-    return r;
-  }
-
-  // Instructions emitted from now on carry this source line.
-  void at_line(uint32_t line) {
-    program.locations.push_back(SourceLocation{0, line, 1, 0});
-    location_ = static_cast<uint32_t>(program.locations.size() - 1);
-  }
-
-  uint32_t emit(Op op, uint32_t dst = kNoRegister, uint32_t a = kNoRegister, uint32_t b = kNoRegister,
-                uint32_t c = kNoRegister, int32_t imm = 0) {
-    Instruction instruction;
-    instruction.op = op;
-    instruction.dst = dst;
-    instruction.a = a;
-    instruction.b = b;
-    instruction.c = c;
-    instruction.imm = imm;
-    instruction.location = location_;
-    program.code.push_back(instruction);
-    return static_cast<uint32_t>(program.code.size() - 1);
-  }
-
-  void if_begin(uint32_t condition) { open_.push_back(emit(Op::IfBegin, kNoRegister, condition)); }
-  void else_branch() {
-    uint32_t pc = emit(Op::Else);
-    program.code[open_.back()].imm = static_cast<int32_t>(pc);
-    open_.back() = pc;
-  }
-  void end_if() {
-    uint32_t pc = emit(Op::EndIf);
-    program.code[open_.back()].imm = static_cast<int32_t>(pc);
-    open_.pop_back();
-  }
-  void loop_begin() { open_.push_back(emit(Op::LoopBegin)); }
-  void loop_end() {
-    uint32_t begin = open_.back();
-    open_.pop_back();
-    uint32_t pc = emit(Op::LoopEnd, kNoRegister, kNoRegister, kNoRegister, kNoRegister, static_cast<int32_t>(begin));
-    program.code[begin].imm = static_cast<int32_t>(pc);
-  }
-
-  Program program;
-
- private:
-  uint32_t location_ = 0;
-  std::vector<uint32_t> open_;
-};
 
 // Lane l of `reg` set to l (as float or int).
 void set_lane_index_float(Executor& executor, uint32_t reg) {
@@ -684,6 +609,65 @@ TEST(InterpProgram, MalformedProgramsAreRejected) {
   EXPECT_NO_THROW(Executor{array_past_end.program});
   array_past_end.program.code[0].c = 5;
   EXPECT_THROW(Executor{array_past_end.program}, ProgramError);
+}
+
+TEST(InterpProgram, WritesPastTheEndOrIntoConstantsAreRejected) {
+  ProgramBuilder texture;
+  uint32_t sampler = texture.int_reg(), coordinates = texture.reg(ScalarKind::Float, 2), lod = texture.float_reg();
+  uint32_t color = texture.reg(ScalarKind::Float, 3);  // one register short of RGBA
+  texture.emit(Op::Texture2D, color, sampler, coordinates, lod);
+  EXPECT_THROW(Executor{texture.program}, ProgramError) << "RGBA would end past the last register";
+  texture.reg(ScalarKind::Float);
+  EXPECT_NO_THROW(Executor{texture.program});
+  texture.program.constants.push_back({color + 3, 0});
+  EXPECT_THROW(Executor{texture.program}, ProgramError) << "alpha is a constant register";
+
+  ProgramBuilder store;
+  uint32_t base = store.reg(ScalarKind::Float, 6), index = store.int_reg(), value = store.float_reg();
+  store.emit(Op::StoreIndexed, base + 1, value, index, 3, 2);  // .y of three vec2
+  EXPECT_NO_THROW(Executor{store.program});
+  store.program.constants.push_back({base + 5, 0});
+  EXPECT_THROW(Executor{store.program}, ProgramError) << "the last element's .y is a constant";
+  store.program.constants.back().reg = base + 4;
+  EXPECT_NO_THROW(Executor{store.program}) << "an .x the store never writes may be a constant";
+}
+
+// ops.def's `writes` column, enumerated by interp/op_writes.h for every caller.
+TEST(InterpProgram, WrittenRegistersFollowTheWritesColumn) {
+  Instruction instruction;
+  instruction.dst = 7;
+  instruction.op = Op::IfBegin;
+  EXPECT_EQ(registers_written(instruction).count, 0u);
+  instruction.op = Op::FloatAdd;
+  WrittenRegisters written = registers_written(instruction);
+  EXPECT_EQ(written.first, 7u);
+  EXPECT_EQ(written.count, 1u);
+  EXPECT_FALSE(written.one_per_lane);
+  instruction.op = Op::TextureCube;
+  written = registers_written(instruction, 99);
+  EXPECT_EQ(written.first, 7u);
+  EXPECT_EQ(written.count, 4u) << "RGBA, whatever the index";
+  EXPECT_EQ(written.last(), 10u);
+
+  // Three vec2, their .y: registers 7, 9 and 11.
+  instruction.op = Op::StoreIndexed;
+  instruction.c = 3;
+  instruction.imm = 2;
+  written = registers_written(instruction);
+  EXPECT_TRUE(written.one_per_lane);
+  std::vector<uint32_t> candidates;
+  written.for_each([&](uint32_t reg) { candidates.push_back(reg); });
+  EXPECT_EQ(candidates, (std::vector<uint32_t>{7, 9, 11}));
+  const std::pair<int32_t, uint32_t> exact[] = {{0, 7}, {1, 9}, {2, 11}, {-4, 7}, {3, 11}, {INT_MAX, 11}};
+  for (const auto& [index, reg] : exact) {
+    written = registers_written(instruction, index);
+    EXPECT_EQ(written.count, 1u) << index;
+    EXPECT_EQ(written.first, reg) << index;
+  }
+  for (int i = 0; i < static_cast<int>(Op::Count); ++i) {
+    const Op op = static_cast<Op>(i);
+    EXPECT_EQ(op_writes(op) == OpWrites::None, op_group(op) == OpGroup::Control) << op_mnemonic(op);
+  }
 }
 
 TEST(InterpProgram, EveryOpHasAMnemonicAndSourceCount) {

@@ -219,4 +219,52 @@ TEST_F(TraceTest, TemporariesHaveNoNameButTheirExpressionsPlace) {
   EXPECT_GT(temporaries, 0u) << "v.y > 0.5 needs a temporary";
 }
 
+// An indexed store writes one register of one element: the trace records
+// that register alone, not the element's neighbours.
+TEST(TraceIndexedStore, RecordsTheOneRegisterTheLanesIndexNames) {
+  const char* const fragment = R"(precision highp float;
+varying vec3 v;
+void main() {
+    vec3 points[3];
+    points[0] = vec3(0.0);
+    points[1] = vec3(0.0);
+    points[2] = vec3(0.0);
+    int i = int(v.x);
+    points[i].y = 5.0;
+    gl_FragColor = vec4(points[1], points[2].x);
+}
+)";
+  ShaderPair pair;
+  pair.vertex.file = "trace.vert";
+  pair.vertex.text = kVertex;
+  pair.fragment.file = "trace.frag";
+  pair.fragment.text = fragment;
+  const CompiledPair compiled = compile_pair(pair, MaterialOptions{});
+  ASSERT_TRUE(compiled.ok()) << (compiled.diagnostics.empty() ? "" : compiled.diagnostics[0].message);
+  const Program& program = compiled.fragment;
+  Executor executor(program);
+  const Variable* varying = program.find_varying("v");
+  ASSERT_NE(varying, nullptr);
+  for (int lane = 0; lane < kBatchLanes; ++lane) executor.lanes(varying->first_register)[lane].f = 1.0f;
+  TraceRecorder recorder(executor, 0);
+  ASSERT_FALSE(executor.run(LaneMask{1}, ExecutionOptions{}, &recorder).failed());
+
+  uint32_t points = kNoRegister;
+  for (const LocalVariable& local : program.locals) {
+    if (local.variable.name == "points") points = local.variable.first_register;
+  }
+  ASSERT_NE(points, kNoRegister);
+  size_t indexed_writes = 0;
+  for (const TraceStep& step : recorder.trace().steps) {
+    if (step.where.line != line_of(fragment, "points[i].y")) continue;
+    for (const TraceWrite& write : step.writes) {
+      if (program.code[write.pc].op != Op::StoreIndexed) continue;
+      ++indexed_writes;
+      EXPECT_EQ(write.reg, points + 3 + 1) << "points[1].y";
+      EXPECT_EQ(write.after.f, 5.0f);
+    }
+  }
+  EXPECT_EQ(indexed_writes, 1u);
+}
+
 }  // namespace
