@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "interp/float_ops.h"
 #include "interp/op_writes.h"
 
 namespace glint {
@@ -48,48 +49,6 @@ double condition_number(Op op, double a, double b, double c, double result) {
     case Op::Sqrt:
     case Op::InverseSqrt: return 0.5;
     default: return 1.0;
-  }
-}
-
-double exact(Op op, double a, double b, double c) {
-  switch (op) {
-    case Op::FloatNegate: return -a;
-    case Op::FloatAdd: return a + b;
-    case Op::FloatSubtract: return a - b;
-    case Op::FloatMultiply: return a * b;
-    case Op::FloatDivide: return a / b;
-    case Op::Radians: return a * (3.14159265358979323846 / 180.0);
-    case Op::Degrees: return a * (180.0 / 3.14159265358979323846);
-    case Op::Sin: return std::sin(a);
-    case Op::Cos: return std::cos(a);
-    case Op::Tan: return std::tan(a);
-    case Op::Asin: return std::asin(a);
-    case Op::Acos: return std::acos(a);
-    case Op::Atan: return std::atan(a);
-    case Op::Atan2: return std::atan2(a, b);
-    case Op::Pow: return std::pow(a, b);
-    case Op::Exp: return std::exp(a);
-    case Op::Log: return std::log(a);
-    case Op::Exp2: return std::exp2(a);
-    case Op::Log2: return std::log2(a);
-    case Op::Sqrt: return std::sqrt(a);
-    case Op::InverseSqrt: return 1.0 / std::sqrt(a);
-    case Op::Abs: return std::fabs(a);
-    case Op::Sign: return a > 0.0 ? 1.0 : a < 0.0 ? -1.0 : 0.0;
-    case Op::Floor: return std::floor(a);
-    case Op::Ceil: return std::ceil(a);
-    case Op::Fract: return a - std::floor(a);
-    case Op::Mod: return a - b * std::floor(a / b);
-    case Op::Min: return std::min(a, b);
-    case Op::Max: return std::max(a, b);
-    case Op::Clamp: return std::min(std::max(a, b), c);
-    case Op::Mix: return a * (1.0 - c) + b * c;
-    case Op::Step: return b < a ? 0.0 : 1.0;
-    case Op::Smoothstep: {
-      const double t = std::clamp((c - a) / (b - a), 0.0, 1.0);
-      return t * t * (3.0 - 2.0 * t);
-    }
-    default: return std::nan("");
   }
 }
 
@@ -584,7 +543,7 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
   for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
     const int lane = std::countr_zero(lanes);
     const double a = sa ? sa[lane] : 0.0, b = sb ? sb[lane] : 0.0, c = sc ? sc[lane] : 0.0;
-    const double reference = exact(instruction.op, a, b, c);
+    const double reference = kernels::float_op_at_run_time(instruction.op, a, b, c);
     out[lane] = reference;
     Amplifier& amplifier = amplifiers_[lane];
     if (amplifier.pc != kNoRegister || ((real_lanes_ >> lane) & 1u) == 0) continue;

@@ -1,8 +1,9 @@
 // Dynamic checks (glint check): an ExecutionObserver that watches every op
 // of a run for undefined behaviour (GLSL ES 1.00 §8 domains, §5.9 division,
 // §4.1.9 indexing), NaN and Inf production, reads of locals never written,
-// and, in shadow mode, runs every float op again in fp64 to find where the
-// fp32 result departs from it and which op amplified the departure.
+// and, in shadow mode, runs every float op again in fp64 (with the Fp64
+// model's own definitions, interp/float_ops.h) to find where the fp32 result
+// departs from it and which op amplified the departure.
 #pragma once
 
 #include <cstdint>
@@ -87,6 +88,14 @@ class DynamicChecker : public ExecutionObserver {
   void merge(const DynamicChecker& other);
 
   uint64_t invocations() const { return invocations_; }
+
+  // In shadow mode, the fp64 shadow of a register's lanes in the current
+  // batch (each float op computed as the Fp64 model computes it); nullptr
+  // otherwise.
+  const double* shadow_lanes(uint32_t reg) const {
+    return shadow_.empty() || reg >= program_.register_count() ? nullptr
+                                                               : &shadow_[static_cast<size_t>(reg) * kBatchLanes];
+  }
 
  private:
   struct Entry {

@@ -11,6 +11,7 @@
 
 #include "interp/executor.h"
 #include "interp/float_kernels.h"
+#include "interp/float_ops.h"
 #include "interp/op_writes.h"
 
 namespace glint::lanes {
@@ -213,6 +214,21 @@ inline void round_register_to_half(const LaneContext<Scalar>& context, uint32_t 
   store_computed(context, reg, result);
 }
 
+// A Float op over the batch: its one scalar definition mapped over the lanes.
+template <Op kOp, class Storage>
+inline void map_float_op(const LaneContext<Storage>& context, const Instruction& instruction) {
+  using R = typename LaneContext<Storage>::Real;
+  constexpr int kSources = op_source_count(kOp);
+  static_assert(kSources >= 1 && kSources <= 3, "a float op reads one to three registers");
+  if constexpr (kSources == 1) {
+    map1<R>(context, instruction, [](R a) { return kernels::float_op<kOp>(a, R(0), R(0)); });
+  } else if constexpr (kSources == 2) {
+    map2<R, R>(context, instruction, [](R a, R b) { return kernels::float_op<kOp>(a, b, R(0)); });
+  } else {
+    map3<R, R, R>(context, instruction, [](R a, R b, R c) { return kernels::float_op<kOp>(a, b, c); });
+  }
+}
+
 template <Op>
 inline constexpr bool kNoKernelFor = false;
 
@@ -229,48 +245,8 @@ inline void execute_data(const LaneContext<Storage>& context, const Instruction&
   const auto& cx = context;
   if constexpr (kOp == Op::Move) map1<Bits>(cx, in, [](Bits a) { return a; });
   else if constexpr (kOp == Op::Select) map3<I, Bits, Bits>(cx, in, [](I a, Bits b, Bits c) { return a != 0 ? b : c; });
-  // Float arithmetic and §8 functions; std:: overloads pick float or double.
-  else if constexpr (kOp == Op::FloatNegate) map1<R>(cx, in, [](R a) { return -a; });
-  else if constexpr (kOp == Op::FloatAdd) map2<R, R>(cx, in, [](R a, R b) { return a + b; });
-  else if constexpr (kOp == Op::FloatSubtract) map2<R, R>(cx, in, [](R a, R b) { return a - b; });
-  else if constexpr (kOp == Op::FloatMultiply) map2<R, R>(cx, in, [](R a, R b) { return a * b; });
-  else if constexpr (kOp == Op::FloatDivide) map2<R, R>(cx, in, [](R a, R b) { return a / b; });
-  else if constexpr (kOp == Op::Radians) map1<R>(cx, in, [](R a) { return radians_real(a); });
-  else if constexpr (kOp == Op::Degrees) map1<R>(cx, in, [](R a) { return degrees_real(a); });
-  else if constexpr (kOp == Op::Sin) map1<R>(cx, in, [](R a) { return std::sin(a); });
-  else if constexpr (kOp == Op::Cos) map1<R>(cx, in, [](R a) { return std::cos(a); });
-  else if constexpr (kOp == Op::Tan) map1<R>(cx, in, [](R a) { return std::tan(a); });
-  else if constexpr (kOp == Op::Asin) map1<R>(cx, in, [](R a) { return std::asin(a); });
-  else if constexpr (kOp == Op::Acos) map1<R>(cx, in, [](R a) { return std::acos(a); });
-  else if constexpr (kOp == Op::Atan) map1<R>(cx, in, [](R a) { return std::atan(a); });
-  else if constexpr (kOp == Op::Atan2) map2<R, R>(cx, in, [](R y, R x) { return std::atan2(y, x); });
-  else if constexpr (kOp == Op::Pow) map2<R, R>(cx, in, [](R a, R b) { return pow_real(a, b); });
-  else if constexpr (kOp == Op::Exp) map1<R>(cx, in, [](R a) { return std::exp(a); });
-  else if constexpr (kOp == Op::Log) map1<R>(cx, in, [](R a) { return std::log(a); });
-  else if constexpr (kOp == Op::Exp2) map1<R>(cx, in, [](R a) { return std::exp2(a); });
-  else if constexpr (kOp == Op::Log2) map1<R>(cx, in, [](R a) { return std::log2(a); });
-  else if constexpr (kOp == Op::Sqrt) map1<R>(cx, in, [](R a) { return std::sqrt(a); });
-  else if constexpr (kOp == Op::InverseSqrt) map1<R>(cx, in, [](R a) { return inverse_sqrt_real(a); });
-  else if constexpr (kOp == Op::Abs) map1<R>(cx, in, [](R a) { return std::fabs(a); });
-  else if constexpr (kOp == Op::Sign) map1<R>(cx, in, [](R a) { return sign_real(a); });
-  else if constexpr (kOp == Op::Floor) map1<R>(cx, in, [](R a) { return floor_real(a); });
-  else if constexpr (kOp == Op::Ceil) map1<R>(cx, in, [](R a) { return ceil_real(a); });
-  else if constexpr (kOp == Op::Fract) map1<R>(cx, in, [](R a) { return fract_real(a); });
-  else if constexpr (kOp == Op::Mod) map2<R, R>(cx, in, [](R a, R b) { return mod_real(a, b); });
-  else if constexpr (kOp == Op::Min) map2<R, R>(cx, in, [](R a, R b) { return min_real(a, b); });
-  else if constexpr (kOp == Op::Max) map2<R, R>(cx, in, [](R a, R b) { return max_real(a, b); });
-  else if constexpr (kOp == Op::Clamp) map3<R, R, R>(cx, in, [](R a, R b, R c) { return clamp_real(a, b, c); });
-  else if constexpr (kOp == Op::Mix) map3<R, R, R>(cx, in, [](R a, R b, R c) { return mix_real(a, b, c); });
-  else if constexpr (kOp == Op::Step) map2<R, R>(cx, in, [](R a, R b) { return step_real(a, b); });
-  else if constexpr (kOp == Op::Smoothstep)
-    map3<R, R, R>(cx, in, [](R a, R b, R c) { return smoothstep_real(a, b, c); });
-  // Comparisons give Bool registers: int 0 or 1. NaN compares unordered.
-  else if constexpr (kOp == Op::FloatLess) map2<R, R>(cx, in, [](R a, R b) { return I{a < b}; });
-  else if constexpr (kOp == Op::FloatLessEqual) map2<R, R>(cx, in, [](R a, R b) { return I{a <= b}; });
-  else if constexpr (kOp == Op::FloatGreater) map2<R, R>(cx, in, [](R a, R b) { return I{a > b}; });
-  else if constexpr (kOp == Op::FloatGreaterEqual) map2<R, R>(cx, in, [](R a, R b) { return I{a >= b}; });
-  else if constexpr (kOp == Op::FloatEqual) map2<R, R>(cx, in, [](R a, R b) { return I{a == b}; });
-  else if constexpr (kOp == Op::FloatNotEqual) map2<R, R>(cx, in, [](R a, R b) { return I{a != b}; });
+  // Float arithmetic, §8 functions and comparisons: one definition, interp/float_ops.h.
+  else if constexpr (op_group(kOp) == OpGroup::Float) map_float_op<kOp>(cx, in);
   // Integers.
   else if constexpr (kOp == Op::IntNegate) map1<I>(cx, in, [](I a) { return int_negate(a); });
   else if constexpr (kOp == Op::IntAdd) map2<I, I>(cx, in, [](I a, I b) { return int_add(a, b); });

@@ -1,18 +1,24 @@
 // Tests of the executor's float models: Fp64 against Fp32 on expressions
 // that lose everything in float, MediumpAsFp16 rounding of mediump and lowp
-// ops (and only those), what observers see in an Fp64 run, and derivatives
-// and loops giving the same answers in every model.
+// ops (and only those), what observers see in an Fp64 run, derivatives and
+// loops giving the same answers in every model, and the checks' fp64 shadow
+// computing every float op as the Fp64 model does.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "frontend/frontend.h"
+#include "interp/dynamic_checks.h"
 #include "interp/executor.h"
 #include "interp/float_kernels.h"
 #include "interp/program.h"
+#include "tests/program_builder.h"
 
 namespace glint {
 namespace {
@@ -304,6 +310,82 @@ TEST(FloatModel, DerivativesAndLoopsAgreeInEveryModel) {
       EXPECT_EQ(color[2 * kBatchLanes + lane].f, bottom - top) << "lane " << lane;
     }
   }
+}
+
+// Operands where float ops differ most: NaN, both infinities, both zeros,
+// denormals, negatives (pow, log, sqrt), and ordinary and huge values.
+const float kOperandGrid[] = {std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(),
+                              0.0f,
+                              -0.0f,
+                              1e-40f,
+                              -1e-40f,
+                              1.0f,
+                              -1.0f,
+                              0.5f,
+                              -2.0f,
+                              2.0f,
+                              3.7f,
+                              -0.3f,
+                              1e30f};
+
+bool is_comparison(Op op) {
+  return op == Op::FloatLess || op == Op::FloatLessEqual || op == Op::FloatGreater ||
+         op == Op::FloatGreaterEqual || op == Op::FloatEqual || op == Op::FloatNotEqual;
+}
+
+// The checks' fp64 shadow and the Fp64 model compute each float op with the
+// same definition, so they agree to the bit (NaN payloads included) on every
+// operand triple of the grid.
+TEST(FloatModel, ChecksShadowAgreesWithTheFp64ModelOnEveryFloatOp) {
+  testing_support::ProgramBuilder builder;
+  const uint32_t a = builder.float_reg(), b = builder.float_reg(), c = builder.float_reg();
+  std::vector<std::pair<Op, uint32_t>> results;
+  for (int i = 0; i < static_cast<int>(Op::Count); ++i) {
+    const Op op = static_cast<Op>(i);
+    if (op_group(op) != OpGroup::Float) continue;
+    const uint32_t dst = is_comparison(op) ? builder.bool_reg() : builder.float_reg();
+    builder.emit(op, dst, a, op_source_count(op) > 1 ? b : kNoRegister, op_source_count(op) > 2 ? c : kNoRegister);
+    results.push_back({op, dst});
+  }
+  Executor wide(builder.program), narrow(builder.program);
+  DynamicCheckOptions check_options;
+  check_options.shadow_fp64 = true;
+  DynamicChecker checker(builder.program, check_options);
+
+  const size_t grid = std::size(kOperandGrid);
+  size_t compared = 0;
+  for (size_t first = 0; first < grid * grid * grid; first += kBatchLanes) {
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      const size_t k = (first + static_cast<size_t>(lane)) % (grid * grid * grid);
+      const float operands[3] = {kOperandGrid[k % grid], kOperandGrid[k / grid % grid], kOperandGrid[k / grid / grid]};
+      for (int s = 0; s < 3; ++s) wide.lanes(a + s)[lane].f = narrow.lanes(a + s)[lane].f = operands[s];
+    }
+    ASSERT_FALSE(wide.run(kAllLanes, with_model(FloatModel::Fp64)).failed());
+    checker.begin_batch(narrow, kAllLanes, [](int lane) { return "lane " + std::to_string(lane); });
+    ASSERT_FALSE(narrow.run(kAllLanes, with_model(FloatModel::Fp32), &checker).failed());
+    for (const auto& [op, dst] : results) {
+      const double* shadow = checker.shadow_lanes(dst);
+      ASSERT_NE(shadow, nullptr);
+      for (int lane = 0; lane < kBatchLanes; ++lane) {
+        const WideScalar fp64 = wide.wide_lanes(dst)[lane];
+        std::ostringstream where;
+        where << op_mnemonic(op) << "(" << narrow.lanes(a)[lane].f << ", " << narrow.lanes(b)[lane].f << ", "
+              << narrow.lanes(c)[lane].f << ")";
+        if (is_comparison(op)) {
+          EXPECT_EQ(static_cast<int64_t>(shadow[lane]), fp64.i) << where.str();
+        } else {
+          EXPECT_EQ(std::bit_cast<uint64_t>(shadow[lane]), fp64.u)
+              << where.str() << ": shadow " << shadow[lane] << ", Fp64 " << fp64.f;
+        }
+        ++compared;
+      }
+    }
+    checker.end_batch(kAllLanes);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GE(compared, results.size() * grid * grid * grid);
 }
 
 }  // namespace
