@@ -45,7 +45,9 @@ enum class DerivativeMode : uint8_t {
 struct TextureUnit;
 using TextureUnits = std::vector<std::shared_ptr<const TextureUnit>>;
 
-// How float arithmetic is carried out. Fp32 is what drivers do for highp;
+// How float arithmetic is carried out. Fp32 is what llvmpipe does for
+// highp: IEEE float32 with llvmpipe's rules for NaN, infinities, signed
+// zeros and denormals (flushed to zero), op by op (interp/float_kernels.h).
 // Fp64 is the reference the others are measured against: every float op is
 // computed in double (texture filtering stays float), inputs written through
 // lanes() are widened when run() starts and every register is narrowed back
@@ -119,7 +121,8 @@ class Executor {
   // Writes the same value to every lane, e.g. a uniform. Stays across runs.
   void broadcast(uint32_t reg, Scalar value);
 
-  // Runs the program on the lanes in `lanes_present`. For fragments, lanes
+  // Runs the program on the lanes in `lanes_present`, in the FPU modes of
+  // its float model (interp/float_environment.h). For fragments, lanes
   // 4k..4k+3 are one 2×2 quad ordered (x,y) (x+1,y) (x,y+1) (x+1,y+1);
   // helper lanes are present (they compute derivatives) and the caller
   // ignores their outputs. Lanes outside `lanes_present` may be overwritten

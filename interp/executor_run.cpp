@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "interp/executor.h"
+#include "interp/float_environment.h"
 #include "interp/lane_kernels.h"
 #include "interp/op_writes.h"
 #include "interp/texture.h"
@@ -32,6 +33,9 @@ ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& opt
   all_active_ = true;
   if (lanes_present == 0) return {};
   const bool observed = observer != nullptr;
+  // The float models compute with denormals flushed, as llvmpipe does; the
+  // Fp64 reference keeps IEEE's (interp/float_environment.h).
+  const FloatModes modes(options.float_model != FloatModel::Fp64);
   switch (options.float_model) {
     case FloatModel::Fp32: break;
     case FloatModel::MediumpAsFp16:

@@ -57,40 +57,74 @@ inline Real ceil_real(Real x) {
 inline float floor_float(float x) { return floor_real(x); }
 inline float ceil_float(float x) { return ceil_real(x); }
 
+// The float models compute as llvmpipe does, which runs shaders with the
+// FPU's denormals-are-zero and flush-to-zero modes on: every arithmetic op
+// and comparison reads a denormal as a zero of its sign and gives zero
+// where its result would be denormal, while moves, negation and abs keep
+// the bits. The executor turns those modes on for float runs
+// (interp/float_environment.h); libm reads its argument's bits, so the
+// arguments of libm calls that would see them are flushed here as well,
+// and so is the value min and max choose. Double (the Fp64 reference)
+// keeps IEEE denormals.
+template <class Real>
+inline Real denormal_as_zero(Real x) {
+  if constexpr (sizeof(Real) == 4) {
+    // Integer ops, so that a lane loop calling this still vectorizes.
+    const uint32_t bits = std::bit_cast<uint32_t>(x);
+    const uint32_t zero_exponent = (bits & 0x7f800000u) == 0 ? ~0u : 0u;
+    return std::bit_cast<Real>(bits & ~(zero_exponent & 0x7fffffffu));
+  } else {
+    return x;
+  }
+}
+
 // GLSL ES 1.00 §8.3: fract(x) = x - floor(x); can round to 1.0 for tiny negative x, as on GPUs.
 template <class Real>
 inline Real fract_real(Real x) { return x - floor_real(x); }
 
-// GLSL ES 1.00 §8.3: mod(x, y) = x - y * floor(x / y); mod(x, 0) is NaN here.
+// GLSL ES 1.00 §8.3: mod(x, y) = x - y * floor(x / y); mod(x, 0) is NaN, as in llvmpipe.
 template <class Real>
 inline Real mod_real(Real x, Real y) { return x - y * floor_real(x / y); }
 
-// GLSL ES 1.00 §8.3: min returns y if y < x, otherwise x; max returns y if x < y.
-// Spelled that way so a NaN operand behaves as the spec's comparison says.
+// GLSL ES 1.00 §8.3 defines min and max by comparison and leaves NaN open.
+// llvmpipe (gallivm's lp_build_min/max with "return the other operand on
+// NaN", as NIR's fmin/fmax ask) gives the operand that is not NaN, and for
+// equal operands (+0 and -0) the second: min(NaN, 0) = 0 = min(0, NaN),
+// max(-0, +0) = +0, max(+0, -0) = -0. So N.L = 0/0 clamped by max(..., 0)
+// is 0, not NaN, as in the browser. The comparison is SSE's minps or
+// maxps, which gives a denormal operand as the zero it reads it as (so the
+// chosen value is flushed here); the NaN fix-up after it is a plain
+// select, which keeps x's bits.
 template <class Real>
-inline Real min_real(Real x, Real y) { return pick(y < x, y, x); }
+inline Real min_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x < y, x, y))); }
 template <class Real>
-inline Real max_real(Real x, Real y) { return pick(x < y, y, x); }
+inline Real max_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x > y, x, y))); }
+// §8.3: min(max(x, minVal), maxVal), which is how Mesa lowers it.
 template <class Real>
 inline Real clamp_real(Real x, Real low, Real high) { return min_real(max_real(x, low), high); }
 
-// sign(NaN) stays NaN and sign(-0.0) stays -0.0.
+// §8.3: 1 for x > 0, -1 for x < 0, else 0. llvmpipe gives +0 for NaN and
+// for -0 (neither compares greater or less than zero).
 template <class Real>
-inline Real sign_real(Real x) { return x > Real(0) ? Real(1) : (x < Real(0) ? Real(-1) : x); }
+inline Real sign_real(Real x) { return pick(x > Real(0), Real(1), pick(x < Real(0), Real(-1), Real(0))); }
 
+// §8.3: 0 for x < edge, else 1. Mesa spells it x >= edge, so a NaN edge or x gives 0.
 template <class Real>
-inline Real step_real(Real edge, Real x) { return x < edge ? Real(0) : Real(1); }
+inline Real step_real(Real edge, Real x) { return pick(x >= edge, Real(1), Real(0)); }
 
-// GLSL ES 1.00 §8.3: undefined for edge0 >= edge1; this formula then gives
-// whatever IEEE says (NaN for edge0 == edge1 at x == edge0), as drivers do.
+// §8.3: undefined for edge0 >= edge1; then this formula gives what llvmpipe
+// gives. Mesa multiplies t * (t * (3 - 2t)), in that order; a NaN t (from
+// 0/0 or NaN operands) is clamped to 0 by min and max as above.
 template <class Real>
 inline Real smoothstep_real(Real edge0, Real edge1, Real x) {
   Real t = clamp_real((x - edge0) / (edge1 - edge0), Real(0), Real(1));
-  return t * t * (Real(3) - Real(2) * t);
+  return t * (t * (Real(3) - Real(2) * t));
 }
 
+// §8.3: x * (1 - a) + y * a. Mesa lowers it as x + a * (y - x), which
+// differs at infinities: mix(0, Inf, Inf) is Inf, mix(-Inf, Inf, Inf) NaN.
 template <class Real>
-inline Real mix_real(Real x, Real y, Real a) { return x * (Real(1) - a) + y * a; }
+inline Real mix_real(Real x, Real y, Real a) { return x + a * (y - x); }
 
 template <class Real>
 inline Real radians_real(Real degrees) { return degrees * Real(0.017453292519943295); }
@@ -100,29 +134,100 @@ inline Real degrees_real(Real radians) { return radians * Real(57.29577951308232
 template <class Real>
 inline Real inverse_sqrt_real(Real x) { return Real(1) / std::sqrt(x); }
 
-// GLSL ES 1.00 §8.2: pow(x, y) is undefined for x < 0, and for x == 0 with y <= 0.
-// Desktop drivers and llvmpipe compute exp2(y * log2(x)), which is NaN for
-// every x < 0. glint uses powf, the correctly rounded reference, so results
-// match drivers within a few ulp, but forces NaN for x < 0 because powf would
-// give a finite value for whole y (powf(-2, 2) = 4) where no driver does.
-// pow(0, 0) stays powf's 1 (drivers give NaN); the checker reports that case.
+// §8.1: Mesa defines tan as sin / cos.
 template <class Real>
-inline Real pow_real(Real x, Real y) {
-  return x < Real(0) ? std::numeric_limits<Real>::quiet_NaN() : std::pow(x, y);
+inline Real tan_real(Real x) {
+  x = denormal_as_zero(x);
+  return std::sin(x) / std::cos(x);
 }
 
-// GLSL ES 1.00 §5.4.1: float to int truncates toward zero. NaN and values
-// outside int32 are undefined there and UB in C++, so they are clamped: NaN
-// gives 0, too large gives INT32_MAX, too small INT32_MIN.
+// GLSL ES 1.00 §8.2: pow(x, y) is undefined for x < 0, and for x = 0 with
+// y <= 0. llvmpipe (lp_build_pow) computes exp2(y * log2(x)), then gives 0
+// wherever x compares unordered-or-equal to 0: for x = ±0 and x = NaN,
+// whatever y is (a denormal x compares equal to 0 in the run's
+// denormals-are-zero mode). glint takes powf's value elsewhere (llvmpipe's
+// exp2 and log2 are a few ulp from it) except where y * log2(x) is NaN and
+// so is the driver's result: x < 0, y NaN, x = 1 with y = ±Inf, x = +Inf
+// with y = 0. Split from the libm call so that the executor can apply it to
+// a whole batch of powf results in one vectorized pass.
+template <class Real>
+inline Real pow_special_cases(Real x, Real y, Real power) {
+  constexpr Real kInfinity = std::numeric_limits<Real>::infinity();
+  const bool exponent_is_nan = (x < Real(0)) | (y != y) | ((x == Real(1)) & (std::fabs(y) == kInfinity)) |
+                               ((x == kInfinity) & (y == Real(0)));
+  return pick((x == Real(0)) | (x != x), Real(0), pick(exponent_is_nan, std::numeric_limits<Real>::quiet_NaN(), power));
+}
+template <class Real>
+inline Real pow_real(Real x, Real y) { return pow_special_cases(x, y, std::pow(x, y)); }
+
+// §8.1 asin and acos as Mesa defines them (a polynomial about 1e-4 from the
+// true value): sign(x) * (pi/2 - sqrt(1 - |x|) * (pi/2 + |x| * (pi/4 - 1 +
+// |x| * (p0 + |x| * p1)))). sign() is the one above, so asin(-0) = +0 and
+// asin(NaN) = NaN.
+template <class Real>
+inline Real arc_sine_polynomial(Real x, Real p0, Real p1) {
+  constexpr Real kHalfPi = Real(1.57079632679489661923);
+  constexpr Real kQuarterPiMinusOne = Real(0.785398163397448309616) - Real(1);
+  const Real magnitude = std::fabs(x);
+  const Real series = kHalfPi + magnitude * (kQuarterPiMinusOne + magnitude * (p0 + magnitude * p1));
+  return sign_real(x) * (kHalfPi - std::sqrt(Real(1) - magnitude) * series);
+}
+template <class Real>
+inline Real asin_real(Real x) { return arc_sine_polynomial(x, Real(0.086566724), Real(-0.03102955)); }
+template <class Real>
+inline Real acos_real(Real x) {
+  return Real(1.57079632679489661923) - arc_sine_polynomial(x, Real(0.08132463), Real(-0.02363318));
+}
+
+// §8.1 atan(y_over_x) as Mesa's NIR defines it: reduced to [0, 1] by
+// min(|x|, 1) / max(|x|, 1), an odd polynomial of degree 11, the reduction
+// undone, and the sign of sign(x) applied. With min and max returning the
+// operand that is not NaN, atan(NaN) = 0; atan(-0) = +0.
+template <class Real>
+inline Real atan_real(Real y_over_x) {
+  const Real magnitude = std::fabs(y_over_x);
+  const Real x = min_real(magnitude, Real(1)) / max_real(magnitude, Real(1));
+  const Real x2 = x * x;
+  const Real x3 = x2 * x, x5 = x3 * x2, x7 = x5 * x2, x9 = x7 * x2, x11 = x9 * x2;
+  Real sum = x * Real(0.9999793128310355);
+  sum = sum + x3 * Real(-0.3326756418091246);
+  sum = sum + x5 * Real(0.1938924977115610);
+  sum = sum + x7 * Real(-0.1173503194786851);
+  sum = sum + x9 * Real(0.0536813784310406);
+  sum = sum + x11 * Real(-0.0121323213173444);
+  const Real reduced = pick(Real(1) < magnitude, Real(1), Real(0));
+  sum = reduced * (sum * Real(-2) + Real(1.57079632679489661923)) + sum;
+  return sum * sign_real(y_over_x);
+}
+
+// §8.1 atan(y, x) as Mesa's NIR defines it: on the left half-plane the
+// coordinates are turned a quarter turn, |x| = |y| counts as tan = 1 (so
+// atan(0, 0) is 3pi/4 and atan(Inf, Inf) pi/4), and the sign comes from
+// min(y, 1 / t) < 0. Huge denominators are scaled by 1/4 so that 1/t keeps
+// its precision.
+template <class Real>
+inline Real atan2_real(Real y, Real x) {
+  constexpr Real kHalfPi = Real(1.57079632679489661923);
+  const bool flip = Real(0) >= x;
+  const Real s = pick(flip, std::fabs(x), y);
+  const Real t = pick(flip, y, std::fabs(x));
+  const Real scale = pick(std::fabs(t) >= Real(1e18), Real(0.25), Real(1));
+  const Real reciprocal = Real(1) / (t * scale);
+  const Real ratio = (s * scale) * reciprocal;
+  const Real tangent = pick(std::fabs(x) == std::fabs(y), Real(1), std::fabs(ratio));
+  const Real arc = pick(flip, Real(1), Real(0)) * kHalfPi + atan_real(tangent);
+  return pick(min_real(y, reciprocal) < Real(0), -arc, arc);
+}
+
+// GLSL ES 1.00 §5.4.1: float to int truncates toward zero; NaN and values
+// outside int32 are undefined there (and in C++). llvmpipe converts with
+// x86's cvttps2dq, which gives INT32_MIN (the "integer indefinite") for
+// all of them; so does glint.
 template <class Real>
 inline int32_t real_to_int(Real x) {
-  constexpr Real kTwoTo31 = Real(2147483648.0);
-  // The largest Real below 2^31: 2^31 - 128 in float, 2^31 - 1 in double.
-  constexpr Real kLargestBelowTwoTo31 = sizeof(Real) == 4 ? Real(2147483520.0) : Real(2147483647.0);
-  Real in_range = x < -kTwoTo31 ? -kTwoTo31 : (x > kLargestBelowTwoTo31 ? kLargestBelowTwoTo31 : x);
-  in_range = x == x ? in_range : Real(0);
-  int32_t truncated = static_cast<int32_t>(in_range);
-  return x >= kTwoTo31 ? std::numeric_limits<int32_t>::max() : truncated;
+  const bool in_range = x >= Real(-2147483648.0) && x < Real(2147483648.0);
+  const int32_t truncated = static_cast<int32_t>(pick(in_range, x, Real(0)));
+  return in_range ? truncated : std::numeric_limits<int32_t>::min();
 }
 inline int32_t float_to_int(float x) { return real_to_int(x); }
 

@@ -214,6 +214,26 @@ inline void round_register_to_half(const LaneContext<Scalar>& context, uint32_t 
   store_computed(context, reg, result);
 }
 
+// pow over the batch: powf lane by lane, then pow_special_cases in a pass
+// that vectorizes; the composition is pow_real, the op's one definition.
+template <class Storage>
+inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
+  using Real = typename LaneContext<Storage>::Real;
+  using Bits = typename LaneContext<Storage>::Bits;
+  const Storage* x = context.lanes(instruction.a);
+  const Storage* y = context.lanes(instruction.b);
+  alignas(64) Real power[kBatchLanes];
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    power[lane] = std::pow(value_of<Real>(x[lane]), value_of<Real>(y[lane]));
+  }
+  alignas(64) Bits result[kBatchLanes];
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    const Real special = kernels::pow_special_cases(value_of<Real>(x[lane]), value_of<Real>(y[lane]), power[lane]);
+    result[lane] = bits_of<Bits>(special);
+  }
+  store_computed(context, instruction.dst, result);
+}
+
 // A Float op over the batch: its one scalar definition mapped over the lanes.
 template <Op kOp, class Storage>
 inline void map_float_op(const LaneContext<Storage>& context, const Instruction& instruction) {
@@ -246,6 +266,7 @@ inline void execute_data(const LaneContext<Storage>& context, const Instruction&
   if constexpr (kOp == Op::Move) map1<Bits>(cx, in, [](Bits a) { return a; });
   else if constexpr (kOp == Op::Select) map3<I, Bits, Bits>(cx, in, [](I a, Bits b, Bits c) { return a != 0 ? b : c; });
   // Float arithmetic, §8 functions and comparisons: one definition, interp/float_ops.h.
+  else if constexpr (kOp == Op::Pow) pow_lanes(cx, in);
   else if constexpr (op_group(kOp) == OpGroup::Float) map_float_op<kOp>(cx, in);
   // Integers.
   else if constexpr (kOp == Op::IntNegate) map1<I>(cx, in, [](I a) { return int_negate(a); });

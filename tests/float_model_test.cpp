@@ -337,15 +337,16 @@ bool is_comparison(Op op) {
 
 // The checks' fp64 shadow and the Fp64 model compute each float op with the
 // same definition, so they agree to the bit (NaN payloads included) on every
-// operand triple of the grid.
+// operand triple of the grid. Comparisons are left out: the shadow follows
+// the branch the fp32 run took, so it keeps fp32's Bool results.
 TEST(FloatModel, ChecksShadowAgreesWithTheFp64ModelOnEveryFloatOp) {
   testing_support::ProgramBuilder builder;
   const uint32_t a = builder.float_reg(), b = builder.float_reg(), c = builder.float_reg();
   std::vector<std::pair<Op, uint32_t>> results;
   for (int i = 0; i < static_cast<int>(Op::Count); ++i) {
     const Op op = static_cast<Op>(i);
-    if (op_group(op) != OpGroup::Float) continue;
-    const uint32_t dst = is_comparison(op) ? builder.bool_reg() : builder.float_reg();
+    if (op_group(op) != OpGroup::Float || is_comparison(op)) continue;
+    const uint32_t dst = builder.float_reg();
     builder.emit(op, dst, a, op_source_count(op) > 1 ? b : kNoRegister, op_source_count(op) > 2 ? c : kNoRegister);
     results.push_back({op, dst});
   }
@@ -373,12 +374,8 @@ TEST(FloatModel, ChecksShadowAgreesWithTheFp64ModelOnEveryFloatOp) {
         std::ostringstream where;
         where << op_mnemonic(op) << "(" << narrow.lanes(a)[lane].f << ", " << narrow.lanes(b)[lane].f << ", "
               << narrow.lanes(c)[lane].f << ")";
-        if (is_comparison(op)) {
-          EXPECT_EQ(static_cast<int64_t>(shadow[lane]), fp64.i) << where.str();
-        } else {
-          EXPECT_EQ(std::bit_cast<uint64_t>(shadow[lane]), fp64.u)
-              << where.str() << ": shadow " << shadow[lane] << ", Fp64 " << fp64.f;
-        }
+        EXPECT_EQ(std::bit_cast<uint64_t>(shadow[lane]), fp64.u)
+            << where.str() << ": shadow " << shadow[lane] << ", Fp64 " << fp64.f;
         ++compared;
       }
     }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "interp/executor.h"
+#include "interp/float_environment.h"
 #include "interp/float_kernels.h"
 #include "interp/op_writes.h"
 #include "interp/program.h"
@@ -154,8 +156,51 @@ TEST(InterpArithmetic, NaNAndInfinityPropagateWithoutTrapping) {
     EXPECT_TRUE(std::isnan(executor.lanes(mod_zero)[lane].f));
     EXPECT_TRUE(std::isnan(executor.lanes(nan_sum)[lane].f));
     EXPECT_TRUE(std::isnan(executor.lanes(nan_floor)[lane].f));
-    EXPECT_EQ(executor.lanes(nan_as_int)[lane].i, 0);
-    EXPECT_EQ(executor.lanes(infinite_as_int)[lane].i, INT32_MAX);
+    // x86's cvttps2dq, which llvmpipe converts with, gives INT32_MIN for NaN and for infinities.
+    EXPECT_EQ(executor.lanes(nan_as_int)[lane].i, INT32_MIN);
+    EXPECT_EQ(executor.lanes(infinite_as_int)[lane].i, INT32_MIN);
+  }
+}
+
+// An observer that notes whether the run computes with denormals flushed.
+class ModeObserver : public ExecutionObserver {
+ public:
+  void after_instruction(uint32_t, LaneMask) override {
+#if GLINT_HAS_SSE_CONTROL
+    flushed = (_mm_getcsr() & 0x8040u) == 0x8040u;
+#endif
+  }
+  bool flushed = false;
+};
+
+// llvmpipe computes with denormals flushed, so the float models do too:
+// a product with a denormal operand is zero, a move keeps the bits. The
+// Fp64 reference keeps IEEE's, and the caller's modes come back after.
+TEST(InterpArithmetic, FloatRunsFlushDenormalsAsLlvmpipeDoes) {
+  ProgramBuilder builder;
+  uint32_t tiny = builder.float_reg(), one = builder.float_constant(1.0f);
+  uint32_t product = builder.float_reg(), moved = builder.float_reg();
+  builder.emit(Op::FloatMultiply, product, tiny, one);
+  builder.emit(Op::Move, moved, tiny);
+  Executor executor(builder.program);
+  const float denormal = 1e-40f;
+  ASSERT_EQ(std::fpclassify(denormal), FP_SUBNORMAL);
+  for (FloatModel model : {FloatModel::Fp32, FloatModel::MediumpAsFp16, FloatModel::Fp64}) {
+    fill_float(executor, tiny, denormal);
+#if GLINT_HAS_SSE_CONTROL
+    const uint32_t caller = _mm_getcsr();
+#endif
+    ModeObserver observer;
+    ExecutionOptions options;
+    options.float_model = model;
+    ASSERT_FALSE(executor.run(kAllLanes, options, &observer).failed());
+#if GLINT_HAS_SSE_CONTROL
+    EXPECT_EQ(_mm_getcsr() & 0x8040u, caller & 0x8040u) << "the caller's modes come back";
+    EXPECT_EQ(observer.flushed, model != FloatModel::Fp64);
+    const bool flushes = model != FloatModel::Fp64;
+    EXPECT_EQ(executor.lanes(product)[0].f, flushes ? 0.0f : denormal) << static_cast<int>(model);
+#endif
+    EXPECT_EQ(executor.lanes(moved)[0].u, std::bit_cast<uint32_t>(denormal)) << "a move keeps the bits";
   }
 }
 
@@ -203,9 +248,12 @@ TEST(InterpKernels, FloorAndCeilMatchLibm) {
   }
   EXPECT_TRUE(std::isnan(kernels::floor_float(std::nanf(""))));
   EXPECT_EQ(kernels::float_to_int(-3.9f), -3);
-  EXPECT_EQ(kernels::float_to_int(3e9f), INT32_MAX);
+  EXPECT_EQ(kernels::float_to_int(3e9f), INT32_MIN) << "out of range, as cvttps2dq gives";
   EXPECT_EQ(kernels::float_to_int(-3e9f), INT32_MIN);
   EXPECT_EQ(kernels::float_to_int(2147483520.0f), 2147483520);
+  EXPECT_EQ(kernels::float_to_int(2147483648.0f), INT32_MIN);
+  EXPECT_EQ(kernels::float_to_int(-2147483648.0f), INT32_MIN);
+  EXPECT_EQ(kernels::float_to_int(-2147483520.0f), -2147483520);
 }
 
 // if (n < 10) y = 1; else y = 2; then z = y + 100 on every lane.

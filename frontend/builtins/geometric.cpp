@@ -1,5 +1,6 @@
-// GLSL ES 1.00 §8.4 Geometric Functions, expanded the way Mesa's NIR
-// lowers them (dot products left to right, normalize as x * inversesqrt).
+// GLSL ES 1.00 §8.4 Geometric Functions, expanded the way Mesa defines
+// them (dot products left to right, normalize as x * inversesqrt, or sign
+// for a float).
 #include "frontend/builtins/builtins.h"
 
 namespace glint {
@@ -13,9 +14,10 @@ Value scalar_value(uint32_t reg) {
   return value;
 }
 
+// Mesa's length is sqrt(dot(x, x)) for every size, so a denormal float's
+// length is 0 and length(1e30) is Inf; its one-component distance is
+// |p0 - p1|.
 uint32_t length_of(Lowerer& lowerer, const Value& x) {
-  // A one-component length is |x|, as drivers compute it.
-  if (x.registers.size() == 1) return lowerer.scalar(Op::Abs, ScalarKind::Float, x.registers[0]);
   return lowerer.scalar(Op::Sqrt, ScalarKind::Float, lowerer.dot(x, x));
 }
 
@@ -27,7 +29,9 @@ bool lower_geometric(Lowerer& lowerer, const BuiltinCall& call, Value& result) {
     case glslang::EOpLength: result = scalar_value(length_of(lowerer, arguments[0])); return true;
     case glslang::EOpDistance: {
       Value difference = lowerer.componentwise(Op::FloatSubtract, ScalarKind::Float, {arguments[0], arguments[1]});
-      result = scalar_value(length_of(lowerer, difference));
+      result = scalar_value(difference.registers.size() == 1
+                                ? lowerer.scalar(Op::Abs, ScalarKind::Float, difference.registers[0])
+                                : length_of(lowerer, difference));
       return true;
     }
     case glslang::EOpDot: result = scalar_value(lowerer.dot(arguments[0], arguments[1])); return true;
@@ -44,8 +48,13 @@ bool lower_geometric(Lowerer& lowerer, const BuiltinCall& call, Value& result) {
       return true;
     }
     case glslang::EOpNormalize: {
-      // §8.4: normalize(0) is undefined; inversesqrt(0) is where glint's checks see it.
       const Value& x = arguments[0];
+      // Mesa normalizes a float as sign(x): normalize(0) = 0, normalize(NaN) = 0.
+      if (x.registers.size() == 1) {
+        result = scalar_value(lowerer.scalar(Op::Sign, ScalarKind::Float, x.registers[0]));
+        return true;
+      }
+      // §8.4: normalize(0) is undefined; inversesqrt(0) is where glint's checks see it.
       uint32_t inverse_length = lowerer.scalar(Op::InverseSqrt, ScalarKind::Float, lowerer.dot(x, x));
       result = lowerer.componentwise(Op::FloatMultiply, ScalarKind::Float, {x, scalar_value(inverse_length)});
       return true;
@@ -74,14 +83,17 @@ bool lower_geometric(Lowerer& lowerer, const BuiltinCall& call, Value& result) {
       uint32_t one = lowerer.float_constant(1.0f);
       uint32_t d = lowerer.dot(normal, incident);
       uint32_t d2 = lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, d, d);
-      uint32_t eta2 = lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, eta, eta);
       uint32_t inner = lowerer.scalar(Op::FloatSubtract, ScalarKind::Float, one, d2);
-      uint32_t k = lowerer.scalar(Op::FloatSubtract, ScalarKind::Float, one,
-                                  lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, eta2, inner));
+      // eta * (eta * inner), in Mesa's order, which rounds differently from eta^2 * inner.
+      uint32_t scaled = lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, eta,
+                                       lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, eta, inner));
+      uint32_t k = lowerer.scalar(Op::FloatSubtract, ScalarKind::Float, one, scaled);
       uint32_t zero = lowerer.float_constant(0.0f);
       uint32_t total_reflection = lowerer.scalar(Op::FloatLess, ScalarKind::Bool, k, zero);
-      // sqrt of the clamped k, so the lanes that take the zero branch never compute sqrt(k < 0).
-      uint32_t root = lowerer.scalar(Op::Sqrt, ScalarKind::Float, lowerer.scalar(Op::Max, ScalarKind::Float, k, zero));
+      // sqrt of 0 where k < 0, so the lanes that take the zero branch never compute sqrt(k < 0);
+      // a NaN k stays NaN, as in Mesa.
+      uint32_t root = lowerer.scalar(Op::Sqrt, ScalarKind::Float,
+                                     lowerer.scalar(Op::Select, ScalarKind::Float, total_reflection, zero, k));
       uint32_t factor = lowerer.scalar(Op::FloatAdd, ScalarKind::Float,
                                        lowerer.scalar(Op::FloatMultiply, ScalarKind::Float, eta, d), root);
       Value refracted = lowerer.componentwise(

@@ -14,7 +14,8 @@ void main() {
     worst = max(worst, abs(fract(x) - (x - floor(x))));
     worst = max(worst, abs(mod(x, 3.0) - (x - 3.0 * floor(x / 3.0))));
     worst = max(worst, abs(atan(t, -0.5) - atan2_by_quadrant(t, -0.5)));
-    worst = max(worst, abs(asin(t) + acos(t) - 1.5707963));
+    // Mesa (so llvmpipe, and glint) approximates asin and acos to about 4e-4.
+    worst = max(worst, abs(asin(t) + acos(t) - 1.5707963) / 5.0);
     float s = (t + 1.0) / 2.0;
     worst = max(worst, abs(smoothstep(-1.0, 1.0, t) - s * s * (3.0 - 2.0 * s)));
     worst = max(worst, abs(exp(log(abs(x) + 1.0)) - (abs(x) + 1.0)) / 10.0);
