@@ -364,7 +364,7 @@ TEST(FloatModel, ChecksShadowAgreesWithTheFp64ModelOnEveryFloatOp) {
       for (int s = 0; s < 3; ++s) wide.lanes(a + s)[lane].f = narrow.lanes(a + s)[lane].f = operands[s];
     }
     ASSERT_FALSE(wide.run(kAllLanes, with_model(FloatModel::Fp64)).failed());
-    checker.begin_batch(narrow, kAllLanes, [](int lane) { return "lane " + std::to_string(lane); });
+    checker.begin_batch(narrow, kAllLanes, [](int lane) { return LaneName{"lane " + std::to_string(lane), static_cast<uint64_t>(lane)}; });
     ASSERT_FALSE(narrow.run(kAllLanes, with_model(FloatModel::Fp32), &checker).failed());
     for (const auto& [op, dst] : results) {
       const double* shadow = checker.shadow_lanes(dst);
