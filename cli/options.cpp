@@ -43,6 +43,11 @@ void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& opt
                      "with --first-divergence: units in the last place two values may differ and still agree")
       ->capture_default_str()
       ->check(CLI::Range(0, 1 << 20));
+  command.add_option("--divergence-linear-probes", options.linear_probes,
+                     "with --first-divergence: statement values compared one by one, in execution order, before "
+                     "the search bisects the rest")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 20));
   command.add_option("--divergence-pixel", options.pixel,
                      "with --first-divergence: X,Y (image coordinates, top left) instead of the worst pixel");
   command.add_option("--divergence-float-model", options.float_model,

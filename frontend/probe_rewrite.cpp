@@ -52,8 +52,12 @@ std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) 
   for (size_t i = body_open; i < body_close && i < tokens.size(); ++i)
     if (spelled(i) == "discard") edits.emplace(tokens[i].start, std::make_pair(7, std::string("return")));
 
+  const std::string executions = kProbeExecutions;
   std::string store = std::string(" ") + kProbeVariable + " = " + point.capture + ";";
-  std::string new_main = "\nvoid main() {";
+  if (point.execution > 0 && point.line != 0)
+    store = " { " + executions + " += 1; if (" + executions + " == " + std::to_string(point.execution) + ")" + store +
+            " }";
+  std::string new_main = "\nvoid main() { " + std::string(kProbeVariable) + " = vec4(0.0); " + executions + " = 0;";
   if (point.line == 0) new_main += store;
   new_main += " glint_student_main(); " + point.output + " = " + std::string(kProbeVariable) + "; }\n";
 

@@ -11,16 +11,20 @@
 
 namespace glint {
 
-// The global the probe stores into; the caller declares it (as
-// `highp vec4 glint_probe_value;`) ahead of the student's text.
+// The globals the probe stores into and counts the statement's executions
+// in; the caller declares them (kProbeDeclaration) ahead of the student's text.
 inline constexpr const char* kProbeVariable = "glint_probe_value";
-inline constexpr const char* kProbeDeclaration = "highp vec4 glint_probe_value;\n";
+inline constexpr const char* kProbeExecutions = "glint_probe_executions";
+inline constexpr const char* kProbeDeclaration = "highp vec4 glint_probe_value;\nhighp int glint_probe_executions;\n";
 
 struct ProbePoint {
   // Where the statement starts in `text` (1-based), as glint's trace gives
   // it; line 0 probes at the start of main, before any statement (inputs).
   uint32_t line = 0, column = 0;
   std::string capture;  // a vec4 GLSL expression, valid right after the statement
+  // Which execution of the statement to store after (1 is the first); 0
+  // stores after every one, so the last stays.
+  uint32_t execution = 0;
   std::string output = "gl_FragColor";  // or "gl_FragData[0]", whichever the shader writes
 };
 

@@ -1,4 +1,4 @@
-// glint diff --first-divergence: the value comparison, the bisection over a
+// glint diff --first-divergence: the value comparison, the search over a
 // synthetic pair of sources, the probe rewrite of a shader's text, and the
 // whole command against llvmpipe, both on a deliberate divergence (glint's
 // traced re-run with mediump as binary16), a driver-dependent value, and a
@@ -50,7 +50,7 @@ TEST(FloatsAgree, UlpsRelativeNanAndInfinity) {
   EXPECT_FALSE(values_agree({1.0f}, {1.0f, 2.0f}, 2, tolerance)) << "a short side never agrees";
 }
 
-// ---- Bisection over synthetic sources ---------------------------------
+// ---- The search over synthetic sources ---------------------------------
 
 ValueSource index_values() {
   return [](size_t i) { return std::optional<std::vector<float>>(std::vector<float>{static_cast<float>(i)}); };
@@ -64,63 +64,81 @@ ValueSource departing_values(std::function<bool(size_t)> differs, std::function<
   };
 }
 
-TEST(Bisection, FindsWhereASyntheticSourceDeparts) {
-  const BisectionResult result = bisect_first_divergence(
-      37, index_values(), departing_values([](size_t i) { return i >= 23; }), DivergenceTolerance{});
-  EXPECT_EQ(result.first_divergent, 23);
-  EXPECT_EQ(result.last_agreeing, 22);
-  EXPECT_TRUE(result.unavailable.empty());
-  EXPECT_LE(result.probes, 8) << "a bisection, not a scan";
+// Values that diverge, agree again (a NaN a later max() clears, a value
+// that does not depend on the one that differs), then diverge again: the
+// first that differs is the one to report, not a later boundary.
+TEST(DivergenceSearch, FindsTheFirstValueThatDiffersWhenAgreementReturns) {
+  const auto differs = [](size_t i) { return (i >= 5 && i <= 9) || i >= 23; };
+  const DivergenceSearchResult result =
+      search_first_divergence(37, index_values(), departing_values(differs), DivergenceTolerance{}, 256);
+  EXPECT_EQ(result.first_divergent, 5);
+  EXPECT_EQ(result.last_agreeing, 4);
+  EXPECT_TRUE(result.exhaustive);
+  EXPECT_EQ(result.probes, 6) << "the scan stops at the first difference";
 }
 
-TEST(Bisection, DivergenceAtTheFirstCandidateHasNoAgreeingOne) {
-  const BisectionResult result =
-      bisect_first_divergence(10, index_values(), departing_values([](size_t) { return true; }), {});
+TEST(DivergenceSearch, ADivergenceThatLaterValuesHideIsStillFound) {
+  const DivergenceSearchResult result = search_first_divergence(
+      20, index_values(), departing_values([](size_t i) { return i == 7; }), DivergenceTolerance{}, 256);
+  EXPECT_EQ(result.first_divergent, 7);
+  EXPECT_EQ(search_first_divergence(20, index_values(), index_values(), {}, 256).first_divergent, -1);
+  EXPECT_EQ(search_first_divergence(0, index_values(), index_values(), {}, 256).first_divergent, -1);
+}
+
+TEST(DivergenceSearch, DivergenceAtTheFirstCandidateHasNoAgreeingOne) {
+  const DivergenceSearchResult result =
+      search_first_divergence(10, index_values(), departing_values([](size_t) { return true; }), {}, 256);
   EXPECT_EQ(result.first_divergent, 0);
   EXPECT_EQ(result.last_agreeing, -1);
 }
 
-TEST(Bisection, AgreementAtTheEndMeansNothingToFind) {
-  const BisectionResult result = bisect_first_divergence(
-      20, index_values(), departing_values([](size_t i) { return i == 7; }), DivergenceTolerance{});
-  EXPECT_EQ(result.first_divergent, -1);
-  EXPECT_EQ(result.probes, 1);
-  EXPECT_EQ(bisect_first_divergence(0, index_values(), index_values(), {}).first_divergent, -1);
-}
-
-TEST(Bisection, LeavesOutCandidatesTheReferenceCannotGive) {
-  const BisectionResult result =
-      bisect_first_divergence(40, index_values(), departing_values([](size_t i) { return i >= 23; },
+TEST(DivergenceSearch, LeavesOutCandidatesTheReferenceCannotGive) {
+  const DivergenceSearchResult result =
+      search_first_divergence(40, index_values(), departing_values([](size_t i) { return i >= 23; },
                                                                    [](size_t i) { return i == 22 || i == 39; }),
-                              DivergenceTolerance{});
+                              DivergenceTolerance{}, 256);
   EXPECT_EQ(result.first_divergent, 23);
   EXPECT_EQ(result.last_agreeing, 21) << "22 could not be probed";
-  EXPECT_NE(std::find(result.unavailable.begin(), result.unavailable.end(), 39u), result.unavailable.end());
+  EXPECT_NE(std::find(result.unavailable.begin(), result.unavailable.end(), 22u), result.unavailable.end());
 }
 
-// With several places where agreement turns, the one found still disagrees
-// and the available candidate right before it agrees.
-TEST(Bisection, AnyPatternGivesAnAgreeToDisagreeBoundary) {
+// Past the linear limit the rest is bisected, in few probes, and the result
+// says that an earlier divergence there may have been missed.
+TEST(DivergenceSearch, BisectsPastTheLinearLimitAndSaysSo) {
+  const DivergenceSearchResult result = search_first_divergence(
+      1000, index_values(), departing_values([](size_t i) { return i >= 623; }), DivergenceTolerance{}, 16);
+  EXPECT_EQ(result.first_divergent, 623);
+  EXPECT_EQ(result.last_agreeing, 622);
+  EXPECT_FALSE(result.exhaustive);
+  EXPECT_LE(result.probes, 16 + 12);
+}
+
+// Within the linear limit the result is the first available candidate that
+// differs; past it, a disagreeing candidate right after an agreeing one.
+TEST(DivergenceSearch, AnyPatternGivesTheFirstDifferenceOrAnAgreeToDisagreeBoundary) {
   std::mt19937 random(12345);
   for (int pattern = 0; pattern < 300; ++pattern) {
     const size_t count = 1 + random() % 60;
+    const size_t linear_limit = pattern % 2 == 0 ? 256 : random() % 20;
     std::vector<bool> differs(count), missing(count);
     for (size_t i = 0; i < count; ++i) {
       differs[i] = random() % 3 == 0;
       missing[i] = random() % 7 == 0;
     }
-    const BisectionResult result = bisect_first_divergence(
+    const DivergenceSearchResult result = search_first_divergence(
         count, index_values(), departing_values([&](size_t i) { return differs[i]; }, [&](size_t i) { return missing[i]; }),
-        DivergenceTolerance{});
+        DivergenceTolerance{}, linear_limit);
+    long first = -1;
+    for (size_t i = 0; i < count && first < 0; ++i)
+      if (differs[i] && !missing[i]) first = static_cast<long>(i);
+    if (first >= 0 && first < static_cast<long>(linear_limit)) {
+      EXPECT_EQ(result.first_divergent, first) << "pattern " << pattern;
+      EXPECT_TRUE(result.exhaustive);
+      continue;
+    }
     if (result.first_divergent < 0) continue;
     const size_t found = static_cast<size_t>(result.first_divergent);
     ASSERT_TRUE(differs[found] && !missing[found]) << "pattern " << pattern;
-    long before = static_cast<long>(found) - 1;
-    // Skip the unavailable ones the search had met (the bisection never saw the others).
-    while (before >= 0 && missing[static_cast<size_t>(before)] &&
-           std::find(result.unavailable.begin(), result.unavailable.end(), static_cast<size_t>(before)) !=
-               result.unavailable.end())
-      --before;
     if (result.last_agreeing >= 0) {
       EXPECT_FALSE(differs[static_cast<size_t>(result.last_agreeing)]) << "pattern " << pattern;
       EXPECT_LT(result.last_agreeing, result.first_divergent);
@@ -152,8 +170,10 @@ TEST(ProbeRewrite, StoresRightAfterTheStatementAndWrapsABracelessBody) {
   EXPECT_NE(declared.find("float a = helper(v.x); glint_probe_value = vec4(a); // a comment"), std::string::npos)
       << declared;
   EXPECT_NE(declared.find("void glint_student_main() {"), std::string::npos);
-  EXPECT_NE(declared.find("void main() { glint_student_main(); gl_FragColor = glint_probe_value; }"),
-            std::string::npos);
+  EXPECT_NE(declared.find("void main() { glint_probe_value = vec4(0.0); glint_probe_executions = 0; "
+                          "glint_student_main(); gl_FragColor = glint_probe_value; }"),
+            std::string::npos)
+      << declared;
   EXPECT_NE(declared.find("if (a < 0.0) return;"), std::string::npos) << "discard in main becomes return";
 
   const std::string body = rewrite_for_probe(kShader, ProbePoint{8, 16, "vec4(a)"});
@@ -166,8 +186,18 @@ TEST(ProbeRewrite, StoresRightAfterTheStatementAndWrapsABracelessBody) {
   input.capture = "vec4(v, 0.0)";
   input.output = "gl_FragData[0]";
   EXPECT_NE(rewrite_for_probe(kShader, input)
-                .find("void main() { glint_probe_value = vec4(v, 0.0); glint_student_main(); gl_FragData[0] ="),
+                .find("glint_probe_executions = 0; glint_probe_value = vec4(v, 0.0); glint_student_main(); "
+                      "gl_FragData[0] ="),
             std::string::npos);
+  // One execution of a statement the pixel runs several times: the store
+  // counts the executions and keeps the one asked for.
+  ProbePoint second_iteration{10, 5, "vec4(a)"};
+  second_iteration.execution = 2;
+  const std::string counted = rewrite_for_probe(kShader, second_iteration);
+  EXPECT_NE(counted.find("a += 1.0; { glint_probe_executions += 1; if (glint_probe_executions == 2) "
+                         "glint_probe_value = vec4(a); }"),
+            std::string::npos)
+      << counted;
   // Line numbers stay the student's: only the appended main adds lines.
   const std::string original = kShader;
   EXPECT_EQ(std::count(declared.begin(), declared.end(), '\n'), std::count(original.begin(), original.end(), '\n') + 2);
@@ -210,6 +240,14 @@ class FirstDivergenceCli : public ::testing::Test {
     return testing_support::run_command(testing_support::glint_command(
         "diff --vertex " + path("plain.vert") + " --fragment " + path(fragment) + " --size 64x64 --frames 1 " +
         arguments + " 2>/dev/null"));
+  }
+
+  // The JSON of `diff --first-divergence` on the fragment shader; null when it fails.
+  json first_divergence_json(const std::string& fragment) {
+    const Outcome run = diff(fragment, "--first-divergence --json");
+    EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.output;
+    const json parsed = json::parse(run.output, nullptr, false);
+    return parsed.is_object() && parsed.contains("first_divergence") ? parsed["first_divergence"] : json();
   }
 
   fs::path folder_;
@@ -269,6 +307,57 @@ TEST_F(FirstDivergenceCli, GlintRoundingMediumpMovesTheDivergenceToTheStore) {
   EXPECT_NE(ours, theirs);
   EXPECT_LT(std::fabs(ours - theirs), std::fabs(theirs) * 0x1p-11f);
   EXPECT_EQ(divergence["previous_agreeing"]["line"], 4);
+}
+
+// llvmpipe's binary16 product makes `d` differ; `e` and the values after
+// it agree again, and `m` differs once more. The first value that differs is
+// `d`, where a bisection from the end lands on `m`.
+TEST_F(FirstDivergenceCli, ReportsTheFirstStatementThatDiffersNotALaterOne) {
+  write("twice.frag",
+        "varying vec3 vPosition;\n"
+        "void main() {\n"
+        "  float a = vPosition.x * 0.25 + 0.5;\n"
+        "  mediump float c = a / 3.0 + 0.123456;\n"
+        "  float d = c * 2.0;\n"
+        "  float e = floor(d * 0.0);\n"
+        "  float f = e + a;\n"
+        "  float g = f * 1.5;\n"
+        "  mediump float k = g / 3.0 + 0.1;\n"
+        "  float m = k * 2.0;\n"
+        "  gl_FragColor = vec4(d, m, f, 1.0);\n"
+        "}\n");
+  const json divergence = first_divergence_json("twice.frag");
+  ASSERT_EQ(divergence["status"], "found") << divergence.dump(2);
+  EXPECT_EQ(divergence["statement"]["name"], "d");
+  EXPECT_EQ(divergence["statement"]["line"], 5);
+  EXPECT_EQ(divergence["previous_agreeing"]["name"], "c");
+  EXPECT_TRUE(divergence["exhaustive"].get<bool>());
+}
+
+// A statement the pixel runs three times differs only on its second run:
+// the probe stores after that execution alone, so the first agrees and the
+// second is reported as such.
+TEST_F(FirstDivergenceCli, NamesTheExecutionOfAStatementInALoop) {
+  write("loop.frag",
+        "varying vec3 vPosition;\n"
+        "void main() {\n"
+        "  float s = vPosition.x * 0.25 + 0.5;\n"
+        "  for (int i = 0; i < 3; i++) {\n"
+        "    mediump float t = s / 3.0 + 0.123456;\n"
+        "    s = i == 1 ? t * 2.0 : s + 0.25;\n"
+        "  }\n"
+        "  gl_FragColor = vec4(s, 0.0, 0.0, 1.0);\n"
+        "}\n");
+  const json divergence = first_divergence_json("loop.frag");
+  ASSERT_EQ(divergence["status"], "found") << divergence.dump(2);
+  EXPECT_EQ(divergence["statement"]["name"], "s");
+  EXPECT_EQ(divergence["statement"]["line"], 6);
+  EXPECT_EQ(divergence["statement"]["execution"], 2);
+  EXPECT_EQ(divergence["statement"]["executions"], 3);
+  EXPECT_EQ(divergence["previous_agreeing"]["name"], "t");
+  EXPECT_EQ(divergence["previous_agreeing"]["execution"], 2);
+  const Outcome text = diff("loop.frag", "--first-divergence");
+  EXPECT_NE(text.output.find("(its 2nd of 3 executions)"), std::string::npos) << text.output;
 }
 
 TEST_F(FirstDivergenceCli, APixelGlintDoesNotShadeIsCoverage) {

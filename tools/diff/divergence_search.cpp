@@ -38,40 +38,56 @@ bool values_agree(const std::vector<float>& a, const std::vector<float>& b, size
   return true;
 }
 
-BisectionResult bisect_first_divergence(size_t count, const ValueSource& first, const ValueSource& second,
-                                        const DivergenceTolerance& tolerance) {
-  BisectionResult result;
-  std::vector<size_t> live(count);
-  for (size_t i = 0; i < count; ++i) live[i] = i;
-  // Agreement at live[position]; a candidate either side cannot give is
-  // dropped from `live`, so the positions after it move down by one.
-  const auto agrees = [&](size_t position) -> std::optional<bool> {
-    const size_t candidate = live[position];
+DivergenceSearchResult search_first_divergence(size_t count, const ValueSource& first, const ValueSource& second,
+                                               const DivergenceTolerance& tolerance, size_t linear_limit) {
+  DivergenceSearchResult result;
+  const auto agrees = [&](size_t candidate) -> std::optional<bool> {
     ++result.probes;
     const std::optional<std::vector<float>> ours = first(candidate);
     const std::optional<std::vector<float>> theirs = ours ? second(candidate) : std::nullopt;
     if (!ours || !theirs) {
       result.unavailable.push_back(candidate);
-      live.erase(live.begin() + static_cast<long>(position));
       return std::nullopt;
     }
     return values_agree(*ours, *theirs, std::min(ours->size(), theirs->size()), tolerance);
   };
+  const size_t scanned = std::min(count, linear_limit);
+  for (size_t candidate = 0; candidate < scanned; ++candidate) {
+    const std::optional<bool> verdict = agrees(candidate);
+    if (!verdict) continue;
+    if (!*verdict) {
+      result.first_divergent = static_cast<long>(candidate);
+      return result;
+    }
+    result.last_agreeing = static_cast<long>(candidate);
+  }
+  if (scanned == count) return result;
+
+  // The bisection over the rest; a candidate either side cannot give is
+  // dropped from `live`, so the positions after it move down by one.
+  result.exhaustive = false;
+  std::vector<size_t> live;
+  for (size_t candidate = scanned; candidate < count; ++candidate) live.push_back(candidate);
+  const auto live_agrees = [&](size_t position) {
+    const std::optional<bool> verdict = agrees(live[position]);
+    if (!verdict) live.erase(live.begin() + static_cast<long>(position));
+    return verdict;
+  };
   std::optional<bool> last;
-  while (!live.empty() && !(last = agrees(live.size() - 1))) {
+  while (!live.empty() && !(last = live_agrees(live.size() - 1))) {
   }
   if (live.empty() || *last) return result;
-  long low = -1;                                   // known to agree (-1: before the first)
+  long low = -1;                                   // known to agree (-1: the scanned part's last)
   long high = static_cast<long>(live.size()) - 1;  // known to disagree
   while (high - low > 1) {
     const long middle = low + (high - low) / 2;
-    const std::optional<bool> verdict = agrees(static_cast<size_t>(middle));
+    const std::optional<bool> verdict = live_agrees(static_cast<size_t>(middle));
     if (!verdict) --high;
     else if (*verdict) low = middle;
     else high = middle;
   }
   result.first_divergent = static_cast<long>(live[static_cast<size_t>(high)]);
-  result.last_agreeing = low >= 0 ? static_cast<long>(live[static_cast<size_t>(low)]) : -1;
+  if (low >= 0) result.last_agreeing = static_cast<long>(live[static_cast<size_t>(low)]);
   return result;
 }
 

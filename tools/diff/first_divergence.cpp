@@ -70,8 +70,9 @@ const CompiledMaterial* material_of(const LoadedScene& loaded, size_t mesh) {
   return nullptr;
 }
 
-// The statements' candidates from a recorded trace: each variable a
-// statement wrote, valued as the statement left it at its last execution.
+// The statements' candidates from a recorded trace: each variable each
+// execution of a statement wrote, valued as that execution left it, in the
+// order the executions ended.
 std::vector<ProbeCandidate> statement_candidates(const Program& program, const ShaderSource& source,
                                                  const Trace& trace) {
   const std::vector<TraceStep>& steps = trace.steps;
@@ -81,6 +82,10 @@ std::vector<ProbeCandidate> statement_candidates(const Program& program, const S
   std::vector<size_t> end(steps.size(), steps.empty() ? 0 : steps.size() - 1);
   std::vector<size_t> open;
   std::vector<Scalar> registers = trace.initial;
+  // Which execution of its statement each step is, counted as the probe's
+  // store counts them: every time control passes the statement's text.
+  std::vector<uint32_t> execution(steps.size(), 0);
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t>, uint32_t> executions;  // (file, line, column)
   for (size_t k = 0; k < steps.size(); ++k) {
     while (!open.empty() && !encloses(program, steps[open.back()].where.call, steps[k].where.call)) {
       end[open.back()] = k - 1;
@@ -89,6 +94,8 @@ std::vector<ProbeCandidate> statement_candidates(const Program& program, const S
     open.push_back(k);
     apply_step(steps[k], registers);
     after[k] = registers;
+    const SourceLocation& where = steps[k].where;
+    execution[k] = ++executions[std::make_tuple(where.file, where.line, where.column)];
   }
 
   struct Found {
@@ -98,7 +105,7 @@ std::vector<ProbeCandidate> statement_candidates(const Program& program, const S
     Type type;
     uint32_t first_register;
   };
-  std::map<std::tuple<uint32_t, uint32_t, std::string>, Found> latest;  // (line, column, name)
+  std::map<std::pair<size_t, std::string>, Found> found;  // (statement's step, name)
   std::map<uint32_t, size_t> last_step_of_call;
   size_t order = 0;
   for (size_t k = 0; k < steps.size(); ++k) {
@@ -118,25 +125,28 @@ std::vector<ProbeCandidate> statement_candidates(const Program& program, const S
       const SourceLocation where = steps[owner].where;
       if (where.file >= program.files.size() || program.files[where.file] != source.file) continue;
       if (where.line < source.first_line) continue;
+      const auto key = std::make_pair(owner, name);
+      if (found.count(key) != 0) continue;  // the same execution wrote it again
       ProbeCandidate base;
       base.where = where;
       base.text_line = where.line - source.first_line + 1;
       base.text_column = base.text_line == 1 ? where.column - (source.first_column - 1) : where.column;
-      const auto key = std::make_tuple(where.line, where.column, name);
-      auto existing = latest.find(key);
-      if (existing != latest.end() && existing->second.end_step == end[owner]) continue;  // same execution
-      latest[key] = Found{end[owner], order++, base, name, type, first_register};
+      base.execution = execution[owner];
+      found[key] = Found{end[owner], order++, base, name, type, first_register};
     }
   }
   std::vector<const Found*> ordered;
-  for (const auto& [key, found] : latest) ordered.push_back(&found);
+  for (const auto& [key, candidate] : found) ordered.push_back(&candidate);
   std::sort(ordered.begin(), ordered.end(), [](const Found* a, const Found* b) {
     return std::tie(a->end_step, a->order) < std::tie(b->end_step, b->order);
   });
   std::vector<ProbeCandidate> candidates;
-  for (const Found* found : ordered)
-    add_leaf_candidates(program, found->name, found->type, found->first_register, after[found->end_step],
-                        found->base, candidates);
+  for (const Found* candidate : ordered) {
+    ProbeCandidate base = candidate->base;
+    base.executions = executions[std::make_tuple(base.where.file, base.where.line, base.where.column)];
+    add_leaf_candidates(program, candidate->name, candidate->type, candidate->first_register,
+                        after[candidate->end_step], base, candidates);
+  }
   return candidates;
 }
 
@@ -200,6 +210,7 @@ std::vector<float> driver_probe_value(FloatReferenceDriver& driver, const Loaded
   point.line = candidate.text_line;
   point.column = candidate.text_column;
   point.capture = candidate.capture;
+  point.execution = candidate.execution;
   point.output = pixel.program->builtins.frag_data != kNoRegister ? "gl_FragData[0]" : "gl_FragColor";
   const std::string rewritten = rewrite_for_probe(pixel.material->sources.fragment.text, point);
 
@@ -313,9 +324,11 @@ FirstDivergenceResult find_first_divergence(const LoadedScene& loaded, const Sce
     driver_values[index] = probe(pixel.statements[index]);
     return driver_values[index];
   };
-  const BisectionResult bisection = bisect_first_divergence(pixel.statements.size(), ours, theirs, options.tolerance);
+  const DivergenceSearchResult search = search_first_divergence(pixel.statements.size(), ours, theirs,
+                                                                options.tolerance, options.linear_probes);
   result.statements = pixel.statements.size();
   result.probes = probes;
+  result.exhaustive = search.exhaustive;
 
   std::string inputs_note;
   for (size_t i = 0; i < result.inputs.size(); ++i)
@@ -323,17 +336,17 @@ FirstDivergenceResult find_first_divergence(const LoadedScene& loaded, const Sce
       inputs_note += (inputs_note.empty() ? "" : ", ") + result.inputs[i].candidate.name;
   if (!inputs_note.empty()) inputs_note = "; the shader's inputs already differ: " + inputs_note;
 
-  if (bisection.first_divergent < 0) {
+  if (search.first_divergent < 0) {
     result.status = "shader_agrees";
     result.message = "every probed value of the fragment shader agrees with the driver; the difference comes from "
                      "outside the probed statements" + inputs_note;
     return result;
   }
-  const size_t found = static_cast<size_t>(bisection.first_divergent);
+  const size_t found = static_cast<size_t>(search.first_divergent);
   result.status = "found";
   result.divergent = DivergenceValue{pixel.statements[found], driver_values[found].value_or(std::vector<float>{})};
-  if (bisection.last_agreeing >= 0) {
-    const size_t previous = static_cast<size_t>(bisection.last_agreeing);
+  if (search.last_agreeing >= 0) {
+    const size_t previous = static_cast<size_t>(search.last_agreeing);
     result.previous =
         DivergenceValue{pixel.statements[previous], driver_values[previous].value_or(std::vector<float>{})};
   }

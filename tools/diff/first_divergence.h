@@ -2,8 +2,9 @@
 // statement of its fragment shader where the interpreter's value departs
 // from the driver's. The driver's values come from re-drawing the pixel's
 // mesh with the shader rewritten (frontend/probe_rewrite.h) to write one
-// variable, right after one statement, into a float colour target; the
-// statements the pixel executed are bisected in execution order.
+// variable, right after one execution of one statement, into a float colour
+// target; the statements' executions are compared in execution order, so
+// the first value that differs is the one reported.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +28,8 @@ struct FirstDivergenceOptions {
   bool enabled = false;
   DivergenceTolerance tolerance;
   std::string pixel;  // "X,Y" (image coordinates, top left); empty: the worst pixel
+  // Values compared one by one before the search bisects the rest.
+  size_t linear_probes = 256;
   // A test hook: the traced re-run uses this float model ("fp32", "fp64",
   // "mediump-fp16"), so that glint departs from the driver on purpose.
   std::string float_model;
@@ -35,13 +38,15 @@ struct FirstDivergenceOptions {
 // Adds --first-divergence and its tuning options to a subcommand.
 
 // A value both sides can produce: one variable (or a column or element of
-// one) right after one statement's last execution for the pixel.
+// one) right after one execution of one statement for the pixel.
 struct ProbeCandidate {
   std::string name;          // as GLSL names it there: "n", "lights[1].color", "m[2]", "gl_FragColor"
   SourceLocation where;      // the statement, in the student's file lines
   uint32_t text_line = 0, text_column = 0;  // the same in the shader's text; line 0: an input, read at main's start
   std::string capture;       // the vec4 GLSL expression the probe stores
   int components = 0;        // 1..4 of the capture that hold the value
+  uint32_t execution = 0;    // which execution of the statement (1 is the first); 0 for an input
+  uint32_t executions = 0;   // how many times the pixel executed the statement
   float glint[4] = {0, 0, 0, 0};
 };
 
@@ -52,7 +57,7 @@ struct TracedPixel {
   const CompiledMaterial* material = nullptr;
   const Program* program = nullptr;
   std::vector<ProbeCandidate> inputs;      // varyings and gl_FragCoord at main's start
-  std::vector<ProbeCandidate> statements;  // in order of their last execution
+  std::vector<ProbeCandidate> statements;  // one per statement execution and variable, in execution order
 };
 
 // Draws the scene with a probe at image pixel (x, y) and traces the visible
@@ -85,23 +90,26 @@ struct FirstDivergenceResult {
   std::optional<DivergenceValue> divergent, previous;
   std::vector<DivergenceValue> inputs;    // every input, with the driver's value (empty when unavailable)
   std::vector<bool> inputs_agree;
-  size_t statements = 0;                  // candidates bisected over
+  size_t statements = 0;                  // candidates searched over
   int probes = 0;                         // driver draws
+  bool exhaustive = true;                 // every value before the one found was compared
   std::vector<std::string> skipped;       // candidates that could not be probed, and why
 };
 
 // The whole analysis for `glint diff`: picks the pixel (the worst one of
-// `frame` unless options.pixel says), traces it and bisects against the
-// named driver. Throws UsageError for a bad option; every other failure
+// `frame` unless options.pixel says), traces it and searches it against
+// the named driver. Throws UsageError for a bad option; every other failure
 // becomes the result's status.
 FirstDivergenceResult find_first_divergence(const LoadedScene& loaded, const SceneOptions& scene,
                                             const std::string& driver, const FrameComparison& frame,
                                             const FirstDivergenceOptions& options);
 
 // {status, message, pixel: {x, y}, mesh, stage: "fragment",
-//  statement: null | {name, components, glint: [..], driver: [..], file, line, column, source_line},
+//  statement: null | {name, components, glint: [..], driver: [..], file, line, column, source_line,
+//                     execution, executions},
 //  previous_agreeing: null | the same, inputs: [the same without file/line, plus agrees],
-//  statements, probes, skipped: [..]}; NaN and infinities are strings ("nan", "inf").
+//  statements, probes, exhaustive, skipped: [..]}; NaN and infinities as
+//  runtime/json_number.h spells them.
 nlohmann::json first_divergence_json(const FirstDivergenceResult& result);
 void print_first_divergence(std::ostream& out, const FirstDivergenceResult& result);
 

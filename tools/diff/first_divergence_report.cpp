@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "tools/diff/first_divergence.h"
+#include "runtime/json_number.h"
 
 namespace glint {
 
@@ -25,12 +26,18 @@ std::string values_text(const std::vector<float>& values) {
   return values.empty() ? std::string("unavailable") : values_text(values.data(), static_cast<int>(values.size()));
 }
 
-// JSON has no NaN or infinity: those become strings.
 nlohmann::json values_json(const float* values, int components) {
   nlohmann::json json = nlohmann::json::array();
-  for (int c = 0; c < components; ++c)
-    json.push_back(std::isfinite(values[c]) ? nlohmann::json(values[c]) : nlohmann::json(float_text(values[c])));
+  for (int c = 0; c < components; ++c) json.push_back(float_json(values[c]));
   return json;
+}
+
+// "its 3rd of 8 executions" for a statement the pixel ran more than once.
+std::string execution_text(const ProbeCandidate& candidate) {
+  if (candidate.executions <= 1) return {};
+  const uint32_t n = candidate.execution;
+  const char* suffix = (n % 100 >= 11 && n % 100 <= 13) ? "th" : n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+  return " (its " + std::to_string(n) + suffix + " of " + std::to_string(candidate.executions) + " executions)";
 }
 
 std::string source_line(const FirstDivergenceResult& result, uint32_t file_line) {
@@ -52,6 +59,8 @@ nlohmann::json value_json(const FirstDivergenceResult& result, const DivergenceV
     json["line"] = candidate.where.line;
     json["column"] = candidate.where.column;
     json["source_line"] = source_line(result, candidate.where.line);
+    json["execution"] = candidate.execution;
+    json["executions"] = candidate.executions;
   }
   return json;
 }
@@ -61,7 +70,7 @@ void print_statement(std::ostream& out, const FirstDivergenceResult& result, con
   const ProbeCandidate& candidate = value.candidate;
   out << "  " << label << " " << result.file << ":" << candidate.where.line << ":" << candidate.where.column << ": '"
       << candidate.name << "' = glint " << values_text(candidate.glint, candidate.components) << ", driver "
-      << values_text(value.driver) << "\n";
+      << values_text(value.driver) << execution_text(candidate) << "\n";
   const std::string line = source_line(result, candidate.where.line);
   if (line.empty()) return;
   const std::string number = std::to_string(candidate.where.line);
@@ -92,6 +101,7 @@ nlohmann::json first_divergence_json(const FirstDivergenceResult& result) {
   json["inputs"] = inputs;
   json["statements"] = result.statements;
   json["probes"] = result.probes;
+  json["exhaustive"] = result.exhaustive;
   json["skipped"] = result.skipped;
   return json;
 }
@@ -113,6 +123,9 @@ void print_first_divergence(std::ostream& out, const FirstDivergenceResult& resu
   if (result.statements > 0 || result.probes > 0)
     out << "  " << result.probes << " driver probes over " << result.statements << " statement values and "
         << result.inputs.size() << " inputs\n";
+  if (!result.exhaustive)
+    out << "  past the first values compared one by one the search bisected, so an earlier statement may also "
+           "differ: raise --divergence-linear-probes to compare them all\n";
   for (const std::string& skipped : result.skipped) out << "  not probed: " << skipped << "\n";
 }
 

@@ -48,6 +48,7 @@
 //     "note": string                    // present when there is no trace, saying why
 //   }
 //   VALUE = {"name": string, "value": v}, v: number | bool | [numbers] (vector) | [[column], …] (matrix)
+#include "runtime/json_number.h"
 #include "tools/trace/trace_format.h"
 
 #include <cmath>
@@ -71,15 +72,12 @@ std::string number_text(Scalar scalar, ScalarKind kind) {
   return text;
 }
 
-// JSON has no NaN or infinity: they are the strings "NaN", "Infinity" and
-// "-Infinity" (as JavaScript's Number() reads them), and null is a value the
-// invocation has not assigned.
+// Non-finite floats as runtime/json_number.h spells them; null is a value
+// the invocation has not assigned.
 json number_json(Scalar scalar, ScalarKind kind) {
   if (kind == ScalarKind::Bool) return scalar.i != 0;
   if (kind == ScalarKind::Int) return scalar.i;
-  if (std::isnan(scalar.f)) return "NaN";
-  if (std::isinf(scalar.f)) return scalar.f > 0 ? "Infinity" : "-Infinity";
-  return static_cast<double>(scalar.f);
+  return float_json(scalar.f);
 }
 
 bool component_assigned(const NamedValue& value, size_t k) { return value.assigned.empty() || value.assigned[k] != 0; }
