@@ -267,11 +267,7 @@ class EglFloatDriver : public FloatReferenceDriver {
     const GLenum error = context_.gl().GetError();
     if (error != GL_NO_ERROR) throw ReferenceError("GL error " + gl_error_name(error) + " reading the float target");
     // GL's rows run bottom-up; ours top-down.
-    const size_t row_floats = static_cast<size_t>(drawn.width) * 4;
-    result.color.resize(rows.size());
-    for (int row = 0; row < drawn.height; ++row)
-      std::memcpy(result.color.data() + row * row_floats, rows.data() + (drawn.height - 1 - row) * row_floats,
-                  row_floats * sizeof(float));
+    result.color = float_rows_top_down(rows.data(), drawn.width, drawn.height);
     return result;
   }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <set>
 #include <utility>
 
@@ -697,6 +698,15 @@ ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene&
   gl.Disable(GL_STENCIL_TEST);
   result.warnings = without_repeats(warnings);
   return result;
+}
+
+std::vector<float> float_rows_top_down(const float* bottom_up, int width, int height) {
+  const size_t row_floats = static_cast<size_t>(width) * 4;
+  std::vector<float> top_down(row_floats * static_cast<size_t>(height));
+  for (int row = 0; row < height; ++row)
+    std::memcpy(top_down.data() + static_cast<size_t>(row) * row_floats,
+                bottom_up + static_cast<size_t>(height - 1 - row) * row_floats, row_floats * sizeof(float));
+  return top_down;
 }
 
 }  // namespace glint

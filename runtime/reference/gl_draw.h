@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "runtime/reference/gl_functions.h"
 #include "runtime/reference/reference_driver.h"
@@ -23,5 +24,9 @@ std::string versioned_source(const std::string& source);
 // scene.width × scene.height with RGBA8 colour, depth and 8-bit stencil.
 // Validates first. Throws ReferenceError.
 ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene& scene);
+
+// RGBA float pixels read back from GL, whose rows run bottom-up, in image
+// order (rows top-down).
+std::vector<float> float_rows_top_down(const float* bottom_up, int width, int height);
 
 }  // namespace glint

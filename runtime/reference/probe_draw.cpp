@@ -53,11 +53,7 @@ class OsmesaFloatDriver : public FloatReferenceDriver {
     result.renderer = frame.renderer;
     result.warnings = std::move(frame.warnings);
     // OSMesa's rows run bottom-up (OSMESA_Y_UP); ours top-down.
-    const size_t row_floats = static_cast<size_t>(drawn.width) * 4;
-    result.color.resize(row_floats * drawn.height);
-    for (int row = 0; row < drawn.height; ++row)
-      std::memcpy(result.color.data() + row * row_floats, pixels_.data() + (drawn.height - 1 - row) * row_floats,
-                  row_floats * sizeof(float));
+    result.color = float_rows_top_down(pixels_.data(), drawn.width, drawn.height);
     return result;
   }
 
