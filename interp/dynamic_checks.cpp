@@ -18,7 +18,7 @@ constexpr double kFloatEpsilon = 5.96e-8;  // 2^-24, fp32's unit roundoff
 
 std::string number(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
+  std::snprintf(text, sizeof text, "%.9g", value);
   return text;
 }
 
@@ -93,6 +93,8 @@ const char* check_kind_name(CheckKind kind) {
     case CheckKind::ReadBeforeWrite: return "read-before-write";
     case CheckKind::StepBudget: return "step-budget";
     case CheckKind::PrecisionLoss: return "precision-loss";
+    case CheckKind::NearSingular: return "near-singular";
+    case CheckKind::DivisorSignChange: return "divisor-sign-change";
   }
   return "?";
 }
@@ -464,6 +466,20 @@ void DynamicChecker::after_instruction(uint32_t pc, LaneMask active) {
   if (options_.shadow_fp64) shadow_after(pc, instruction, active);
   if (!is_float_op(instruction.op) || program_.register_kinds[instruction.dst] != ScalarKind::Float) return;
   const Scalar* result = executor_->lanes(instruction.dst);
+  near_singular_.observe(pc, instruction, source_values_, result, active & real_lanes_ & finite_sources_,
+                         [&](int lane) {
+                           LaneName name = lane_name(lane);
+                           const float* x = source_values_[0];
+                           const float* y = source_values_[1];
+                           const std::string value = " = " + number(result[lane].f);
+                           if (instruction.op == Op::FloatDivide)
+                             name.text += ": " + number(x[lane]) + " / " + number(y[lane]) + value;
+                           else if (instruction.op == Op::Pow)
+                             name.text += ": pow(" + number(x[lane]) + ", " + number(y[lane]) + ")" + value;
+                           else
+                             name.text += ": inversesqrt(" + number(x[lane]) + ")" + value;
+                           return name;
+                         });
   LaneMask produced = 0;
   for (LaneMask lanes = active & real_lanes_ & finite_sources_; lanes != 0; lanes &= lanes - 1) {
     const int lane = std::countr_zero(lanes);
@@ -582,6 +598,19 @@ std::vector<DynamicFinding> DynamicChecker::findings() const {
       list.push_back(finding);
     }
   }
+  for (const NearSingularReport& report : near_singular_.reports()) {
+    DynamicFinding finding;
+    finding.kind = report.kind == NearSingularReport::Kind::NearSingular ? CheckKind::NearSingular
+                                                                         : CheckKind::DivisorSignChange;
+    finding.stage = program_.stage;
+    finding.pc = report.pc;
+    finding.where = student_location(report.pc);
+    finding.count = report.count;
+    finding.message = report.message;
+    finding.example = report.example;
+    finding.example_tag = report.example_tag;
+    list.push_back(finding);
+  }
   std::sort(list.begin(), list.end(), [](const DynamicFinding& x, const DynamicFinding& y) {
     if (x.where.line != y.where.line) return x.where.line < y.where.line;
     return x.kind < y.kind;
@@ -591,6 +620,7 @@ std::vector<DynamicFinding> DynamicChecker::findings() const {
 
 void DynamicChecker::merge(const DynamicChecker& other) {
   invocations_ += other.invocations_;
+  near_singular_.merge(other.near_singular_);
   for (const auto& [key, entry] : other.entries_) {
     auto [it, inserted] = entries_.try_emplace(key, entry);
     if (!inserted) {

@@ -1,6 +1,7 @@
 // Dynamic checks (glint check): an ExecutionObserver that watches every op
 // of a run for undefined behaviour (GLSL ES 1.00 §8 domains, §5.9 division,
-// §4.1.9 indexing), NaN and Inf production, reads of locals never written,
+// §4.1.9 indexing), NaN and Inf production, finite blow-ups near a
+// singularity (interp/near_singular.h), reads of locals never written,
 // and, in shadow mode, runs every float op again in fp64 (with the Fp64
 // model's own definitions, interp/float_ops.h) to find where the fp32 result
 // departs from it and which op amplified the departure.
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "interp/executor.h"
+#include "interp/near_singular.h"
 #include "interp/program.h"
 
 namespace glint {
@@ -34,6 +36,8 @@ enum class CheckKind : uint8_t {
   ReadBeforeWrite,
   StepBudget,
   PrecisionLoss,
+  NearSingular,       // interp/near_singular.h: a finite blow-up
+  DivisorSignChange,
 };
 
 // The finding kind's name as printed and in JSON, e.g. "pow-domain".
@@ -147,6 +151,8 @@ class DynamicChecker : public ExecutionObserver {
   // NaN production: the lanes whose float sources were all finite before the op.
   LaneMask finite_sources_ = 0;
   float source_values_[4][kBatchLanes] = {};
+
+  NearSingularWatch near_singular_;
 
   // Shadow mode.
   std::vector<double> shadow_;  // register_count * kBatchLanes

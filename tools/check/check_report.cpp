@@ -10,7 +10,10 @@ namespace glint {
 
 namespace {
 
-bool is_warning_kind(CheckKind kind) { return kind == CheckKind::PrecisionLoss; }
+// A finite blow-up is a warning: the colour saturates, but nothing is undefined.
+bool is_warning_kind(CheckKind kind) {
+  return kind == CheckKind::PrecisionLoss || kind == CheckKind::NearSingular || kind == CheckKind::DivisorSignChange;
+}
 
 std::string where_text(const CheckFinding& finding) {
   std::string text = finding.file;
@@ -66,6 +69,14 @@ CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program,
     case CheckKind::ReadBeforeWrite: result.hint = "initialize the variable where it is declared"; break;
     case CheckKind::StepBudget: result.hint = "make sure every loop ends; raise --step-budget if this much work is intended"; break;
     case CheckKind::NanOrInf: result.hint = "find the operand that overflows or is undefined and guard it"; break;
+    case CheckKind::NearSingular:
+      result.hint = "keep the operand away from 0, e.g. divide by max(dot(N, V), 1e-4) or normalize only vectors "
+                    "you know are not tiny";
+      break;
+    case CheckKind::DivisorSignChange:
+      result.hint = "a dot product used as a divisor goes negative where interpolated normals face away: clamp it, "
+                    "e.g. max(dot(N, V), 1e-4)";
+      break;
     case CheckKind::PrecisionLoss:
       result.hint = "rewrite the expression to avoid cancellation or a huge intermediate (e.g. guard small "
                     "denominators, compute in a better-scaled form)";

@@ -1,0 +1,114 @@
+// Finite instability: the near-singular watch on synthetic lanes, and
+// glint check on a student's Cook-Torrance whose N.V divisor turns negative
+// at silhouettes, against the instructor's, which guards it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "interp/near_singular.h"
+#include "tests/glint_process.h"
+
+namespace glint {
+namespace {
+
+struct NamedLane {
+  std::string text;
+  uint64_t tag = 0;
+};
+
+// Runs one division over lanes with these numerators and divisors.
+NearSingularWatch divide(const std::vector<float>& numerators, const std::vector<float>& divisors) {
+  NearSingularWatch watch;
+  Instruction division;
+  division.op = Op::FloatDivide;
+  float sources[4][kBatchLanes] = {};
+  Scalar result[kBatchLanes] = {};
+  LaneMask lanes = 0;
+  for (size_t lane = 0; lane < divisors.size(); ++lane) {
+    sources[0][lane] = numerators[lane];
+    sources[1][lane] = divisors[lane];
+    result[lane].f = numerators[lane] / divisors[lane];
+    lanes |= LaneMask{1} << lane;
+  }
+  watch.observe(7, division, sources, result, lanes, [](int lane) {
+    return NamedLane{"lane " + std::to_string(lane), static_cast<uint64_t>(lane)};
+  });
+  return watch;
+}
+
+TEST(NearSingular, ADivisorFarBelowItsRangeWithAQuotientBeyondTheRestIsReported) {
+  const NearSingularWatch watch = divide({1.0f, 1.0f, 1.0f, 0.8f}, {0.5f, 0.9f, 1.0f, 3e-7f});
+  const std::vector<NearSingularReport> reports = watch.reports();
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].kind, NearSingularReport::Kind::NearSingular);
+  EXPECT_EQ(reports[0].pc, 7u);
+  EXPECT_EQ(reports[0].count, 1u);
+  EXPECT_EQ(reports[0].example, "lane 3");
+  // Nine significant digits, so that the values a student compares are the ones computed.
+  char smallest[32], quotient[32];
+  std::snprintf(smallest, sizeof smallest, "%.9g", 3e-7f);
+  std::snprintf(quotient, sizeof quotient, "%.9g", 0.8f / 3e-7f);
+  EXPECT_NE(reports[0].message.find(std::string("smallest |value| ") + smallest), std::string::npos) << reports[0].message;
+  EXPECT_NE(reports[0].message.find(std::string("reaches ") + quotient + " there, against at most 2 elsewhere"),
+            std::string::npos)
+      << reports[0].message;
+}
+
+// exp(-x / tiny) style: the divisor is tiny, but so is what it divides, so
+// nothing blows up; and a divisor spread over a few binades is ordinary.
+TEST(NearSingular, TameQuotientsAndOrdinarySpreadsAreNot) {
+  EXPECT_TRUE(divide({1.0f, 1.0f, 0.0f}, {0.5f, 1.0f, 3e-7f}).reports().empty());
+  EXPECT_TRUE(divide({1.0f, 1.0f, 1.0f}, {1.0f, 400.0f, 1600.0f}).reports().empty()) << "1 / d^2 for d in 1..40";
+  EXPECT_TRUE(divide({1.0f, 1.0f}, {1e-4f, 1.0f}).reports().empty()) << "max(dot(N, V), 1e-4) is a guard";
+}
+
+TEST(NearSingular, ADivisorOfBothSignsIsReportedWithANegativeExample) {
+  const std::vector<NearSingularReport> reports = divide({1.0f, 1.0f, 1.0f}, {0.5f, -0.25f, 1.0f}).reports();
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].kind, NearSingularReport::Kind::DivisorSignChange);
+  EXPECT_EQ(reports[0].example, "lane 1");
+  EXPECT_EQ(reports[0].count, 1u);
+  EXPECT_NE(reports[0].message.find("from -0.25 to 1"), std::string::npos) << reports[0].message;
+}
+
+TEST(NearSingular, MergingTwoThreadsGivesTheWholeRunsVerdict) {
+  NearSingularWatch positive = divide({1.0f}, {0.5f});
+  const NearSingularWatch negative = divide({1.0f}, {-0.5f});
+  EXPECT_TRUE(positive.reports().empty());
+  positive.merge(negative);
+  ASSERT_EQ(positive.reports().size(), 1u);
+  EXPECT_EQ(positive.reports()[0].kind, NearSingularReport::Kind::DivisorSignChange);
+}
+
+nlohmann::json check_json(const std::string& page) {
+  const testing_support::Outcome run = testing_support::run_command(
+      testing_support::glint_command("check " + std::string(GLINT_SOURCE_DIR) + "/" + page + " --json 2>/dev/null"));
+  const nlohmann::json parsed = nlohmann::json::parse(run.output, nullptr, false);
+  EXPECT_TRUE(parsed.is_object()) << run.output;
+  return parsed.is_object() ? parsed : nlohmann::json::object();
+}
+
+TEST(NearSingular, CheckReportsTheUnguardedDivisionAsAWarningAtItsLine) {
+  const nlohmann::json report = check_json("tests/data/stability/cook_torrance_unguarded.html#phong.vert,cook_torrance.frag");
+  bool found = false;
+  for (const nlohmann::json& finding : report.value("findings", nlohmann::json::array())) {
+    if (finding["kind"] != "divisor-sign-change") continue;
+    found = true;
+    EXPECT_EQ(finding["line"], 47) << "ds = D * F * G / ( 4.0 * NL * NV )";
+    EXPECT_EQ(finding["severity"], "warning");
+    EXPECT_NE(finding["message"].get<std::string>().find("changes sign"), std::string::npos);
+  }
+  EXPECT_TRUE(found) << report.dump(2);
+}
+
+TEST(NearSingular, TheInstructorsCookTorranceHasNoStabilityFinding) {
+  const nlohmann::json report = check_json("samples/assignments/w06/reference.html#phong.vert,cook_torrance.frag");
+  for (const nlohmann::json& finding : report.value("findings", nlohmann::json::array()))
+    EXPECT_TRUE(finding["kind"] != "divisor-sign-change" && finding["kind"] != "near-singular") << finding.dump();
+}
+
+}  // namespace
+}  // namespace glint
