@@ -660,6 +660,23 @@ TEST(Grade, BatchNamesStudentsAndResumes) {
     EXPECT_EQ(after.at("tests")[i].at("score"), before.at("tests")[i].at("score")) << after.at("tests")[i].at("name");
 }
 
+TEST(Grade, AnAssignmentCopiedElsewhereKeepsItsResults) {
+  // The assignment's files count by their names below its folder and their bytes, not by where the
+  // folder is: a copy grades nothing again, a changed reference grades again.
+  const std::string folder = fresh_folder("copied_assignment");
+  const fs::path copy = fs::path(folder) / "elsewhere" / "w06";
+  fs::create_directories(copy.parent_path());
+  fs::copy(fs::path(kAssignment).parent_path(), copy);
+  const std::string out = folder + "/out", submission = kFixtures + "/labelled/t1_lambert_hint";
+  auto run = run_command(glint_command("grade " + kAssignment + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_FALSE(contains(run.output, "(reused")) << run.output;
+  run = run_command(glint_command("grade " + (copy / "assignment.toml").string() + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_TRUE(contains(run.output, "(reused")) << run.output;
+  write_text(copy / "reference.html", read_text(copy / "reference.html") + "\n");
+  run = run_command(glint_command("grade " + (copy / "assignment.toml").string() + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_FALSE(contains(run.output, "(reused")) << run.output;
+}
+
 TEST(Grade, WallClockLimitStopsOneCheckAndTheRestStillRun) {
   Graded graded = grade_one("timeout", kFixtures + "/timeout/endless", kFixtures + "/timeout/assignment.toml");
   const nlohmann::json& image = find_test(graded.results, "Endless", "image");

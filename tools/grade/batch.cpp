@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "tools/grade/discovery.h"
+#include "tools/grade/fingerprint.h"
 #include "tools/grade/grader.h"
 
 namespace glint::grade {
@@ -28,30 +29,12 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string read_text(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
-}
-
-uint64_t hash_text(uint64_t hash, const std::string& text) {
-  for (char c : text) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return hash;
-}
-
-std::string hex(uint64_t hash) {
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
 // What every result of this run is made from besides the submission: the
-// assignment with its reference pages, and this very glint (its program's
-// bytes, so a rebuilt grader grades again).
+// assignment with its reference pages, and this very glint.
 std::string grader_fingerprint(const Assignment& assignment) {
-  uint64_t hash = 1469598103934665603ull;
-  for (const std::string& path : assignment_files(assignment)) hash = hash_text(hash_text(hash, path), read_text(path));
-  hash = hash_text(hash, read_text("/proc/self/exe"));
-  return hex(hash);
+  uint64_t hash = kHashSeed;
+  for (const auto& [file, file_hash] : assignment_fingerprints(assignment)) hash = hash_bytes(hash, file + '\0' + file_hash);
+  return hex_hash(hash_bytes(hash, program_fingerprint()));
 }
 
 std::string now_utc() {
@@ -73,7 +56,7 @@ std::string safe_component(const std::string& name) {
 // The owner of the repository a submission folder was cloned from, from
 // its .git/config ("github.com/alice/w06" or "git@github.com:alice/w06.git" give "alice").
 std::string repository_owner(const std::string& folder) {
-  const std::string config = read_text((fs::path(folder) / ".git" / "config").string());
+  const std::string config = read_file_bytes((fs::path(folder) / ".git" / "config").string());
   const size_t url = config.find("url = ");
   if (url == std::string::npos) return "";
   std::string address = config.substr(url + 6, config.find('\n', url) - url - 6);
@@ -104,7 +87,7 @@ struct Progress {
 
 // Reads the records a child appended; a half-written last line is left for later.
 void read_progress(const std::string& path, Progress& progress) {
-  std::string text = read_text(path);
+  std::string text = read_file_bytes(path);
   std::istringstream lines(text);
   std::string line;
   size_t number = 0;
@@ -200,7 +183,7 @@ bool load_finished(const SubmissionJob& job, const std::string& key, SubmissionR
   std::error_code error;
   if (!fs::exists(path, error)) return false;
   try {
-    nlohmann::json state = nlohmann::json::parse(read_text(path));
+    nlohmann::json state = nlohmann::json::parse(read_file_bytes(path));
     if (state.at("key").get<std::string>() != key || state.at("identity").get<std::string>() != job.identity)
       return false;
     SubmissionResult loaded;
@@ -259,7 +242,7 @@ std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>
     fs::path folder;
     for (const fs::path& part : fs::path(job.name)) folder /= safe_component(part.string());
     // Two names that differ only in characters a folder cannot hold keep apart by their path's hash.
-    if (!folders.insert(folder.string()).second) folder += "_" + hex(hash_text(1469598103934665603ull, job.identity)).substr(0, 8);
+    if (!folders.insert(folder.string()).second) folder += "_" + hex_hash(hash_bytes(kHashSeed, job.identity)).substr(0, 8);
     folders.insert(folder.string());
     job.folder = submissions.size() == 1 ? out : (fs::path(out) / folder).string();
   }

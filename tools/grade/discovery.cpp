@@ -9,6 +9,8 @@
 #include <regex>
 #include <set>
 
+#include "tools/grade/fingerprint.h"
+
 namespace glint::grade {
 
 namespace {
@@ -281,11 +283,6 @@ bool tolerant_match(const std::string& pattern, const std::string& text) {
 
 namespace {
 
-uint64_t hash_bytes(uint64_t hash, const std::string& bytes) {
-  for (char c : bytes) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return hash;
-}
-
 // Every file discovery reads, in a fixed order, with the name it is shown by;
 // `visit` gets each file; what cannot be walked goes to `notes`.
 template <class Visit>
@@ -325,7 +322,7 @@ void walk_submission(const std::vector<std::string>& paths, std::vector<std::str
 
 std::string submission_fingerprint(const std::vector<std::string>& paths) {
   std::vector<std::string> notes;
-  uint64_t hash = 1469598103934665603ull;
+  uint64_t hash = kHashSeed;
   walk_submission(paths, notes, [&](const fs::path& path, const std::string& shown) {
     if (!is_read_by_discovery(path)) return;
     std::ifstream stream(path, std::ios::binary);
@@ -333,9 +330,7 @@ std::string submission_fingerprint(const std::vector<std::string>& paths) {
     hash = hash_bytes(hash_bytes(hash, shown + '\0' + std::to_string(bytes.size()) + '\0'), bytes);
   });
   for (const std::string& note : notes) hash = hash_bytes(hash, note);
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  return hex_hash(hash);
 }
 
 Submission discover_submission(const std::vector<std::string>& paths) {
