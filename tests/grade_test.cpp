@@ -13,31 +13,18 @@
 
 #include "frontend/frontend.h"
 #include "tests/glint_process.h"
+#include "tests/grade_files.h"
 #include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/function_check.h"
 #include "tools/grade/reflection_check.h"
 
 namespace fs = std::filesystem;
-using glint::testing_support::glint_command;
-using glint::testing_support::run_command;
+using namespace glint::testing_support;
 
 namespace {
 
-const std::string kAssignment = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/assignment.toml";
-const std::string kFixtures = std::string(GLINT_SOURCE_DIR) + "/tests/data/grade";
-
-std::string fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(GLINT_BINARY_DIR) / "grade_test_output" / name;
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder.string();
-}
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream stream(path);
-  return nlohmann::json::parse(stream);
-}
+std::string fresh_folder(const std::string& name) { return fresh_test_folder("grade_test_output", name); }
 
 // The test entry whose name holds all the given words.
 const nlohmann::json& find_test(const nlohmann::json& results, const std::string& task, const std::string& check) {
@@ -83,18 +70,6 @@ Graded grade_into(const std::string& folder, const std::string& submission) {
   graded.results = read_json(folder + "/results.json");
   return graded;
 }
-
-std::string read_text(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 glint::ShaderSource fragment_source(const std::string& text) {
   glint::ShaderSource source;

@@ -224,7 +224,15 @@ Assignment load_assignment(const std::string& path) {
     assignment.limits.height = static_cast<int>(reader.number(*limits, "limits", "height", 160));
     assignment.limits.step_budget = static_cast<uint64_t>(reader.number(*limits, "limits", "step_budget", 5e6));
     assignment.limits.check_seconds = reader.number(*limits, "limits", "check_seconds", 20);
-    assignment.limits.memory_megabytes = static_cast<uint64_t>(reader.number(*limits, "limits", "memory_mb", 2048));
+    assignment.limits.submission_seconds = reader.number(*limits, "limits", "submission_seconds", 600);
+    const double memory = reader.number(*limits, "limits", "memory_mb", 2048);
+    const double output = reader.number(*limits, "limits", "output_kb", 4096);
+    if (!(assignment.limits.check_seconds > 0) || !(assignment.limits.submission_seconds > 0))
+      reader.fail("limits", "check_seconds and submission_seconds must be more than 0");
+    if (!(memory >= 64) || !(output >= 1))
+      reader.fail("limits", "memory_mb must be at least 64 and output_kb at least 1");
+    assignment.limits.memory_megabytes = static_cast<uint64_t>(memory);
+    assignment.limits.output_kilobytes = static_cast<uint64_t>(output);
     if (assignment.limits.width < 8 || assignment.limits.height < 8 || assignment.limits.width > 2048 ||
         assignment.limits.height > 2048)
       reader.fail("limits", "width and height must be 8..2048");

@@ -112,11 +112,15 @@ struct Task {
   double max_score() const;
 };
 
+// What one submission may take, enforced on the child process that grades
+// it; a check that reaches a limit says which one, by its key in [limits].
 struct Limits {
   int width = 160, height = 160;
   uint64_t step_budget = 5'000'000;
-  double check_seconds = 20;       // wall clock per check
-  uint64_t memory_megabytes = 2048;
+  double check_seconds = 20;        // wall clock per check (check_seconds)
+  double submission_seconds = 600;  // wall clock for all of a submission's checks (submission_seconds)
+  uint64_t memory_megabytes = 2048; // address space of the child (memory_mb)
+  uint64_t output_kilobytes = 4096; // feedback and images a submission's results may hold (output_kb)
 };
 
 struct Assignment {

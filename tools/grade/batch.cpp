@@ -29,6 +29,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// The exit code a child gives when memory runs out outside any one check.
+constexpr int kOutOfMemoryExit = 3;
+
 // What every result of this run is made from besides the submission: the
 // assignment with its reference pages, and this very glint.
 std::string grader_fingerprint(const Assignment& assignment) {
@@ -110,12 +113,18 @@ struct Running {
   size_t job = 0;
   pid_t pid = -1;
   size_t start_index = 0;
+  Clock::time_point submission_started;
   Clock::time_point check_started;
   long watched_begin = -2;
-  bool killed_for_time = false;
+  // Which wall-clock limit stopped it, if one did.
+  enum class Stop { None, Check, Submission } stopped = Stop::None;
   Progress progress;
   std::string progress_file;
 };
+
+// The most bytes one file of a child may reach: twice its output budget, so
+// the budget the child keeps acts first and this only stops a runaway.
+uint64_t file_size_cap(const Limits& limits) { return 2 * limits.output_kilobytes * 1024 + 64 * 1024; }
 
 pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t start_index,
                   const std::string& progress_file, const std::string& cache_folder) {
@@ -128,12 +137,15 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
   for (std::string& argument : arguments) argv.push_back(argument.data());
   argv.push_back(nullptr);
   const uint64_t memory = assignment.limits.memory_megabytes * 1024ull * 1024ull;
+  const uint64_t file_size = file_size_cap(assignment.limits);
   const pid_t pid = ::fork();
   if (pid == 0) {
     // Its own process group, so a stop reaches anything it started.
     ::setpgid(0, 0);
     rlimit limit{memory, memory};
     ::setrlimit(RLIMIT_AS, &limit);
+    rlimit file_limit{file_size, file_size};
+    ::setrlimit(RLIMIT_FSIZE, &file_limit);
     rlimit no_core{0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);
     const int null = ::open("/dev/null", O_RDWR);
@@ -147,21 +159,47 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
   return pid;
 }
 
-std::string stop_reason(int status, bool killed_for_time, const Assignment& assignment) {
-  char text[160];
-  if (killed_for_time) {
+struct StopReason {
+  std::string status, text;
+};
+
+StopReason stop_reason(int status, Running::Stop stopped, const Limits& limits) {
+  char text[240];
+  if (stopped == Running::Stop::Check) {
     std::snprintf(text, sizeof text,
-                  "stopped after %.0f s: a check may take at most %.0f s (an endless loop, or far too much work)",
-                  assignment.limits.check_seconds, assignment.limits.check_seconds);
-  } else if (WIFSIGNALED(status)) {
-    std::snprintf(text, sizeof text, "the grader crashed on this submission (signal %d: %s); memory cap %llu MiB",
-                  WTERMSIG(status), strsignal(WTERMSIG(status)),
-                  static_cast<unsigned long long>(assignment.limits.memory_megabytes));
-  } else {
-    std::snprintf(text, sizeof text, "the grader stopped on this submission (exit code %d)",
-                  WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+                  "stopped after %.0f s: a check may take at most %.0f s (limits.check_seconds; an endless loop, or far "
+                  "too much work)",
+                  limits.check_seconds, limits.check_seconds);
+    return {"timed out", text};
   }
-  return text;
+  if (stopped == Running::Stop::Submission) {
+    std::snprintf(text, sizeof text,
+                  "not graded: the submission's checks took more than %.0f s in all (limits.submission_seconds)",
+                  limits.submission_seconds);
+    return {"timed out", text};
+  }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGXFSZ) {
+    std::snprintf(text, sizeof text,
+                  "stopped: its results grew past %llu KiB in one file (limits.output_kb is %llu KiB)",
+                  static_cast<unsigned long long>(file_size_cap(limits) / 1024),
+                  static_cast<unsigned long long>(limits.output_kilobytes));
+    return {"output limit", text};
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemoryExit) {
+    std::snprintf(text, sizeof text, "the grader ran out of memory: it may use at most %llu MiB (limits.memory_mb)",
+                  static_cast<unsigned long long>(limits.memory_megabytes));
+    return {"out of memory", text};
+  }
+  if (WIFSIGNALED(status)) {
+    std::snprintf(text, sizeof text,
+                  "the grader crashed on this submission (signal %d: %s); it may use at most %llu MiB (limits.memory_mb)",
+                  WTERMSIG(status), strsignal(WTERMSIG(status)),
+                  static_cast<unsigned long long>(limits.memory_megabytes));
+    return {"crashed", text};
+  }
+  std::snprintf(text, sizeof text, "the grader stopped on this submission (exit code %d)",
+                WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  return {"crashed", text};
 }
 
 void write_outputs(const Assignment& assignment, const SubmissionJob& job, const SubmissionResult& result,
@@ -277,12 +315,12 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   }
   std::vector<Running> running;
   size_t next = 0;
-  const auto limit = std::chrono::duration<double>(assignment.limits.check_seconds);
+  const auto check_limit = std::chrono::duration<double>(assignment.limits.check_seconds);
+  const auto submission_limit = std::chrono::duration<double>(assignment.limits.submission_seconds);
   auto launch = [&](Running& run) {
     run.pid = start_child(assignment, jobs[run.job], run.start_index, run.progress_file, cache_folder);
     run.check_started = Clock::now();
     run.watched_begin = -2;
-    run.killed_for_time = false;
   };
   while (next < waiting.size() || !running.empty()) {
     while (next < waiting.size() && running.size() < static_cast<size_t>(std::max(options.jobs, 1))) {
@@ -293,6 +331,7 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
       std::error_code ignored;
       fs::remove(run.progress_file, ignored);
       fs::remove_all(fs::path(jobs[run.job].folder) / "images", ignored);
+      run.submission_started = Clock::now();
       launch(run);
       running.push_back(std::move(run));
     }
@@ -305,10 +344,14 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
         run.watched_begin = run.progress.last_begin;
         run.check_started = Clock::now();
       }
-      if (!run.killed_for_time && Clock::now() - run.check_started > limit) {
-        ::kill(-run.pid, SIGKILL);
-        ::kill(run.pid, SIGKILL);
-        run.killed_for_time = true;
+      if (run.stopped == Running::Stop::None) {
+        const Clock::time_point now = Clock::now();
+        if (now - run.submission_started > submission_limit) run.stopped = Running::Stop::Submission;
+        else if (now - run.check_started > check_limit) run.stopped = Running::Stop::Check;
+        if (run.stopped != Running::Stop::None) {
+          ::kill(-run.pid, SIGKILL);
+          ::kill(run.pid, SIGKILL);
+        }
       }
       int status = 0;
       if (::waitpid(run.pid, &status, WNOHANG) != run.pid) {
@@ -320,15 +363,18 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
       size_t missing = run.start_index;
       while (missing < total_checks && run.progress.outcomes.count(missing)) ++missing;
       if (missing < total_checks) {
-        const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-        if (!(clean_exit && !run.killed_for_time)) {
-          run.progress.outcomes[missing] = unrun_outcome(assignment, missing, run.killed_for_time ? "timed out" : "crashed",
-                                                         stop_reason(status, run.killed_for_time, assignment));
-        } else {
-          run.progress.outcomes[missing] =
-              unrun_outcome(assignment, missing, "crashed", "the grader ended before this check");
-        }
-        if (missing + 1 < total_checks) {
+        const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0 && run.stopped == Running::Stop::None;
+        const StopReason reason = clean_exit ? StopReason{"crashed", "the grader ended before this check"}
+                                             : stop_reason(status, run.stopped, assignment.limits);
+        CheckOutcome& stopped = run.progress.outcomes[missing] = unrun_outcome(assignment, missing, reason.status, reason.text);
+        stopped.usage.seconds = std::chrono::duration<double>(Clock::now() - run.check_started).count();
+        if (run.stopped == Running::Stop::Submission) {
+          // No time is left for the checks after it either.
+          for (size_t index = missing + 1; index < total_checks; ++index)
+            if (!run.progress.outcomes.count(index))
+              run.progress.outcomes[index] = unrun_outcome(assignment, index, reason.status, reason.text);
+        } else if (missing + 1 < total_checks) {
+          run.stopped = Running::Stop::None;
           run.start_index = missing + 1;
           launch(run);
           ++r;
@@ -359,6 +405,80 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   return results;
 }
 
+namespace {
+
+// The child's peak address space, which RLIMIT_AS caps, in MiB; -1 when /proc cannot tell.
+double peak_address_space_megabytes() {
+  std::istringstream status(read_file_bytes("/proc/self/status"));
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmPeak:", 0) == 0) return std::atof(line.c_str() + 7) / 1024.0;
+  return -1;
+}
+
+uint64_t size_of(const fs::path& path) {
+  std::error_code error;
+  if (fs::is_regular_file(path, error)) return fs::file_size(path, error);
+  uint64_t total = 0;
+  if (fs::is_directory(path, error))
+    for (fs::recursive_directory_iterator it(path, error), end; !error && it != end; it.increment(error))
+      if (it->is_regular_file(error)) total += it->file_size(error);
+  return total;
+}
+
+// The bytes a submission's results may still take (limits.output_kb): what
+// the records and images written so far, by this child or one before it, left.
+class OutputBudget {
+ public:
+  OutputBudget(const Limits& limits, const std::string& progress_file, const std::string& image_folder)
+      : limit_(limits.output_kilobytes * 1024), limit_kilobytes_(limits.output_kilobytes), image_folder_(image_folder) {
+    used_ = size_of(progress_file) + size_of(image_folder);
+  }
+
+  // Notes go in while they fit in half the budget, so the checks keep room for theirs.
+  bool take_note(const std::string& note) {
+    if (used_ + note.size() > limit_ / 2) return false;
+    used_ += note.size() + 12;
+    return true;
+  }
+
+  // Keeps the outcome within what is left: its images go first, then the end of its feedback.
+  void fit(CheckOutcome& outcome) {
+    const fs::path folder = fs::path(image_folder_).parent_path();
+    uint64_t images = 0;
+    for (const CheckImage& image : outcome.images) images += size_of(folder / image.path);
+    const std::string limit = "a submission's results may hold at most " + std::to_string(limit_kilobytes_) +
+                              " KiB (limits.output_kb)";
+    uint64_t record = outcome_to_json(outcome).dump().size() + 160;
+    if (used_ + record + images > limit_ && !outcome.images.empty()) {
+      std::error_code ignored;
+      for (const CheckImage& image : outcome.images) fs::remove(folder / image.path, ignored);
+      outcome.images.clear();
+      images = 0;
+      outcome.output += "\n[pictures left out: " + limit + "]";
+      outcome.usage.output_cut = true;
+      record = outcome_to_json(outcome).dump().size() + 160;
+    }
+    const std::string note = "\n[feedback cut: " + limit + "]";
+    if (used_ + record > limit_) {
+      const uint64_t room = limit_ > used_ + 400 + note.size() ? limit_ - used_ - 400 - note.size() : 0;
+      outcome.output = outcome.output.substr(0, std::min<uint64_t>(room, outcome.output.size())) + note;
+      outcome.pixels.clear();
+      outcome.usage.output_cut = true;
+    }
+    const uint64_t taken = outcome_to_json(outcome).dump().size() + images;
+    used_ += taken;
+    outcome.usage.output_kilobytes = double(taken) / 1024.0;
+  }
+
+ private:
+  uint64_t limit_, limit_kilobytes_;
+  std::string image_folder_;
+  uint64_t used_ = 0;
+};
+
+}  // namespace
+
 int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
                    const std::string& progress_file, size_t first_index, const std::string& image_folder,
                    const std::string& cache_folder) {
@@ -369,22 +489,42 @@ int grade_in_child(const std::string& assignment_path, const std::vector<std::st
   }
   try {
     const Assignment assignment = load_assignment(assignment_path);
+    OutputBudget budget(assignment.limits, progress_file, image_folder);
     const Submission submission = discover_submission(paths);
     std::vector<PairChoice> choices = choose_pairs(submission, assignment.tasks);
     if (first_index == 0) {
-      for (const std::string& note : submission.notes) append_line(descriptor, {{"note", note}});
+      std::vector<std::string> notes = submission.notes;
       for (size_t t = 0; t < assignment.tasks.size(); ++t)
-        append_line(descriptor, {{"note", assignment.tasks[t].name + ": " + choices[t].explanation}});
+        notes.push_back(assignment.tasks[t].name + ": " + choices[t].explanation);
+      size_t left_out = 0;
+      for (const std::string& note : notes) {
+        if (budget.take_note(note)) append_line(descriptor, {{"note", note}});
+        else ++left_out;
+      }
+      if (left_out)
+        append_line(descriptor, {{"note", std::to_string(left_out) + " more notes left out: a submission's results may hold at most " +
+                                              std::to_string(assignment.limits.output_kilobytes) + " KiB (limits.output_kb)"}});
     }
     ReferenceFrames references(assignment, cache_folder, true);
     SubmissionGrader grader(assignment, submission, std::move(choices), references, image_folder);
+    Clock::time_point started = Clock::now();
     grader.run(
-        first_index, [&](size_t index) { append_line(descriptor, {{"begin", index}}); },
-        [&](const CheckOutcome& outcome) { append_line(descriptor, outcome_to_json(outcome)); });
+        first_index,
+        [&](size_t index) {
+          started = Clock::now();
+          append_line(descriptor, {{"begin", index}});
+        },
+        [&](const CheckOutcome& graded) {
+          CheckOutcome outcome = graded;
+          outcome.usage.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+          outcome.usage.memory_megabytes = peak_address_space_megabytes();
+          budget.fit(outcome);
+          append_line(descriptor, outcome_to_json(outcome));
+        });
   } catch (const std::bad_alloc&) {
     std::cerr << "glint grade: out of memory\n";
     ::close(descriptor);
-    return 3;
+    return kOutOfMemoryExit;
   } catch (const std::exception& error) {
     std::cerr << "glint grade: " << error.what() << "\n";
     ::close(descriptor);

@@ -1,7 +1,9 @@
 // Grading many submissions: each in a child process of glint itself (a
-// hidden one-submission mode) with a memory cap and a wall-clock limit per
-// check, so one submission's crash or endless loop never touches the others.
-// Finished submissions are kept and skipped on the next run unless forced.
+// hidden one-submission mode) under the assignment's [limits] (wall clock
+// per check and per submission, address space, output size), so one
+// submission's crash, endless loop or flood of output never touches the
+// others. Finished submissions are kept and skipped on the next run unless
+// forced.
 #pragma once
 
 #include <string>

@@ -597,9 +597,9 @@ void SubmissionGrader::run(size_t first_index, const std::function<void(size_t)>
         } catch (const AssignmentError&) {
           throw;
         } catch (const std::bad_alloc&) {
-          outcome = unrun_outcome(assignment_, index, "failed",
-                                  "the check ran out of memory (the cap is " +
-                                      std::to_string(assignment_.limits.memory_megabytes) + " MiB)");
+          outcome = unrun_outcome(assignment_, index, "out of memory",
+                                  "the check ran out of memory: grading a submission may use at most " +
+                                      std::to_string(assignment_.limits.memory_megabytes) + " MiB (limits.memory_mb)");
         } catch (const std::exception& error) {
           outcome = unrun_outcome(assignment_, index, "failed", std::string("the check could not run: ") + error.what());
         }

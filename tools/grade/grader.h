@@ -21,15 +21,24 @@ struct CheckImage {
   std::string path;     // relative to the submission's output folder
 };
 
+// What a check took, measured by the process that ran it; negative: not known.
+struct CheckUsage {
+  double seconds = -1;           // wall clock
+  double memory_megabytes = -1;  // the grading process's peak address space so far, which limits.memory_mb caps
+  double output_kilobytes = -1;  // its feedback and images
+  bool output_cut = false;       // feedback or images left out to keep within limits.output_kb
+};
+
 struct CheckOutcome {
   size_t index = 0;     // position among all the assignment's checks
   std::string task_id, task_name, name;
   double score = 0, max_score = 0;
-  std::string status;   // passed, failed, timed out, crashed
+  std::string status;   // passed, failed, timed out, out of memory, output limit, crashed
   std::string output;   // feedback text
   std::string visibility = "visible";
   std::vector<CheckImage> images;
   std::vector<PixelNote> pixels;  // the pixels (image coordinates) or vertices the feedback names
+  CheckUsage usage;
 };
 
 // Reference frames by reference and scene: drawn once, kept in memory and,

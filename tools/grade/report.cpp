@@ -1,6 +1,7 @@
 #include "tools/grade/report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,26 @@ std::string valid_utf8(const std::string& text) {
   return out;
 }
 
+// What a check took, under its points: time, memory and output against the limits.
+std::string usage_html(const CheckUsage& usage) {
+  std::string parts;
+  char text[64];
+  if (usage.seconds >= 0) {
+    std::snprintf(text, sizeof text, "%.2f s", usage.seconds);
+    parts += text;
+  }
+  if (usage.memory_megabytes >= 0) {
+    std::snprintf(text, sizeof text, "%s%.0f MiB", parts.empty() ? "" : ", ", usage.memory_megabytes);
+    parts += text;
+  }
+  if (usage.output_kilobytes >= 0) {
+    std::snprintf(text, sizeof text, "%s%.1f KiB out%s", parts.empty() ? "" : ", ", usage.output_kilobytes,
+                  usage.output_cut ? " (cut)" : "");
+    parts += text;
+  }
+  return parts.empty() ? "" : "<br><small>" + parts + "</small>";
+}
+
 }  // namespace
 
 nlohmann::json pixels_to_json(const std::vector<PixelNote>& pixels) {
@@ -72,13 +93,35 @@ nlohmann::json pixels_to_json(const std::vector<PixelNote>& pixels) {
   return list;
 }
 
+// What a check took, by the keys of the assignment's [limits] that cap it; unknown values are left out.
+nlohmann::json usage_to_json(const CheckUsage& usage) {
+  nlohmann::json used = nlohmann::json::object();
+  // Divided last, so the numbers print as short as they are (0.6, not 0.6000000000000001).
+  auto rounded = [](double value, double per_unit) { return std::round(value * per_unit) / per_unit; };
+  if (usage.seconds >= 0) used["seconds"] = rounded(usage.seconds, 1000);
+  if (usage.memory_megabytes >= 0) used["memory_mb"] = rounded(usage.memory_megabytes, 1);
+  if (usage.output_kilobytes >= 0) used["output_kb"] = rounded(usage.output_kilobytes, 10);
+  if (usage.output_cut) used["output_cut"] = true;
+  return used;
+}
+
+CheckUsage usage_from_json(const nlohmann::json& used) {
+  CheckUsage usage;
+  usage.seconds = used.value("seconds", -1.0);
+  usage.memory_megabytes = used.value("memory_mb", -1.0);
+  usage.output_kilobytes = used.value("output_kb", -1.0);
+  usage.output_cut = used.value("output_cut", false);
+  return usage;
+}
+
 nlohmann::json outcome_to_json(const CheckOutcome& outcome) {
   nlohmann::json images = nlohmann::json::array();
   for (const CheckImage& image : outcome.images) images.push_back({{"caption", image.caption}, {"path", image.path}});
   return {{"index", outcome.index},         {"task_id", outcome.task_id}, {"task_name", valid_utf8(outcome.task_name)},
           {"name", valid_utf8(outcome.name)}, {"score", outcome.score},    {"max_score", outcome.max_score},
           {"status", outcome.status},       {"output", valid_utf8(outcome.output)},
-          {"visibility", outcome.visibility}, {"images", images}, {"pixels", pixels_to_json(outcome.pixels)}};
+          {"visibility", outcome.visibility}, {"images", images}, {"pixels", pixels_to_json(outcome.pixels)},
+          {"used", usage_to_json(outcome.usage)}};
 }
 
 CheckOutcome outcome_from_json(const nlohmann::json& record) {
@@ -107,6 +150,7 @@ CheckOutcome outcome_from_json(const nlohmann::json& record) {
       }
       outcome.pixels.push_back(pixel);
     }
+  if (record.contains("used")) outcome.usage = usage_from_json(record.at("used"));
   return outcome;
 }
 
@@ -144,15 +188,23 @@ nlohmann::json results_json(const Assignment& assignment, const SubmissionResult
                            {"output", valid_utf8(outcome.output)},
                            {"visibility", outcome.visibility},
                            {"status", outcome.status == "passed" ? "passed" : "failed"}};
-    if (!outcome.pixels.empty()) test["extra_data"] = {{"pixels", pixels_to_json(outcome.pixels)}};
+    nlohmann::json extra = {{"used", usage_to_json(outcome.usage)}};
+    if (!outcome.pixels.empty()) extra["pixels"] = pixels_to_json(outcome.pixels);
+    test["extra_data"] = extra;
     tests.push_back(test);
   }
   std::string notes = result.graded_at.empty() ? "" : "graded " + result.graded_at + "\n";
   for (const std::string& note : result.notes) notes += valid_utf8(note) + "\n";
+  const Limits& limits = assignment.limits;
+  const nlohmann::json limits_json = {{"check_seconds", limits.check_seconds},
+                                      {"submission_seconds", limits.submission_seconds},
+                                      {"memory_mb", limits.memory_megabytes},
+                                      {"output_kb", limits.output_kilobytes}};
   return {{"score", result.score()},
           {"max_score", assignment.max_score()},
           {"output", notes},
           {"visibility", "visible"},
+          {"extra_data", {{"limits", limits_json}}},
           {"tests", tests}};
 }
 
@@ -177,7 +229,8 @@ std::string report_html(const Assignment& assignment, const SubmissionResult& re
     const bool passed = outcome.status == "passed";
     html << "<tr class=\"" << (passed ? "passed" : "failed") << "\"><td>" << escape_html(outcome.task_name)
          << "</td><td>" << escape_html(outcome.name) << "</td><td>" << number(outcome.score) << " / "
-         << number(outcome.max_score) << "</td><td><pre>" << escape_html(valid_utf8(outcome.output)) << "</pre>";
+         << number(outcome.max_score) << usage_html(outcome.usage) << "</td><td><pre>"
+         << escape_html(valid_utf8(outcome.output)) << "</pre>";
     for (const CheckImage& image : outcome.images)
       html << "<figure><img src=\"" << escape_html(image.path) << "\" alt=\"" << image.caption
            << "\"><figcaption>" << image.caption << "</figcaption></figure>";

@@ -29,7 +29,8 @@ struct SubmissionResult {
   int failed_checks() const;  // checks that did not pass
 };
 
-// Gradescope's format: score, max_score, tests[] {name, score, max_score, output, visibility}.
+// Gradescope's format: score, max_score, output, visibility, extra_data {limits}, tests[] {name,
+// score, max_score, output, visibility, status, extra_data {used, pixels}}.
 nlohmann::json results_json(const Assignment& assignment, const SubmissionResult& result);
 std::string report_html(const Assignment& assignment, const SubmissionResult& result);
 // One header line, then per submission: name, score, max score, each task's
