@@ -1,7 +1,9 @@
 // glint grade: marks students' submissions against an assignment file, one
 // child process per submission, writing results.json and report.html per
-// student, and summary.csv and the class's index.html.
+// student, and summary.csv and the class's index.html; --shard K/N grades
+// one share of the class, and `glint grade merge` puts the shards together.
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -10,11 +12,35 @@
 #include "cli/commands.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/batch.h"
+#include "tools/grade/merge.h"
+#include "tools/grade/shard.h"
 #include "tools/scene/scene_input.h"
 
 namespace glint {
 
 namespace {
+
+// Prints each student's score; 0 when every one has full marks, else 1.
+int report_scores(const std::vector<grade::SubmissionResult>& results, double max_score, bool quiet) {
+  bool all_full = true;
+  for (const grade::SubmissionResult& result : results) {
+    if (!quiet)
+      std::cout << result.name << ": " << result.score() << " / " << max_score
+                << (result.reused ? "  (reused: nothing it was graded from has changed since " + result.graded_at + ")"
+                                  : "")
+                << "\n";
+    all_full = all_full && result.score() >= max_score;
+  }
+  return all_full ? 0 : 1;
+}
+
+grade::Assignment load_for_command(const std::string& path) {
+  try {
+    return grade::load_assignment(path);
+  } catch (const grade::AssignmentError& error) {
+    throw UsageError(error.what());
+  }
+}
 
 struct GradeCommand {
   std::string assignment_path;
@@ -24,19 +50,24 @@ struct GradeCommand {
   bool force = false;
   bool together = false;
   bool quiet = false;
+  std::string shard;
   // The hidden one-submission mode a batch runs in each child.
   std::string child_progress, child_images, child_cache;
   size_t child_start = 0;
+  // glint grade merge SHARD_OUT…
+  CLI::App* merge = nullptr;
+  std::vector<std::string> shard_folders;
+  std::string merge_out = "grade-results";
+  bool merge_quiet = false;
 
   int run() {
+    if (merge->parsed()) return run_merge();
     if (!child_progress.empty())
       return grade::grade_in_child(assignment_path, submissions, child_progress, child_start, child_images, child_cache);
-    grade::Assignment assignment;
-    try {
-      assignment = grade::load_assignment(assignment_path);
-    } catch (const grade::AssignmentError& error) {
-      throw UsageError(error.what());
-    }
+    if (assignment_path.empty() || submissions.empty())
+      throw UsageError("give the assignment file and the submissions (glint grade ASSIGNMENT SUBMISSION…; "
+                       "see also glint grade merge)");
+    const grade::Assignment assignment = load_for_command(assignment_path);
     for (const std::string& path : submissions) {
       std::error_code error;
       if (!std::filesystem::exists(path, error)) throw UsageError("submission '" + path + "' does not exist");
@@ -51,6 +82,13 @@ struct GradeCommand {
     options.jobs = jobs;
     options.force = force;
     options.progress = !quiet && ::isatty(2) && groups.size() > 1;
+    if (!shard.empty()) {
+      try {
+        options.shard = grade::parse_shard(shard);
+      } catch (const std::invalid_argument& error) {
+        throw UsageError(error.what());
+      }
+    }
     std::vector<grade::SubmissionResult> results;
     try {
       std::filesystem::create_directories(out);
@@ -60,16 +98,25 @@ struct GradeCommand {
     } catch (const std::filesystem::filesystem_error& error) {
       throw UsageError(std::string("cannot write the results: ") + error.what());
     }
-    bool all_full = true;
-    for (const grade::SubmissionResult& result : results) {
-      if (!quiet)
-        std::cout << result.name << ": " << result.score() << " / " << assignment.max_score()
-                  << (result.reused ? "  (reused: nothing it was graded from has changed since " + result.graded_at + ")"
-                                    : "")
-                  << "\n";
-      all_full = all_full && result.score() >= assignment.max_score();
+    if (!quiet && options.shard.count > 1)
+      std::cerr << "shard " << options.shard.text() << ": " << results.size() << " of " << groups.size()
+                << " submissions; merge the shards' folders with glint grade merge\n";
+    return report_scores(results, assignment.max_score(), quiet);
+  }
+
+  int run_merge() {
+    grade::MergedClass merged;
+    try {
+      merged = grade::merge_shards(shard_folders, merge_out);
+    } catch (const grade::MergeError& error) {
+      throw UsageError(error.what());
+    } catch (const std::filesystem::filesystem_error& error) {
+      throw UsageError(std::string("cannot write the merged results: ") + error.what());
     }
-    return all_full ? 0 : 1;
+    if (!merge_quiet)
+      std::cerr << "merged " << merged.shards << " shard" << (merged.shards == 1 ? "" : "s") << ": "
+                << merged.results.size() << " submissions into " << merge_out << "\n";
+    return report_scores(merged.results, merged.assignment.max_score(), merge_quiet);
   }
 };
 
@@ -79,9 +126,9 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   auto state = std::make_shared<GradeCommand>();
   CLI::App* command = app.add_subcommand(
       "grade", "grade students' submissions against an assignment file (exit 0: all full marks, 1: points lost)");
-  command->add_option("assignment", state->assignment_path, "ASSIGNMENT.toml (or .json)")->required();
-  command->add_option("submissions", state->submissions, "submission folders or pages, one submission each")
-      ->required();
+  // Not required by the parser: `glint grade merge` has none.
+  command->add_option("assignment", state->assignment_path, "ASSIGNMENT.toml (or .json)");
+  command->add_option("submissions", state->submissions, "submission folders or pages, one submission each");
   command->add_option("--out", state->out, "folder for results.json, report.html, summary.csv and index.html")
       ->capture_default_str();
   command->add_option("-j,--jobs", state->jobs, "submissions graded at once")
@@ -91,10 +138,20 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
                     "regrade submissions whose files, assignment and glint are unchanged since they were graded");
   command->add_flag("--together", state->together, "all the given paths are one submission");
   command->add_flag("-q,--quiet", state->quiet, "print no scores and no progress bar");
+  command->add_option("--shard", state->shard,
+                      "K/N: grade the K-th of N shares of the submissions, the same share on every machine; "
+                      "merge the shares with glint grade merge");
   command->add_option("--child-progress", state->child_progress)->group("");
   command->add_option("--child-start", state->child_start)->group("");
   command->add_option("--child-images", state->child_images)->group("");
   command->add_option("--child-cache", state->child_cache)->group("");
+
+  state->merge = command->add_subcommand(
+      "merge", "merge the --out folders of glint grade --shard K/N into one, as one unsharded run writes it");
+  state->merge->add_option("shards", state->shard_folders, "the shards' --out folders")->required();
+  state->merge->add_option("--out", state->merge_out, "folder for the merged results")->capture_default_str();
+  state->merge->add_flag("-q,--quiet", state->merge_quiet, "print no scores");
+
   registry.add(command, [state] { return state->run(); });
 }
 

@@ -1,7 +1,14 @@
-// glint grade beyond one run: the limits per submission (memory, output,
-// time) enforced in the child and reported per check.
+// glint grade beyond one run: shards that are the same share of the class
+// on every machine, merged into what one unsharded run writes; merges that
+// refuse shards of another assignment, another glint, another class, or
+// shards missing, given twice or incomplete; the limits per submission
+// (memory, output, time) enforced in the child and reported per check.
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <regex>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -9,6 +16,8 @@
 
 #include "tests/glint_process.h"
 #include "tests/grade_files.h"
+#include "tools/grade/batch.h"
+#include "tools/grade/shard.h"
 
 namespace fs = std::filesystem;
 using namespace glint::testing_support;
@@ -17,7 +26,211 @@ namespace {
 
 std::string fresh_folder(const std::string& name) { return fresh_test_folder("grade_scale_test_output", name); }
 
-glint::testing_support::Outcome grade(const std::string& arguments) { return run_command(glint_command(arguments) + " 2>&1"); }
+// A class of six: pages, folders, a submission with failed image checks (so images), a broken page.
+const std::vector<std::string> kClass = {
+    kFixtures + "/labelled/t2_phong_eye",    kFixtures + "/labelled/t1_lambert_hint",
+    kFixtures + "/mistakes",                 kFixtures + "/labelled/t5_toon_floor",
+    kFixtures + "/malformed/broken.html",    kFixtures + "/labelled/t3_blinn_hint"};
+
+std::string joined(const std::vector<std::string>& paths) {
+  std::string text;
+  for (const std::string& path : paths) text += " " + path;
+  return text;
+}
+
+glint::testing_support::Outcome grade(const std::string& arguments, const std::string& program = "") {
+  const std::string command = program.empty() ? glint_command(arguments) : program + " " + arguments;
+  return run_command(command + " 2>&1");
+}
+
+// The files below `folder` but its reference-frame cache, each with its bytes as a grader could
+// compare them: what a run measures (times, memory, when) is blanked.
+std::map<std::string, std::string> comparable_tree(const std::string& folder) {
+  static const std::regex when(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)");
+  static const std::regex used(R"("used": ?\{[^}]*\})");
+  static const std::regex usage_html(R"(<br><small>[^<]*</small>)");
+  std::map<std::string, std::string> files;
+  for (fs::recursive_directory_iterator it(folder), end; it != end; ++it) {
+    const std::string relative = fs::relative(it->path(), folder).string();
+    if (relative.rfind(".reference_frames", 0) == 0 || !it->is_regular_file()) continue;
+    std::string text = read_text(it->path());
+    if (it->path().extension() != ".png") {
+      text = std::regex_replace(text, when, "WHEN");
+      text = std::regex_replace(text, used, "USED");
+      text = std::regex_replace(text, usage_html, "");
+    }
+    files[relative] = text;
+  }
+  return files;
+}
+
+std::set<std::string> graded_names(const std::string& out) {
+  std::set<std::string> names;
+  const nlohmann::json record = read_json(fs::path(out) / ".grade_run.json");
+  for (const nlohmann::json& entry : record.at("graded"))
+    names.insert(entry.at("name").get<std::string>());
+  return names;
+}
+
+}  // namespace
+
+TEST(Shards, TheShareIsTheStudentsNotTheOrderNorTheMachine) {
+  EXPECT_EQ(glint::grade::parse_shard("3/8").index, 3);
+  EXPECT_EQ(glint::grade::parse_shard("3/8").count, 8);
+  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "/4", "2/"}) {
+    try {
+      glint::grade::parse_shard(bad);
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_TRUE(contains(error.what(), "K/N")) << error.what();
+    }
+  }
+  // One class in two places (two machines' checkouts), given in two orders: the same students,
+  // each in the same one of four shares.
+  const std::string folder = fresh_folder("two_machines");
+  std::vector<std::vector<std::string>> here, there;
+  for (int section = 1; section <= 2; ++section)
+    for (int student = 1; student <= 40; ++student) {
+      const std::string name = "section" + std::to_string(section) + "/student" + std::to_string(student);
+      for (const char* machine : {"machine_a/class", "machine_b/checkout/class"}) {
+        write_text(fs::path(folder) / machine / name / "task2.html", "<script></script>\n");
+        (std::string(machine) == "machine_a/class" ? here : there)
+            .push_back({(fs::path(folder) / machine / name).string()});
+      }
+    }
+  std::reverse(there.begin(), there.end());
+  std::map<std::string, int> share_here, share_there;
+  std::vector<int> sizes(4, 0);
+  for (const auto& [plan, shares] : {std::pair{&here, &share_here}, std::pair{&there, &share_there}})
+    for (const glint::grade::SubmissionJob& job : glint::grade::plan_jobs(*plan, folder + "/out")) {
+      int holders = 0;
+      for (int k = 1; k <= 4; ++k)
+        if (glint::grade::shard_holds({k, 4}, job.name)) {
+          (*shares)[job.name] = k;
+          ++holders;
+          if (plan == &here) ++sizes[k - 1];
+        }
+      EXPECT_EQ(holders, 1) << job.name;
+    }
+  EXPECT_EQ(share_here.size(), 80u);
+  EXPECT_EQ(share_here, share_there);
+  // A deterministic quarter each, not one shard with most of the class.
+  for (int size : sizes) EXPECT_GE(size, 10) << "of 80";
+}
+
+class ShardedClass : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    whole_ = fresh_folder("whole");
+    auto run = grade("grade " + kAssignment + joined(kClass) + " -j 2 -q --out " + whole_);
+    ASSERT_EQ(run.exit_code, 1) << run.output;
+    for (int k = 1; k <= 3; ++k) {
+      shards_.push_back(fresh_folder("shard" + std::to_string(k)));
+      run = grade("grade " + kAssignment + joined(kClass) + " -j 2 -q --shard " + std::to_string(k) + "/3 --out " +
+                  shards_.back());
+      ASSERT_LE(run.exit_code, 1) << run.output;
+    }
+  }
+
+  static std::string shard_list() {
+    std::string list;
+    for (const std::string& shard : shards_) list += " " + shard;
+    return list;
+  }
+
+  static std::string whole_;
+  static std::vector<std::string> shards_;
+};
+
+std::string ShardedClass::whole_;
+std::vector<std::string> ShardedClass::shards_;
+
+TEST_F(ShardedClass, EachShardGradesItsShareAndTheMergeIsTheUnshardedRun) {
+  // Every student in exactly one shard, the one their name hashes to.
+  std::set<std::string> seen;
+  for (int k = 1; k <= 3; ++k)
+    for (const std::string& name : graded_names(shards_[k - 1])) {
+      EXPECT_TRUE(glint::grade::shard_holds({k, 3}, name)) << name << " in shard " << k;
+      EXPECT_TRUE(seen.insert(name).second) << name << " graded twice";
+    }
+  EXPECT_EQ(seen, graded_names(whole_));
+  EXPECT_EQ(seen.size(), kClass.size());
+
+  const std::string merged = fresh_folder("merged");
+  auto run = grade("grade merge" + shard_list() + " --out " + merged);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_TRUE(contains(run.output, "merged 3 shards: 6 submissions")) << run.output;
+  const std::map<std::string, std::string> expected = comparable_tree(whole_), got = comparable_tree(merged);
+  // summary.csv, index.html, the record, and every student's results.json, report.html, state and images.
+  EXPECT_GT(expected.size(), 20u);
+  EXPECT_TRUE(expected.count("mistakes/images/task1_2_difference.png"));
+  for (const auto& [file, bytes] : expected) {
+    auto found = got.find(file);
+    if (found == got.end()) ADD_FAILURE() << "the merge lacks " << file;
+    else EXPECT_TRUE(found->second == bytes) << file << " differs";
+  }
+  for (const auto& [file, bytes] : got) EXPECT_TRUE(expected.count(file)) << "the merge adds " << file;
+  // Byte for byte, as the teacher opens them.
+  EXPECT_EQ(read_text(fs::path(merged) / "summary.csv"), read_text(fs::path(whole_) / "summary.csv"));
+  EXPECT_EQ(read_text(fs::path(merged) / "index.html"), read_text(fs::path(whole_) / "index.html"));
+}
+
+TEST_F(ShardedClass, MergeRefusesWhatIsNotOneClass) {
+  const std::string folder = fresh_folder("refusals");
+  auto refused = [&](const std::string& shards, const std::string& why) {
+    auto run = grade("grade merge" + shards + " --out " + folder + "/out");
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_TRUE(contains(run.output, why)) << run.output;
+    EXPECT_EQ(run.output.find('\n'), run.output.size() - 1) << "one line: " << run.output;
+  };
+  refused(" " + shards_[0] + " " + shards_[2], "shard 2/3 is missing: grade it with glint grade --shard 2/3");
+  refused(shard_list() + " " + shards_[1], "shard 2/3 is given twice");
+  refused(" " + kFixtures, "holds no record of a glint grade run");
+  refused(shard_list() + " " + whole_, "splits the class in 1");
+  auto run = grade("grade merge" + shard_list() + " --out " + shards_[0]);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(contains(run.output, "is also a shard's folder")) << run.output;
+
+  // Shard 2/3 again against a copy of the assignment with one check worth another point.
+  const fs::path changed = fs::path(folder) / "changed_assignment";
+  fs::copy(fs::path(kAssignment).parent_path(), changed);
+  std::string toml = read_text(changed / "assignment.toml");
+  toml.replace(toml.find("points = 2"), 10, "points = 3");
+  write_text(changed / "assignment.toml", toml);
+  const std::string other_assignment = folder + "/other_assignment";
+  run = grade("grade " + (changed / "assignment.toml").string() + joined(kClass) + " -q --shard 2/3 --out " +
+              other_assignment);
+  ASSERT_LE(run.exit_code, 1) << run.output;
+  refused(" " + shards_[0] + " " + other_assignment + " " + shards_[2],
+          "was graded against another assignment than shard 1/3 ('" + shards_[0] + "'): assignment.toml differs");
+
+  // Another build of glint: the same program with a byte more, which runs the same and hashes apart.
+  const std::string program = folder + "/glint_other_build";
+  fs::copy_file(std::string(GLINT_BINARY_DIR) + "/glint", program);
+  std::ofstream(program, std::ios::binary | std::ios::app) << '\n';
+  const std::string other_glint = folder + "/other_glint";
+  run = grade("grade " + kAssignment + joined(kClass) + " -q --shard 2/3 --out " + other_glint, program);
+  ASSERT_LE(run.exit_code, 1) << run.output;
+  refused(" " + shards_[0] + " " + other_glint + " " + shards_[2], "was graded by another glint program");
+
+  // A class of five for shard 2/3: another list of submissions.
+  const std::vector<std::string> five(kClass.begin(), kClass.end() - 1);
+  const std::string other_class = folder + "/other_class";
+  run = grade("grade " + kAssignment + joined(five) + " -q --shard 2/3 --out " + other_class);
+  ASSERT_LE(run.exit_code, 1) << run.output;
+  refused(" " + shards_[0] + " " + other_class + " " + shards_[2], "was graded from another list of submissions");
+
+  // A shard whose record names a student whose result is gone.
+  const std::string damaged = folder + "/damaged";
+  fs::copy(shards_[0], damaged, fs::copy_options::recursive);
+  const nlohmann::json record = read_json(fs::path(damaged) / ".grade_run.json");
+  ASSERT_FALSE(record.at("graded").empty()) << "shard 1/3 of this class grades nobody";
+  const std::string student = record.at("graded")[0].at("folder");
+  fs::remove(fs::path(damaged) / student / ".grade_state.json");
+  refused(" " + damaged + " " + shards_[1] + " " + shards_[2], "holds no result of theirs");
+}
+
+namespace {
 
 // An assignment over the time-limit fixture's flat shaders with the given [limits].
 std::string limits_assignment(const std::string& folder, const std::string& limits) {

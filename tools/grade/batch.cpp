@@ -217,24 +217,14 @@ void write_outputs(const Assignment& assignment, const SubmissionJob& job, const
 // The result in the job's folder, when it is this submission's (the same
 // student's files, unchanged) graded by this assignment and this glint.
 bool load_finished(const SubmissionJob& job, const std::string& key, SubmissionResult& result) {
-  const std::string path = (fs::path(job.folder) / ".grade_state.json").string();
-  std::error_code error;
-  if (!fs::exists(path, error)) return false;
-  try {
-    nlohmann::json state = nlohmann::json::parse(read_file_bytes(path));
-    if (state.at("key").get<std::string>() != key || state.at("identity").get<std::string>() != job.identity)
-      return false;
-    SubmissionResult loaded;
-    loaded.name = job.name;
-    loaded.notes = state.at("notes").get<std::vector<std::string>>();
-    loaded.graded_at = state.at("graded_at").get<std::string>();
-    for (const nlohmann::json& record : state.at("outcomes")) loaded.outcomes.push_back(outcome_from_json(record));
-    loaded.reused = true;
-    result = std::move(loaded);
-    return true;
-  } catch (const std::exception&) {
+  SubmissionResult loaded;
+  std::string loaded_key, identity;
+  if (!read_finished(job.folder, loaded, loaded_key, identity) || loaded_key != key || identity != job.identity)
     return false;
-  }
+  loaded.name = job.name;
+  loaded.reused = true;
+  result = std::move(loaded);
+  return true;
 }
 
 void draw_progress(size_t done, size_t total, size_t running) {
@@ -244,6 +234,13 @@ void draw_progress(size_t done, size_t total, size_t running) {
             << total << " done, " << running << " running " << std::flush;
 }
 
+// The class's identity: every student's name in the order given.
+std::string class_hash(const std::vector<SubmissionJob>& jobs) {
+  uint64_t hash = kHashSeed;
+  for (const SubmissionJob& job : jobs) hash = hash_bytes(hash, job.name + '\n');
+  return hex_hash(hash);
+}
+
 }  // namespace
 
 std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>& submissions, const std::string& out) {
@@ -251,6 +248,7 @@ std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>
   std::vector<fs::path> roots;
   for (const std::vector<std::string>& paths : submissions) {
     SubmissionJob job;
+    job.index = jobs.size();
     job.paths = paths;
     for (const std::string& path : paths) {
       std::error_code error;
@@ -279,21 +277,61 @@ std::vector<SubmissionJob> plan_jobs(const std::vector<std::vector<std::string>>
     job.name = !owner_of[j].empty() && owners[owner_of[j]] == 1 ? owner_of[j] : relative.empty() ? roots[j].filename().string() : relative;
     fs::path folder;
     for (const fs::path& part : fs::path(job.name)) folder /= safe_component(part.string());
-    // Two names that differ only in characters a folder cannot hold keep apart by their path's hash.
-    if (!folders.insert(folder.string()).second) folder += "_" + hex_hash(hash_bytes(kHashSeed, job.identity)).substr(0, 8);
+    // Two names that differ only in characters a folder cannot hold keep apart by their name's hash,
+    // which every machine computes alike; the same submission given twice, by its place.
+    if (!folders.insert(folder.string()).second) {
+      folder += "_" + hex_hash(hash_bytes(kHashSeed, job.name)).substr(0, 8);
+      if (!folders.insert(folder.string()).second) folder += "_" + std::to_string(j + 1);
+    }
     folders.insert(folder.string());
+    job.relative_folder = submissions.size() == 1 ? "" : folder.string();
     job.folder = submissions.size() == 1 ? out : (fs::path(out) / folder).string();
   }
   return jobs;
 }
 
-std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& jobs,
+const std::vector<std::string>& submission_output_entries() {
+  static const std::vector<std::string> entries = {"results.json", "report.html", "images", ".grade_state.json"};
+  return entries;
+}
+
+bool read_finished(const std::string& folder, SubmissionResult& result, std::string& key, std::string& identity) {
+  const std::string path = (fs::path(folder) / ".grade_state.json").string();
+  std::error_code error;
+  if (!fs::exists(path, error)) return false;
+  try {
+    nlohmann::json state = nlohmann::json::parse(read_file_bytes(path));
+    SubmissionResult loaded;
+    key = state.at("key").get<std::string>();
+    identity = state.at("identity").get<std::string>();
+    loaded.name = state.at("name").get<std::string>();
+    loaded.notes = state.at("notes").get<std::vector<std::string>>();
+    loaded.graded_at = state.at("graded_at").get<std::string>();
+    for (const nlohmann::json& record : state.at("outcomes")) loaded.outcomes.push_back(outcome_from_json(record));
+    result = std::move(loaded);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void write_class_files(const Assignment& assignment, const std::string& out,
+                       const std::vector<SubmissionResult>& results, const RunRecord& record) {
+  write_text_file((fs::path(out) / "summary.csv").string(), summary_csv(assignment, results));
+  write_text_file((fs::path(out) / "index.html").string(), class_index_html(assignment, results));
+  write_run_record(out, record);
+}
+
+std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std::vector<SubmissionJob>& all_jobs,
                                          const BatchOptions& options) {
+  std::vector<SubmissionJob> jobs;
+  for (const SubmissionJob& job : all_jobs)
+    if (shard_holds(options.shard, job.name)) jobs.push_back(job);
   const std::string grader = grader_fingerprint(assignment);
   const size_t total_checks = assignment.check_count();
   const std::string cache_folder = (fs::path(options.out) / ".reference_frames").string();
   fs::create_directories(cache_folder);
-  {
+  if (!jobs.empty()) {
     // References are drawn once here, so every child only reads them.
     ReferenceFrames references(assignment, cache_folder, false);
     references.prepare_all();
@@ -306,7 +344,7 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   for (size_t j = 0; j < jobs.size(); ++j) {
     keys[j] = grader + "-" + submission_fingerprint(jobs[j].paths);
     const bool reused = !options.force && load_finished(jobs[j], keys[j], results[j]);
-    results[j].folder = jobs.size() == 1 ? "" : fs::path(jobs[j].folder).lexically_relative(options.out).string();
+    results[j].folder = jobs[j].relative_folder;
     if (reused) {
       ++done;
       continue;
@@ -400,8 +438,13 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
     draw_progress(done, jobs.size(), 0);
     std::cerr << "\n";
   }
-  write_text_file((fs::path(options.out) / "summary.csv").string(), summary_csv(assignment, results));
-  write_text_file((fs::path(options.out) / "index.html").string(), class_index_html(assignment, results));
+  RunRecord record = record_of_assignment(assignment);
+  record.shard = options.shard;
+  record.class_size = all_jobs.size();
+  record.class_hash = class_hash(all_jobs);
+  for (size_t j = 0; j < jobs.size(); ++j)
+    record.graded.push_back({jobs[j].index, jobs[j].name, jobs[j].relative_folder, results[j].reused});
+  write_class_files(assignment, options.out, results, record);
   return results;
 }
 
