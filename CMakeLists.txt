@@ -17,6 +17,8 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+# glint grade package deflates its zip with zlib.
+find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Header-only on Debian: read by glint grade's assignment files.
@@ -72,7 +74,7 @@ endif()
 # The tools as a library: what every face of glint (the cli, the web page,
 # the DAP server) and the tests call.
 glint_add_module(glint_tools tools)
-target_link_libraries(glint_tools PUBLIC glint_reference glint_runtime glint_frontend tomlplusplus::tomlplusplus)
+target_link_libraries(glint_tools PUBLIC glint_reference glint_runtime glint_frontend tomlplusplus::tomlplusplus ZLIB::ZLIB)
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(glint ${cli_sources})

@@ -1,7 +1,9 @@
 // glint grade: marks students' submissions against an assignment file, one
 // child process per submission, writing results.json and report.html per
 // student, and summary.csv and the class's index.html; --shard K/N grades
-// one share of the class, and `glint grade merge` puts the shards together.
+// one share of the class. `glint grade merge` puts shards together, and
+// `glint grade package` makes an assignment ready for Gradescope or GitHub
+// Classroom.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "tools/grade/assignment.h"
 #include "tools/grade/batch.h"
 #include "tools/grade/merge.h"
+#include "tools/grade/package.h"
 #include "tools/grade/shard.h"
 #include "tools/scene/scene_input.h"
 
@@ -51,6 +54,7 @@ struct GradeCommand {
   bool together = false;
   bool quiet = false;
   std::string shard;
+  std::string classroom_result;
   // The hidden one-submission mode a batch runs in each child.
   std::string child_progress, child_images, child_cache;
   size_t child_start = 0;
@@ -59,14 +63,18 @@ struct GradeCommand {
   std::vector<std::string> shard_folders;
   std::string merge_out = "grade-results";
   bool merge_quiet = false;
+  // glint grade package ASSIGNMENT
+  CLI::App* package = nullptr;
+  std::string package_assignment, gradescope_zip, classroom_folder, source;
 
   int run() {
     if (merge->parsed()) return run_merge();
+    if (package->parsed()) return run_package();
     if (!child_progress.empty())
       return grade::grade_in_child(assignment_path, submissions, child_progress, child_start, child_images, child_cache);
     if (assignment_path.empty() || submissions.empty())
       throw UsageError("give the assignment file and the submissions (glint grade ASSIGNMENT SUBMISSION…; "
-                       "see also glint grade merge)");
+                       "see also glint grade merge and glint grade package)");
     const grade::Assignment assignment = load_for_command(assignment_path);
     for (const std::string& path : submissions) {
       std::error_code error;
@@ -76,6 +84,8 @@ struct GradeCommand {
     if (together) groups.push_back(submissions);
     else
       for (const std::string& path : submissions) groups.push_back({path});
+    if (!classroom_result.empty() && groups.size() != 1)
+      throw UsageError("--classroom-result reports one submission; give one (or --together)");
     grade::BatchOptions options;
     options.assignment_path = assignment_path;
     options.out = out;
@@ -93,6 +103,8 @@ struct GradeCommand {
     try {
       std::filesystem::create_directories(out);
       results = grade::grade_jobs(assignment, grade::plan_jobs(groups, out), options);
+      if (!classroom_result.empty() && !results.empty())
+        grade::write_text_file(classroom_result, grade::classroom_result_json(assignment, results.front()).dump(2) + "\n");
     } catch (const grade::AssignmentError& error) {
       throw UsageError(error.what());
     } catch (const std::filesystem::filesystem_error& error) {
@@ -118,6 +130,34 @@ struct GradeCommand {
                 << merged.results.size() << " submissions into " << merge_out << "\n";
     return report_scores(merged.results, merged.assignment.max_score(), merge_quiet);
   }
+
+  int run_package() {
+    if (gradescope_zip.empty() && classroom_folder.empty())
+      throw UsageError("say what to package for: --gradescope OUT.zip, --github-classroom DIR, or both");
+    const grade::Assignment assignment = load_for_command(package_assignment);
+    try {
+      const std::string glint_source = grade::find_glint_source(source);
+      std::vector<grade::PackageSummary> written;
+      if (!gradescope_zip.empty()) {
+        written.push_back(grade::write_gradescope_package(assignment, glint_source, gradescope_zip));
+        std::cout << "wrote " << gradescope_zip << "\n";
+      }
+      if (!classroom_folder.empty()) {
+        written.push_back(grade::write_github_classroom_package(assignment, glint_source, classroom_folder));
+        std::cout << "wrote " << classroom_folder << "/.github/\n";
+      }
+      for (const grade::PackageSummary& summary : written) {
+        std::cout << "  " << summary.assignment_files << " assignment files, " << summary.source_files
+                  << " files of glint's source (" << glint_source << ")\n";
+        for (const std::string& note : summary.notes) std::cout << "  " << note << "\n";
+      }
+    } catch (const grade::PackageError& error) {
+      throw UsageError(error.what());
+    } catch (const std::filesystem::filesystem_error& error) {
+      throw UsageError(std::string("cannot write the package: ") + error.what());
+    }
+    return 0;
+  }
 };
 
 }  // namespace
@@ -126,7 +166,7 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   auto state = std::make_shared<GradeCommand>();
   CLI::App* command = app.add_subcommand(
       "grade", "grade students' submissions against an assignment file (exit 0: all full marks, 1: points lost)");
-  // Not required by the parser: `glint grade merge` has none.
+  // Not required by the parser: `glint grade merge` and `glint grade package` have none.
   command->add_option("assignment", state->assignment_path, "ASSIGNMENT.toml (or .json)");
   command->add_option("submissions", state->submissions, "submission folders or pages, one submission each");
   command->add_option("--out", state->out, "folder for results.json, report.html, summary.csv and index.html")
@@ -141,6 +181,8 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   command->add_option("--shard", state->shard,
                       "K/N: grade the K-th of N shares of the submissions, the same share on every machine; "
                       "merge the shares with glint grade merge");
+  command->add_option("--classroom-result", state->classroom_result,
+                      "also write one submission's result as GitHub Classroom's runner result (JSON)");
   command->add_option("--child-progress", state->child_progress)->group("");
   command->add_option("--child-start", state->child_start)->group("");
   command->add_option("--child-images", state->child_images)->group("");
@@ -152,6 +194,15 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   state->merge->add_option("--out", state->merge_out, "folder for the merged results")->capture_default_str();
   state->merge->add_flag("-q,--quiet", state->merge_quiet, "print no scores");
 
+  state->package = command->add_subcommand(
+      "package", "write an assignment, its references and glint's source as a Gradescope autograder zip or "
+                 "a GitHub Classroom workflow");
+  state->package->add_option("assignment", state->package_assignment, "ASSIGNMENT.toml (or .json)")->required();
+  state->package->add_option("--gradescope", state->gradescope_zip, "write Gradescope's autograder zip here");
+  state->package->add_option("--github-classroom", state->classroom_folder,
+                             "write .github/ (workflow, grading script, assignment, glint) into this repository folder");
+  state->package->add_option("--source", state->source,
+                             "glint's source folder (default: the checkout this glint was built in)");
   registry.add(command, [state] { return state->run(); });
 }
 

@@ -10,9 +10,10 @@ targets=("$@")
 
 packages=(
   build-essential cmake pkg-config
-  glslang-dev glslang-tools libglm-dev nlohmann-json3-dev libcli11-dev libpng-dev libgtest-dev
+  glslang-dev glslang-tools libglm-dev nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libgtest-dev
   libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev
   libegl-dev libegl-mesa0 libgbm-dev
+  unzip  # the tests unpack the zip glint grade package writes
 )
 missing=()
 for p in "${packages[@]}"; do

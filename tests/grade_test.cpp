@@ -316,7 +316,7 @@ TEST(Grade, CorrectSolutionScoresFullMarks) {
   Graded graded = grade_one("correct", kFixtures + "/correct");
   const nlohmann::json& results = graded.results;
   const double most = glint::grade::load_assignment(kAssignment).max_score();
-  EXPECT_EQ(results.at("max_score").get<double>(), most);
+  EXPECT_EQ(results.at("extra_data").at("max_score").get<double>(), most);
   for (const nlohmann::json& test : results.at("tests")) {
     EXPECT_EQ(test.at("score"), test.at("max_score")) << test.at("name") << ": " << test.at("output");
     EXPECT_EQ(test.at("visibility"), "visible");
@@ -670,4 +670,13 @@ TEST(Grade, BadAssignmentIsAUsageError) {
   EXPECT_NE(run.output.find("tasks[0].checks[0].kind"), std::string::npos) << run.output;
   run = run_command(glint_command("grade " + kAssignment + " " + folder + "/no_such_folder --out " + folder + " 2>&1"));
   EXPECT_EQ(run.exit_code, 2);
+  // A visibility Gradescope does not know would fail there on every submission; it fails here, once.
+  std::string toml = read_text(kAssignment);
+  toml.replace(toml.find("kind = \"compiles\""), 17, "kind = \"compiles\"\nvisibility = \"visble\"");
+  write_text(fs::path(folder) / "w06" / "assignment.toml", toml);
+  fs::copy_file(fs::path(kAssignment).parent_path() / "reference.html", fs::path(folder) / "w06" / "reference.html");
+  run = run_command(glint_command("grade " + folder + "/w06/assignment.toml " + kFixtures + "/correct --out " + folder + " 2>&1"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(contains(run.output, "tasks[0].checks[0].visibility: must be hidden, after_due_date, after_published or visible"))
+      << run.output;
 }

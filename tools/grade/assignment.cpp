@@ -147,6 +147,9 @@ Check parse_check(const Reader& reader, const toml::table& table, const std::str
   if (check.points < 0) reader.fail(where + ".points", "must not be negative");
   check.feedback = reader.text(table, where, "feedback");
   check.visibility = reader.text(table, where, "visibility", "visible");
+  static const std::set<std::string> visibilities = {"hidden", "after_due_date", "after_published", "visible"};
+  if (!visibilities.count(check.visibility))
+    reader.fail(where + ".visibility", "must be hidden, after_due_date, after_published or visible (Gradescope's settings)");
   check.scene = reader.text(table, where, "scene");
   check.references = reader.texts(table, where, "references");
   check.tolerance = static_cast<int>(reader.number(table, where, "tolerance", 4));

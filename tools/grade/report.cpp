@@ -200,12 +200,26 @@ nlohmann::json results_json(const Assignment& assignment, const SubmissionResult
                                       {"submission_seconds", limits.submission_seconds},
                                       {"memory_mb", limits.memory_megabytes},
                                       {"output_kb", limits.output_kilobytes}};
+  // Gradescope documents no top-level max_score (the assignment's points are set on Gradescope): it is extra data.
   return {{"score", result.score()},
-          {"max_score", assignment.max_score()},
           {"output", notes},
           {"visibility", "visible"},
-          {"extra_data", {{"limits", limits_json}}},
+          {"extra_data", {{"max_score", assignment.max_score()}, {"limits", limits_json}}},
           {"tests", tests}};
+}
+
+nlohmann::json classroom_result_json(const Assignment& assignment, const SubmissionResult& result) {
+  nlohmann::json tests = nlohmann::json::array();
+  bool all_passed = true;
+  for (const CheckOutcome& outcome : result.outcomes) {
+    const bool passed = outcome.status == "passed";
+    all_passed = all_passed && passed;
+    tests.push_back({{"name", valid_utf8(outcome.task_name + ": " + outcome.name)},
+                     {"status", passed ? "pass" : "fail"},
+                     {"score", outcome.score},
+                     {"message", valid_utf8(outcome.output)}});
+  }
+  return {{"version", 1}, {"status", all_passed ? "pass" : "fail"}, {"max_score", assignment.max_score()}, {"tests", tests}};
 }
 
 std::string report_html(const Assignment& assignment, const SubmissionResult& result) {

@@ -29,9 +29,12 @@ struct SubmissionResult {
   int failed_checks() const;  // checks that did not pass
 };
 
-// Gradescope's format: score, max_score, output, visibility, extra_data {limits}, tests[] {name,
+// Gradescope's format: score, output, visibility, extra_data {max_score, limits}, tests[] {name,
 // score, max_score, output, visibility, status, extra_data {used, pixels}}.
 nlohmann::json results_json(const Assignment& assignment, const SubmissionResult& result);
+// GitHub Classroom's runner result, which autograding-grading-reporter reads (base64 encoded):
+// version 1, status pass or fail, max_score, tests[] {name, status, score, message}.
+nlohmann::json classroom_result_json(const Assignment& assignment, const SubmissionResult& result);
 std::string report_html(const Assignment& assignment, const SubmissionResult& result);
 // One header line, then per submission: name, score, max score, each task's
 // score, failed checks, and whether it was graded now or reused.
