@@ -13,31 +13,18 @@
 
 #include "frontend/frontend.h"
 #include "tests/glint_process.h"
+#include "tests/grade_files.h"
 #include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/function_check.h"
 #include "tools/grade/reflection_check.h"
 
 namespace fs = std::filesystem;
-using glint::testing_support::glint_command;
-using glint::testing_support::run_command;
+using namespace glint::testing_support;
 
 namespace {
 
-const std::string kAssignment = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/assignment.toml";
-const std::string kFixtures = std::string(GLINT_SOURCE_DIR) + "/tests/data/grade";
-
-std::string fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(GLINT_BINARY_DIR) / "grade_test_output" / name;
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder.string();
-}
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream stream(path);
-  return nlohmann::json::parse(stream);
-}
+std::string fresh_folder(const std::string& name) { return fresh_test_folder("grade_test_output", name); }
 
 // The test entry whose name holds all the given words.
 const nlohmann::json& find_test(const nlohmann::json& results, const std::string& task, const std::string& check) {
@@ -83,18 +70,6 @@ Graded grade_into(const std::string& folder, const std::string& submission) {
   graded.results = read_json(folder + "/results.json");
   return graded;
 }
-
-std::string read_text(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 glint::ShaderSource fragment_source(const std::string& text) {
   glint::ShaderSource source;
@@ -341,7 +316,7 @@ TEST(Grade, CorrectSolutionScoresFullMarks) {
   Graded graded = grade_one("correct", kFixtures + "/correct");
   const nlohmann::json& results = graded.results;
   const double most = glint::grade::load_assignment(kAssignment).max_score();
-  EXPECT_EQ(results.at("max_score").get<double>(), most);
+  EXPECT_EQ(results.at("extra_data").at("max_score").get<double>(), most);
   for (const nlohmann::json& test : results.at("tests")) {
     EXPECT_EQ(test.at("score"), test.at("max_score")) << test.at("name") << ": " << test.at("output");
     EXPECT_EQ(test.at("visibility"), "visible");
@@ -660,6 +635,23 @@ TEST(Grade, BatchNamesStudentsAndResumes) {
     EXPECT_EQ(after.at("tests")[i].at("score"), before.at("tests")[i].at("score")) << after.at("tests")[i].at("name");
 }
 
+TEST(Grade, AnAssignmentCopiedElsewhereKeepsItsResults) {
+  // The assignment's files count by their names below its folder and their bytes, not by where the
+  // folder is: a copy grades nothing again, a changed reference grades again.
+  const std::string folder = fresh_folder("copied_assignment");
+  const fs::path copy = fs::path(folder) / "elsewhere" / "w06";
+  fs::create_directories(copy.parent_path());
+  fs::copy(fs::path(kAssignment).parent_path(), copy);
+  const std::string out = folder + "/out", submission = kFixtures + "/labelled/t1_lambert_hint";
+  auto run = run_command(glint_command("grade " + kAssignment + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_FALSE(contains(run.output, "(reused")) << run.output;
+  run = run_command(glint_command("grade " + (copy / "assignment.toml").string() + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_TRUE(contains(run.output, "(reused")) << run.output;
+  write_text(copy / "reference.html", read_text(copy / "reference.html") + "\n");
+  run = run_command(glint_command("grade " + (copy / "assignment.toml").string() + " " + submission + " --out " + out + " 2>&1"));
+  EXPECT_FALSE(contains(run.output, "(reused")) << run.output;
+}
+
 TEST(Grade, WallClockLimitStopsOneCheckAndTheRestStillRun) {
   Graded graded = grade_one("timeout", kFixtures + "/timeout/endless", kFixtures + "/timeout/assignment.toml");
   const nlohmann::json& image = find_test(graded.results, "Endless", "image");
@@ -678,4 +670,13 @@ TEST(Grade, BadAssignmentIsAUsageError) {
   EXPECT_NE(run.output.find("tasks[0].checks[0].kind"), std::string::npos) << run.output;
   run = run_command(glint_command("grade " + kAssignment + " " + folder + "/no_such_folder --out " + folder + " 2>&1"));
   EXPECT_EQ(run.exit_code, 2);
+  // A visibility Gradescope does not know would fail there on every submission; it fails here, once.
+  std::string toml = read_text(kAssignment);
+  toml.replace(toml.find("kind = \"compiles\""), 17, "kind = \"compiles\"\nvisibility = \"visble\"");
+  write_text(fs::path(folder) / "w06" / "assignment.toml", toml);
+  fs::copy_file(fs::path(kAssignment).parent_path() / "reference.html", fs::path(folder) / "w06" / "reference.html");
+  run = run_command(glint_command("grade " + folder + "/w06/assignment.toml " + kFixtures + "/correct --out " + folder + " 2>&1"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(contains(run.output, "tasks[0].checks[0].visibility: must be hidden, after_due_date, after_published or visible"))
+      << run.output;
 }
