@@ -60,7 +60,8 @@ void register_debug_command(CLI::App& app, CommandRegistry& registry) {
       "debug",
       "step through one shader invocation interactively, with gdb's commands (break, step, next, finish,\n"
       "  reverse-step, print EXPR, display, quad, …; 'help' lists them). The invocation is recorded once,\n"
-      "  so reverse execution is exact. Commands may be piped on standard input.");
+      "  so reverse execution is exact; one the step budget stopped opens where it stopped. Commands may be\n"
+      "  piped on standard input.");
   add_scene_options(*debug_app, command->scene);
   debug_app->add_option("--pixel", command->pixel,
                         "X,Y in image coordinates, origin at the TOP LEFT as in the PNG: debug the fragment shown "

@@ -108,6 +108,11 @@ TEST(DebugTranscript, ContinueToNan) { check_transcript("nan"); }
 TEST(DebugTranscript, HelpAndMistakes) { check_transcript("mistakes"); }
 TEST(DebugTranscript, VertexSession) { check_transcript("vertex"); }
 
+// A shader stopped by the step budget opens at the stop, in the loop, with its iterations to walk back through.
+TEST(DebugTranscript, StoppedAtTheStepBudget) { check_transcript("budget"); }
+TEST(DebugTranscript, StoppedAtTheRecordingLimit) { check_transcript("budget_limit"); }
+TEST(DebugTranscript, VertexStoppedAtTheStepBudget) { check_transcript("budget_vertex"); }
+
 TEST(DebugCommandLine, NeedsAPixelOrAVertex) {
   const auto outcome = run_command("cd " + kDataDir.string() + " && " +
                                    glint_command("debug phong_wrong_view.html < /dev/null 2>&1"));
@@ -122,13 +127,20 @@ TEST(DebugCommandLine, BackgroundPixelIsAClearError) {
   EXPECT_NE(outcome.output.find("background"), std::string::npos) << outcome.output;
 }
 
-// A loop that never ends is the shader's failure (exit 1), named at its line.
-TEST(DebugCommandLine, EndlessLoopStopsWithTheLoopsLine) {
+// A fragment session needs the vertex stage to finish; when it cannot, the
+// message names the loop and the command that opens a vertex instead.
+TEST(DebugCommandLine, StoppedVertexStageNamesTheVertexCommand) {
   const auto outcome = run_command("cd " + kDataDir.string() + " && " +
-                                   glint_command("debug long_loop.html --size 64x64 --pixel 32,32 --step-budget 200 "
-                                                 "< /dev/null 2>&1"));
+                                   glint_command("debug endless_vertex.html --size 64x64 --pixel 40,30 "
+                                                 "--step-budget 600 < /dev/null 2>&1"));
   EXPECT_EQ(outcome.exit_code, 1) << outcome.output;
-  EXPECT_NE(outcome.output.find("step budget of 200 instructions exceeded"), std::string::npos) << outcome.output;
+  EXPECT_NE(outcome.output.find("step budget of 600 instructions exceeded; the loop at line 15 may never end"),
+            std::string::npos)
+      << outcome.output;
+  EXPECT_NE(outcome.output.find("glint debug endless_vertex.html --size 64x64 --frame 0 --step-budget 600 "
+                                "--vertex-index 0 --mesh 0 opens one of its vertices"),
+            std::string::npos)
+      << outcome.output;
 }
 
 // Everything the terminal shows until `wanted` appears (or the time runs out).

@@ -6,45 +6,115 @@
 #include <algorithm>
 #include <memory>
 
-
 namespace glint {
 
 namespace {
 
-// Forwards one run to a recorder per quad lane and notes, whenever the
+// Forwards one run to a recorder per chosen lane, and notes, whenever the
 // debugged lane begins a step, where the other lanes' traces stood.
-class QuadObserver : public ExecutionObserver {
+class RecordingObserver : public ExecutionObserver {
  public:
-  QuadObserver(const Executor& executor, int lane) : lane_(lane) {
-    for (int k = 0; k < kQuadLanes; ++k) recorders_.push_back(std::make_unique<TraceRecorder>(executor, k));
+  RecordingObserver(const Executor& executor, const std::vector<int>& lanes, size_t debugged)
+      : program_(executor.program()), debugged_(debugged) {
+    for (int lane : lanes) recorders_.push_back(std::make_unique<TraceRecorder>(executor, lane));
   }
   void before_instruction(uint32_t pc, LaneMask active) override {
     for (auto& recorder : recorders_) recorder->before_instruction(pc, active);
   }
   void after_instruction(uint32_t pc, LaneMask active) override {
-    const std::array<TraceCursor, kQuadLanes> before = cursors();
-    const size_t steps = recorders_[static_cast<size_t>(lane_)]->trace().steps.size();
+    // Only a Statement (or the lane's first instruction) begins a step.
+    const bool may_begin = program_.code[pc].op == Op::Statement || debugged_trace().steps.empty();
+    std::array<TraceCursor, kQuadLanes> before{};
+    if (may_begin) before = cursors();
+    const size_t steps = debugged_trace().steps.size();
     for (auto& recorder : recorders_) recorder->after_instruction(pc, active);
-    if (recorders_[static_cast<size_t>(lane_)]->trace().steps.size() != steps) cursors_.push_back(before);
+    if (debugged_trace().steps.size() != steps) step_cursors_.push_back(before);
   }
   std::array<TraceCursor, kQuadLanes> cursors() const {
-    std::array<TraceCursor, kQuadLanes> result;
-    for (int k = 0; k < kQuadLanes; ++k) {
-      const Trace& trace = recorders_[static_cast<size_t>(k)]->trace();
-      result[static_cast<size_t>(k)].steps = static_cast<uint32_t>(trace.steps.size());
-      result[static_cast<size_t>(k)].writes =
-          trace.steps.empty() ? 0 : static_cast<uint32_t>(trace.steps.back().writes.size());
+    std::array<TraceCursor, kQuadLanes> result{};
+    for (size_t k = 0; k < recorders_.size(); ++k) {
+      const Trace& trace = recorders_[k]->trace();
+      result[k].steps = static_cast<uint32_t>(trace.steps.size());
+      result[k].writes = trace.steps.empty() ? 0 : static_cast<uint32_t>(trace.steps.back().writes.size());
     }
     return result;
   }
-  const Trace& trace(int lane) const { return recorders_[static_cast<size_t>(lane)]->trace(); }
-  std::vector<std::array<TraceCursor, kQuadLanes>>& step_cursors() { return cursors_; }
+  const Trace& trace(size_t k) const { return recorders_[k]->trace(); }
+  std::vector<std::array<TraceCursor, kQuadLanes>>& step_cursors() { return step_cursors_; }
 
  private:
-  int lane_;
+  const Trace& debugged_trace() const { return recorders_[debugged_]->trace(); }
+
+  const Program& program_;
+  size_t debugged_;
   std::vector<std::unique_ptr<TraceRecorder>> recorders_;
-  std::vector<std::array<TraceCursor, kQuadLanes>> cursors_;
+  std::vector<std::array<TraceCursor, kQuadLanes>> step_cursors_;
 };
+
+// Runs the recording's invocation under recorders and fills in its traces
+// and its budget stop.
+void run_recording(Recording& recording) {
+  ExecutionOptions execution = recording.execution;
+  const uint64_t draw_budget = execution.step_budget;
+  execution.step_budget = std::min(draw_budget, kRecordingLimit);
+
+  const bool fragment = recording.stage == Stage::Fragment;
+  std::unique_ptr<FragmentReplay> fragment_replay;
+  std::unique_ptr<VertexReplay> vertex_replay;
+  std::vector<int> lanes;
+  size_t debugged = 0;
+  Executor* executor;
+  if (fragment) {
+    fragment_replay = std::make_unique<FragmentReplay>(*recording.fragment, *recording.program);
+    executor = &fragment_replay->executor();
+    for (int k = 0; k < kQuadLanes; ++k) lanes.push_back(k);
+    debugged = static_cast<size_t>(recording.lane);
+  } else {
+    const VertexInvocation& found = *recording.vertex_invocation;
+    vertex_replay = std::make_unique<VertexReplay>(*recording.loaded, found.vertices, found.batch);
+    executor = &vertex_replay->executor();
+    lanes.push_back(recording.lane);
+  }
+  RecordingObserver observer(*executor, lanes, debugged);
+  const ExecutionError error = fragment ? fragment_replay->run(&observer, &execution)
+                                        : vertex_replay->run(&observer, execution);
+
+  Trace trace = observer.trace(debugged);
+  recording.stop = BudgetStop{};
+  if (error.failed()) {
+    // The statement it stopped in ran only in part; the stop is before it, where every value is whole.
+    recording.stop.stopped = true;
+    recording.stop.budget = execution.step_budget;
+    recording.stop.draw_budget = draw_budget;
+    recording.stop.where = error.where;
+    if (!trace.steps.empty()) {
+      recording.stop.step = std::move(trace.steps.back());
+      recording.stop.step.writes.clear();
+      trace.steps.pop_back();
+    }
+  }
+  recording.trace = std::move(trace);
+  if (fragment) {
+    // The debugged lane's registers are the session's own; only its neighbours' traces are kept here.
+    for (int k = 0; k < kQuadLanes; ++k) {
+      recording.quad[static_cast<size_t>(k)] = k == recording.lane ? Trace{} : observer.trace(static_cast<size_t>(k));
+    }
+    recording.quad_cursors = std::move(observer.step_cursors());
+    if (!recording.stop.stopped) recording.quad_cursors.push_back(observer.cursors());
+    recording.quad_cursors.resize(recording.trace.steps.size() + 1, observer.cursors());
+  }
+}
+
+// The mesh whose vertex shader is the one that stopped, for the command that opens one of its vertices.
+size_t mesh_of_error(const LoadedScene& loaded, const ExecutionError& error) {
+  for (size_t i = 0; i < loaded.programs.size(); ++i) {
+    const Program* vertex = loaded.programs[i].vertex;
+    if (vertex != nullptr && std::find(vertex->files.begin(), vertex->files.end(), error.file) != vertex->files.end()) {
+      return i;
+    }
+  }
+  return 0;
+}
 
 }  // namespace
 
@@ -62,63 +132,69 @@ std::vector<Scalar> registers_at(const Trace& trace, const TraceCursor& cursor) 
 }
 
 Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel, int layer) {
-  const PixelFragments probed = probe_pixel(loaded, scene, pixel);
-  if (probed.render.error.failed()) throw ShaderFailure(format_execution_error(probed.render.error, loaded));
+  PixelFragments probed = probe_pixel(loaded, scene, pixel);
+  std::string draw_error;
+  if (probed.render.error.failed()) {
+    const ExecutionError& error = probed.render.error;
+    if (error.stage != Stage::Fragment) {
+      throw ShaderFailure(format_execution_error(error, loaded) + "\n  " +
+                          debug_vertex_command(scene, 0, mesh_of_error(loaded, error)) +
+                          " opens one of its vertices where the budget stopped it");
+    }
+    // The draw stopped at the first batch that ran out, most likely before this pixel.
+    draw_error = error.message;
+    probed = probe_pixel_unshaded(loaded, scene, pixel);
+    if (probed.render.error.failed()) throw ShaderFailure(format_execution_error(probed.render.error, loaded));
+  }
   const int chosen = probed.choose_layer(layer);
-  const ProbedFragment& fragment = probed.fragments[static_cast<size_t>(chosen)];
+  auto fragment = std::make_shared<const ProbedFragment>(probed.fragments[static_cast<size_t>(chosen)]);
   const std::string place = "pixel " + pixel_text(pixel);
-  if (fragment.start_registers.empty()) {
+  if (fragment->start_registers.empty()) {
     throw UsageError("the fragment at " + place + " was never shaded: the early depth test hid its whole quad");
   }
-  const Mesh& mesh = loaded.scene.meshes[fragment.mesh];
+  const Mesh& mesh = loaded.scene.meshes[fragment->mesh];
   Recording recording;
   recording.stage = Stage::Fragment;
-  recording.program = loaded.programs[fragment.mesh].fragment;
+  recording.loaded = &loaded;
+  recording.program = loaded.programs[fragment->mesh].fragment;
   recording.sources = sources_of(loaded, recording.program);
-  recording.execution = fragment.execution;
-  recording.mesh = fragment.mesh;
+  recording.execution = fragment->execution;
+  recording.mesh = fragment->mesh;
   recording.mesh_name = mesh.name;
   recording.description = "fragment at " + place;
   recording.pixel = pixel;
   recording.layer = chosen;
-  recording.lane = fragment.lane;
-  recording.quad_x = fragment.quad.x;
-  recording.quad_y = fragment.quad.y;
-  recording.coverage = fragment.quad.coverage;
-  recording.triangle = fragment.triangle;
+  recording.lane = fragment->lane;
+  recording.quad_x = fragment->quad.x;
+  recording.quad_y = fragment->quad.y;
+  recording.coverage = fragment->quad.coverage;
+  recording.triangle = fragment->triangle;
   recording.image_height = scene.height;
-  recording.corner_vertices = triangle_vertices(*mesh.geometry, fragment.triangle);
-  recording.unread = unread_fragment_inputs(loaded, scene, fragment);
-
-  FragmentReplay replay(fragment, *recording.program);
-  QuadObserver observer(replay.executor(), fragment.lane);
-  const ExecutionError error = replay.run(&observer);
-  if (error.failed()) throw ShaderFailure(format_execution_error(error, loaded));
-  for (int k = 0; k < kQuadLanes; ++k) recording.quad[static_cast<size_t>(k)] = observer.trace(k);
-  recording.trace = recording.quad[static_cast<size_t>(fragment.lane)];
-  recording.quad_cursors = std::move(observer.step_cursors());
-  recording.quad_cursors.push_back(observer.cursors());
+  recording.corner_vertices = triangle_vertices(*mesh.geometry, fragment->triangle);
+  recording.unread = unread_fragment_inputs(loaded, scene, *fragment);
+  recording.draw_stopped = !draw_error.empty();
+  recording.draw_error = draw_error;
+  recording.fragment = std::move(fragment);
+  run_recording(recording);
   return recording;
 }
 
 Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh_index, uint32_t vertex) {
-  const VertexInvocation found = find_vertex(loaded, scene, mesh_index, vertex);
+  auto found = std::make_shared<const VertexInvocation>(find_vertex(loaded, scene, mesh_index, vertex, true));
   Recording recording;
   recording.stage = Stage::Vertex;
+  recording.loaded = &loaded;
   recording.program = loaded.programs[mesh_index].vertex;
   recording.sources = sources_of(loaded, recording.program);
-  recording.execution = found.options.execution;
+  recording.execution = found->options.execution;
   recording.mesh = mesh_index;
   recording.mesh_name = loaded.scene.meshes[mesh_index].name;
   recording.vertex = vertex;
-  recording.lane = found.batch.lane;
+  recording.lane = found->batch.lane;
   recording.description = "vertex " + std::to_string(vertex) + " of mesh " + std::to_string(mesh_index);
   recording.unread = unread_vertex_inputs(loaded, mesh_index, vertex);
-  VertexReplay replay(loaded, found.vertices, found.batch);
-  TraceRecorder recorder(replay.executor(), recording.lane);
-  const ExecutionError error = replay.run(&recorder, found.options.execution);
-  if (error.failed()) throw ShaderFailure(format_execution_error(error, loaded));
-  recording.trace = recorder.trace();
+  recording.vertex_invocation = std::move(found);
+  run_recording(recording);
   return recording;
 }
 

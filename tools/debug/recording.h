@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ namespace glint {
 
 constexpr int kQuadLanes = 4;
 
+// The most instructions a recorded run may dispatch. A recording keeps
+// every write, so a shader that runs out of a large --step-budget is
+// recorded up to here only, which is enough to walk its first iterations.
+constexpr uint64_t kRecordingLimit = 250'000;
+
 // Where one lane's trace stood at some moment: `steps` steps begun, the last
 // of them with `writes` writes made.
 struct TraceCursor {
@@ -25,8 +31,18 @@ struct TraceCursor {
   uint32_t writes = 0;
 };
 
+// Why a recorded run ended before the shader did: the step budget.
+struct BudgetStop {
+  bool stopped = false;
+  uint64_t budget = 0;       // the instructions the recorded run could dispatch
+  uint64_t draw_budget = 0;  // the draw's --step-budget (larger when kRecordingLimit cut it)
+  SourceLocation where;      // the innermost loop it stopped in, or its statement
+  TraceStep step;            // the statement it stopped in; its writes are not applied
+};
+
 struct Recording {
   Stage stage = Stage::Fragment;
+  const LoadedScene* loaded = nullptr;
   const Program* program = nullptr;
   std::vector<const ShaderSource*> sources;  // the material's two shaders, for listing lines
   ExecutionOptions execution;                // what the draw ran it with (textures, derivatives)
@@ -39,9 +55,11 @@ struct Recording {
   // The debugged invocation: lane `lane` of the batch it ran in.
   int lane = 0;
   Trace trace;
+  BudgetStop stop;
 
-  // Fragment only: each lane of the quad, and for each step of `trace` (and
-  // its end, one more entry) where every lane's trace stood when it began.
+  // Fragment only: each other lane of the quad (the debugged lane's is
+  // `trace`), and for each step of `trace` (and its end, one more entry)
+  // where every lane's trace stood when it began.
   std::array<Trace, kQuadLanes> quad;
   std::vector<std::array<TraceCursor, kQuadLanes>> quad_cursors;
   int quad_x = 0, quad_y = 0;  // GL window coordinates of the quad's lane 0
@@ -49,9 +67,15 @@ struct Recording {
   uint32_t triangle = 0;
   std::array<uint32_t, 3> corner_vertices{};  // the triangle's vertices, for `vertex K`
   int image_height = 0;
+  // The draw itself stopped at the step budget in a fragment shader, so the
+  // pixel's fragments are the rasterizer's (probe_pixel_unshaded).
+  bool draw_stopped = false;
+  std::string draw_error;  // the draw's message then
+  std::shared_ptr<const ProbedFragment> fragment;  // the start state the replay loads
 
   // Vertex only.
   uint32_t vertex = 0;
+  std::shared_ptr<const VertexInvocation> vertex_invocation;
 
   // What the shader may read but does not hold (built-ins, uniforms,
   // varyings or attributes it does not read), for the debugger's scope.

@@ -18,6 +18,7 @@ Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target,
                                               : record_vertex(loaded_, scene_, target.mesh, target.vertex));
   current_ = primary_.get();
   announce();
+  open_at_stop(*primary_);
 }
 
 bool Session::forward() {
@@ -51,21 +52,29 @@ bool Session::line_start(size_t position) {
 }
 
 uint32_t Session::call_at(size_t position) {
-  const std::vector<TraceStep>& steps = current().recording.trace.steps;
-  return position < steps.size() ? steps[position].where.call : 0;
+  const TraceStep* step = current().step_at(position);
+  return step != nullptr ? step->where.call : 0;
 }
 
 uint32_t Session::pc_at(size_t position) {
+  const TraceStep* step = current().step_at(position);
+  if (step != nullptr) return step->first_pc;
   const std::vector<TraceStep>& steps = current().recording.trace.steps;
-  if (steps.empty()) return 0;
-  return position < steps.size() ? steps[position].first_pc : steps.back().first_pc;
+  return steps.empty() ? 0 : steps.back().first_pc;
+}
+
+uint32_t Session::line_at(size_t position) {
+  const TraceStep* step = current().step_at(position);
+  if (step != nullptr) return step->where.line;
+  const std::vector<TraceStep>& steps = current().recording.trace.steps;
+  return steps.empty() ? 1 : steps.back().where.line;
 }
 
 size_t Session::depth(size_t position) { return call_chain(program(), call_at(position)).size(); }
 
 std::string Session::file_of(size_t position) {
-  const std::vector<TraceStep>& steps = current().recording.trace.steps;
-  const uint32_t file = position < steps.size() ? steps[position].where.file : 0;
+  const TraceStep* step = current().step_at(position);
+  const uint32_t file = step != nullptr ? step->where.file : 0;
   return file < program().files.size() ? program().files[file] : "?";
 }
 
@@ -73,6 +82,17 @@ bool Session::require_running() {
   if (current().running) return true;
   out_ << "The shader is not being run.\n";
   return false;
+}
+
+bool Session::refuse_at_end() {
+  if (!current().at_end()) return false;
+  if (current().recording.stop.stopped) {
+    out_ << "The shader stopped at the step budget here; nothing after it was recorded. Reverse commands go back; "
+            "'run' starts it again.\n";
+  } else {
+    out_ << "The shader has finished; 'run' starts it again, reverse commands go back.\n";
+  }
+  return true;
 }
 
 Breakpoint* Session::breakpoint_hit(size_t position) {
@@ -138,7 +158,7 @@ void Session::run() {
       return;
     }
   }
-  print_finished();
+  print_end();
 }
 
 void Session::start() {
@@ -149,28 +169,20 @@ void Session::start() {
 }
 
 void Session::continue_forward() {
-  if (!require_running()) return;
+  if (!require_running() || refuse_at_end()) return;
   Invocation& invocation = current();
-  if (invocation.position >= invocation.steps()) {
-    out_ << "The shader has finished; 'run' starts it again, reverse commands go back.\n";
-    return;
-  }
   while (forward()) {
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
       print_stop(true, hit);
       return;
     }
   }
-  print_finished();
+  print_end();
 }
 
 void Session::step(bool over_calls) {
-  if (!require_running()) return;
+  if (!require_running() || refuse_at_end()) return;
   Invocation& invocation = current();
-  if (invocation.position >= invocation.steps()) {
-    out_ << "The shader has finished; 'run' starts it again, reverse commands go back.\n";
-    return;
-  }
   const size_t start_depth = depth(invocation.position);
   const uint32_t start_call = call_at(invocation.position);
   forward();
@@ -185,8 +197,8 @@ void Session::step(bool over_calls) {
     }
     forward();
   }
-  if (invocation.position >= invocation.steps()) {
-    print_finished();
+  if (invocation.at_end()) {
+    print_end();
     return;
   }
   Breakpoint* hit = breakpoint_hit(invocation.position);
@@ -212,8 +224,9 @@ void Session::finish() {
     out_ << "\"finish\" not meaningful in the outermost frame.\n";
     return;
   }
+  if (refuse_at_end()) return;
   out_ << "Run till exit from #0  " << frame_text(call) << " at " << file_of(invocation.position) << ":"
-       << invocation.recording.trace.steps[invocation.position].where.line << "\n";
+       << line_at(invocation.position) << "\n";
   forward();
   while (invocation.position < invocation.steps() && chain_contains(program(), call_at(invocation.position), call)) {
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
@@ -226,7 +239,7 @@ void Session::finish() {
   // gdb's order: the place, the value, then the displays.
   print_stop(true, nullptr, false);
   if (!value.empty()) out_ << "Value returned is $" << ++value_number_ << " = " << value << "\n";
-  if (invocation.position < invocation.steps()) show_displays();
+  if (!invocation.at_end()) show_displays();
 }
 
 void Session::reverse_step(bool over_calls) {
@@ -281,7 +294,7 @@ void Session::reverse_finish() {
 }
 
 void Session::continue_to_nan() {
-  if (!require_running()) return;
+  if (!require_running() || refuse_at_end()) return;
   Invocation& invocation = current();
   const Program& shader = program();
   while (forward()) {
@@ -305,8 +318,8 @@ void Session::continue_to_nan() {
       out_ << "\n" << (std::isnan(write.after.f) ? "NaN" : "Inf") << " written at " << file << ":"
            << done.where.line << ": " << what << "\n";
       out_ << done.where.line << "\t" << source_line(file, done.where.line) << "\n";
-      if (invocation.position >= invocation.steps()) {
-        print_finished();
+      if (invocation.at_end()) {
+        print_end();
       } else {
         print_stop(true, nullptr);
       }
@@ -318,7 +331,7 @@ void Session::continue_to_nan() {
     }
   }
   out_ << "No statement wrote NaN or Inf.\n";
-  print_finished();
+  print_end();
 }
 
 // ---- breakpoints ----

@@ -5,7 +5,8 @@
 // A debugging session: the recordings of the invocation being debugged
 // (and, lazily, the three vertices behind a fragment), the position in the
 // current one, breakpoints and displays. Moving forwards applies recorded
-// steps and moving backwards undoes them, so reverse execution is exact.
+// steps and moving backwards undoes them, so reverse execution is exact. An
+// invocation the step budget stopped opens at its stop.
 #pragma once
 
 #include <array>
@@ -36,9 +37,16 @@ struct Invocation {
   Recording recording;
   std::vector<Scalar> registers;  // the lane's state before step `position` runs
   Assignments assignments;        // which of its own variables the lane has written by then
-  size_t position = 0;            // 0..steps; steps means the shader finished
+  size_t position = 0;            // 0..steps; steps means the shader finished or stopped
   bool running = false;           // `run` (or `start`) was given
   size_t steps() const { return recording.trace.steps.size(); }
+  bool at_end() const { return position >= steps(); }
+  // The step at `at`; at the end of a recording the step budget cut, the
+  // statement it stopped in; otherwise null.
+  const TraceStep* step_at(size_t at) const {
+    if (at < steps()) return &recording.trace.steps[at];
+    return at == steps() && recording.stop.stopped ? &recording.stop.step : nullptr;
+  }
 };
 
 class Session {
@@ -100,11 +108,19 @@ class Session {
   size_t depth(size_t position);
   uint32_t call_at(size_t position);
   uint32_t pc_at(size_t position);
+  uint32_t line_at(size_t position);
   // The breakpoint at `position`, whose condition holds, or null.
   Breakpoint* breakpoint_hit(size_t position);
   bool require_running();
+  // Says the invocation cannot go on (it finished or stopped) and returns true at the end.
+  bool refuse_at_end();
   // Prints where execution stopped; `frame_line` adds "func (args) at file:line".
   void print_stop(bool frame_line, const Breakpoint* breakpoint, bool with_displays = true);
+  // The end: "[fragment shader finished: …]", or where the step budget stopped it.
+  void print_end();
+  std::string budget_stop_text();
+  // Puts a recording that the step budget cut at its stop, running, and says so.
+  void open_at_stop(Invocation& invocation);
   std::string frame_text(uint32_t call);
   std::string source_line(const std::string& file, uint32_t line);
   std::string file_of(size_t position);

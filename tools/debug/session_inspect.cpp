@@ -99,8 +99,8 @@ std::string Session::frame_text(uint32_t call) {
 void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool with_displays) {
   Invocation& invocation = current();
   list_next_ = 0;
-  if (invocation.position >= invocation.steps()) {
-    print_finished();
+  if (invocation.at_end()) {
+    print_end();
     return;
   }
   const TraceStep& step = invocation.recording.trace.steps[invocation.position];
@@ -113,6 +113,50 @@ void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool wit
   }
   out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
   if (with_displays) show_displays();
+}
+
+std::string Session::budget_stop_text() {
+  const BudgetStop& stop = current().recording.stop;
+  std::string text = stop.budget < stop.draw_budget
+                         ? "stopped: glint debug's recording limit of " + std::to_string(stop.budget) + " instructions reached"
+                         : "stopped: step budget of " + std::to_string(stop.budget) + " instructions reached";
+  if (!stop.step.loop_iterations.empty()) {
+    // The iteration it stopped in had begun; those before it ran whole.
+    const uint32_t done = stop.step.loop_iterations.back() - 1;
+    text += " in the loop at line " + std::to_string(stop.where.line);
+    text += done == 0 ? " in its first iteration" : " after " + std::to_string(done) + (done == 1 ? " iteration" : " iterations");
+  } else {
+    text += " at line " + std::to_string(stop.step.where.line);
+  }
+  if (stop.budget < stop.draw_budget) text += " (the draw's step budget is " + std::to_string(stop.draw_budget) + ")";
+  return text;
+}
+
+void Session::print_end() {
+  Invocation& invocation = current();
+  if (!invocation.recording.stop.stopped) {
+    print_finished();
+    return;
+  }
+  const TraceStep& step = invocation.recording.stop.step;
+  const std::string file = file_of(invocation.position);
+  out_ << "\n" << budget_stop_text() << "\n";
+  out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
+  out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
+  show_displays();
+}
+
+void Session::open_at_stop(Invocation& invocation) {
+  if (!invocation.recording.stop.stopped) return;
+  invocation.running = true;
+  Invocation* was = current_;
+  current_ = &invocation;
+  while (forward()) {
+  }
+  current_ = was;
+  out_ << "It did not finish; every step up to where it stopped is recorded, and reverse-step, reverse-continue and "
+          "print go back through them.\n";
+  print_end();
 }
 
 std::vector<std::vector<Scalar>> Session::quad_registers() {
@@ -371,12 +415,13 @@ void Session::info_uniforms() {
 void Session::backtrace() {
   if (!require_running()) return;
   Invocation& invocation = current();
-  if (invocation.position >= invocation.steps()) {
+  const TraceStep* step = invocation.step_at(invocation.position);
+  if (step == nullptr) {
     out_ << "No stack: the shader has finished.\n";
     return;
   }
   const Program& shader = program();
-  const SourceLocation& where = invocation.recording.trace.steps[invocation.position].where;
+  const SourceLocation& where = step->where;
   const std::string file = file_of(invocation.position);
   std::vector<uint32_t> chain = call_chain(shader, where.call);
   uint32_t line = where.line;
@@ -391,10 +436,7 @@ void Session::backtrace() {
 void Session::list(const std::string& argument, bool continuing) {
   Invocation& invocation = current();
   std::string file = file_of(invocation.position);
-  const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
-  uint32_t center = invocation.position < steps.size() ? steps[invocation.position].where.line
-                    : steps.empty()                   ? 1
-                                                      : steps.back().where.line;
+  uint32_t center = line_at(invocation.position);
   uint32_t first = 0, last = 0;
   if (!argument.empty()) {
     const size_t comma = argument.find(',');
@@ -445,8 +487,8 @@ void Session::info_program() {
   out_ << "): " << invocation.steps() << " steps.\n";
   if (!invocation.running) {
     out_ << "The shader is not being run.\n";
-  } else if (invocation.position >= invocation.steps()) {
-    out_ << "It has finished.\n";
+  } else if (invocation.at_end()) {
+    out_ << (invocation.recording.stop.stopped ? "It " + budget_stop_text() + ".\n" : "It has finished.\n");
   } else {
     out_ << "Stopped before step " << invocation.position + 1 << ".\n";
   }
@@ -464,6 +506,10 @@ void Session::announce() {
     out_ << recording.mesh_name << "'";
   }
   out_ << ", " << recording.trace.steps.size() << " steps.\n";
+  if (recording.draw_stopped) {
+    out_ << "The draw stopped at the step budget (" << recording.draw_error << "), so this pixel's fragments are "
+            "the ones the rasterizer hands to the shader; which one the image would show is not known.\n";
+  }
 }
 
 void Session::switch_to_vertex(int corner) {
@@ -492,7 +538,12 @@ void Session::switch_to_vertex(int corner) {
   current_ = slot.get();
   out_ << "[Switching to vertex " << corner << " of triangle " << primary_->recording.triangle << ": "
        << current_->recording.description << "]\n";
-  print_stop(true, nullptr);
+  // A vertex that ran out of its budget opens where it stopped, as the session's own invocation does.
+  if (current_->recording.stop.stopped && current_->position == 0) {
+    open_at_stop(*current_);
+  } else {
+    print_stop(true, nullptr);
+  }
 }
 
 void Session::switch_to_fragment() {
@@ -526,6 +577,7 @@ void Session::move_to_pixel(const std::string& spelled) {
   for (auto& vertex : vertices_) vertex.reset();
   current_ = primary_.get();
   announce();
+  open_at_stop(*primary_);
 }
 
 }  // namespace glint

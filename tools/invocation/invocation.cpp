@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 
 #include "runtime/threejs/uniforms.h"
 
@@ -88,23 +89,59 @@ int PixelFragments::choose_layer(int layer) const {
   return layer;
 }
 
-PixelFragments probe_pixel(const LoadedScene& loaded, RenderOptions options, ImagePixel pixel) {
+namespace {
+
+PixelFragments probe_with_programs(const LoadedScene& loaded, const std::vector<MeshPrograms>& programs,
+                                   RenderOptions options, ImagePixel pixel) {
   PixelProbe probe(pixel.x, window_row(pixel.y, options.height));
   options.probe = &probe;
   PixelFragments result;
   result.pixel = pixel;
-  result.render = render(loaded.scene, *loaded.camera, loaded.programs, options);
+  result.render = render(loaded.scene, *loaded.camera, programs, options);
   result.visible = probe.visible();
   result.fragments = probe.fragments();
   return result;
 }
 
-PixelFragments probe_pixel(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel) {
-  // One thread: the probe sees its pixel's fragments in draw order either way,
-  // and a one-off frame starts faster without a pool.
+// One thread: the probe sees its pixel's fragments in draw order either way,
+// and a one-off frame starts faster without a pool.
+RenderOptions probe_options(const LoadedScene& loaded, const SceneOptions& scene) {
   RenderOptions options = loaded.render_options(scene);
   options.threads = 1;
-  return probe_pixel(loaded, options, pixel);
+  return options;
+}
+
+}  // namespace
+
+PixelFragments probe_pixel(const LoadedScene& loaded, RenderOptions options, ImagePixel pixel) {
+  return probe_with_programs(loaded, loaded.programs, std::move(options), pixel);
+}
+
+PixelFragments probe_pixel(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel) {
+  return probe_with_programs(loaded, loaded.programs, probe_options(loaded, scene), pixel);
+}
+
+PixelFragments probe_pixel_unshaded(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel) {
+  std::vector<MeshPrograms> programs = loaded.programs;
+  std::vector<std::unique_ptr<Program>> stand_ins;
+  for (MeshPrograms& mesh : programs) {
+    if (mesh.fragment == nullptr) continue;
+    auto stand_in = std::make_unique<Program>(*mesh.fragment);
+    const bool discards = std::any_of(stand_in->code.begin(), stand_in->code.end(),
+                                      [](const Instruction& instruction) { return instruction.op == Op::Discard; });
+    stand_in->code.clear();
+    if (discards) {
+      // A discard after main's return is never run, yet tells the stage the shader may discard.
+      Instruction leave;
+      leave.op = Op::Return;
+      Instruction discard;
+      discard.op = Op::Discard;
+      stand_in->code = {leave, discard};
+    }
+    mesh.fragment = stand_in.get();
+    stand_ins.push_back(std::move(stand_in));
+  }
+  return probe_with_programs(loaded, programs, probe_options(loaded, scene), pixel);
 }
 
 int layer_of_triangle(const PixelFragments& pixel, size_t mesh, uint32_t triangle) {
@@ -164,11 +201,14 @@ VertexBatch vertex_batch(const LoadedScene& loaded, const MeshVertices& vertices
   return batch;
 }
 
-VertexInvocation find_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh, uint32_t vertex) {
+VertexInvocation find_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh, uint32_t vertex,
+                             bool even_if_stopped) {
   VertexInvocation found;
   found.options = loaded.render_options(scene);
   found.vertices = shade_mesh_vertices(loaded, mesh, found.options);
-  if (found.vertices.error.failed()) throw ShaderFailure(format_execution_error(found.vertices.error, loaded));
+  if (found.vertices.error.failed() && !even_if_stopped) {
+    throw ShaderFailure(format_execution_error(found.vertices.error, loaded));
+  }
   found.batch = vertex_batch(loaded, found.vertices, vertex);
   return found;
 }

@@ -62,6 +62,13 @@ struct PixelFragments {
 PixelFragments probe_pixel(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel);
 // The same with the caller's render options (threads, float model), as bench times it.
 PixelFragments probe_pixel(const LoadedScene& loaded, RenderOptions options, ImagePixel pixel);
+// The fragments at `pixel` as the rasterizer hands them to the fragment
+// shader, for a draw that stopped at the step budget before reaching them:
+// every fragment shader is replaced by one of the same registers that runs
+// nothing (and may discard when the shader may, so early depth tests are
+// the same), so each fragment's start state is the one the draw would have
+// given it. Which fragment the image would show is not known from this.
+PixelFragments probe_pixel_unshaded(const LoadedScene& loaded, const SceneOptions& scene, ImagePixel pixel);
 
 // The layer of the fragment of `triangle` of `mesh` at `pixel` (a triangle
 // covers a pixel once), or -1 when it did not reach the pixel.
@@ -119,9 +126,12 @@ struct VertexInvocation {
   VertexBatch batch;
 };
 
-// Throws ShaderFailure when the vertex stage stops (step budget) and
-// UsageError when the mesh is not drawn or the vertex is not used.
-VertexInvocation find_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh, uint32_t vertex);
+// Throws ShaderFailure when the vertex stage stops (step budget), unless
+// `even_if_stopped` (the debugger replays such a vertex; vertices.error
+// says why the stage stopped), and UsageError when the mesh is not drawn or
+// the vertex is not used.
+VertexInvocation find_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh, uint32_t vertex,
+                             bool even_if_stopped = false);
 
 // The batch of one vertex, loaded with the draw's uniforms and attributes,
 // ready to run again as FragmentReplay is.

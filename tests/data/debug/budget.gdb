@@ -1,0 +1,24 @@
+# glint debug endless_loop.html --size 64x64 --pixel 40,30 --step-budget 2000
+set trace-commands on
+info program
+print i
+print glow
+backtrace
+reverse-step
+print i
+reverse-next
+reverse-next
+print i
+print glow
+step
+continue
+break 31 if i == 3
+reverse-continue
+print i
+print glow
+next
+print glow
+continue
+delete
+run
+info program
