@@ -112,6 +112,8 @@ TEST(DebugTranscript, VertexSession) { check_transcript("vertex"); }
 TEST(DebugTranscript, StoppedAtTheStepBudget) { check_transcript("budget"); }
 TEST(DebugTranscript, StoppedAtTheRecordingLimit) { check_transcript("budget_limit"); }
 TEST(DebugTranscript, VertexStoppedAtTheStepBudget) { check_transcript("budget_vertex"); }
+// An array, struct or output the invocation has written only in part shows the rest as not assigned.
+TEST(DebugTranscript, PartlyAssignedValues) { check_transcript("partly_assigned"); }
 
 TEST(DebugCommandLine, NeedsAPixelOrAVertex) {
   const auto outcome = run_command("cd " + kDataDir.string() + " && " +

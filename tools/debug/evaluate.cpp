@@ -101,14 +101,15 @@ void append_unread_values(std::vector<Scalar>& registers, const std::vector<Unre
   }
 }
 
-std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds) {
+std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds, const uint8_t* assigned) {
+  const auto at = [&](uint32_t offset) { return assigned != nullptr ? assigned + offset : nullptr; };
   if (type.is_array()) {
     const Type element = element_of(type);
     const uint32_t size = element.register_count();
     std::string text = "{";
     for (uint32_t i = 0; i < type.array_size; ++i) {
       if (i > 0) text += ", ";
-      text += format_value(element, values + i * size, kinds + i * size);
+      text += format_value(element, values + i * size, kinds + i * size, at(i * size));
     }
     return text + "}";
   }
@@ -117,7 +118,8 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
     uint32_t offset = 0;
     for (size_t i = 0; i < type.fields.size(); ++i) {
       if (i > 0) text += ", ";
-      text += type.fields[i].name + " = " + format_value(type.fields[i].type, values + offset, kinds + offset);
+      text += type.fields[i].name + " = " +
+              format_value(type.fields[i].type, values + offset, kinds + offset, at(offset));
       offset += type.fields[i].type.register_count();
     }
     return text + "}";
@@ -127,6 +129,9 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
   const uint32_t count = std::max<uint32_t>(1, type.register_count());
   leaf.values.assign(values, values + count);
   leaf.kinds.assign(kinds, kinds + count);
+  if (assigned != nullptr && std::find(assigned, assigned + count, 0) != assigned + count) {
+    leaf.assigned.assign(assigned, assigned + count);
+  }
   return value_text(leaf);
 }
 

@@ -36,16 +36,25 @@ void append_unread_values(std::vector<Scalar>& registers, const std::vector<Unre
 
 // Text of a value of `type` laid out in registers from `values`: numbers
 // and vectors as `glint trace` shows them, structs {a = 1, b = (0, 1)},
-// arrays {1, 2, 3}.
-std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds);
+// arrays {1, 2, 3}. Where `assigned` (one flag per register, or null for
+// all) is 0 the register holds no value of the invocation's own yet.
+std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds,
+                         const uint8_t* assigned = nullptr);
 
 struct Evaluation {
   std::string error;  // the compiler's message; nothing else is set then
   Type type;
   std::vector<ScalarKind> kinds;
   std::vector<std::vector<Scalar>> lanes;  // the value in every lane that ran
+  // Per result register of lane `marked_lane`: 0 where the value depends on
+  // a register the invocation has not written yet; empty when none does.
+  std::vector<uint8_t> assigned;
+  int marked_lane = -1;
   bool ok() const { return error.empty(); }
-  std::string text(size_t lane) const { return format_value(type, lanes[lane].data(), kinds.data()); }
+  std::string text(size_t lane) const {
+    const bool marked = static_cast<int>(lane) == marked_lane && !assigned.empty();
+    return format_value(type, lanes[lane].data(), kinds.data(), marked ? assigned.data() : nullptr);
+  }
 };
 
 class Evaluator {

@@ -104,8 +104,9 @@ Breakpoint* Session::breakpoint_hit(size_t position) {
     if (breakpoint.line != line || breakpoint.file != file) continue;
     if (!breakpoint.condition.empty()) {
       const Evaluation condition = evaluate(breakpoint.condition);
-      if (!condition.ok()) {
-        out_ << "Error in testing condition for breakpoint " << breakpoint.number << ":\n" << condition.error << "\n";
+      if (!condition.ok() || !condition.assigned.empty()) {
+        out_ << "Error in testing condition for breakpoint " << breakpoint.number << ":\n"
+             << (condition.ok() ? "it reads a part of a variable not written yet" : condition.error) << "\n";
       } else {
         const Scalar value = condition.lanes[static_cast<size_t>(evaluation_lane())][0];
         const bool holds = condition.kinds[0] == ScalarKind::Float ? value.f != 0.0f : value.i != 0;

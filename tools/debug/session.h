@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -126,8 +127,16 @@ class Session {
   std::string file_of(size_t position);
   // Evaluates at the current position; `whole_quad` runs the neighbours' own values too.
   Evaluation evaluate(const std::string& expression, bool whole_quad = false);
+  // Evaluates an expression that reads registers `unwritten` of partly
+  // assigned values (the first called `variable`): each result component
+  // that depends on them is marked as not known.
+  Evaluation evaluate_partly_assigned(const std::string& expression, const Scope& scope,
+                                      std::vector<std::vector<Scalar>> lanes,
+                                      const std::vector<std::pair<uint32_t, ScalarKind>>& unwritten,
+                                      const std::string& variable);
   // " (line N assigns it)": where the current invocation first writes a register of [first, first + count).
   std::string first_assignment_text(uint32_t first, uint32_t count);
+  std::string first_write_text(const std::function<bool(uint32_t)>& wanted);
   // A variable of the shader's own as it stands: "<not yet assigned>" before the invocation writes it.
   std::string own_value_text(const std::string& name, const Type& type, uint32_t first);
   // An input the shader does not read, with how glint had its value (or why it has none).

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
+#include "tools/debug/expression_text.h"
 #include "tools/debug/session.h"
 #include "tools/trace/trace_format.h"
 
@@ -186,16 +188,37 @@ Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
   add_unread_inputs(scope, recording.unread, own_registers);
 
   // A variable the invocation has not assigned holds another pixel's leftover, not a value of its own.
+  std::vector<std::pair<uint32_t, ScalarKind>> unwritten;  // registers of partly assigned variables the expression reads
+  std::string partly;                                       // the first such variable
+  std::vector<std::tuple<std::string, uint32_t, uint32_t>> read;  // name, first register, count
   for (size_t index : evaluator_.variables_read(expression, program().stage, scope)) {
-    const uint32_t first = scope.first_registers[index];
-    const uint32_t count = std::max<uint32_t>(1, scope.variables[index].type.register_count());
+    read.emplace_back(scope.variables[index].name, scope.first_registers[index],
+                      std::max<uint32_t>(1, scope.variables[index].type.register_count()));
+  }
+  // The built-in outputs are the shader's own variables too (the expression reads them as built-ins).
+  const BuiltinRegisters& builtins = program().builtins;
+  for (const std::string& name : expression_names(expression)) {
+    if (name == "gl_FragColor" && builtins.frag_color != kNoRegister) read.emplace_back(name, builtins.frag_color, 4);
+    if (name == "gl_FragData" && builtins.frag_data != kNoRegister) {
+      read.emplace_back(name, builtins.frag_data, 4 * builtins.frag_data_count);
+    }
+    if (name == "gl_Position" && builtins.position != kNoRegister) read.emplace_back(name, builtins.position, 4);
+    if (name == "gl_PointSize" && builtins.point_size != kNoRegister) read.emplace_back(name, builtins.point_size, 1);
+  }
+  for (const auto& [name, first, count] : read) {
     if (first >= own_registers) continue;
-    bool any = false;
-    for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
-    if (any) continue;
+    std::vector<uint32_t> missing;
+    for (uint32_t k = 0; k < count; ++k) {
+      if (!invocation.assignments.assigned(first + k)) missing.push_back(first + k);
+    }
+    if (missing.empty()) continue;
+    if (missing.size() < count) {
+      if (partly.empty()) partly = "'" + name + "'";
+      for (uint32_t reg : missing) unwritten.emplace_back(reg, program().register_kinds[reg]);
+      continue;
+    }
     Evaluation unassigned;
-    unassigned.error = "'" + scope.variables[index].name + "' has not been assigned yet at this point" +
-                       first_assignment_text(first, count) + ".";
+    unassigned.error = "'" + name + "' has not been assigned yet at this point" + first_assignment_text(first, count) + ".";
     return unassigned;
   }
 
@@ -213,12 +236,69 @@ Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
   if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
     while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
   }
-  Evaluation evaluation = evaluator_.evaluate(expression, program(), scope, pointers, recording.execution);
+  Evaluation evaluation = unwritten.empty()
+                              ? evaluator_.evaluate(expression, program(), scope, pointers, recording.execution)
+                              : evaluate_partly_assigned(expression, scope, lanes, unwritten, partly);
   // A name glint did not compute for this invocation is not unknown to the shader: say why it has no value.
   for (const UnreadInput& input : recording.unread) {
     if (!input.known() && evaluation.error.find("'" + input.name + "' : undeclared identifier") != std::string::npos) {
       evaluation.error = "'" + input.name + "' has no value here: " + input.note + ".";
     }
+  }
+  return evaluation;
+}
+
+Evaluation Session::evaluate_partly_assigned(const std::string& expression, const Scope& scope,
+                                             std::vector<std::vector<Scalar>> lanes,
+                                             const std::vector<std::pair<uint32_t, ScalarKind>>& unwritten,
+                                             const std::string& variable) {
+  // The parts not written yet are given values far apart; a result that
+  // comes out the same for all of them does not depend on those parts.
+  const Recording& recording = current().recording;
+  const size_t debugged = lanes.size() == 1 ? 0 : static_cast<size_t>(evaluation_lane());
+  const float floats[] = {-3.0e38f, 3.0e38f, 0.5f};
+  const int32_t ints[] = {-2147483647, 2147483647, 3};
+  std::vector<Evaluation> runs;
+  for (int pattern = 0; pattern < 3; ++pattern) {
+    for (const auto& [reg, kind] : unwritten) {
+      Scalar& slot = lanes[debugged][reg];
+      switch (kind) {
+        case ScalarKind::Float: slot.f = floats[pattern]; break;
+        case ScalarKind::Int: slot.i = ints[pattern]; break;
+        case ScalarKind::Bool: slot.i = pattern & 1; break;
+      }
+    }
+    std::vector<const std::vector<Scalar>*> pointers;
+    for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
+    if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
+      while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
+    }
+    runs.push_back(evaluator_.evaluate(expression, program(), scope, pointers, recording.execution));
+    if (!runs.back().ok()) return runs.back();
+  }
+  Evaluation evaluation = runs[0];
+  const size_t lane = static_cast<size_t>(evaluation_lane());
+  evaluation.marked_lane = static_cast<int>(lane);
+  evaluation.assigned.assign(evaluation.kinds.size(), 1);
+  bool any = false;
+  for (size_t k = 0; k < evaluation.kinds.size(); ++k) {
+    for (const Evaluation& run : runs) {
+      if (run.lanes[lane][k].u != evaluation.lanes[lane][k].u) evaluation.assigned[k] = 0;
+    }
+    any = any || evaluation.assigned[k] != 0;
+  }
+  if (!any) {
+    Evaluation unassigned;
+    unassigned.error = variable + " is only partly assigned at this point, and the value needs a part not written yet" +
+                       first_write_text([&](uint32_t reg) {
+                         return std::any_of(unwritten.begin(), unwritten.end(),
+                                            [&](const std::pair<uint32_t, ScalarKind>& part) { return part.first == reg; });
+                       }) +
+                       ".";
+    return unassigned;
+  }
+  if (std::find(evaluation.assigned.begin(), evaluation.assigned.end(), 0) == evaluation.assigned.end()) {
+    evaluation.assigned.clear();
   }
   return evaluation;
 }
@@ -231,7 +311,10 @@ std::string Session::own_value_text(const std::string& name, const Type& type, u
   for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
   if (!any) return "<not yet assigned>";
   if (type.is_array() || type.base == Type::Base::Struct) {
-    return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first);
+    std::vector<uint8_t> assigned(count);
+    for (uint32_t k = 0; k < count; ++k) assigned[k] = invocation.assignments.assigned(first + k) ? 1 : 0;
+    return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first,
+                        assigned.data());
   }
   NamedValue value = variable_value(shader, name, type, first, invocation.registers);
   invocation.assignments.mark(value, first);
@@ -246,11 +329,15 @@ std::string Session::unread_text(const UnreadInput& input) {
 }
 
 std::string Session::first_assignment_text(uint32_t first, uint32_t count) {
+  return first_write_text([&](uint32_t reg) { return reg >= first && reg < first + count; });
+}
+
+std::string Session::first_write_text(const std::function<bool(uint32_t)>& wanted) {
   const Invocation& invocation = *current_;
   const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
   for (size_t position = invocation.position; position < steps.size(); ++position) {
     for (const TraceWrite& write : steps[position].writes) {
-      if (write.reg >= first && write.reg < first + count) {
+      if (wanted(write.reg)) {
         return " (line " + std::to_string(steps[position].where.line) + " assigns it)";
       }
     }
@@ -349,7 +436,6 @@ void Session::info_locals(bool parameters) {
     if (std::find(shown.begin(), shown.end(), local.variable.name) != shown.end()) continue;
     shown.push_back(local.variable.name);
     const uint32_t first = local.variable.first_register;
-    const uint32_t count = std::max<uint32_t>(1, local.variable.type.register_count());
     out_ << local.variable.name << " = " << own_value_text(local.variable.name, local.variable.type, first) << "\n";
     any = true;
   }
