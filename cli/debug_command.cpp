@@ -58,10 +58,10 @@ void register_debug_command(CLI::App& app, CommandRegistry& registry) {
   auto command = std::make_shared<DebugCommand>();
   CLI::App* debug_app = app.add_subcommand(
       "debug",
-      "step through one shader invocation interactively, with gdb's commands (break, step, next, finish,\n"
-      "  reverse-step, print EXPR, display, quad, …; 'help' lists them). The invocation is recorded once,\n"
-      "  so reverse execution is exact; one the step budget stopped opens where it stopped. Commands may be\n"
-      "  piped on standard input.");
+      "step through one shader invocation interactively, with gdb's commands (break, watch, step, next,\n"
+      "  until, finish, reverse-step, print EXPR, set var, display, quad, …; 'help' lists them). The invocation\n"
+      "  is recorded once, so reverse execution is exact; one the step budget stopped opens where it stopped.\n"
+      "  Commands may be piped on standard input.");
   add_scene_options(*debug_app, command->scene);
   debug_app->add_option("--pixel", command->pixel,
                         "X,Y in image coordinates, origin at the TOP LEFT as in the PNG: debug the fragment shown "

@@ -114,6 +114,11 @@ TEST(DebugTranscript, StoppedAtTheRecordingLimit) { check_transcript("budget_lim
 TEST(DebugTranscript, VertexStoppedAtTheStepBudget) { check_transcript("budget_vertex"); }
 // An array, struct or output the invocation has written only in part shows the rest as not assigned.
 TEST(DebugTranscript, PartlyAssignedValues) { check_transcript("partly_assigned"); }
+TEST(DebugTranscript, Watchpoints) { check_transcript("watch"); }
+TEST(DebugTranscript, TemporaryBreakpointsUntilAndAdvance) { check_transcript("tbreak_until"); }
+TEST(DebugTranscript, ValueHistory) { check_transcript("history"); }
+TEST(DebugTranscript, SetVariableReplays) { check_transcript("set_var"); }
+TEST(DebugTranscript, CallingTheShadersFunctions) { check_transcript("functions"); }
 
 TEST(DebugCommandLine, NeedsAPixelOrAVertex) {
   const auto outcome = run_command("cd " + kDataDir.string() + " && " +

@@ -32,7 +32,11 @@ class CommandInterpreter {
   void add(Command command);
   // The command `word` names (exactly, by alias, or by a unique prefix), or null with a message printed.
   const Command* find(const std::string& word);
+  // The command (or alias) a mistyped word is closest to, or "" when none is near.
+  std::string closest_name(const std::string& word) const;
   void help(const std::string& topic);
+  // break and tbreak: [FILE:]LINE or FUNCTION, then `if CONDITION`.
+  void breakpoint(const std::string& arguments, bool temporary);
   void info(const std::string& arguments);
   void set(const std::string& arguments);
   // Runs `action` `count` times (gdb's "step 3"), given as the argument.

@@ -24,6 +24,16 @@ void add(Scope& scope, const Variable& variable) {
   scope.key += variable.name + ':' + variable.type.glsl_name() + ';';
 }
 
+// A variable held after the program's own registers, from `next` on.
+void add_next(Scope& scope, const std::string& name, const Type& type, uint32_t& next) {
+  Variable variable;
+  variable.name = name;
+  variable.type = type;
+  variable.first_register = next;
+  add(scope, variable);
+  next += type.register_count();
+}
+
 // A built-in variable both Programs may use, copied into the expression's lanes.
 struct BuiltinPair {
   uint32_t from, to, count;
@@ -84,12 +94,7 @@ void add_unread_inputs(Scope& scope, const std::vector<UnreadInput>& unread, uin
       next += input.type.register_count();
       continue;
     }
-    Variable variable;
-    variable.name = input.name;
-    variable.type = input.type;
-    variable.first_register = next;
-    add(scope, variable);
-    next += input.type.register_count();
+    add_next(scope, input.name, input.type, next);
   }
 }
 
@@ -98,6 +103,18 @@ void append_unread_values(std::vector<Scalar>& registers, const std::vector<Unre
     if (!input.known()) continue;
     const std::vector<Scalar>& values = input.lanes[std::min<size_t>(static_cast<size_t>(lane), input.lanes.size() - 1)];
     registers.insert(registers.end(), values.begin(), values.end());
+  }
+}
+
+void add_bound_values(Scope& scope, const std::vector<BoundValue>& values, uint32_t first_register) {
+  uint32_t next = first_register;
+  for (const BoundValue& value : values) add_next(scope, value.name, value.type, next);
+}
+
+void append_bound_values(std::vector<Scalar>& registers, const std::vector<BoundValue>& values, size_t lane) {
+  for (const BoundValue& value : values) {
+    const std::vector<Scalar>& scalars = value.lane(lane);
+    registers.insert(registers.end(), scalars.begin(), scalars.end());
   }
 }
 

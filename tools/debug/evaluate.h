@@ -3,6 +3,7 @@
 // compiler and interpreter as the shader, and printing values gdb's way.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <string>
@@ -34,6 +35,22 @@ void add_unread_inputs(Scope& scope, const std::vector<UnreadInput>& unread, uin
 // Appends lane `lane`'s values of those inputs to a register file.
 void append_unread_values(std::vector<Scalar>& registers, const std::vector<UnreadInput>& unread, int lane);
 
+// A value an expression names that is no register of the program: a value
+// printed earlier ($1), or what a call of the shader's own function returned.
+struct BoundValue {
+  std::string name;
+  Type type;
+  std::vector<ScalarKind> kinds;
+  std::vector<std::vector<Scalar>> lanes;  // one per lane of the evaluation, or one for all
+  std::vector<uint8_t> assigned;  // per register: 0 where it holds no value of the invocation's; empty: all do
+  const std::vector<Scalar>& lane(size_t k) const { return lanes[std::min(k, lanes.size() - 1)]; }
+};
+
+// Adds bound values to the scope as registers from `first_register` on, in
+// the order append_bound_values lays them out.
+void add_bound_values(Scope& scope, const std::vector<BoundValue>& values, uint32_t first_register);
+void append_bound_values(std::vector<Scalar>& registers, const std::vector<BoundValue>& values, size_t lane);
+
 // Text of a value of `type` laid out in registers from `values`: numbers
 // and vectors as `glint trace` shows them, structs {a = 1, b = (0, 1)},
 // arrays {1, 2, 3}. Where `assigned` (one flag per register, or null for
@@ -43,6 +60,7 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
 
 struct Evaluation {
   std::string error;  // the compiler's message; nothing else is set then
+  bool unassigned = false;  // the error is that a variable it reads is not yet assigned
   Type type;
   std::vector<ScalarKind> kinds;
   std::vector<std::vector<Scalar>> lanes;  // the value in every lane that ran

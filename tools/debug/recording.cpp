@@ -4,21 +4,25 @@
 #include "tools/debug/recording.h"
 
 #include <algorithm>
+#include <map>
 #include <memory>
 
 namespace glint {
 
 namespace {
 
-// Forwards one run to a recorder per chosen lane, and notes, whenever the
-// debugged lane begins a step, where the other lanes' traces stood.
+// Forwards one run to a recorder per chosen lane; notes, whenever the
+// debugged lane begins a step, where the other lanes' traces stood; and
+// gives the debugged lane the edited values as the steps they belong to begin.
 class RecordingObserver : public ExecutionObserver {
  public:
-  RecordingObserver(const Executor& executor, const std::vector<int>& lanes, size_t debugged)
-      : program_(executor.program()), debugged_(debugged) {
+  RecordingObserver(Executor& executor, const std::vector<int>& lanes, size_t debugged,
+                    std::vector<RegisterEdit>& edits, FloatModel model)
+      : executor_(executor), program_(executor.program()), debugged_(debugged), edits_(edits), model_(model) {
     for (int lane : lanes) recorders_.push_back(std::make_unique<TraceRecorder>(executor, lane));
   }
   void before_instruction(uint32_t pc, LaneMask active) override {
+    apply_edits(pc, active);
     for (auto& recorder : recorders_) recorder->before_instruction(pc, active);
   }
   void after_instruction(uint32_t pc, LaneMask active) override {
@@ -41,22 +45,72 @@ class RecordingObserver : public ExecutionObserver {
   }
   const Trace& trace(size_t k) const { return recorders_[k]->trace(); }
   std::vector<std::array<TraceCursor, kQuadLanes>>& step_cursors() { return step_cursors_; }
+  bool all_edits_applied() const { return next_edit_ == edits_.size(); }
 
  private:
   const Trace& debugged_trace() const { return recorders_[debugged_]->trace(); }
 
+  // An edit belongs to the state before its step runs: it is made right
+  // before the instruction that begins that step (its Statement marker, or
+  // the lane's first instruction), as the recorder will count steps.
+  void apply_edits(uint32_t pc, LaneMask active) {
+    const int lane = debugged_trace().lane;
+    if (next_edit_ >= edits_.size() || ((active >> lane) & 1u) == 0) return;
+    const size_t steps = debugged_trace().steps.size();
+    if (steps != 0 && program_.code[pc].op != Op::Statement) return;
+    while (next_edit_ < edits_.size() && edits_[next_edit_].position == steps) {
+      RegisterEdit& edit = edits_[next_edit_++];
+      Scalar& slot = executor_.lanes(edit.reg)[lane];
+      edit.before = slot;
+      slot = edit.value;
+      // An Fp64 run computes from its wide registers (interp/executor.h), which the edit must reach too.
+      const WideScalar* wide = executor_.wide_lanes(edit.reg);
+      if (model_ == FloatModel::Fp64 && wide != nullptr) {
+        WideScalar& wide_slot = const_cast<WideScalar&>(wide[lane]);
+        if (program_.register_kinds[edit.reg] == ScalarKind::Float) {
+          wide_slot.f = static_cast<double>(edit.value.f);
+        } else {
+          wide_slot.i = edit.value.i;
+        }
+      }
+    }
+  }
+
+  Executor& executor_;
   const Program& program_;
   size_t debugged_;
+  std::vector<RegisterEdit>& edits_;
+  size_t next_edit_ = 0;
+  FloatModel model_;
   std::vector<std::unique_ptr<TraceRecorder>> recorders_;
   std::vector<std::array<TraceCursor, kQuadLanes>> step_cursors_;
 };
 
-// Runs the recording's invocation under recorders and fills in its traces
-// and its budget stop.
-void run_recording(Recording& recording) {
+// The recorder saw the edited registers change without a write, so the
+// first write after an edit must undo to the edited value, not the old one.
+void settle_edits(Trace& trace, const std::vector<RegisterEdit>& edits) {
+  std::map<uint32_t, Scalar> pending;
+  size_t next = 0;
+  for (size_t position = 0; position < trace.steps.size(); ++position) {
+    for (; next < edits.size() && edits[next].position == position; ++next) pending[edits[next].reg] = edits[next].value;
+    for (TraceWrite& write : trace.steps[position].writes) {
+      const auto found = pending.find(write.reg);
+      if (found == pending.end()) continue;
+      write.before = found->second;
+      pending.erase(found);
+    }
+  }
+}
+
+// Runs the recording's invocation under recorders and fills in its traces,
+// its budget stop and its edits. False, with the recording untouched, when
+// an edit's position was not reached.
+bool run_recording(Recording& recording, std::vector<RegisterEdit> edits) {
   ExecutionOptions execution = recording.execution;
   const uint64_t draw_budget = execution.step_budget;
   execution.step_budget = std::min(draw_budget, kRecordingLimit);
+  std::stable_sort(edits.begin(), edits.end(),
+                   [](const RegisterEdit& a, const RegisterEdit& b) { return a.position < b.position; });
 
   const bool fragment = recording.stage == Stage::Fragment;
   std::unique_ptr<FragmentReplay> fragment_replay;
@@ -75,9 +129,10 @@ void run_recording(Recording& recording) {
     executor = &vertex_replay->executor();
     lanes.push_back(recording.lane);
   }
-  RecordingObserver observer(*executor, lanes, debugged);
+  RecordingObserver observer(*executor, lanes, debugged, edits, execution.float_model);
   const ExecutionError error = fragment ? fragment_replay->run(&observer, &execution)
                                         : vertex_replay->run(&observer, execution);
+  if (!observer.all_edits_applied()) return false;
 
   Trace trace = observer.trace(debugged);
   recording.stop = BudgetStop{};
@@ -93,7 +148,9 @@ void run_recording(Recording& recording) {
       trace.steps.pop_back();
     }
   }
+  settle_edits(trace, edits);
   recording.trace = std::move(trace);
+  recording.edits = std::move(edits);
   if (fragment) {
     // The debugged lane's registers are the session's own; only its neighbours' traces are kept here.
     for (int k = 0; k < kQuadLanes; ++k) {
@@ -103,6 +160,17 @@ void run_recording(Recording& recording) {
     if (!recording.stop.stopped) recording.quad_cursors.push_back(observer.cursors());
     recording.quad_cursors.resize(recording.trace.steps.size() + 1, observer.cursors());
   }
+  return true;
+}
+
+MaterialOptions material_of(const LoadedScene& loaded, const Program* program) {
+  MaterialOptions options;
+  for (const auto& material : loaded.materials) {
+    if (&material->programs.vertex != program && &material->programs.fragment != program) continue;
+    options.raw = material->material->raw;
+    options.vertex_colors = material->material->vertex_colors;
+  }
+  return options;
 }
 
 // The mesh whose vertex shader is the one that stopped, for the command that opens one of its vertices.
@@ -158,6 +226,7 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
   recording.loaded = &loaded;
   recording.program = loaded.programs[fragment->mesh].fragment;
   recording.sources = sources_of(loaded, recording.program);
+  recording.material = material_of(loaded, recording.program);
   recording.execution = fragment->execution;
   recording.mesh = fragment->mesh;
   recording.mesh_name = mesh.name;
@@ -175,7 +244,7 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
   recording.draw_stopped = !draw_error.empty();
   recording.draw_error = draw_error;
   recording.fragment = std::move(fragment);
-  run_recording(recording);
+  run_recording(recording, {});
   return recording;
 }
 
@@ -186,6 +255,7 @@ Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, si
   recording.loaded = &loaded;
   recording.program = loaded.programs[mesh_index].vertex;
   recording.sources = sources_of(loaded, recording.program);
+  recording.material = material_of(loaded, recording.program);
   recording.execution = found->options.execution;
   recording.mesh = mesh_index;
   recording.mesh_name = loaded.scene.meshes[mesh_index].name;
@@ -194,8 +264,12 @@ Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, si
   recording.description = "vertex " + std::to_string(vertex) + " of mesh " + std::to_string(mesh_index);
   recording.unread = unread_vertex_inputs(loaded, mesh_index, vertex);
   recording.vertex_invocation = std::move(found);
-  run_recording(recording);
+  run_recording(recording, {});
   return recording;
+}
+
+bool replay_with_edits(Recording& recording, std::vector<RegisterEdit> edits) {
+  return run_recording(recording, std::move(edits));
 }
 
 }  // namespace glint

@@ -1,7 +1,9 @@
 // The debugger's recordings: one shader invocation run once under trace
 // recorders, so that every later command (forwards or in reverse) only
 // navigates the recording. A fragment keeps all four lanes of its 2×2 quad,
-// because derivatives and `quad EXPR` need the neighbours.
+// because derivatives and `quad EXPR` need the neighbours. A recording can
+// be made again with values `set var` gave the debugged lane, so that what
+// follows is computed from them.
 #pragma once
 
 #include <array>
@@ -31,6 +33,15 @@ struct TraceCursor {
   uint32_t writes = 0;
 };
 
+// A value `set var` gave one register of the debugged lane, as step
+// `position` begins (position == the recording's steps: after the last).
+struct RegisterEdit {
+  size_t position = 0;
+  uint32_t reg = 0;
+  Scalar value{};
+  Scalar before{};  // what the register held then, filled in by the replay
+};
+
 // Why a recorded run ended before the shader did: the step budget.
 struct BudgetStop {
   bool stopped = false;
@@ -45,6 +56,7 @@ struct Recording {
   const LoadedScene* loaded = nullptr;
   const Program* program = nullptr;
   std::vector<const ShaderSource*> sources;  // the material's two shaders, for listing lines
+  MaterialOptions material;                  // the prelude the shaders were compiled with
   ExecutionOptions execution;                // what the draw ran it with (textures, derivatives)
   size_t mesh = 0;
   std::string mesh_name;
@@ -56,6 +68,7 @@ struct Recording {
   int lane = 0;
   Trace trace;
   BudgetStop stop;
+  std::vector<RegisterEdit> edits;  // in position order
 
   // Fragment only: each other lane of the quad (the debugged lane's is
   // `trace`), and for each step of `trace` (and its end, one more entry)
@@ -71,7 +84,7 @@ struct Recording {
   // pixel's fragments are the rasterizer's (probe_pixel_unshaded).
   bool draw_stopped = false;
   std::string draw_error;  // the draw's message then
-  std::shared_ptr<const ProbedFragment> fragment;  // the start state the replay loads
+  std::shared_ptr<const ProbedFragment> fragment;  // the start state replays load
 
   // Vertex only.
   uint32_t vertex = 0;
@@ -88,6 +101,12 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
 
 // Records vertex `vertex` of mesh `mesh_index`, run in its batch as in the draw.
 Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, size_t mesh_index, uint32_t vertex);
+
+// Records the same invocation again from its start, with `edits` given to
+// the debugged lane. The run is the same as before up to the first edit, so
+// the new recording agrees with the old one up to that position. False, with
+// the recording untouched, when a position was not reached.
+bool replay_with_edits(Recording& recording, std::vector<RegisterEdit> edits);
 
 // Lane `lane`'s registers at `cursor` of its trace.
 std::vector<Scalar> registers_at(const Trace& trace, const TraceCursor& cursor);

@@ -1,15 +1,62 @@
-// The session's movement through a recording and its breakpoints. A stop
-// is always at the start of a step, before it runs, as gdb stops before a
-// line runs.
+// The session's movement through a recording. A stop is always at the
+// start of a step, before it runs, as gdb stops before a line runs.
 #include "tools/debug/session.h"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "tools/trace/trace_format.h"
 
 namespace glint {
+
+Invocation::Invocation(Recording taken)
+    : recording(std::move(taken)), registers(recording.trace.initial), assignments(*recording.program) {
+  for (const RegisterEdit& edit : recording.edits) {
+    TraceWrite write;
+    write.reg = edit.reg;
+    write.before = edit.before;
+    write.after = edit.value;
+    edits[edit.position].writes.push_back(write);
+  }
+  const auto at_start = edits.find(0);
+  if (at_start != edits.end()) {
+    apply_step(at_start->second, registers);
+    assignments.apply(at_start->second);
+  }
+}
+
+const TraceStep* Invocation::step_at(size_t at) const {
+  if (at < steps()) return &recording.trace.steps[at];
+  return at == steps() && recording.stop.stopped ? &recording.stop.step : nullptr;
+}
+
+bool Invocation::forward() {
+  if (position >= steps()) return false;
+  const TraceStep& step = recording.trace.steps[position];
+  apply_step(step, registers);
+  assignments.apply(step);
+  ++position;
+  const auto edit = edits.find(position);
+  if (edit != edits.end()) {
+    apply_step(edit->second, registers);
+    assignments.apply(edit->second);
+  }
+  return true;
+}
+
+bool Invocation::backward() {
+  if (position == 0) return false;
+  const auto edit = edits.find(position);
+  if (edit != edits.end()) {
+    undo_step(edit->second, registers);
+    assignments.undo(edit->second);
+  }
+  --position;
+  const TraceStep& step = recording.trace.steps[position];
+  undo_step(step, registers);
+  assignments.undo(step);
+  return true;
+}
 
 Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target, std::ostream& out)
     : loaded_(loaded), scene_(scene), target_(target), out_(out) {
@@ -19,26 +66,6 @@ Session::Session(LoadedScene& loaded, SceneOptions& scene, const Target& target,
   current_ = primary_.get();
   announce();
   open_at_stop(*primary_);
-}
-
-bool Session::forward() {
-  Invocation& invocation = current();
-  if (invocation.position >= invocation.steps()) return false;
-  const TraceStep& step = invocation.recording.trace.steps[invocation.position];
-  apply_step(step, invocation.registers);
-  invocation.assignments.apply(step);
-  ++invocation.position;
-  return true;
-}
-
-bool Session::backward() {
-  Invocation& invocation = current();
-  if (invocation.position == 0) return false;
-  --invocation.position;
-  const TraceStep& step = invocation.recording.trace.steps[invocation.position];
-  undo_step(step, invocation.registers);
-  invocation.assignments.undo(step);
-  return true;
 }
 
 bool Session::line_start(size_t position) {
@@ -95,52 +122,34 @@ bool Session::refuse_at_end() {
   return true;
 }
 
-Breakpoint* Session::breakpoint_hit(size_t position) {
+Session::Stop Session::move_forward(const std::function<bool()>& arrived) {
   Invocation& invocation = current();
-  if (position >= invocation.steps() || !line_start(position)) return nullptr;
-  const uint32_t line = invocation.recording.trace.steps[position].where.line;
-  const std::string file = file_of(position);
-  for (Breakpoint& breakpoint : breakpoints_) {
-    if (breakpoint.line != line || breakpoint.file != file) continue;
-    if (!breakpoint.condition.empty()) {
-      const Evaluation condition = evaluate(breakpoint.condition);
-      if (!condition.ok() || !condition.assigned.empty()) {
-        out_ << "Error in testing condition for breakpoint " << breakpoint.number << ":\n"
-             << (condition.ok() ? "it reads a part of a variable not written yet" : condition.error) << "\n";
-      } else {
-        const Scalar value = condition.lanes[static_cast<size_t>(evaluation_lane())][0];
-        const bool holds = condition.kinds[0] == ScalarKind::Float ? value.f != 0.0f : value.i != 0;
-        if (!holds) continue;
-      }
+  std::map<int, WatchValue> values = watch_values();
+  while (forward()) {
+    if (watchpoint_hit(invocation.position - 1, false, values)) return Stop::Watchpoint;
+    if (invocation.at_end()) return Stop::End;
+    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
+      stop_at_breakpoint(hit);
+      return Stop::Breakpoint;
     }
-    ++breakpoint.hits;
-    return &breakpoint;
+    if (arrived()) return Stop::Arrived;
   }
-  return nullptr;
+  return Stop::End;
 }
 
-void Session::print_finished() {
+Session::Stop Session::move_backward(const std::function<bool()>& arrived) {
   Invocation& invocation = current();
-  const Program& shader = program();
-  for (const TraceStep& step : invocation.recording.trace.steps) {
-    if (!step.discarded) continue;
-    const std::string file = step.where.file < shader.files.size() ? shader.files[step.where.file] : "?";
-    out_ << "[fragment shader finished: discarded at " << file << ":" << step.where.line << "]\n";
-    return;
+  std::map<int, WatchValue> values = watch_values();
+  while (backward()) {
+    if (watchpoint_hit(invocation.position, true, values)) return Stop::Watchpoint;
+    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
+      stop_at_breakpoint(hit);
+      return Stop::Breakpoint;
+    }
+    if (arrived()) return Stop::Arrived;
+    if (invocation.position == 0) break;
   }
-  const bool vertex = shader.stage == Stage::Vertex;
-  const uint32_t first = vertex ? shader.builtins.position
-                         : shader.builtins.frag_color != kNoRegister ? shader.builtins.frag_color
-                                                                     : shader.builtins.frag_data;
-  out_ << "[" << stage_name(shader.stage) << " shader finished";
-  if (first != kNoRegister) {
-    Type type;
-    type.base = Type::Base::Float;
-    type.vector_size = 4;
-    const NamedValue value = variable_value(shader, "", type, first, invocation.registers);
-    out_ << ": " << (vertex ? "gl_Position" : "gl_FragColor") << " = " << value_text(value);
-  }
-  out_ << "]\n";
+  return Stop::End;
 }
 
 void Session::run() {
@@ -150,16 +159,10 @@ void Session::run() {
   }
   invocation.running = true;
   if (Breakpoint* hit = breakpoint_hit(0)) {
-    print_stop(true, hit);
+    stop_at_breakpoint(hit);
     return;
   }
-  while (forward()) {
-    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-      print_stop(true, hit);
-      return;
-    }
-  }
-  print_end();
+  if (move_forward([] { return false; }) == Stop::End) print_end();
 }
 
 void Session::start() {
@@ -171,14 +174,7 @@ void Session::start() {
 
 void Session::continue_forward() {
   if (!require_running() || refuse_at_end()) return;
-  Invocation& invocation = current();
-  while (forward()) {
-    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-      print_stop(true, hit);
-      return;
-    }
-  }
-  print_end();
+  if (move_forward([] { return false; }) == Stop::End) print_end();
 }
 
 void Session::step(bool over_calls) {
@@ -192,7 +188,7 @@ void Session::step(bool over_calls) {
       if (!over_calls || depth(invocation.position) <= start_depth) break;
       // `next` passes over a call, but not over a breakpoint inside it.
       if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-        print_stop(true, hit);
+        stop_at_breakpoint(hit);
         return;
       }
     }
@@ -203,7 +199,11 @@ void Session::step(bool over_calls) {
     return;
   }
   Breakpoint* hit = breakpoint_hit(invocation.position);
-  print_stop(hit != nullptr || call_at(invocation.position) != start_call, hit);
+  if (hit != nullptr) {
+    stop_at_breakpoint(hit);
+  } else {
+    print_stop(call_at(invocation.position) != start_call, nullptr);
+  }
 }
 
 namespace {
@@ -217,6 +217,57 @@ bool chain_contains(const Program& program, uint32_t call, uint32_t wanted) {
 
 }  // namespace
 
+void Session::until(const std::string& line) {
+  if (!require_running() || refuse_at_end()) return;
+  Invocation& invocation = current();
+  const size_t start_depth = depth(invocation.position);
+  const uint32_t start_call = call_at(invocation.position);
+  const uint32_t start_line = line_at(invocation.position);
+  // gdb's until stops when the frame it began in returns, whatever it was given.
+  const auto left_frame = [&] {
+    return depth(invocation.position) < start_depth ||
+           (start_call != 0 && !chain_contains(program(), call_at(invocation.position), start_call));
+  };
+  Stop stop;
+  if (line.empty()) {
+    // `next`, except that a jump back (to a loop's header) keeps going until a later line.
+    stop = move_forward([&] {
+      const size_t at = invocation.position;
+      if (!line_start(at)) return false;
+      if (left_frame()) return true;
+      if (depth(at) > start_depth) return false;
+      return line_at(at) > start_line;
+    });
+  } else {
+    std::string file;
+    uint32_t wanted = 0, pc = 0, call = 0;
+    const Program* shader = nullptr;
+    if (!find_line(line, file, wanted, shader, pc, call)) return;
+    stop = move_forward([&] {
+      const size_t at = invocation.position;
+      if (!line_start(at)) return false;
+      return left_frame() || (line_at(at) == wanted && file_of(at) == file && depth(at) <= start_depth);
+    });
+  }
+  if (stop == Stop::End) print_end();
+  if (stop == Stop::Arrived) print_stop(!line.empty() || call_at(invocation.position) != start_call, nullptr);
+}
+
+void Session::advance(const std::string& line) {
+  if (!require_running() || refuse_at_end()) return;
+  std::string file;
+  uint32_t wanted = 0, pc = 0, call = 0;
+  const Program* shader = nullptr;
+  if (!find_line(line, file, wanted, shader, pc, call)) return;
+  Invocation& invocation = current();
+  const Stop stop = move_forward([&] {
+    const size_t at = invocation.position;
+    return line_start(at) && line_at(at) == wanted && file_of(at) == file;
+  });
+  if (stop == Stop::End) print_end();
+  if (stop == Stop::Arrived) print_stop(true, nullptr);
+}
+
 void Session::finish() {
   if (!require_running()) return;
   Invocation& invocation = current();
@@ -228,18 +279,13 @@ void Session::finish() {
   if (refuse_at_end()) return;
   out_ << "Run till exit from #0  " << frame_text(call) << " at " << file_of(invocation.position) << ":"
        << line_at(invocation.position) << "\n";
-  forward();
-  while (invocation.position < invocation.steps() && chain_contains(program(), call_at(invocation.position), call)) {
-    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-      print_stop(true, hit);
-      return;
-    }
-    forward();
-  }
-  const std::string value = returned_value(call, invocation.position);
+  const Stop stop = move_forward([&] { return !chain_contains(program(), call_at(invocation.position), call); });
+  if (stop == Stop::Breakpoint || stop == Stop::Watchpoint) return;
+  Evaluation value;
+  const bool returned = returned_value(call, invocation.position, value);
   // gdb's order: the place, the value, then the displays.
   print_stop(true, nullptr, false);
-  if (!value.empty()) out_ << "Value returned is $" << ++value_number_ << " = " << value << "\n";
+  if (returned) out_ << "Value returned is $" << history_.add(value, 0) << " = " << value.text(0) << "\n";
   if (!invocation.at_end()) show_displays();
 }
 
@@ -263,20 +309,10 @@ void Session::reverse_step(bool over_calls) {
 
 void Session::reverse_continue() {
   if (!require_running()) return;
-  Invocation& invocation = current();
-  while (backward()) {
-    if (invocation.position == 0) break;
-    if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-      print_stop(true, hit);
-      return;
-    }
+  if (current().position == 0 || move_backward([] { return false; }) == Stop::End) {
+    out_ << "\nNo more reverse-execution history.\n";
+    print_stop(true, nullptr);
   }
-  if (Breakpoint* hit = breakpoint_hit(0)) {
-    print_stop(true, hit);
-    return;
-  }
-  out_ << "\nNo more reverse-execution history.\n";
-  print_stop(true, nullptr);
 }
 
 void Session::reverse_finish() {
@@ -327,190 +363,12 @@ void Session::continue_to_nan() {
       return;
     }
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
-      print_stop(true, hit);
+      stop_at_breakpoint(hit);
       return;
     }
   }
   out_ << "No statement wrote NaN or Inf.\n";
   print_end();
-}
-
-// ---- breakpoints ----
-
-void Session::add_breakpoint(const std::string& where, const std::string& condition) {
-  // Every Statement of the material's two shaders, so a page's breakpoints
-  // serve its vertex and fragment shader alike.
-  const MeshPrograms& programs = loaded_.programs[current().recording.mesh];
-  const Program* shaders[] = {programs.vertex, programs.fragment};
-  std::string file = file_of(current().position);
-  std::string place = where;
-  const size_t colon = where.rfind(':');
-  if (colon != std::string::npos) {
-    file = where.substr(0, colon);
-    place = where.substr(colon + 1);
-  }
-  const bool is_line = !place.empty() && place.find_first_not_of("0123456789") == std::string::npos &&
-                       place.size() < 9;
-  uint32_t wanted = is_line ? static_cast<uint32_t>(std::stoul(place)) : 0;
-  uint32_t best = 0;
-  const Program* best_program = nullptr;
-  uint32_t best_pc = 0, best_call = 0;
-  bool file_known = false;
-  for (const Program* shader : shaders) {
-    if (shader == nullptr) continue;
-    for (uint32_t pc = 0; pc < shader->code.size(); ++pc) {
-      const Instruction& instruction = shader->code[pc];
-      if (instruction.op != Op::Statement || instruction.location >= shader->locations.size()) continue;
-      const SourceLocation& location = shader->locations[instruction.location];
-      if (location.file >= shader->files.size() || shader->files[location.file] != file) continue;
-      file_known = true;
-      bool matches;
-      if (is_line) {
-        matches = location.line >= wanted && (best == 0 || location.line < best);
-      } else {
-        const std::string function =
-            location.call == 0 ? "main" : location.call < shader->calls.size() ? shader->calls[location.call].display_name : "";
-        matches = function == place && (best == 0 || location.line < best);
-      }
-      if (matches) {
-        best = location.line;
-        best_program = shader;
-        best_pc = pc;
-        best_call = location.call;
-      }
-    }
-  }
-  if (!file_known) {
-    out_ << "No source file named " << file << ".\n";
-    return;
-  }
-  if (best_program == nullptr) {
-    if (is_line) {
-      out_ << "No line " << wanted << " in file \"" << file << "\".\n";
-    } else {
-      out_ << "Function \"" << place << "\" not defined.\n";
-    }
-    return;
-  }
-  if (!condition.empty()) {
-    const std::string error = evaluator_.check(condition, best_program->stage, scope_at(*best_program, best_pc, best_call));
-    if (!error.empty()) {
-      out_ << error << "\n";
-      return;
-    }
-  }
-  Breakpoint breakpoint;
-  breakpoint.number = next_breakpoint_++;
-  breakpoint.file = file;
-  breakpoint.line = best;
-  breakpoint.condition = condition;
-  breakpoints_.push_back(breakpoint);
-  out_ << "Breakpoint " << breakpoint.number << " at " << file << ":" << best << ".\n";
-}
-
-namespace {
-
-// "1 3 5" to numbers; false (with the bad word) when one is not a number.
-bool parse_numbers(const std::string& text, std::vector<int>& numbers, std::string& bad) {
-  std::istringstream words(text);
-  std::string word;
-  while (words >> word) {
-    if (word.find_first_not_of("0123456789") != std::string::npos || word.size() > 9) {
-      bad = word;
-      return false;
-    }
-    numbers.push_back(std::stoi(word));
-  }
-  return true;
-}
-
-}  // namespace
-
-void Session::delete_breakpoints(const std::string& numbers) {
-  std::vector<int> chosen;
-  std::string bad;
-  if (!parse_numbers(numbers, chosen, bad)) {
-    out_ << "Convenience variable must have integer value.\nArgs must be numbers or '$' variables.\n";
-    return;
-  }
-  if (chosen.empty()) {
-    breakpoints_.clear();
-    return;
-  }
-  for (int number : chosen) {
-    auto found = std::find_if(breakpoints_.begin(), breakpoints_.end(),
-                              [&](const Breakpoint& breakpoint) { return breakpoint.number == number; });
-    if (found == breakpoints_.end()) {
-      out_ << "No breakpoint number " << number << ".\n";
-    } else {
-      breakpoints_.erase(found);
-    }
-  }
-}
-
-void Session::info_breakpoints() {
-  if (breakpoints_.empty()) {
-    out_ << "No breakpoints or watchpoints.\n";
-    return;
-  }
-  out_ << "Num     Type           Disp Enb What\n";
-  for (const Breakpoint& breakpoint : breakpoints_) {
-    std::string number = std::to_string(breakpoint.number);
-    number.resize(8, ' ');
-    out_ << number << "breakpoint     keep y   at " << breakpoint.file << ":" << breakpoint.line << "\n";
-    if (!breakpoint.condition.empty()) out_ << "\tstop only if " << breakpoint.condition << "\n";
-    if (breakpoint.hits > 0) {
-      out_ << "\tbreakpoint already hit " << breakpoint.hits << (breakpoint.hits == 1 ? " time\n" : " times\n");
-    }
-  }
-}
-
-void Session::add_display(const std::string& expression) {
-  displays_.emplace_back(next_display_++, expression);
-  if (current().running) {
-    const Evaluation value = evaluate(expression);
-    out_ << displays_.back().first << ": " << expression << " = "
-         << (value.ok() ? value.text(static_cast<size_t>(evaluation_lane())) : "<error: " + value.error + ">") << "\n";
-  }
-}
-
-void Session::delete_displays(const std::string& numbers) {
-  std::vector<int> chosen;
-  std::string bad;
-  if (!parse_numbers(numbers, chosen, bad)) {
-    out_ << "Arguments must be display numbers.\n";
-    return;
-  }
-  if (chosen.empty()) {
-    displays_.clear();
-    return;
-  }
-  for (int number : chosen) {
-    auto found = std::find_if(displays_.begin(), displays_.end(),
-                              [&](const std::pair<int, std::string>& display) { return display.first == number; });
-    if (found == displays_.end()) {
-      out_ << "No display number " << number << ".\n";
-    } else {
-      displays_.erase(found);
-    }
-  }
-}
-
-void Session::info_displays() {
-  if (displays_.empty()) {
-    out_ << "There are no auto-display expressions now.\n";
-    return;
-  }
-  out_ << "Auto-display expressions now in effect:\nNum Enb Expression\n";
-  for (const auto& [number, expression] : displays_) out_ << number << ":   y  " << expression << "\n";
-}
-
-void Session::show_displays() {
-  for (const auto& [number, expression] : displays_) {
-    const Evaluation value = evaluate(expression);
-    out_ << number << ": " << expression << " = "
-         << (value.ok() ? value.text(static_cast<size_t>(evaluation_lane())) : "<error: " + value.error + ">") << "\n";
-  }
 }
 
 }  // namespace glint

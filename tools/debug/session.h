@@ -4,50 +4,84 @@
 //
 // A debugging session: the recordings of the invocation being debugged
 // (and, lazily, the three vertices behind a fragment), the position in the
-// current one, breakpoints and displays. Moving forwards applies recorded
-// steps and moving backwards undoes them, so reverse execution is exact. An
-// invocation the step budget stopped opens at its stop.
+// current one, breakpoints, watchpoints, displays and the value history.
+// Moving forwards applies recorded steps and moving backwards undoes them,
+// so reverse execution is exact; `set var` records the invocation again
+// from its start with the new value, so what follows is computed from it.
 #pragma once
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "tools/debug/evaluate.h"
+#include "tools/debug/expression_text.h"
+#include "tools/debug/function_call.h"
 #include "tools/debug/recording.h"
+#include "tools/debug/value_history.h"
 #include "tools/trace/assignments.h"
 #include "tools/scene/scene_input.h"
 
 namespace glint {
 
+// A breakpoint (break, tbreak) or a watchpoint (watch); they share numbers, as in gdb.
 struct Breakpoint {
+  enum class Kind : uint8_t { Line, Watch };
   int number = 0;
+  Kind kind = Kind::Line;
+  bool temporary = false;  // tbreak: deleted once hit
   std::string file;
   uint32_t line = 0;
   std::string condition;  // GLSL; empty for none
   int hits = 0;
+  // A watchpoint's expression is read in the scope it was set in, so it
+  // names the same variables wherever execution goes.
+  std::string expression;
+  const Program* program = nullptr;
+  uint32_t scope_pc = 0, scope_call = 0;
+  std::vector<bool> reads;  // per register: a write to it may change the value
+};
+
+// A watched expression's value at one position, compared bit for bit.
+struct WatchValue {
+  bool known = false;
+  std::string text;  // as printed; why there is no value when not known
+  std::vector<uint32_t> bits;
+  bool operator==(const WatchValue& other) const {
+    return known == other.known && (known ? bits == other.bits : text == other.text);
+  }
+};
+
+// What the debugger knows of a shader beyond its Program: its functions
+// and its file-scope constants, read from its source once.
+struct ShaderFacts {
+  std::vector<FunctionDefinition> definitions;
+  std::vector<ShaderFunction> functions;
+  std::vector<FileConstant> constants;
 };
 
 // One recording and where the debugger stands in it.
 struct Invocation {
-  explicit Invocation(Recording taken)
-      : recording(std::move(taken)), registers(recording.trace.initial), assignments(*recording.program) {}
+  explicit Invocation(Recording taken);
   Recording recording;
   std::vector<Scalar> registers;  // the lane's state before step `position` runs
   Assignments assignments;        // which of its own variables the lane has written by then
   size_t position = 0;            // 0..steps; steps means the shader finished or stopped
   bool running = false;           // `run` (or `start`) was given
+  // `set var`'s values, as writes made when execution arrives at their position.
+  std::map<size_t, TraceStep> edits;
   size_t steps() const { return recording.trace.steps.size(); }
   bool at_end() const { return position >= steps(); }
   // The step at `at`; at the end of a recording the step budget cut, the
   // statement it stopped in; otherwise null.
-  const TraceStep* step_at(size_t at) const {
-    if (at < steps()) return &recording.trace.steps[at];
-    return at == steps() && recording.stop.stopped ? &recording.stop.step : nullptr;
-  }
+  const TraceStep* step_at(size_t at) const;
+  // Moves one step; false at either end.
+  bool forward();
+  bool backward();
 };
 
 class Session {
@@ -67,23 +101,31 @@ class Session {
   void start();
   void continue_forward();
   void step(bool over_calls);
+  // gdb's until: `next`, but never back into a loop body; with a line, runs to it.
+  void until(const std::string& line);
+  // gdb's advance: runs to a line, in whatever frame.
+  void advance(const std::string& line);
   void finish();
   void reverse_step(bool over_calls);
   void reverse_continue();
   void reverse_finish();
   void continue_to_nan();
 
-  // ---- breakpoints and displays ----
-  void add_breakpoint(const std::string& where, const std::string& condition);
+  // ---- breakpoints, watchpoints and displays ----
+  void add_breakpoint(const std::string& where, const std::string& condition, bool temporary);
+  void add_watchpoint(const std::string& expression);
   void delete_breakpoints(const std::string& numbers);
-  void info_breakpoints();
+  void info_breakpoints(bool watchpoints_only);
   void add_display(const std::string& expression);
   void delete_displays(const std::string& numbers);
   void show_displays();
   void info_displays();
 
-  // ---- looking at values ----
+  // ---- looking at values, and changing them ----
+  // `print EXPR`; `print NAME = EXPR` (and +=, -=, *=, /=) sets the variable first.
   void print(const std::string& expression);
+  // `set var NAME = EXPR`: the value from the current step on; the invocation is recorded again.
+  void set_variable(const std::string& assignment);
   void quad(const std::string& expression);
   void info_locals(bool parameters);
   void info_varyings();
@@ -98,11 +140,12 @@ class Session {
   void move_to_pixel(const std::string& spelled);
 
  private:
+  enum class Stop : uint8_t { Arrived, Breakpoint, Watchpoint, End };
+
   Invocation& current() { return *current_; }
   const Program& program() { return *current_->recording.program; }
-  // Moves one step; false at either end.
-  bool forward();
-  bool backward();
+  bool forward() { return current().forward(); }
+  bool backward() { return current().backward(); }
   // Whether step `position` begins a new visit of its line: another line
   // or inline call than the step before.
   bool line_start(size_t position);
@@ -110,8 +153,22 @@ class Session {
   uint32_t call_at(size_t position);
   uint32_t pc_at(size_t position);
   uint32_t line_at(size_t position);
-  // The breakpoint at `position`, whose condition holds, or null.
+  // Moves until `arrived` holds after a step, a breakpoint or watchpoint
+  // stops it (printed here), or the recording ends (not printed).
+  Stop move_forward(const std::function<bool()>& arrived);
+  Stop move_backward(const std::function<bool()>& arrived);
+  // The line breakpoint at `position`, whose condition holds, or null.
   Breakpoint* breakpoint_hit(size_t position);
+  // Prints a breakpoint's stop and deletes it when it was temporary.
+  void stop_at_breakpoint(Breakpoint* breakpoint);
+  // A watchpoint the last step (forwards or backwards) changed; prints the
+  // change. `values` holds each watchpoint's value before the step.
+  bool watchpoint_hit(size_t step, bool reverse, std::map<int, WatchValue>& values);
+  WatchValue watch_value(const Breakpoint& watchpoint);
+  std::map<int, WatchValue> watch_values();
+  // The line a breakpoint, until or advance names: the first with code at or after it.
+  bool find_line(const std::string& where, std::string& file, uint32_t& line, const Program*& shader,
+                 uint32_t& pc, uint32_t& call);
   bool require_running();
   // Says the invocation cannot go on (it finished or stopped) and returns true at the end.
   bool refuse_at_end();
@@ -120,13 +177,14 @@ class Session {
   // The end: "[fragment shader finished: …]", or where the step budget stopped it.
   void print_end();
   std::string budget_stop_text();
-  // Puts a recording that the step budget cut at its stop, running, and says so.
-  void open_at_stop(Invocation& invocation);
   std::string frame_text(uint32_t call);
   std::string source_line(const std::string& file, uint32_t line);
   std::string file_of(size_t position);
+
   // Evaluates at the current position; `whole_quad` runs the neighbours' own values too.
   Evaluation evaluate(const std::string& expression, bool whole_quad = false);
+  // Evaluates in the scope of `pc` in inline call `call` of the current program.
+  Evaluation evaluate_in(const std::string& expression, uint32_t pc, uint32_t call, bool whole_quad);
   // Evaluates an expression that reads registers `unwritten` of partly
   // assigned values (the first called `variable`): each result component
   // that depends on them is marked as not known.
@@ -134,6 +192,25 @@ class Session {
                                       std::vector<std::vector<Scalar>> lanes,
                                       const std::vector<std::pair<uint32_t, ScalarKind>>& unwritten,
                                       const std::string& variable);
+  // The expression with each call of the shader's own functions run over
+  // `lanes` (the register files it is evaluated on) and named as a bound value.
+  bool bind_calls(std::string& expression, uint32_t pc, uint32_t call, const std::vector<std::vector<Scalar>>& lanes,
+                  bool neighbours, std::vector<BoundValue>& bound, std::string& error);
+  const ShaderFacts& facts();
+  const std::vector<ShaderFunction>& functions() { return facts().functions; }
+  // The function whose code inline call `call` runs, or null.
+  const ShaderFunction* function_of_call(uint32_t call);
+  // Evaluates an expression whose value is whole; false, with the reason printed, otherwise.
+  bool evaluate_whole(const std::string& expression, Evaluation& value);
+  // Gives the assignment's target its value from the current step on and
+  // records the invocation again; false, with the reason printed, when it cannot.
+  bool assign(const AssignmentText& assignment);
+  // How the invocation ends, from where it stands: its output, its discard, or the budget stop.
+  std::string ending_text(const Invocation& invocation);
+  // "gl_FragColor = (…)" or "discarded at FILE:LINE" for a lane that has run to its end.
+  std::string result_text(const Invocation& invocation, const std::vector<Scalar>& registers);
+  // Puts a recording that the step budget cut at its stop, running, and says so.
+  void open_at_stop(Invocation& invocation);
   // " (line N assigns it)": where the current invocation first writes a register of [first, first + count).
   std::string first_assignment_text(uint32_t first, uint32_t count);
   std::string first_write_text(const std::function<bool(uint32_t)>& wanted);
@@ -142,11 +219,13 @@ class Session {
   // An input the shader does not read, with how glint had its value (or why it has none).
   std::string unread_text(const UnreadInput& input);
   std::vector<std::vector<Scalar>> quad_registers();
-  std::string returned_value(uint32_t call, size_t before);
+  // What inline call `call` returned, read where its last return before step `before` left it.
+  bool returned_value(uint32_t call, size_t before, Evaluation& value);
   // Which of the lanes handed to the Evaluator is the debugged one.
   int evaluation_lane();
+  // Adds a printed value to the history; returns its number.
+  int remember(const Evaluation& value);
   void print_finished();
-  void record_fragment_target();
   void announce();
 
   LoadedScene& loaded_;
@@ -163,7 +242,8 @@ class Session {
   int next_breakpoint_ = 1;
   std::vector<std::pair<int, std::string>> displays_;
   int next_display_ = 1;
-  int value_number_ = 0;       // gdb's $1, $2, … value history numbering
+  ValueHistory history_;       // gdb's $1, $2, …
+  std::map<const Program*, ShaderFacts> facts_;
   uint32_t list_next_ = 0;     // the line `list` continues from
   std::string list_file_;
 };

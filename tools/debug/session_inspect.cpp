@@ -1,11 +1,8 @@
 // The session's views of a stop: source lines, frames, values, and the
 // switches between a fragment and the vertices behind it.
 #include <algorithm>
-#include <regex>
 #include <sstream>
-#include <tuple>
 
-#include "tools/debug/expression_text.h"
 #include "tools/debug/session.h"
 #include "tools/trace/trace_format.h"
 
@@ -28,41 +25,6 @@ std::vector<std::pair<uint32_t, std::string>> file_lines(const std::vector<const
   }
   std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return lines;
-}
-
-// The GLSL type a function of the student's returns, read from its
-// definition ("vec3 Phong(" …); Base::Void when it cannot be found.
-Type declared_return_type(const std::vector<const ShaderSource*>& sources, const std::string& function) {
-  static const std::vector<std::pair<std::string, Type>> kTypes = [] {
-    std::vector<std::pair<std::string, Type>> types;
-    const std::pair<const char*, Type::Base> bases[] = {{"", Type::Base::Float}, {"i", Type::Base::Int}, {"b", Type::Base::Bool}};
-    for (const auto& [prefix, base] : bases) {
-      for (uint8_t size = 1; size <= 4; ++size) {
-        Type type;
-        type.base = base;
-        type.vector_size = size;
-        const std::string scalar = base == Type::Base::Float ? "float" : base == Type::Base::Int ? "int" : "bool";
-        types.emplace_back(size == 1 ? scalar : std::string(prefix) + "vec" + std::to_string(size), type);
-      }
-    }
-    for (uint8_t size = 2; size <= 4; ++size) {
-      Type type;
-      type.base = Type::Base::Float;
-      type.vector_size = size;
-      type.matrix_columns = size;
-      types.emplace_back("mat" + std::to_string(size), type);
-    }
-    return types;
-  }();
-  const std::regex definition("\\b(\\w+)\\s+" + function + "\\s*\\(");
-  for (const ShaderSource* source : sources) {
-    std::smatch match;
-    if (source == nullptr || !std::regex_search(source->text, match, definition)) continue;
-    for (const auto& [name, type] : kTypes) {
-      if (name == match[1].str()) return type;
-    }
-  }
-  return Type{};
 }
 
 }  // namespace
@@ -108,13 +70,18 @@ void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool wit
   const TraceStep& step = invocation.recording.trace.steps[invocation.position];
   const std::string file = file_of(invocation.position);
   if (breakpoint != nullptr) {
-    out_ << "\nBreakpoint " << breakpoint->number << ", " << frame_text(step.where.call) << " at " << file << ":"
-         << step.where.line << "\n";
+    out_ << (breakpoint->temporary ? "\nTemporary breakpoint " : "\nBreakpoint ") << breakpoint->number << ", "
+         << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
   } else if (frame_line) {
     out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
   }
   out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
   if (with_displays) show_displays();
+}
+
+void Session::print_finished() {
+  out_ << "[" << stage_name(program().stage) << " shader finished: " << result_text(current(), current().registers)
+       << "]\n";
 }
 
 std::string Session::budget_stop_text() {
@@ -151,11 +118,8 @@ void Session::print_end() {
 void Session::open_at_stop(Invocation& invocation) {
   if (!invocation.recording.stop.stopped) return;
   invocation.running = true;
-  Invocation* was = current_;
-  current_ = &invocation;
-  while (forward()) {
+  while (invocation.forward()) {
   }
-  current_ = was;
   out_ << "It did not finish; every step up to where it stopped is recorded, and reverse-step, reverse-continue and "
           "print go back through them.\n";
   print_end();
@@ -178,129 +142,6 @@ std::vector<std::vector<Scalar>> Session::quad_registers() {
     }
   }
   return lanes;
-}
-
-Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
-  Invocation& invocation = current();
-  const Recording& recording = invocation.recording;
-  Scope scope = scope_at(program(), pc_at(invocation.position), call_at(invocation.position));
-  const uint32_t own_registers = program().register_count();
-  add_unread_inputs(scope, recording.unread, own_registers);
-
-  // A variable the invocation has not assigned holds another pixel's leftover, not a value of its own.
-  std::vector<std::pair<uint32_t, ScalarKind>> unwritten;  // registers of partly assigned variables the expression reads
-  std::string partly;                                       // the first such variable
-  std::vector<std::tuple<std::string, uint32_t, uint32_t>> read;  // name, first register, count
-  for (size_t index : evaluator_.variables_read(expression, program().stage, scope)) {
-    read.emplace_back(scope.variables[index].name, scope.first_registers[index],
-                      std::max<uint32_t>(1, scope.variables[index].type.register_count()));
-  }
-  // The built-in outputs are the shader's own variables too (the expression reads them as built-ins).
-  const BuiltinRegisters& builtins = program().builtins;
-  for (const std::string& name : expression_names(expression)) {
-    if (name == "gl_FragColor" && builtins.frag_color != kNoRegister) read.emplace_back(name, builtins.frag_color, 4);
-    if (name == "gl_FragData" && builtins.frag_data != kNoRegister) {
-      read.emplace_back(name, builtins.frag_data, 4 * builtins.frag_data_count);
-    }
-    if (name == "gl_Position" && builtins.position != kNoRegister) read.emplace_back(name, builtins.position, 4);
-    if (name == "gl_PointSize" && builtins.point_size != kNoRegister) read.emplace_back(name, builtins.point_size, 1);
-  }
-  for (const auto& [name, first, count] : read) {
-    if (first >= own_registers) continue;
-    std::vector<uint32_t> missing;
-    for (uint32_t k = 0; k < count; ++k) {
-      if (!invocation.assignments.assigned(first + k)) missing.push_back(first + k);
-    }
-    if (missing.empty()) continue;
-    if (missing.size() < count) {
-      if (partly.empty()) partly = "'" + name + "'";
-      for (uint32_t reg : missing) unwritten.emplace_back(reg, program().register_kinds[reg]);
-      continue;
-    }
-    Evaluation unassigned;
-    unassigned.error = "'" + name + "' has not been assigned yet at this point" + first_assignment_text(first, count) + ".";
-    return unassigned;
-  }
-
-  // Only derivatives look at the neighbours; rebuilding their registers is skipped otherwise.
-  const bool neighbours = whole_quad || expression.find("dFd") != std::string::npos ||
-                          expression.find("fwidth") != std::string::npos;
-  std::vector<std::vector<Scalar>> lanes =
-      neighbours ? quad_registers() : std::vector<std::vector<Scalar>>{invocation.registers};
-  for (size_t lane = 0; lane < lanes.size(); ++lane) {
-    append_unread_values(lanes[lane], recording.unread, lanes.size() == 1 ? evaluation_lane() : static_cast<int>(lane));
-  }
-  std::vector<const std::vector<Scalar>*> pointers;
-  for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
-  // A fragment's lane is evaluated where it sits in its quad; a vertex alone.
-  if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
-    while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
-  }
-  Evaluation evaluation = unwritten.empty()
-                              ? evaluator_.evaluate(expression, program(), scope, pointers, recording.execution)
-                              : evaluate_partly_assigned(expression, scope, lanes, unwritten, partly);
-  // A name glint did not compute for this invocation is not unknown to the shader: say why it has no value.
-  for (const UnreadInput& input : recording.unread) {
-    if (!input.known() && evaluation.error.find("'" + input.name + "' : undeclared identifier") != std::string::npos) {
-      evaluation.error = "'" + input.name + "' has no value here: " + input.note + ".";
-    }
-  }
-  return evaluation;
-}
-
-Evaluation Session::evaluate_partly_assigned(const std::string& expression, const Scope& scope,
-                                             std::vector<std::vector<Scalar>> lanes,
-                                             const std::vector<std::pair<uint32_t, ScalarKind>>& unwritten,
-                                             const std::string& variable) {
-  // The parts not written yet are given values far apart; a result that
-  // comes out the same for all of them does not depend on those parts.
-  const Recording& recording = current().recording;
-  const size_t debugged = lanes.size() == 1 ? 0 : static_cast<size_t>(evaluation_lane());
-  const float floats[] = {-3.0e38f, 3.0e38f, 0.5f};
-  const int32_t ints[] = {-2147483647, 2147483647, 3};
-  std::vector<Evaluation> runs;
-  for (int pattern = 0; pattern < 3; ++pattern) {
-    for (const auto& [reg, kind] : unwritten) {
-      Scalar& slot = lanes[debugged][reg];
-      switch (kind) {
-        case ScalarKind::Float: slot.f = floats[pattern]; break;
-        case ScalarKind::Int: slot.i = ints[pattern]; break;
-        case ScalarKind::Bool: slot.i = pattern & 1; break;
-      }
-    }
-    std::vector<const std::vector<Scalar>*> pointers;
-    for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
-    if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
-      while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
-    }
-    runs.push_back(evaluator_.evaluate(expression, program(), scope, pointers, recording.execution));
-    if (!runs.back().ok()) return runs.back();
-  }
-  Evaluation evaluation = runs[0];
-  const size_t lane = static_cast<size_t>(evaluation_lane());
-  evaluation.marked_lane = static_cast<int>(lane);
-  evaluation.assigned.assign(evaluation.kinds.size(), 1);
-  bool any = false;
-  for (size_t k = 0; k < evaluation.kinds.size(); ++k) {
-    for (const Evaluation& run : runs) {
-      if (run.lanes[lane][k].u != evaluation.lanes[lane][k].u) evaluation.assigned[k] = 0;
-    }
-    any = any || evaluation.assigned[k] != 0;
-  }
-  if (!any) {
-    Evaluation unassigned;
-    unassigned.error = variable + " is only partly assigned at this point, and the value needs a part not written yet" +
-                       first_write_text([&](uint32_t reg) {
-                         return std::any_of(unwritten.begin(), unwritten.end(),
-                                            [&](const std::pair<uint32_t, ScalarKind>& part) { return part.first == reg; });
-                       }) +
-                       ".";
-    return unassigned;
-  }
-  if (std::find(evaluation.assigned.begin(), evaluation.assigned.end(), 0) == evaluation.assigned.end()) {
-    evaluation.assigned.clear();
-  }
-  return evaluation;
 }
 
 std::string Session::own_value_text(const std::string& name, const Type& type, uint32_t first) {
@@ -345,7 +186,7 @@ std::string Session::first_write_text(const std::function<bool(uint32_t)>& wante
   return " (this invocation never assigns it)";
 }
 
-std::string Session::returned_value(uint32_t call, size_t before) {
+bool Session::returned_value(uint32_t call, size_t before, Evaluation& value) {
   const Program& shader = program();
   const std::vector<TraceStep>& steps = current().recording.trace.steps;
   for (size_t q = std::min(before, steps.size()); q > 0; --q) {
@@ -367,34 +208,26 @@ std::string Session::returned_value(uint32_t call, size_t before) {
       if (!registers.empty() && write.pc + 1 != step.writes[w].pc) break;
       registers.insert(registers.begin(), write.reg);
     }
-    if (registers.empty()) return "";
-    const std::string& name = call < shader.calls.size() ? shader.calls[call].display_name : "";
-    Type type = declared_return_type(current().recording.sources, name);
+    if (registers.empty()) return false;
+    const ShaderFunction* function = function_of_call(call);
+    value = Evaluation{};
+    value.type = function != nullptr ? function->return_type : Type{};
     std::vector<Scalar> values;
-    std::vector<ScalarKind> kinds;
     for (uint32_t reg : registers) {
       values.push_back(current().registers[reg]);
-      kinds.push_back(shader.register_kinds[reg]);
+      value.kinds.push_back(shader.register_kinds[reg]);
     }
-    if (type.base == Type::Base::Void || type.register_count() != registers.size()) {
-      type = Type{};
-      type.base = kinds[0] == ScalarKind::Float ? Type::Base::Float
-                  : kinds[0] == ScalarKind::Int ? Type::Base::Int
-                                                : Type::Base::Bool;
-      type.vector_size = static_cast<uint8_t>(std::min<size_t>(registers.size(), 255));
+    value.lanes.push_back(values);
+    if (value.type.base == Type::Base::Void || value.type.register_count() != registers.size()) {
+      value.type = Type{};
+      value.type.base = value.kinds[0] == ScalarKind::Float ? Type::Base::Float
+                        : value.kinds[0] == ScalarKind::Int ? Type::Base::Int
+                                                            : Type::Base::Bool;
+      value.type.vector_size = static_cast<uint8_t>(std::min<size_t>(registers.size(), 255));
     }
-    return format_value(type, values.data(), kinds.data());
+    return true;
   }
-  return "";
-}
-
-void Session::print(const std::string& expression) {
-  const Evaluation value = evaluate(expression);
-  if (!value.ok()) {
-    out_ << value.error << "\n";
-    return;
-  }
-  out_ << "$" << ++value_number_ << " = " << value.text(static_cast<size_t>(evaluation_lane())) << "\n";
+  return false;
 }
 
 void Session::quad(const std::string& expression) {

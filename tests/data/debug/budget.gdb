@@ -12,10 +12,12 @@ print i
 print glow
 step
 continue
+set var glow = 1.0
 break 31 if i == 3
 reverse-continue
 print i
 print glow
+print ripple(float(i))
 next
 print glow
 continue

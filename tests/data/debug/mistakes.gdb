@@ -4,6 +4,8 @@ help
 help break
 help frobnicate
 frobnicate
+wach Id
+contnue
 re
 step
 continue
@@ -24,6 +26,10 @@ finish
 delete
 info breakpoints
 set pagination off
+set var
+set var = 1.0
+help watch
+help set
 # a comment line does nothing
 quit
 print 1.0
