@@ -24,6 +24,16 @@ void add(Scope& scope, const Variable& variable) {
   scope.key += variable.name + ':' + variable.type.glsl_name() + ';';
 }
 
+// A variable held after the program's own registers, from `next` on.
+void add_next(Scope& scope, const std::string& name, const Type& type, uint32_t& next) {
+  Variable variable;
+  variable.name = name;
+  variable.type = type;
+  variable.first_register = next;
+  add(scope, variable);
+  next += type.register_count();
+}
+
 // A built-in variable both Programs may use, copied into the expression's lanes.
 struct BuiltinPair {
   uint32_t from, to, count;
@@ -84,12 +94,7 @@ void add_unread_inputs(Scope& scope, const std::vector<UnreadInput>& unread, uin
       next += input.type.register_count();
       continue;
     }
-    Variable variable;
-    variable.name = input.name;
-    variable.type = input.type;
-    variable.first_register = next;
-    add(scope, variable);
-    next += input.type.register_count();
+    add_next(scope, input.name, input.type, next);
   }
 }
 
@@ -101,14 +106,27 @@ void append_unread_values(std::vector<Scalar>& registers, const std::vector<Unre
   }
 }
 
-std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds) {
+void add_bound_values(Scope& scope, const std::vector<BoundValue>& values, uint32_t first_register) {
+  uint32_t next = first_register;
+  for (const BoundValue& value : values) add_next(scope, value.name, value.type, next);
+}
+
+void append_bound_values(std::vector<Scalar>& registers, const std::vector<BoundValue>& values, size_t lane) {
+  for (const BoundValue& value : values) {
+    const std::vector<Scalar>& scalars = value.lane(lane);
+    registers.insert(registers.end(), scalars.begin(), scalars.end());
+  }
+}
+
+std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds, const uint8_t* assigned) {
+  const auto at = [&](uint32_t offset) { return assigned != nullptr ? assigned + offset : nullptr; };
   if (type.is_array()) {
     const Type element = element_of(type);
     const uint32_t size = element.register_count();
     std::string text = "{";
     for (uint32_t i = 0; i < type.array_size; ++i) {
       if (i > 0) text += ", ";
-      text += format_value(element, values + i * size, kinds + i * size);
+      text += format_value(element, values + i * size, kinds + i * size, at(i * size));
     }
     return text + "}";
   }
@@ -117,7 +135,8 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
     uint32_t offset = 0;
     for (size_t i = 0; i < type.fields.size(); ++i) {
       if (i > 0) text += ", ";
-      text += type.fields[i].name + " = " + format_value(type.fields[i].type, values + offset, kinds + offset);
+      text += type.fields[i].name + " = " +
+              format_value(type.fields[i].type, values + offset, kinds + offset, at(offset));
       offset += type.fields[i].type.register_count();
     }
     return text + "}";
@@ -127,6 +146,9 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
   const uint32_t count = std::max<uint32_t>(1, type.register_count());
   leaf.values.assign(values, values + count);
   leaf.kinds.assign(kinds, kinds + count);
+  if (assigned != nullptr && std::find(assigned, assigned + count, 0) != assigned + count) {
+    leaf.assigned.assign(assigned, assigned + count);
+  }
   return value_text(leaf);
 }
 

@@ -1,7 +1,6 @@
 // The session's views of a stop: source lines, frames, values, and the
 // switches between a fragment and the vertices behind it.
 #include <algorithm>
-#include <regex>
 #include <sstream>
 
 #include "tools/debug/session.h"
@@ -26,41 +25,6 @@ std::vector<std::pair<uint32_t, std::string>> file_lines(const std::vector<const
   }
   std::sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return lines;
-}
-
-// The GLSL type a function of the student's returns, read from its
-// definition ("vec3 Phong(" …); Base::Void when it cannot be found.
-Type declared_return_type(const std::vector<const ShaderSource*>& sources, const std::string& function) {
-  static const std::vector<std::pair<std::string, Type>> kTypes = [] {
-    std::vector<std::pair<std::string, Type>> types;
-    const std::pair<const char*, Type::Base> bases[] = {{"", Type::Base::Float}, {"i", Type::Base::Int}, {"b", Type::Base::Bool}};
-    for (const auto& [prefix, base] : bases) {
-      for (uint8_t size = 1; size <= 4; ++size) {
-        Type type;
-        type.base = base;
-        type.vector_size = size;
-        const std::string scalar = base == Type::Base::Float ? "float" : base == Type::Base::Int ? "int" : "bool";
-        types.emplace_back(size == 1 ? scalar : std::string(prefix) + "vec" + std::to_string(size), type);
-      }
-    }
-    for (uint8_t size = 2; size <= 4; ++size) {
-      Type type;
-      type.base = Type::Base::Float;
-      type.vector_size = size;
-      type.matrix_columns = size;
-      types.emplace_back("mat" + std::to_string(size), type);
-    }
-    return types;
-  }();
-  const std::regex definition("\\b(\\w+)\\s+" + function + "\\s*\\(");
-  for (const ShaderSource* source : sources) {
-    std::smatch match;
-    if (source == nullptr || !std::regex_search(source->text, match, definition)) continue;
-    for (const auto& [name, type] : kTypes) {
-      if (name == match[1].str()) return type;
-    }
-  }
-  return Type{};
 }
 
 }  // namespace
@@ -99,20 +63,66 @@ std::string Session::frame_text(uint32_t call) {
 void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool with_displays) {
   Invocation& invocation = current();
   list_next_ = 0;
-  if (invocation.position >= invocation.steps()) {
-    print_finished();
+  if (invocation.at_end()) {
+    print_end();
     return;
   }
   const TraceStep& step = invocation.recording.trace.steps[invocation.position];
   const std::string file = file_of(invocation.position);
   if (breakpoint != nullptr) {
-    out_ << "\nBreakpoint " << breakpoint->number << ", " << frame_text(step.where.call) << " at " << file << ":"
-         << step.where.line << "\n";
+    out_ << (breakpoint->temporary ? "\nTemporary breakpoint " : "\nBreakpoint ") << breakpoint->number << ", "
+         << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
   } else if (frame_line) {
     out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
   }
   out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
   if (with_displays) show_displays();
+}
+
+void Session::print_finished() {
+  out_ << "[" << stage_name(program().stage) << " shader finished: " << result_text(current(), current().registers)
+       << "]\n";
+}
+
+std::string Session::budget_stop_text() {
+  const BudgetStop& stop = current().recording.stop;
+  std::string text = stop.budget < stop.draw_budget
+                         ? "stopped: glint debug's recording limit of " + std::to_string(stop.budget) + " instructions reached"
+                         : "stopped: step budget of " + std::to_string(stop.budget) + " instructions reached";
+  if (!stop.step.loop_iterations.empty()) {
+    // The iteration it stopped in had begun; those before it ran whole.
+    const uint32_t done = stop.step.loop_iterations.back() - 1;
+    text += " in the loop at line " + std::to_string(stop.where.line);
+    text += done == 0 ? " in its first iteration" : " after " + std::to_string(done) + (done == 1 ? " iteration" : " iterations");
+  } else {
+    text += " at line " + std::to_string(stop.step.where.line);
+  }
+  if (stop.budget < stop.draw_budget) text += " (the draw's step budget is " + std::to_string(stop.draw_budget) + ")";
+  return text;
+}
+
+void Session::print_end() {
+  Invocation& invocation = current();
+  if (!invocation.recording.stop.stopped) {
+    print_finished();
+    return;
+  }
+  const TraceStep& step = invocation.recording.stop.step;
+  const std::string file = file_of(invocation.position);
+  out_ << "\n" << budget_stop_text() << "\n";
+  out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
+  out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
+  show_displays();
+}
+
+void Session::open_at_stop(Invocation& invocation) {
+  if (!invocation.recording.stop.stopped) return;
+  invocation.running = true;
+  while (invocation.forward()) {
+  }
+  out_ << "It did not finish; every step up to where it stopped is recorded, and reverse-step, reverse-continue and "
+          "print go back through them.\n";
+  print_end();
 }
 
 std::vector<std::vector<Scalar>> Session::quad_registers() {
@@ -134,51 +144,6 @@ std::vector<std::vector<Scalar>> Session::quad_registers() {
   return lanes;
 }
 
-Evaluation Session::evaluate(const std::string& expression, bool whole_quad) {
-  Invocation& invocation = current();
-  const Recording& recording = invocation.recording;
-  Scope scope = scope_at(program(), pc_at(invocation.position), call_at(invocation.position));
-  const uint32_t own_registers = program().register_count();
-  add_unread_inputs(scope, recording.unread, own_registers);
-
-  // A variable the invocation has not assigned holds another pixel's leftover, not a value of its own.
-  for (size_t index : evaluator_.variables_read(expression, program().stage, scope)) {
-    const uint32_t first = scope.first_registers[index];
-    const uint32_t count = std::max<uint32_t>(1, scope.variables[index].type.register_count());
-    if (first >= own_registers) continue;
-    bool any = false;
-    for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
-    if (any) continue;
-    Evaluation unassigned;
-    unassigned.error = "'" + scope.variables[index].name + "' has not been assigned yet at this point" +
-                       first_assignment_text(first, count) + ".";
-    return unassigned;
-  }
-
-  // Only derivatives look at the neighbours; rebuilding their registers is skipped otherwise.
-  const bool neighbours = whole_quad || expression.find("dFd") != std::string::npos ||
-                          expression.find("fwidth") != std::string::npos;
-  std::vector<std::vector<Scalar>> lanes =
-      neighbours ? quad_registers() : std::vector<std::vector<Scalar>>{invocation.registers};
-  for (size_t lane = 0; lane < lanes.size(); ++lane) {
-    append_unread_values(lanes[lane], recording.unread, lanes.size() == 1 ? evaluation_lane() : static_cast<int>(lane));
-  }
-  std::vector<const std::vector<Scalar>*> pointers;
-  for (const std::vector<Scalar>& lane : lanes) pointers.push_back(&lane);
-  // A fragment's lane is evaluated where it sits in its quad; a vertex alone.
-  if (lanes.size() == 1 && recording.stage == Stage::Fragment) {
-    while (pointers.size() < kQuadLanes) pointers.push_back(&lanes[0]);
-  }
-  Evaluation evaluation = evaluator_.evaluate(expression, program(), scope, pointers, recording.execution);
-  // A name glint did not compute for this invocation is not unknown to the shader: say why it has no value.
-  for (const UnreadInput& input : recording.unread) {
-    if (!input.known() && evaluation.error.find("'" + input.name + "' : undeclared identifier") != std::string::npos) {
-      evaluation.error = "'" + input.name + "' has no value here: " + input.note + ".";
-    }
-  }
-  return evaluation;
-}
-
 std::string Session::own_value_text(const std::string& name, const Type& type, uint32_t first) {
   const Invocation& invocation = *current_;
   const Program& shader = program();
@@ -187,7 +152,10 @@ std::string Session::own_value_text(const std::string& name, const Type& type, u
   for (uint32_t k = 0; k < count; ++k) any = any || invocation.assignments.assigned(first + k);
   if (!any) return "<not yet assigned>";
   if (type.is_array() || type.base == Type::Base::Struct) {
-    return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first);
+    std::vector<uint8_t> assigned(count);
+    for (uint32_t k = 0; k < count; ++k) assigned[k] = invocation.assignments.assigned(first + k) ? 1 : 0;
+    return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first,
+                        assigned.data());
   }
   NamedValue value = variable_value(shader, name, type, first, invocation.registers);
   invocation.assignments.mark(value, first);
@@ -202,11 +170,15 @@ std::string Session::unread_text(const UnreadInput& input) {
 }
 
 std::string Session::first_assignment_text(uint32_t first, uint32_t count) {
+  return first_write_text([&](uint32_t reg) { return reg >= first && reg < first + count; });
+}
+
+std::string Session::first_write_text(const std::function<bool(uint32_t)>& wanted) {
   const Invocation& invocation = *current_;
   const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
   for (size_t position = invocation.position; position < steps.size(); ++position) {
     for (const TraceWrite& write : steps[position].writes) {
-      if (write.reg >= first && write.reg < first + count) {
+      if (wanted(write.reg)) {
         return " (line " + std::to_string(steps[position].where.line) + " assigns it)";
       }
     }
@@ -214,7 +186,7 @@ std::string Session::first_assignment_text(uint32_t first, uint32_t count) {
   return " (this invocation never assigns it)";
 }
 
-std::string Session::returned_value(uint32_t call, size_t before) {
+bool Session::returned_value(uint32_t call, size_t before, Evaluation& value) {
   const Program& shader = program();
   const std::vector<TraceStep>& steps = current().recording.trace.steps;
   for (size_t q = std::min(before, steps.size()); q > 0; --q) {
@@ -236,34 +208,26 @@ std::string Session::returned_value(uint32_t call, size_t before) {
       if (!registers.empty() && write.pc + 1 != step.writes[w].pc) break;
       registers.insert(registers.begin(), write.reg);
     }
-    if (registers.empty()) return "";
-    const std::string& name = call < shader.calls.size() ? shader.calls[call].display_name : "";
-    Type type = declared_return_type(current().recording.sources, name);
+    if (registers.empty()) return false;
+    const ShaderFunction* function = function_of_call(call);
+    value = Evaluation{};
+    value.type = function != nullptr ? function->return_type : Type{};
     std::vector<Scalar> values;
-    std::vector<ScalarKind> kinds;
     for (uint32_t reg : registers) {
       values.push_back(current().registers[reg]);
-      kinds.push_back(shader.register_kinds[reg]);
+      value.kinds.push_back(shader.register_kinds[reg]);
     }
-    if (type.base == Type::Base::Void || type.register_count() != registers.size()) {
-      type = Type{};
-      type.base = kinds[0] == ScalarKind::Float ? Type::Base::Float
-                  : kinds[0] == ScalarKind::Int ? Type::Base::Int
-                                                : Type::Base::Bool;
-      type.vector_size = static_cast<uint8_t>(std::min<size_t>(registers.size(), 255));
+    value.lanes.push_back(values);
+    if (value.type.base == Type::Base::Void || value.type.register_count() != registers.size()) {
+      value.type = Type{};
+      value.type.base = value.kinds[0] == ScalarKind::Float ? Type::Base::Float
+                        : value.kinds[0] == ScalarKind::Int ? Type::Base::Int
+                                                            : Type::Base::Bool;
+      value.type.vector_size = static_cast<uint8_t>(std::min<size_t>(registers.size(), 255));
     }
-    return format_value(type, values.data(), kinds.data());
+    return true;
   }
-  return "";
-}
-
-void Session::print(const std::string& expression) {
-  const Evaluation value = evaluate(expression);
-  if (!value.ok()) {
-    out_ << value.error << "\n";
-    return;
-  }
-  out_ << "$" << ++value_number_ << " = " << value.text(static_cast<size_t>(evaluation_lane())) << "\n";
+  return false;
 }
 
 void Session::quad(const std::string& expression) {
@@ -305,7 +269,6 @@ void Session::info_locals(bool parameters) {
     if (std::find(shown.begin(), shown.end(), local.variable.name) != shown.end()) continue;
     shown.push_back(local.variable.name);
     const uint32_t first = local.variable.first_register;
-    const uint32_t count = std::max<uint32_t>(1, local.variable.type.register_count());
     out_ << local.variable.name << " = " << own_value_text(local.variable.name, local.variable.type, first) << "\n";
     any = true;
   }
@@ -371,12 +334,13 @@ void Session::info_uniforms() {
 void Session::backtrace() {
   if (!require_running()) return;
   Invocation& invocation = current();
-  if (invocation.position >= invocation.steps()) {
+  const TraceStep* step = invocation.step_at(invocation.position);
+  if (step == nullptr) {
     out_ << "No stack: the shader has finished.\n";
     return;
   }
   const Program& shader = program();
-  const SourceLocation& where = invocation.recording.trace.steps[invocation.position].where;
+  const SourceLocation& where = step->where;
   const std::string file = file_of(invocation.position);
   std::vector<uint32_t> chain = call_chain(shader, where.call);
   uint32_t line = where.line;
@@ -391,10 +355,7 @@ void Session::backtrace() {
 void Session::list(const std::string& argument, bool continuing) {
   Invocation& invocation = current();
   std::string file = file_of(invocation.position);
-  const std::vector<TraceStep>& steps = invocation.recording.trace.steps;
-  uint32_t center = invocation.position < steps.size() ? steps[invocation.position].where.line
-                    : steps.empty()                   ? 1
-                                                      : steps.back().where.line;
+  uint32_t center = line_at(invocation.position);
   uint32_t first = 0, last = 0;
   if (!argument.empty()) {
     const size_t comma = argument.find(',');
@@ -445,8 +406,8 @@ void Session::info_program() {
   out_ << "): " << invocation.steps() << " steps.\n";
   if (!invocation.running) {
     out_ << "The shader is not being run.\n";
-  } else if (invocation.position >= invocation.steps()) {
-    out_ << "It has finished.\n";
+  } else if (invocation.at_end()) {
+    out_ << (invocation.recording.stop.stopped ? "It " + budget_stop_text() + ".\n" : "It has finished.\n");
   } else {
     out_ << "Stopped before step " << invocation.position + 1 << ".\n";
   }
@@ -464,6 +425,10 @@ void Session::announce() {
     out_ << recording.mesh_name << "'";
   }
   out_ << ", " << recording.trace.steps.size() << " steps.\n";
+  if (recording.draw_stopped) {
+    out_ << "The draw stopped at the step budget (" << recording.draw_error << "), so this pixel's fragments are "
+            "the ones the rasterizer hands to the shader; which one the image would show is not known.\n";
+  }
 }
 
 void Session::switch_to_vertex(int corner) {
@@ -492,7 +457,12 @@ void Session::switch_to_vertex(int corner) {
   current_ = slot.get();
   out_ << "[Switching to vertex " << corner << " of triangle " << primary_->recording.triangle << ": "
        << current_->recording.description << "]\n";
-  print_stop(true, nullptr);
+  // A vertex that ran out of its budget opens where it stopped, as the session's own invocation does.
+  if (current_->recording.stop.stopped && current_->position == 0) {
+    open_at_stop(*current_);
+  } else {
+    print_stop(true, nullptr);
+  }
 }
 
 void Session::switch_to_fragment() {
@@ -526,6 +496,7 @@ void Session::move_to_pixel(const std::string& spelled) {
   for (auto& vertex : vertices_) vertex.reset();
   current_ = primary_.get();
   announce();
+  open_at_stop(*primary_);
 }
 
 }  // namespace glint
