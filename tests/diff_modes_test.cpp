@@ -72,17 +72,18 @@ TEST_F(DiffModesTest, JsonHasEveryModeAndDriverWithErrorsAndAPlot) {
   std::vector<uint8_t> image = read_png(plot, width, height);
   EXPECT_EQ(width, 720);
   EXPECT_EQ(height, 440);
-  size_t dark = 0, red = 0, blue = 0;
+  // The five rows' colours, in the order the plot gives them.
+  const uint8_t colors[5][3] = {{214, 39, 40}, {31, 119, 180}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}};
+  size_t dark = 0, of_color[5] = {};
   for (size_t i = 0; i + 3 < image.size(); i += 4) {
     dark += image[i] == 0 && image[i + 1] == 0 && image[i + 2] == 0;
-    red += image[i] == 214 && image[i + 1] == 39 && image[i + 2] == 40;    // the first row's marker and label
-    blue += image[i] == 31 && image[i + 1] == 119 && image[i + 2] == 180;  // the second's
+    for (int row = 0; row < 5; ++row)
+      of_color[row] += image[i] == colors[row][0] && image[i + 1] == colors[row][1] && image[i + 2] == colors[row][2];
   }
   EXPECT_GT(dark, 500u);  // axes, ticks and text
-  // Markers sit where the measured times put them, so a later row may hide
-  // part of an earlier one; some of each colour must still show.
-  EXPECT_GT(red, 0u);
-  EXPECT_GT(blue, 0u);
+  // A marker may hide another measured at the same spot, but labels are
+  // stacked, so every row's label shows in its colour.
+  for (int row = 0; row < 5; ++row) EXPECT_GT(of_color[row], 20u) << "row " << row;
 }
 
 TEST_F(DiffModesTest, TableNamesEveryRowAndTheSetupParts) {

@@ -160,15 +160,33 @@ std::vector<uint8_t> draw_modes_plot(const std::vector<PlotPoint>& points, const
   canvas.text(plot_left, plot_top - 14, y_label, kBlack);
   canvas.text((plot_left + plot_right - Canvas::text_width(x_label)) / 2, kHeight - 22, x_label, kBlack);
 
+  const auto color_of = [](size_t i) { return kMarkerColors[i % (sizeof kMarkerColors / sizeof kMarkerColors[0])]; };
   for (size_t i = 0; i < points.size(); ++i) {
-    const Color color = kMarkerColors[i % (sizeof kMarkerColors / sizeof kMarkerColors[0])];
     const int x = x_of(points[i].time_ms), y = y_of(points[i].error);
     canvas.fill(x - 4, y - 4, x + 4, y + 4, kBlack);
-    canvas.fill(x - 3, y - 3, x + 3, y + 3, color);
-    // Labels of markers at the same spot are stacked instead of overprinted.
-    int label_y = y - 5 + static_cast<int>(i % 2) * 12 - 6;
-    canvas.fill(x + 8, label_y - 1, x + 8 + Canvas::text_width(points[i].label), label_y + 10, kWhite);
-    canvas.text(x + 9, label_y, points[i].label, color);
+    canvas.fill(x - 3, y - 3, x + 3, y + 3, color_of(i));
+  }
+  // Labels after every marker, each moved down below any label it would
+  // cover, so that rows measured at the same spot all stay readable.
+  struct Box {
+    int left, top, right, bottom;
+  };
+  std::vector<Box> placed;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int x = x_of(points[i].time_ms), y = y_of(points[i].error);
+    Box box{x + 8, y - 12, x + 8 + Canvas::text_width(points[i].label), y - 1};
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (const Box& other : placed)
+        if (box.left <= other.right && other.left <= box.right && box.top <= other.bottom && other.top <= box.bottom) {
+          box.bottom += other.bottom + 1 - box.top;
+          box.top = other.bottom + 1;
+          moved = true;
+        }
+    }
+    placed.push_back(box);
+    canvas.fill(box.left, box.top, box.right, box.bottom, kWhite);
+    canvas.text(box.left + 1, box.top + 1, points[i].label, color_of(i));
   }
   return canvas.pixels();
 }
