@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "tools/scene/reference_input.h"
 #include "tools/bench/bench.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -24,7 +25,7 @@ struct BenchCommand {
       return 0;
     }
     const BenchResult result = run_bench(bench);
-    for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
+    for (const std::string& warning : result.warnings) print_warning(warning);
     std::cout << (json ? format_bench_json(result.scenes, result.series)
                        : format_bench_table(result.scenes, result.series));
     return 0;

@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "tools/check/check.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -24,7 +25,9 @@ struct CheckCommand {
     if (json) {
       std::cout << format_json(result.findings, result.extras).dump(2) << "\n";
     } else {
-      std::cout << format_text(result.findings, result.extras);
+      TextOptions text;
+      text.colour = colour_enabled(Stream::Output);
+      std::cout << format_text(result.findings, result.extras, text);
     }
     return exit_code_for(result.findings, strict);
   }

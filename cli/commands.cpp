@@ -1,33 +1,33 @@
 #include "cli/commands.h"
 
-#include <iostream>
 #include <new>
 
 #include "tools/scene/scene_input.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
 int CommandRegistry::run() {
   for (Entry& entry : commands_) {
     if (!entry.command->parsed()) continue;
-    const std::string name = entry.command->get_name();
+    const std::string name = "glint " + entry.command->get_name();
     try {
       return entry.action();
     } catch (const UsageError& error) {
-      std::cerr << "glint " << name << ": " << error.what() << "\n";
+      print_error(name, error.what());
       return 2;
     } catch (const ShaderFailure& error) {
-      std::cerr << "glint " << name << ": " << error.what() << "\n";
+      print_error(name, error.what());
       return 1;
     } catch (const std::bad_alloc&) {
-      std::cerr << "glint " << name << ": out of memory\n";
+      print_error(name, "out of memory");
       return 2;
     } catch (const std::exception& error) {
-      std::cerr << "glint " << name << ": " << error.what() << "\n";
+      print_error(name, error.what());
       return 2;
     }
   }
-  std::cerr << "glint: no subcommand given; run 'glint --help'\n";
+  print_error("glint", "no command given; run 'glint help'");
   return 2;
 }
 

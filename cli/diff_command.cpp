@@ -8,6 +8,7 @@
 #include "tools/diff/diff_modes.h"
 #include "tools/diff/frame_diff.h"
 #include "tools/scene/output_file.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -33,7 +34,7 @@ struct DiffCommand {
     if (json) {
       std::cout << format_frame_diff_json(result, scene).dump(2) << "\n";
     } else {
-      for (const std::string& warning : result.report.warnings) std::cerr << "warning: " << warning << "\n";
+      for (const std::string& warning : result.report.warnings) print_warning(warning);
       std::cout << format_frame_diff_text(result, scene);
     }
     return result.report.pass ? 0 : 1;

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "tools/scene/terminal.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"glint: run GLSL ES 1.00 shaders (three.js r92 ShaderMaterial) on the CPU, exactly as a driver would"};
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& version) {
     return app.exit(version);
   } catch (const CLI::ParseError& error) {
-    std::cerr << "glint: " << error.what() << "\n";
+    glint::print_error("glint", error.what());
     std::cerr << "Run 'glint --help' for the subcommands, or 'glint SUBCOMMAND --help'.\n";
     return 2;
   }

@@ -8,6 +8,7 @@
 #include "tools/scene/output_file.h"
 #include "tools/scene/reference_input.h"
 #include "tools/scene/scene_input.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -30,9 +31,9 @@ struct RenderCommand {
     if (driver != "interp") return run_reference(loaded, compiled - started);
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(scene));
     auto drawn = std::chrono::steady_clock::now();
-    for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
+    for (const std::string& warning : result.warnings) print_warning(warning);
     if (result.error.failed()) {
-      std::cerr << format_execution_error(result.error, loaded) << "\n";
+      std::cerr << painted(format_execution_error(result.error, loaded), colour_enabled(Stream::Errors)) << "\n";
       return 1;
     }
     write_png_replacing(output, result.frame.width, result.frame.height, result.frame.rgba8());
@@ -52,10 +53,10 @@ struct RenderCommand {
     try {
       frame = draw_with_driver(loaded, driver, scene.width, scene.height, warnings);
     } catch (const ReferenceError& error) {
-      std::cerr << "glint render: " << driver << ": " << error.what() << "\n";
+      print_error("glint render", driver + ": " + error.what());
       return 1;
     }
-    for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+    for (const std::string& warning : warnings) print_warning(warning);
     write_png_replacing(output, frame.frame.width, frame.frame.height, frame.frame.rgba8());
     if (!quiet) {
       using ms = std::chrono::duration<double, std::milli>;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "tools/scene/terminal.h"
 #include "tools/trace/trace_format.h"
 #include "tools/trace/trace_report.h"
 
@@ -31,7 +32,7 @@ struct TraceCommand {
         pixel.empty()
             ? trace_vertex(loaded, scene, choose_mesh(loaded, mesh), static_cast<uint32_t>(vertex_index))
             : trace_pixel(loaded, scene, parse_image_pixel(pixel, scene, "--pixel"), layer);
-    for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
+    for (const std::string& warning : result.warnings) print_warning(warning);
     std::cout << (json ? format_trace_json(result.pixel.get(), result.reports)
                        : format_trace_text(result.pixel.get(), result.reports));
     return 0;

@@ -2,13 +2,20 @@
 // and output files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "runtime/pipeline/render.h"
 #include "tests/glint_process.h"
@@ -45,6 +52,13 @@ class CliTest : public ::testing::Test {
 };
 
 std::string samples(const std::string& name) { return std::string(GLINT_SOURCE_DIR) + "/samples/" + name; }
+std::string data(const std::string& name) { return std::string(GLINT_SOURCE_DIR) + "/tests/data/" + name; }
+
+// Both streams, as a terminal shows them: glint runs under script(1)'s pseudo-terminal.
+Outcome run_glint_on_terminal(const std::string& arguments, const std::string& environment = "") {
+  const std::string command = environment + " " + glint::testing_support::glint_command(arguments);
+  return glint::testing_support::run_command("script -qec '" + command + "' /dev/null");
+}
 
 size_t line_count(const std::string& text) {
   size_t lines = 0;
@@ -198,6 +212,28 @@ TEST_F(CliTest, BadUsageExitsTwo) {
   EXPECT_EQ(run_glint("").exit_code, 2);
   EXPECT_EQ(run_glint("render --no-such-flag").exit_code, 2);
   EXPECT_EQ(run_glint("render --vertex only.vert").exit_code, 2);
+}
+
+// --- smaller things -------------------------------------------------------------
+
+// Colour on a terminal only, and never with NO_COLOR set.
+TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
+  const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");
+  const std::string good = write("ok.frag", "void main()\n{\n    gl_FragColor = vec4( 1.0 );\n}\n");
+  const std::string arguments = "render --vertex " + bad + " --fragment " + good + " -o " + path("x.png");
+  Outcome terminal = run_glint_on_terminal(arguments);
+  EXPECT_NE(terminal.output.find("\033[1;31merror:\033[0m"), std::string::npos) << terminal.output;
+  EXPECT_NE(terminal.output.find("bad.vert:3:"), std::string::npos) << terminal.output;
+  Outcome piped = run_glint(arguments);
+  EXPECT_NE(piped.output.find("bad.vert:3:"), std::string::npos) << piped.output;
+  EXPECT_EQ(piped.output.find('\033'), std::string::npos) << piped.output;
+  Outcome no_colour = run_glint_on_terminal(arguments, "NO_COLOR=1");
+  EXPECT_NE(no_colour.output.find("bad.vert:3:"), std::string::npos) << no_colour.output;
+  EXPECT_EQ(no_colour.output.find('\033'), std::string::npos) << no_colour.output;
+  // glint check colours its report when standard output is a terminal.
+  Outcome check = run_glint_on_terminal("check --static-only --vertex " + data("check/base.vert") + " --fragment " +
+                                        data("check/while_loop.frag"));
+  EXPECT_NE(check.output.find("\033[1;31merror:\033[0m [webgl-while-loop]"), std::string::npos) << check.output;
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "tools/scene/terminal.h"
+
 namespace glint {
 
 namespace {
@@ -102,7 +104,8 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
   findings = std::move(kept);
 }
 
-std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras) {
+std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
+                        const TextOptions& options) {
   std::ostringstream out;
   for (const CheckFinding& finding : findings) {
     out << where_text(finding) << ": " << (finding.error ? "error" : "warning") << ": [" << finding.kind << "] "
@@ -133,7 +136,7 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
   out << (findings.empty() ? std::string("no findings") : std::to_string(errors) + " error(s), " +
                                                            std::to_string(warnings) + " warning(s)")
       << "\n";
-  return out.str();
+  return painted(out.str(), options.colour);
 }
 
 nlohmann::json format_json(const std::vector<CheckFinding>& findings, const CheckExtras& extras) {

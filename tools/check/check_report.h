@@ -53,7 +53,12 @@ struct CheckExtras {
   std::vector<std::string> notes;      // what the run could not do (shown in text, "notes" in JSON)
 };
 
-std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras);
+// The report. `colour` paints the severities for a terminal.
+struct TextOptions {
+  bool colour = false;
+};
+std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
+                        const TextOptions& options = {});
 nlohmann::json format_json(const std::vector<CheckFinding>& findings, const CheckExtras& extras);
 
 // 0 when clean, 1 on errors (and on warnings when `strict`).

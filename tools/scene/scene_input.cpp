@@ -6,6 +6,7 @@
 
 #include "frontend/prelude.h"
 #include "runtime/threejs/scene_loader.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -231,7 +232,8 @@ std::string format_execution_error(const ExecutionError& error, const LoadedScen
 }
 
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
-  for (const Diagnostic& diagnostic : diagnostics) std::cerr << format_diagnostic(diagnostic) << "\n";
+  const bool colour = colour_enabled(Stream::Errors);
+  for (const Diagnostic& diagnostic : diagnostics) std::cerr << painted(format_diagnostic(diagnostic), colour) << "\n";
 }
 
 }  // namespace glint

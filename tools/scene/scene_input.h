@@ -75,7 +75,7 @@ extern const char* const kLectureFragmentShader;
 // "file:line:col: error: message" for a shader that stopped while drawing.
 std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded);
 
-// Prints diagnostics to stderr, errors and warnings both.
+// Prints diagnostics to stderr, errors and warnings both, in colour on a terminal.
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
 
 }  // namespace glint
