@@ -1,10 +1,11 @@
 // glint render: draws a scene with the interpreter and writes a PNG.
 #include <chrono>
-#include <filesystem>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
+#include "tools/check/draw_findings.h"
 #include "tools/scene/output_file.h"
 #include "tools/scene/reference_input.h"
 #include "tools/scene/scene_input.h"
@@ -14,11 +15,20 @@ namespace glint {
 
 namespace {
 
+constexpr const char* kDrawAnywayFlag = "--draw-anyway";
+
+std::string milliseconds(std::chrono::steady_clock::duration duration) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f ms", std::chrono::duration<double, std::milli>(duration).count());
+  return text;
+}
+
 struct RenderCommand {
   SceneOptions scene;
   std::string output = "glint.png";
   bool quiet = false;
   std::string driver = "interp";
+  bool draw_anyway = false;
 
   int run() {
     auto started = std::chrono::steady_clock::now();
@@ -26,28 +36,37 @@ struct RenderCommand {
     check_output_path(output, loaded.inputs);
     print_diagnostics(loaded.diagnostics);
     if (!loaded.ok()) return 1;
+    DrawFindings findings(loaded, scene);
+    if (!findings.refusals().empty()) {
+      if (!draw_anyway) {
+        std::cerr << painted(findings.refusals_text(kDrawAnywayFlag), colour_enabled(Stream::Errors)) << "\n";
+        return 1;
+      }
+      findings.count_refusals();
+    }
 
     auto compiled = std::chrono::steady_clock::now();
-    if (driver != "interp") return run_reference(loaded, compiled - started);
+    if (driver != "interp") return run_reference(loaded, findings, compiled - started);
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(scene));
     auto drawn = std::chrono::steady_clock::now();
-    for (const std::string& warning : result.warnings) print_warning(warning);
     if (result.error.failed()) {
       std::cerr << painted(format_execution_error(result.error, loaded), colour_enabled(Stream::Errors)) << "\n";
       return 1;
     }
     write_png_replacing(output, result.frame.width, result.frame.height, result.frame.rgba8());
+    findings.add_draw_warnings(result.warnings);
+    std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
     if (!quiet) {
-      using ms = std::chrono::duration<double, std::milli>;
       std::cerr << "wrote " << output << " (" << result.frame.width << "x" << result.frame.height << ", "
-                << result.statistics.fragments_shaded << " fragments; compile "
-                << ms(compiled - started).count() << " ms, draw " << ms(drawn - compiled).count() << " ms)\n";
+                << result.statistics.fragments_shaded << " fragments; compile " << milliseconds(compiled - started)
+                << ", draw " << milliseconds(drawn - compiled) << ")\n";
     }
     return 0;
   }
 
-  // The same scene, shaders and uniforms through an OSMesa driver.
-  int run_reference(const LoadedScene& loaded, std::chrono::steady_clock::duration compile_time) {
+  // The same scene, shaders and uniforms through a Mesa driver.
+  int run_reference(const LoadedScene& loaded, DrawFindings& findings,
+                    std::chrono::steady_clock::duration compile_time) {
     std::vector<std::string> warnings;
     ReferenceFrame frame;
     try {
@@ -56,12 +75,13 @@ struct RenderCommand {
       print_error("glint render", driver + ": " + error.what());
       return 1;
     }
-    for (const std::string& warning : warnings) print_warning(warning);
     write_png_replacing(output, frame.frame.width, frame.frame.height, frame.frame.rgba8());
+    findings.add_draw_warnings(warnings);
+    std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
     if (!quiet) {
-      using ms = std::chrono::duration<double, std::milli>;
-      std::cerr << "wrote " << output << " (" << frame.frame.width << "x" << frame.frame.height << ", " << frame.renderer
-                << "; compile " << ms(compile_time).count() << " ms, draw " << frame.draw_ms << " ms)\n";
+      std::cerr << "wrote " << output << " (" << frame.frame.width << "x" << frame.frame.height << ", "
+                << frame.renderer << "; compile " << milliseconds(compile_time) << ", draw " << frame.draw_ms
+                << " ms)\n";
     }
     return 0;
   }
@@ -78,6 +98,8 @@ void register_render_command(CLI::App& app, CommandRegistry& registry) {
       ->capture_default_str()
       ->check(CLI::IsMember({"interp", "llvmpipe", "softpipe", "egl"}));
   render_app->add_flag("-q,--quiet", command->quiet, "print nothing but warnings and errors");
+  render_app->add_flag(kDrawAnywayFlag, command->draw_anyway,
+                       "draw shaders a browser refuses (WebGL 1's loop and indexing rules), as glint runs them");
   registry.add(render_app, [command] { return command->run(); });
 }
 

@@ -3,6 +3,7 @@
 // Cook-Torrance, and pruning that changes the work done.
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -86,7 +87,8 @@ std::string describe(const nlohmann::json& findings) {
 
 // Every planted defect is reported at its line, with its kind; nothing is
 // reported at an unmarked line of either shader, except NaN/Inf that an
-// undefined operation produced further on.
+// undefined operation produced further on, and what the draw says of the
+// scene, which has no line (index_range.vert reads a uniform nobody sets).
 TEST(CheckTest, PlantedDefectsAreReportedAtTheirLines) {
   int cases = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(kData)) {
@@ -111,7 +113,7 @@ TEST(CheckTest, PlantedDefectsAreReportedAtTheirLines) {
       const bool marked = ends_with(file, name) && std::any_of(expected.begin(), expected.end(), [&](const Expectation& e) {
                             return e.line == line;
                           });
-      EXPECT_TRUE(marked || finding["kind"] == "nan-inf")
+      EXPECT_TRUE(marked || finding["kind"] == "nan-inf" || finding["kind"] == "draw")
           << name << ": unexpected finding " << file << ":" << line << " " << finding["kind"];
     }
     // Exit 1 exactly when some finding is an error; warnings alone exit 0.
@@ -341,6 +343,35 @@ TEST(CheckTest, PrecisionReportHasEveryModel) {
     }
   }
   EXPECT_EQ(models, (std::set<std::string>{"fp64", "highp", "mediump"}));
+}
+
+// Findings show their line with a caret under the column, as compile errors
+// do, and the tally has one spelling.
+TEST(CheckTest, FindingsShowTheirLineWithACaret) {
+  const fs::path shader = kData / "sqrt_domain.frag";
+  const auto text = run_command(glint_command("check --size 48x48 --vertex " + (kData / "base.vert").string() +
+                                              " --fragment " + shader.string()) +
+                                " 2>/dev/null");
+  std::smatch where;
+  ASSERT_TRUE(std::regex_search(text.output, where, std::regex(R"(sqrt_domain\.frag:12:(\d+): error: \[sqrt-domain\])")))
+      << text.output;
+  std::ifstream in(shader);
+  std::string line;
+  for (int number = 1; number <= 12; ++number) std::getline(in, line);
+  const size_t column = std::stoul(where[1]);
+  const size_t header_end = text.output.find('\n', where.position());
+  ASSERT_NE(header_end, std::string::npos);
+  EXPECT_EQ(text.output.substr(header_end + 1, line.size() + 1), line + "\n") << text.output;
+  EXPECT_EQ(text.output.substr(header_end + 1 + line.size() + 1, column + 1), std::string(column - 1, ' ') + "^\n")
+      << text.output;
+  EXPECT_NE(text.output.find("\n1 error\n"), std::string::npos) << text.output;
+
+  const auto clean = run_command(glint_command("check --size 32x32") + " 2>/dev/null");
+  EXPECT_EQ(clean.output, "no findings\n");
+  const auto two = run_command(glint_command("check --static-only --vertex " + (kData / "varying_unused.vert").string() +
+                                             " --fragment " + (kData / "unused_uniform.frag").string()) +
+                               " 2>/dev/null");
+  EXPECT_NE(two.output.find("\n2 warnings\n"), std::string::npos) << two.output;
 }
 
 }  // namespace

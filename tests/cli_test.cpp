@@ -54,6 +54,11 @@ class CliTest : public ::testing::Test {
 std::string samples(const std::string& name) { return std::string(GLINT_SOURCE_DIR) + "/samples/" + name; }
 std::string data(const std::string& name) { return std::string(GLINT_SOURCE_DIR) + "/tests/data/" + name; }
 
+// Standard output alone, standard error thrown away.
+Outcome run_glint_output(const std::string& arguments) {
+  return glint::testing_support::run_command(glint::testing_support::glint_command(arguments) + " 2>/dev/null");
+}
+
 // Both streams, as a terminal shows them: glint runs under script(1)'s pseudo-terminal.
 Outcome run_glint_on_terminal(const std::string& arguments, const std::string& environment = "") {
   const std::string command = environment + " " + glint::testing_support::glint_command(arguments);
@@ -212,6 +217,82 @@ TEST_F(CliTest, BadUsageExitsTwo) {
   EXPECT_EQ(run_glint("").exit_code, 2);
   EXPECT_EQ(run_glint("render --no-such-flag").exit_code, 2);
   EXPECT_EQ(run_glint("render --vertex only.vert").exit_code, 2);
+}
+
+// --- quiet by default, one source of warnings ---------------------------------
+
+// The first command a student runs says where the image went and nothing
+// about the lecture's own shaders; -q says nothing at all.
+TEST_F(CliTest, TheLectureSceneRendersQuietly) {
+  Outcome run = run_glint("render --size 64x64 -o " + path("a.png"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(line_count(run.output), 1u) << run.output;
+  EXPECT_EQ(run.output.rfind("wrote " + path("a.png") + " (64x64, ", 0), 0u) << run.output;
+  run = run_glint("render --size 64x64 -q -o " + path("b.png"));
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.output, "");
+  EXPECT_TRUE(fs::exists(path("b.png")));
+}
+
+TEST_F(CliTest, TraceAndDebugOnTheLectureSceneAreQuiet) {
+  Outcome trace = run_glint("trace --pixel 135,103");
+  ASSERT_EQ(trace.exit_code, 0) << trace.output;
+  EXPECT_EQ(trace.output.find("warning"), std::string::npos) << trace.output;
+  Outcome debug = glint::testing_support::run_command(
+      "printf 'quit\\n' | " + glint::testing_support::glint_command("debug --pixel 135,103") + " 2>&1");
+  EXPECT_EQ(debug.exit_code, 0) << debug.output;
+  EXPECT_EQ(debug.output.find("warning"), std::string::npos) << debug.output;
+}
+
+// render counts in one line what glint check reports in full: the static
+// findings and what the draw says (a uniform nobody sets).
+TEST_F(CliTest, RenderCountsWhatCheckReportsInOneLine) {
+  const std::string vertex = write("fog.vert",
+                                   "varying vec3 point_color;\n"
+                                   "varying float fog_depth;\n"
+                                   "void main()\n{\n    point_color = color;\n    fog_depth = 1.0;\n"
+                                   "    gl_Position = projectionMatrix * modelViewMatrix * vec4( position, 1.0 );\n}\n");
+  const std::string fragment = write("unset.frag",
+                                     "varying vec3 point_color;\n"
+                                     "uniform float shininess;\n"
+                                     "uniform float unused;\n"
+                                     "void main()\n{\n    gl_FragColor = vec4( point_color * shininess, 1.0 );\n}\n");
+  const std::string scene = "--vertex " + vertex + " --fragment " + fragment + " --size 48x48";
+  Outcome run = run_glint("render " + scene + " -o " + path("x.png"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("3 warnings: run glint check " + scene + " --frame 0\n"), std::string::npos)
+      << run.output;
+  EXPECT_EQ(line_count(run.output), 2u) << "the count and where the image went:\n" << run.output;
+
+  Outcome check = run_glint_output("check --json " + scene);
+  const nlohmann::json root = nlohmann::json::parse(check.output, nullptr, false);
+  ASSERT_TRUE(root.is_object()) << check.output;
+  std::multiset<std::string> kinds;
+  for (const nlohmann::json& finding : root["findings"]) kinds.insert(finding["kind"].get<std::string>());
+  EXPECT_EQ(kinds, (std::multiset<std::string>{"draw", "uniform-unused", "varying-unused"})) << root.dump(2);
+  for (const nlohmann::json& finding : root["findings"]) {
+    if (finding["kind"] != "draw") continue;
+    EXPECT_EQ(finding["message"], "uniform 'shininess' is not set by the material; it reads 0");
+    EXPECT_TRUE(finding["stage"].is_null());
+  }
+}
+
+// WebGL 1 refuses a while loop, so the page draws nothing: neither does
+// render, unless told to.
+TEST_F(CliTest, RenderRefusesWhatABrowserRefuses) {
+  const std::string scene =
+      "--vertex " + data("check/base.vert") + " --fragment " + data("check/while_loop.frag") + " --size 32x32";
+  Outcome run = run_glint("render " + scene + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("while_loop.frag:13:5: error: [webgl-while-loop]"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("    while ( s < d ) {"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("a browser refuses to compile this shader"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("--draw-anyway"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("x.png")));
+  run = run_glint("render " + scene + " --draw-anyway -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(path("x.png")));
+  EXPECT_NE(run.output.find("1 error: run glint check " + scene), std::string::npos) << run.output;
 }
 
 // --- smaller things -------------------------------------------------------------

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <map>
 
-#include "frontend/static_checks.h"
 #include "tools/check/check_extras.h"
 #include "tools/check/check_run.h"
 #include "tools/check/check_stress.h"
+#include "tools/check/draw_findings.h"
 
 namespace glint {
 
@@ -49,14 +49,7 @@ void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, c
 CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, const CheckOptions& check) {
   CheckResult result;
   std::vector<CheckFinding>& findings = result.findings;
-  for (const auto& material : loaded.materials) {
-    MaterialOptions options;
-    options.raw = material->material ? material->material->raw : false;
-    options.vertex_colors = material->material ? material->material->vertex_colors : false;
-    for (const StaticFinding& finding : check_static(material->sources, options, material->programs)) {
-      findings.push_back(from_static(finding));
-    }
-  }
+  findings = static_findings(loaded);
   if (loaded.ok() && !check.static_only) {
     RenderOptions options = loaded.render_options(scene);
     options.threads = check.threads;
@@ -64,6 +57,7 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
     run.level_threshold = check.threshold;
     DynamicRunResult dynamic = run_dynamic_checks(loaded.scene, *loaded.camera, loaded.programs, options, run);
     findings.insert(findings.end(), dynamic.findings.begin(), dynamic.findings.end());
+    for (const std::string& warning : dynamic.render.warnings) findings.push_back(draw_finding(warning));
     if (check.explain) {
       Explanation explanation = explain_run(loaded, dynamic.render.statistics);
       result.extras.explain = explanation.lines;
@@ -77,9 +71,13 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
   merge_duplicates(findings);
   std::stable_sort(findings.begin(), findings.end(), [](const CheckFinding& a, const CheckFinding& b) {
     if (a.scenario != b.scenario) return a.scenario < b.scenario;
+    // What the draw says of the scene, which has no file, after the shaders' lines.
+    if (a.file.empty() != b.file.empty()) return b.file.empty();
     if (a.file != b.file) return a.file < b.file;
     return a.line < b.line;
   });
+  for (CheckFinding& finding : findings)
+    if (finding.source_line.empty()) finding.source_line = student_source_line(loaded, finding.file, finding.line);
   attach_debug_commands(findings, loaded, scene);
   return result;
 }

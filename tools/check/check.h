@@ -1,7 +1,8 @@
 // tools/check/: glint check as a library. Static checks (WebGL rules,
 // interface, flow), then the scene drawn with the dynamic checker on every
-// invocation; stress cases with an fp64 shadow, the precision report and the
-// pruning explanation on request. Every finding whose example is an
+// invocation, with what the draw itself warns about; stress cases with an
+// fp64 shadow, the precision report and the pruning explanation on request.
+// The drawing commands take their warnings from here too (draw_findings.h). Every finding whose example is an
 // invocation of the scene as given carries the `glint debug` command that
 // opens that very invocation. May include tools/invocation/, tools/scene/
 // and below.

@@ -14,11 +14,8 @@ namespace {
 
 bool is_warning_kind(CheckKind kind) { return kind == CheckKind::PrecisionLoss; }
 
-std::string where_text(const CheckFinding& finding) {
-  std::string text = finding.file;
-  if (finding.line > 0) text += ":" + std::to_string(finding.line);
-  if (finding.line > 0 && finding.column > 0) text += ":" + std::to_string(finding.column);
-  return text;
+std::string plural(size_t count, const std::string& word) {
+  return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
 }
 
 }  // namespace
@@ -83,20 +80,20 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
       dynamic_reads.insert({finding.file, finding.line, static_cast<int>(finding.stage)});
     }
   }
+  // What the draw says has no line: its message tells one from another.
+  const auto same = [](const CheckFinding& a, const CheckFinding& b) {
+    return a.kind == b.kind && a.file == b.file && a.line == b.line && a.stage == b.stage &&
+           a.scenario == b.scenario && (a.kind != "draw" || a.message == b.message);
+  };
   std::vector<CheckFinding> kept;
-  std::set<std::tuple<std::string, std::string, uint32_t, int, std::string>> seen;
   for (CheckFinding& finding : findings) {
     if (finding.kind == "read-before-write" && finding.count == 0 &&
         dynamic_reads.count({finding.file, finding.line, static_cast<int>(finding.stage)}) != 0) {
       continue;
     }
-    if (!seen.insert({finding.kind, finding.file, finding.line, static_cast<int>(finding.stage), finding.scenario}).second) {
-      for (CheckFinding& existing : kept) {
-        if (existing.kind == finding.kind && existing.file == finding.file && existing.line == finding.line &&
-            existing.stage == finding.stage && existing.scenario == finding.scenario) {
-          existing.count += finding.count;
-        }
-      }
+    auto existing = std::find_if(kept.begin(), kept.end(), [&](const CheckFinding& k) { return same(k, finding); });
+    if (existing != kept.end()) {
+      existing->count += finding.count;
       continue;
     }
     kept.push_back(std::move(finding));
@@ -104,20 +101,46 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
   findings = std::move(kept);
 }
 
+std::string format_finding(const CheckFinding& finding) {
+  const std::string severity = finding.error ? "error" : "warning";
+  const std::string message = "[" + finding.kind + "] " + finding.message;
+  std::string out;
+  if (finding.file.empty()) {
+    out = severity + ": " + message + "\n";
+  } else {
+    Diagnostic diagnostic;
+    diagnostic.severity = finding.error ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+    diagnostic.file = finding.file;
+    diagnostic.line = finding.line;
+    diagnostic.column = finding.column;
+    diagnostic.message = message;
+    diagnostic.source_line = finding.source_line;
+    out = format_diagnostic(diagnostic);
+  }
+  std::ostringstream more;
+  if (finding.has_stage) {
+    more << "  " << stage_name(finding.stage) << " shader";
+    if (!finding.scenario.empty()) more << ", stress case " << finding.scenario;
+    if (finding.count > 0) more << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
+    more << "\n";
+  }
+  if (!finding.example.empty()) more << "  e.g. " << finding.example << "\n";
+  if (!finding.command.empty()) more << "  open it: " << finding.command << "\n";
+  if (!finding.hint.empty()) more << "  hint: " << finding.hint << "\n";
+  return out + more.str();
+}
+
+std::string findings_count_text(size_t errors, size_t warnings) {
+  if (errors == 0 && warnings == 0) return "no findings";
+  if (warnings == 0) return plural(errors, "error");
+  if (errors == 0) return plural(warnings, "warning");
+  return plural(errors, "error") + ", " + plural(warnings, "warning");
+}
+
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options) {
   std::ostringstream out;
-  for (const CheckFinding& finding : findings) {
-    out << where_text(finding) << ": " << (finding.error ? "error" : "warning") << ": [" << finding.kind << "] "
-        << finding.message << "\n";
-    out << "  " << stage_name(finding.stage) << " shader";
-    if (!finding.scenario.empty()) out << ", stress case " << finding.scenario;
-    if (finding.count > 0) out << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
-    out << "\n";
-    if (!finding.example.empty()) out << "  e.g. " << finding.example << "\n";
-    if (!finding.command.empty()) out << "  open it: " << finding.command << "\n";
-    if (!finding.hint.empty()) out << "  hint: " << finding.hint << "\n";
-  }
+  for (const CheckFinding& finding : findings) out << format_finding(finding) << "\n";
   for (const std::string& line : extras.explain) out << line << "\n";
   if (extras.precision.is_array()) {
     out << "precision report (error against fp64, in 8-bit levels of the final colour):\n";
@@ -133,9 +156,7 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
   for (const std::string& note : extras.notes) out << "note: " << note << "\n";
   size_t errors = 0, warnings = 0;
   for (const CheckFinding& finding : findings) (finding.error ? errors : warnings)++;
-  out << (findings.empty() ? std::string("no findings") : std::to_string(errors) + " error(s), " +
-                                                           std::to_string(warnings) + " warning(s)")
-      << "\n";
+  out << findings_count_text(errors, warnings) << "\n";
   return painted(out.str(), options.colour);
 }
 
@@ -148,7 +169,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
     item["file"] = finding.file;
     item["line"] = finding.line;
     item["column"] = finding.column;
-    item["stage"] = stage_name(finding.stage);
+    item["stage"] = finding.has_stage ? nlohmann::json(stage_name(finding.stage)) : nlohmann::json(nullptr);
     item["count"] = finding.count;
     item["example"] = finding.example;
     item["message"] = finding.message;

@@ -19,7 +19,9 @@ struct CheckFinding {
   bool error = false;   // severity: error, else warning
   std::string file;
   uint32_t line = 0, column = 0;
+  std::string source_line;  // the student's line `line`, as written; "" when unknown
   Stage stage = Stage::Vertex;
+  bool has_stage = true;    // false for what the draw says of the scene (kind "draw")
   uint64_t count = 0;   // invocations that hit it; 0 for a static finding
   std::string example;  // one invocation, with the operand values
   std::string message;
@@ -42,7 +44,8 @@ CheckFinding from_static(const StaticFinding& finding);
 CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program, const std::string& scenario);
 
 // Drops a static "read-before-write" where the dynamic check saw the same
-// line, and repeated findings (same kind, file, line, stage, scenario).
+// line, and repeated findings (same kind, file, line, stage, scenario; for
+// what the draw says, the same message).
 void merge_duplicates(std::vector<CheckFinding>& findings);
 
 // The extra sections a run may add to the report.
@@ -52,6 +55,14 @@ struct CheckExtras {
   nlohmann::json explain_json = nullptr;
   std::vector<std::string> notes;      // what the run could not do (shown in text, "notes" in JSON)
 };
+
+// One finding as text: "file:line:col: error: [kind] message", the source
+// line with a caret under the column (as compile errors show it), then the
+// stage, the example, the command that opens it and the hint.
+std::string format_finding(const CheckFinding& finding);
+
+// "no findings", "1 error", "2 warnings", "1 error, 2 warnings": the one spelling of a tally.
+std::string findings_count_text(size_t errors, size_t warnings);
 
 // The report. `colour` paints the severities for a terminal.
 struct TextOptions {

@@ -176,6 +176,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
           entry->sources.vertex.text = material->vertex_shader;
           entry->sources.fragment.file = "lecture:gouraud.frag";
           entry->sources.fragment.text = material->fragment_shader;
+          entry->built_in = true;
         } else if (!material->vertex_shader.empty() || !material->fragment_shader.empty()) {
           std::string where = loaded.scene.source + ": material " +
                               (material->name.empty() ? material->uuid : material->name);
@@ -209,6 +210,21 @@ LoadedScene load_scene_input(SceneOptions& options) {
   return loaded;
 }
 
+std::string student_source_line(const LoadedScene& loaded, const std::string& file, uint32_t line) {
+  for (const auto& material : loaded.materials)
+    for (const ShaderSource* source : {&material->sources.vertex, &material->sources.fragment}) {
+      if (source->file != file || line < source->first_line) continue;
+      size_t skipped = line - source->first_line, start = 0;
+      while (skipped > 0 && start != std::string::npos) {
+        start = source->text.find('\n', start);
+        if (start != std::string::npos) ++start;
+        --skipped;
+      }
+      if (start != std::string::npos) return source->text.substr(start, source->text.find('\n', start) - start);
+    }
+  return "";
+}
+
 std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded) {
   Diagnostic diagnostic;
   diagnostic.file = error.file;
@@ -216,24 +232,15 @@ std::string format_execution_error(const ExecutionError& error, const LoadedScen
   diagnostic.column = error.where.column;
   diagnostic.message = std::string(stage_name(error.stage)) + " shader stopped: " + error.message;
   diagnostic.hint = "make sure every loop ends; raise --step-budget if this much work is intended";
-  for (const auto& material : loaded.materials)
-    for (const ShaderSource* source : {&material->sources.vertex, &material->sources.fragment})
-      if (source->file == error.file && error.where.line >= source->first_line) {
-        size_t line = error.where.line - source->first_line, start = 0;
-        while (line > 0 && start != std::string::npos) {
-          start = source->text.find('\n', start);
-          if (start != std::string::npos) ++start;
-          --line;
-        }
-        if (start != std::string::npos)
-          diagnostic.source_line = source->text.substr(start, source->text.find('\n', start) - start);
-      }
+  diagnostic.source_line = student_source_line(loaded, error.file, error.where.line);
   return format_diagnostic(diagnostic);
 }
 
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
   const bool colour = colour_enabled(Stream::Errors);
-  for (const Diagnostic& diagnostic : diagnostics) std::cerr << painted(format_diagnostic(diagnostic), colour) << "\n";
+  for (const Diagnostic& diagnostic : diagnostics)
+    if (diagnostic.severity == Diagnostic::Severity::Error)
+      std::cerr << painted(format_diagnostic(diagnostic), colour) << "\n";
 }
 
 }  // namespace glint

@@ -50,6 +50,7 @@ struct CompiledMaterial {
   ShaderPair sources;
   CompiledPair programs;
   std::string prelude_vertex, prelude_fragment;  // what glslang saw before the student's text
+  bool built_in = false;  // the lecture's own shaders, drawn when the user gives none
 };
 
 struct LoadedScene {
@@ -72,10 +73,16 @@ LoadedScene load_scene_input(SceneOptions& options);
 extern const char* const kLectureVertexShader;
 extern const char* const kLectureFragmentShader;
 
+// Line `line` (the student's numbering) of the shader named `file`, as
+// written; "" when no shader of the scene has it.
+std::string student_source_line(const LoadedScene& loaded, const std::string& file, uint32_t line);
+
 // "file:line:col: error: message" for a shader that stopped while drawing.
 std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded);
 
-// Prints diagnostics to stderr, errors and warnings both, in colour on a terminal.
+// Prints the errors among `diagnostics` to stderr, each with its line and
+// caret, in colour on a terminal. Warnings are glint check's to report: the
+// drawing commands count them in one line (tools/check/draw_findings.h).
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
 
 }  // namespace glint
