@@ -47,7 +47,9 @@ struct RenderCommand {
 
     auto compiled = std::chrono::steady_clock::now();
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
-    RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(scene));
+    RenderOptions options = loaded.render_options(scene);
+    findings.watch(options);
+    RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, options);
     auto drawn = std::chrono::steady_clock::now();
     if (result.error.failed()) {
       std::cerr << painted(format_execution_error(result.error, loaded), colour_enabled(Stream::Errors)) << "\n";

@@ -277,6 +277,36 @@ TEST_F(CliTest, RenderCountsWhatCheckReportsInOneLine) {
   }
 }
 
+// A student's Phong without max() on R·V: pow of a negative base is NaN on
+// part of the knot, which the image shows as black. render says how many,
+// and the command it gives opens a fragment that wrote NaN.
+TEST_F(CliTest, RenderSaysWhereFragmentsWroteNaN) {
+  const std::string page = data("render/nan_specular.html");
+  Outcome run = run_glint("render " + page + " --size 120x120 -o " + path("nan.png"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::smatch counted, shaded, opened;
+  ASSERT_TRUE(std::regex_search(run.output, counted,
+                                std::regex(R"(warning: (\d+) fragments wrote NaN or Inf to gl_FragColor)")))
+      << run.output;
+  ASSERT_TRUE(std::regex_search(run.output, shaded, std::regex(R"(\(120x120, (\d+) fragments)"))) << run.output;
+  const long nan_fragments = std::stol(counted[1]), all_fragments = std::stol(shaded[1]);
+  EXPECT_GT(nan_fragments, 0);
+  EXPECT_LT(nan_fragments, all_fragments) << "only part of the knot";
+  ASSERT_TRUE(std::regex_search(run.output, opened, std::regex(R"(open it: glint debug (.*) --pixel (\d+),(\d+)\n)")))
+      << run.output;
+  EXPECT_EQ(opened[1].str(), page + " --size 120x120 --frame 0");
+  EXPECT_NE(run.output.find("glint check " + page + " --size 120x120 --frame 0"), std::string::npos) << run.output;
+
+  Outcome trace = run_glint_output("trace " + opened[1].str() + " --json --pixel " + opened[2].str() + "," +
+                                   opened[3].str());
+  const nlohmann::json traced = nlohmann::json::parse(trace.output, nullptr, false);
+  ASSERT_TRUE(traced.is_object()) << trace.output;
+  EXPECT_EQ(traced["outputs"]["gl_FragColor"][0], "NaN") << traced["outputs"].dump();
+  // glint check names the operation that made it.
+  Outcome check = run_glint_output("check " + page + " --size 120x120");
+  EXPECT_NE(check.output.find("nan_specular.html:38:45: error: [pow-domain]"), std::string::npos) << check.output;
+}
+
 // WebGL 1 refuses a while loop, so the page draws nothing: neither does
 // render, unless told to.
 TEST_F(CliTest, RenderRefusesWhatABrowserRefuses) {

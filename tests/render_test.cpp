@@ -24,6 +24,7 @@
 #include "runtime/scene.h"
 #include "runtime/pipeline/worker_pool.h"
 #include "runtime/threejs/scene_loader.h"
+#include "tools/check/draw_findings.h"
 #include "tools/scene/reference_input.h"
 #include "tools/scene/scene_input.h"
 
@@ -1041,6 +1042,59 @@ TEST(RenderWithoutPosition, NonIndexedGeometryDrawsNothingAndSaysWhy) {
   EXPECT_EQ(image_pixel(frames.glint, 45, 19), glm::ivec4(51, 153, 255, 255));
   EXPECT_TRUE(mentions(frames.warnings, "'triangles without position' has no 'position' attribute and no index"))
       << (frames.warnings.empty() ? "" : frames.warnings[0]);
+}
+
+// --- what the drawing commands say about a draw ----------------------------
+
+// NaN and Inf written to gl_FragColor are counted as the fragments are
+// shaded (the framebuffer keeps NaN as 0), and the first in reading order
+// is named in image coordinates; watching does not change the frame.
+TEST(RenderNonFiniteColours, CountsTheFragmentsAndNamesTheFirst) {
+  const int width = 16, height = 12;
+  // NaN in the five left columns of the bottom three rows (GL window
+  // coordinates), +Inf in the four right columns of the top row.
+  const CompiledPair compiled = compile(
+      "attribute vec4 position;\nvoid main() { gl_Position = position; }\n",
+      "precision highp float;\n"
+      "void main() {\n"
+      "  float value = 0.5;\n"
+      "  if (gl_FragCoord.x < 5.0 && gl_FragCoord.y < 3.0) value = sqrt(-gl_FragCoord.x);\n"
+      "  if (gl_FragCoord.x > 12.0 && gl_FragCoord.y > 11.0) value = 1.0 / (gl_FragCoord.x - gl_FragCoord.x);\n"
+      "  gl_FragColor = vec4(value, 0.0, 0.0, 1.0);\n"
+      "}\n",
+      /*raw=*/true);
+  ASSERT_TRUE(compiled.ok());
+  const Scene scene = make_scene({full_screen(0.5f)});
+  const std::vector<MeshPrograms> programs{{&compiled.vertex, &compiled.fragment}};
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  const RenderResult plain = render(scene, scene.cameras[0], programs, options);
+  NonFiniteColourWatch watch(programs);
+  watch.watch(options);
+  const RenderResult watched = render(scene, scene.cameras[0], programs, options);
+  EXPECT_EQ(watched.frame.color, plain.frame.color);
+  const std::optional<CheckFinding> finding = watch.finding();
+  ASSERT_TRUE(finding.has_value());
+  EXPECT_EQ(finding->count, 5u * 3 + 4u * 1);
+  EXPECT_EQ(finding->kind, "nan-inf");
+  ASSERT_TRUE(finding->invocation.known);
+  // The top row's +Inf comes first in reading order: x = 12, image row 0.
+  EXPECT_EQ(finding->invocation.pixel.x, 12);
+  EXPECT_EQ(finding->invocation.pixel.y, 0);
+
+  // A shader that writes only finite colours has no such finding.
+  const CompiledPair finite = compile("attribute vec4 position;\nvoid main() { gl_Position = position; }\n",
+                                      "precision highp float;\nvoid main() { gl_FragColor = vec4(0.5); }\n",
+                                      /*raw=*/true);
+  const std::vector<MeshPrograms> finite_programs{{&finite.vertex, &finite.fragment}};
+  NonFiniteColourWatch quiet(finite_programs);
+  RenderOptions finite_options;
+  finite_options.width = width;
+  finite_options.height = height;
+  quiet.watch(finite_options);
+  render(scene, scene.cameras[0], finite_programs, finite_options);
+  EXPECT_FALSE(quiet.finding().has_value());
 }
 
 }  // namespace

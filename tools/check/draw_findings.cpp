@@ -1,8 +1,11 @@
 #include "tools/check/draw_findings.h"
 
+#include <cmath>
 #include <set>
+#include <tuple>
 
 #include "frontend/static_checks.h"
+#include "tools/check/check.h"
 #include "tools/invocation/invocation.h"
 
 namespace glint {
@@ -38,6 +41,75 @@ CheckFinding draw_finding(const std::string& warning) {
 
 std::string check_command(const SceneOptions& scene) { return "glint check " + scene_arguments(scene); }
 
+class NonFiniteColourWatch::Observer : public RenderObserver {
+ public:
+  Observer(uint32_t colour, int height) : colour_(colour), height_(height) {}
+
+  void begin_batch(const InvocationBatch&) override {}
+  void after_instruction(uint32_t, LaneMask) override {}
+  void end_batch(const InvocationBatch& batch, LaneMask finished) override {
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      if (((finished >> lane) & 1u) == 0) continue;
+      bool finite = true;
+      for (uint32_t c = 0; c < 4; ++c) finite = finite && std::isfinite(batch.executor->lanes(colour_ + c)[lane].f);
+      if (finite) continue;
+      ++count;
+      // Reading order: the top row first, then left to right; the first mesh and triangle there.
+      const ImagePixel pixel{batch.x[lane], image_row(batch.y[lane], height_)};
+      const auto key = std::make_tuple(pixel.y, pixel.x, batch.mesh, batch.triangle[lane]);
+      if (first.known && key >= std::make_tuple(first.pixel.y, first.pixel.x, first.mesh, first.triangle)) continue;
+      first.known = true;
+      first.stage = Stage::Fragment;
+      first.mesh = batch.mesh;
+      first.pixel = pixel;
+      first.triangle = batch.triangle[lane];
+    }
+  }
+
+  uint64_t count = 0;
+  CheckFinding::Invocation first;
+
+ private:
+  uint32_t colour_;
+  int height_;
+};
+
+NonFiniteColourWatch::NonFiniteColourWatch(const std::vector<MeshPrograms>& programs) : programs_(programs) {}
+NonFiniteColourWatch::~NonFiniteColourWatch() = default;
+
+void NonFiniteColourWatch::watch(RenderOptions& options) {
+  const int height = options.height;
+  options.observers = [this, height](size_t mesh, Stage stage, size_t) -> RenderObserver* {
+    if (stage != Stage::Fragment || mesh >= programs_.size() || programs_[mesh].fragment == nullptr) return nullptr;
+    const BuiltinRegisters& outputs = programs_[mesh].fragment->builtins;
+    // The register the fragment stage writes to the framebuffer.
+    const uint32_t colour = outputs.frag_color != kNoRegister ? outputs.frag_color : outputs.frag_data;
+    if (colour == kNoRegister) return nullptr;
+    observers_.push_back(std::make_unique<Observer>(colour, height));
+    return observers_.back().get();
+  };
+}
+
+std::optional<CheckFinding> NonFiniteColourWatch::finding() const {
+  CheckFinding finding;
+  finding.kind = check_kind_name(CheckKind::NanOrInf);
+  finding.error = true;
+  finding.stage = Stage::Fragment;
+  for (const auto& observer : observers_) {
+    if (observer->count == 0) continue;
+    finding.count += observer->count;
+    const CheckFinding::Invocation& first = observer->first;
+    const CheckFinding::Invocation& best = finding.invocation;
+    if (!best.known || std::make_tuple(first.pixel.y, first.pixel.x, first.mesh, first.triangle) <
+                           std::make_tuple(best.pixel.y, best.pixel.x, best.mesh, best.triangle))
+      finding.invocation = first;
+  }
+  if (finding.count == 0) return std::nullopt;
+  finding.message = std::to_string(finding.count) + (finding.count == 1 ? " fragment" : " fragments") +
+                    " wrote NaN or Inf to gl_FragColor";
+  return finding;
+}
+
 namespace {
 
 // Findings in the lecture's built-in shaders are not the student's.
@@ -72,6 +144,11 @@ void DrawFindings::count_refusals() {
   refusals_.clear();
 }
 
+void DrawFindings::watch(RenderOptions& options) {
+  colours_ = std::make_unique<NonFiniteColourWatch>(loaded_.programs);
+  colours_->watch(options);
+}
+
 void DrawFindings::add_draw_warnings(const std::vector<std::string>& warnings) {
   std::set<std::string> seen;
   for (const CheckFinding& finding : others_)
@@ -82,6 +159,16 @@ void DrawFindings::add_draw_warnings(const std::vector<std::string>& warnings) {
 
 std::string DrawFindings::summary() const {
   std::string text;
+  if (std::optional<CheckFinding> colours = colours_ ? colours_->finding() : std::nullopt) {
+    std::vector<CheckFinding> first{*colours};
+    attach_debug_commands(first, loaded_, scene_);
+    const CheckFinding& finding = first.front();
+    text += "warning: " + finding.message + " (stored as the driver stores them: NaN as 0)";
+    if (finding.invocation.known) text += "; the first is pixel " + pixel_text(finding.invocation.pixel);
+    text += "\n";
+    if (!finding.command.empty()) text += "  open it: " + finding.command + "\n";
+    text += "  find the operation that made it: " + check_command(scene_) + "\n";
+  }
   size_t errors = 0, warnings = 0;
   for (const CheckFinding& finding : others_) (finding.error ? errors : warnings)++;
   if (errors + warnings > 0)

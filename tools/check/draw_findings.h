@@ -1,10 +1,12 @@
 // What the drawing commands (render, trace, diff) say about the shaders,
 // taken from glint check so that check reports everything they warn about:
-// the static findings and the draw's own warnings. The lecture's built-in
-// shaders are left out: what glint check finds in them is not the student's
-// business.
+// the static findings, the draw's own warnings, and fragments that wrote NaN
+// or Inf to gl_FragColor. The lecture's built-in shaders are left out: what
+// glint check finds in them is not the student's business.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,24 @@ CheckFinding draw_finding(const std::string& warning);
 // "glint check SCENE …": the command that reports everything about the scene.
 std::string check_command(const SceneOptions& scene);
 
+// Counts the fragments of a draw that wrote NaN or Inf to their colour
+// output and were not discarded, as the framebuffer cannot show them (it
+// stores NaN as 0, GL ES 2.0 §2.1.2), and keeps the first in reading order.
+class NonFiniteColourWatch {
+ public:
+  explicit NonFiniteColourWatch(const std::vector<MeshPrograms>& programs);
+  ~NonFiniteColourWatch();
+  // Watches the fragment stages of a draw with `options`.
+  void watch(RenderOptions& options);
+  // A "nan-inf" finding naming the first such fragment, or none.
+  std::optional<CheckFinding> finding() const;
+
+ private:
+  class Observer;
+  std::vector<MeshPrograms> programs_;
+  std::vector<std::unique_ptr<Observer>> observers_;
+};
+
 // What a drawing command prints about the shaders, gathered before and
 // while it draws.
 class DrawFindings {
@@ -42,16 +62,20 @@ class DrawFindings {
   // Counts the refusals with the other findings instead (the user draws anyway).
   void count_refusals();
 
+  // Watches the draw for NaN and Inf colours.
+  void watch(RenderOptions& options);
   void add_draw_warnings(const std::vector<std::string>& warnings);
 
-  // For standard error: one line counting the findings with the command
-  // that reports them; "" when there is nothing to say.
+  // For standard error: the NaN fragments with the command that opens the
+  // first, then one line counting the rest with the command that reports
+  // them; "" when there is nothing to say.
   std::string summary() const;
 
  private:
   const LoadedScene& loaded_;
   const SceneOptions& scene_;
   std::vector<CheckFinding> refusals_, others_;
+  std::unique_ptr<NonFiniteColourWatch> colours_;
 };
 
 }  // namespace glint
