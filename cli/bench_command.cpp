@@ -25,7 +25,8 @@ struct BenchCommand {
       return 0;
     }
     const BenchResult result = run_bench(bench);
-    for (const std::string& warning : result.warnings) print_warning(warning);
+    if (!bench.scene.quiet)
+      for (const std::string& warning : result.warnings) print_warning(warning);
     std::cout << (json ? format_bench_json(result.scenes, result.series)
                        : format_bench_table(result.scenes, result.series));
     return 0;

@@ -27,6 +27,8 @@ struct CheckCommand {
     } else {
       TextOptions text;
       text.colour = colour_enabled(Stream::Output);
+      text.quiet = scene.quiet;
+      text.strict = strict;
       std::cout << format_text(result.findings, result.extras, text);
     }
     return exit_code_for(result.findings, strict);

@@ -30,7 +30,9 @@ class CommandRegistry {
   std::vector<Entry> commands_;
 };
 
-// Options several subcommands share.
+// Options several subcommands share. Every command has -q; those that take
+// a scene have it with the scene's options.
+void add_quiet_flag(CLI::App& command, bool& quiet);
 void add_scene_options(CLI::App& command, SceneOptions& options);
 void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& options);
 void add_diff_modes_options(CLI::App& diff, DiffModesOptions& options);

@@ -1,5 +1,6 @@
 // glint conform: runs dEQP shader-library .test files through the
-// interpreter and reports what fails, as text or JSON.
+// interpreter and reports what fails, as text or JSON; -q leaves out the
+// skipped cases.
 #include <iostream>
 #include <memory>
 
@@ -16,6 +17,7 @@ struct ConformCommand {
   std::vector<std::string> files;
   std::string filter;
   bool json = false;
+  bool quiet = false;
   ConformOptions options;
 
   int run() {
@@ -36,7 +38,7 @@ struct ConformCommand {
         if (json) {
           report[failure ? "failures" : "skips"].push_back(
               {{"file", file.file}, {"case", result.name}, {"reason", result.reason}});
-        } else {
+        } else if (failure || !quiet) {
           std::cout << (failure ? "FAIL " : "SKIP ") << file.file << ": " << result.name << ": " << result.reason
                     << "\n";
         }
@@ -64,6 +66,7 @@ void register_conform_command(CLI::App& app, CommandRegistry& registry) {
   conform_app->add_option("--filter", command->filter,
                           "run only cases whose name (group.case or file.group.case) matches this glob");
   conform_app->add_flag("--json", command->json, "print the results as JSON");
+  add_quiet_flag(*conform_app, command->quiet);
   conform_app->add_option("--viewport", command->options.viewport_size, "side of the square viewport in pixels")
       ->check(CLI::Range(3, 128))
       ->capture_default_str();

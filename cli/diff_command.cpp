@@ -35,11 +35,13 @@ struct DiffCommand {
     if (json) {
       std::cout << format_frame_diff_json(result, scene).dump(2) << "\n";
     } else {
-      // What either side says of the draw bears on the comparison, so it is said in full.
-      for (const std::string& warning : result.report.warnings) print_warning(warning);
-      DrawFindings findings(loaded, scene);
-      findings.count_refusals();
-      std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
+      if (!scene.quiet) {
+        // What either side says of the draw bears on the comparison, so it is said in full.
+        for (const std::string& warning : result.report.warnings) print_warning(warning);
+        DrawFindings findings(loaded, scene);
+        findings.count_refusals();
+        std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
+      }
       std::cout << format_frame_diff_text(result, scene);
     }
     return result.report.pass ? 0 : 1;

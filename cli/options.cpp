@@ -1,12 +1,17 @@
-// The command-line spellings of options the tools share: the scene, and the
-// diff's modes and first-divergence search.
+// The command-line spellings of options the tools share: -q, the scene, and
+// the diff's modes and first-divergence search.
 #include <map>
 
 #include "cli/commands.h"
 
 namespace glint {
 
+void add_quiet_flag(CLI::App& command, bool& quiet) {
+  command.add_flag("-q,--quiet", quiet, "print nothing but errors and the command's own output");
+}
+
 void add_scene_options(CLI::App& command, SceneOptions& options) {
+  add_quiet_flag(command, options.quiet);
   command.add_option("scene", options.input,
                      "SCENE.json (three.js scene.toJSON()), or PAGE.html[#VERT_ID,FRAG_ID] drawn on the lecture "
                      "scene; none: the lecture scene");

@@ -26,7 +26,6 @@ std::string milliseconds(std::chrono::steady_clock::duration duration) {
 struct RenderCommand {
   SceneOptions scene;
   std::string output = "glint.png";
-  bool quiet = false;
   std::string driver = "interp";
   bool draw_anyway = false;
 
@@ -48,7 +47,7 @@ struct RenderCommand {
     auto compiled = std::chrono::steady_clock::now();
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
     RenderOptions options = loaded.render_options(scene);
-    findings.watch(options);
+    if (!scene.quiet) findings.watch(options);
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, options);
     auto drawn = std::chrono::steady_clock::now();
     if (result.error.failed()) {
@@ -56,9 +55,9 @@ struct RenderCommand {
       return 1;
     }
     write_png_replacing(output, result.frame.width, result.frame.height, result.frame.rgba8());
-    findings.add_draw_warnings(result.warnings);
-    std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
-    if (!quiet) {
+    if (!scene.quiet) {
+      findings.add_draw_warnings(result.warnings);
+      std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
       std::cerr << "wrote " << output << " (" << result.frame.width << "x" << result.frame.height << ", "
                 << result.statistics.fragments_shaded << " fragments; compile " << milliseconds(compiled - started)
                 << ", draw " << milliseconds(drawn - compiled) << ")\n";
@@ -78,9 +77,9 @@ struct RenderCommand {
       return 1;
     }
     write_png_replacing(output, frame.frame.width, frame.frame.height, frame.frame.rgba8());
-    findings.add_draw_warnings(warnings);
-    std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
-    if (!quiet) {
+    if (!scene.quiet) {
+      findings.add_draw_warnings(warnings);
+      std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
       std::cerr << "wrote " << output << " (" << frame.frame.width << "x" << frame.frame.height << ", "
                 << frame.renderer << "; compile " << milliseconds(compile_time) << ", draw " << frame.draw_ms
                 << " ms)\n";
@@ -99,7 +98,6 @@ void register_render_command(CLI::App& app, CommandRegistry& registry) {
   render_app->add_option("--driver", command->driver, "who draws: the interpreter, or Mesa's llvmpipe or softpipe (OSMesa), or llvmpipe through EGL (egl)")
       ->capture_default_str()
       ->check(CLI::IsMember({"interp", "llvmpipe", "softpipe", "egl"}));
-  render_app->add_flag("-q,--quiet", command->quiet, "print nothing but warnings and errors");
   render_app->add_flag(kDrawAnywayFlag, command->draw_anyway,
                        "draw shaders a browser refuses (WebGL 1's loop and indexing rules), as glint runs them");
   registry.add(render_app, [command] { return command->run(); });

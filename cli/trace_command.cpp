@@ -33,11 +33,13 @@ struct TraceCommand {
         pixel.empty()
             ? trace_vertex(loaded, scene, choose_mesh(loaded, mesh), static_cast<uint32_t>(vertex_index))
             : trace_pixel(loaded, scene, parse_image_pixel(pixel, scene, "--pixel"), layer);
-    // What the draw says explains values in the trace (a uniform that reads 0), so it is said in full.
-    for (const std::string& warning : result.warnings) print_warning(warning);
-    DrawFindings findings(loaded, scene);
-    findings.count_refusals();
-    std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
+    if (!scene.quiet) {
+      // What the draw says explains values in the trace (a uniform that reads 0), so it is said in full.
+      for (const std::string& warning : result.warnings) print_warning(warning);
+      DrawFindings findings(loaded, scene);
+      findings.count_refusals();
+      std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
+    }
     std::cout << (json ? format_trace_json(result.pixel.get(), result.reports)
                        : format_trace_text(result.pixel.get(), result.reports));
     return 0;

@@ -325,6 +325,56 @@ TEST_F(CliTest, RenderRefusesWhatABrowserRefuses) {
   EXPECT_NE(run.output.find("1 error: run glint check " + scene), std::string::npos) << run.output;
 }
 
+// Every command takes -q, and it leaves nothing but errors and the
+// command's own output.
+TEST_F(CliTest, QuietWorksOnEveryCommand) {
+  for (const char* command : {"render", "trace", "debug", "diff", "check", "conform", "grade", "bench"}) {
+    Outcome help = run_glint(std::string(command) + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_NE(help.output.find("-q,--quiet"), std::string::npos) << command << ":\n" << help.output;
+  }
+  const std::string warned = "--vertex " + data("check/varying_unused.vert") + " --fragment " +
+                             data("check/unused_uniform.frag") + " --size 32x32";
+  EXPECT_EQ(run_glint("render -q " + warned + " -o " + path("q.png")).output, "");
+  Outcome trace = run_glint("trace -q " + warned + " --pixel 16,16");
+  EXPECT_EQ(trace.exit_code, 0) << trace.output;
+  EXPECT_EQ(trace.output.find("warning"), std::string::npos) << trace.output;
+  EXPECT_NE(trace.output.find("pixel (16, 16)"), std::string::npos) << trace.output;
+  // check -q keeps what decides its exit code: errors, and warnings only with --strict.
+  Outcome check = run_glint("check -q " + warned);
+  EXPECT_EQ(check.exit_code, 0);
+  EXPECT_EQ(check.output, "");
+  check = run_glint("check -q --strict " + warned);
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_NE(check.output.find("[uniform-unused]"), std::string::npos) << check.output;
+  EXPECT_EQ(check.output.find("note:"), std::string::npos) << check.output;
+  // conform -q leaves out the cases it skips, and keeps the count.
+  const std::string cases = write("cases.test",
+                                  "case passes\n"
+                                  "  values { output float out0 = 1.0; }\n"
+                                  "  both \"\"\n"
+                                  "    precision mediump float;\n"
+                                  "    ${DECLARATIONS}\n"
+                                  "    void main() { out0 = 1.0; ${OUTPUT} }\n"
+                                  "  \"\"\n"
+                                  "end\n"
+                                  "case needs_300_es\n"
+                                  "  version 300 es\n"
+                                  "  values { output float out0 = 1.0; }\n"
+                                  "  both \"\"\n"
+                                  "    #version 300 es\n"
+                                  "    precision mediump float;\n"
+                                  "    ${DECLARATIONS}\n"
+                                  "    void main() { out0 = 1.0; ${OUTPUT} }\n"
+                                  "  \"\"\n"
+                                  "end\n");
+  Outcome conform = run_glint("conform " + cases);
+  EXPECT_NE(conform.output.find("SKIP"), std::string::npos) << conform.output;
+  conform = run_glint("conform -q " + cases);
+  EXPECT_EQ(conform.output.find("SKIP"), std::string::npos) << conform.output;
+  EXPECT_NE(conform.output.find("passed, 0 failed, "), std::string::npos) << conform.output;
+}
+
 // --- smaller things -------------------------------------------------------------
 
 // Colour on a terminal only, and never with NO_COLOR set.

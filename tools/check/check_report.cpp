@@ -140,7 +140,11 @@ std::string findings_count_text(size_t errors, size_t warnings) {
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options) {
   std::ostringstream out;
-  for (const CheckFinding& finding : findings) out << format_finding(finding) << "\n";
+  for (const CheckFinding& finding : findings) {
+    if (options.quiet && !finding.error && !options.strict) continue;
+    out << format_finding(finding) << "\n";
+  }
+  if (options.quiet) return painted(out.str(), options.colour);
   for (const std::string& line : extras.explain) out << line << "\n";
   if (extras.precision.is_array()) {
     out << "precision report (error against fp64, in 8-bit levels of the final colour):\n";

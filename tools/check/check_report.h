@@ -64,9 +64,13 @@ std::string format_finding(const CheckFinding& finding);
 // "no findings", "1 error", "2 warnings", "1 error, 2 warnings": the one spelling of a tally.
 std::string findings_count_text(size_t errors, size_t warnings);
 
-// The report. `colour` paints the severities for a terminal.
+// The report. `colour` paints the severities for a terminal; `quiet` keeps
+// only the findings that decide the exit code (errors, and warnings when
+// `strict`), without notes and tally.
 struct TextOptions {
   bool colour = false;
+  bool quiet = false;
+  bool strict = false;
 };
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options = {});

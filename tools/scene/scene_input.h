@@ -36,10 +36,10 @@ struct SceneOptions {
   std::string camera;
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
+  bool quiet = false;           // -q: nothing but errors and the command's own output
 
   int width = 500, height = 500;  // parsed from size
 };
-
 
 // The --precision spelling of a float model: "fp32", "fp64" or "fp16".
 const char* float_model_name(FloatModel model);
