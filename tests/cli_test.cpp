@@ -377,6 +377,19 @@ TEST_F(CliTest, QuietWorksOnEveryCommand) {
 
 // --- smaller things -------------------------------------------------------------
 
+TEST_F(CliTest, AShaderGivenAsTheSceneNamesItsOption) {
+  const std::string fragment = write("my.frag", "void main() { gl_FragColor = vec4(1.0); }\n");
+  Outcome run = run_glint("render " + fragment + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--fragment " + fragment), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("JSON"), std::string::npos) << run.output;
+  EXPECT_EQ(line_count(run.output), 1u) << run.output;
+  const std::string vertex = write("my.vert", "void main() { gl_Position = vec4(position, 1.0); }\n");
+  run = run_glint("render " + vertex + " -o " + path("x.png"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--vertex " + vertex + " --fragment " + fragment), std::string::npos) << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

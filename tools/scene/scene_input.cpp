@@ -94,6 +94,23 @@ ShaderSource load_one_shader(const std::string& spec, bool vertex) {
 
 std::string file_part(const std::string& spec) { return spec.substr(0, spec.find('#')); }
 
+// A shader file given where the scene goes ("glint render my.frag") would
+// be read as three.js JSON; say which option takes it instead.
+void refuse_shader_as_scene(const std::string& input) {
+  const std::string name = lower(input);
+  const bool vertex = ends_with(name, ".vert") || ends_with(name, ".vs");
+  const bool fragment = ends_with(name, ".frag") || ends_with(name, ".fs");
+  if (!vertex && !fragment) return;
+  const std::string base = input.substr(0, input.rfind('.'));
+  const std::string other = base + (vertex ? ".frag" : ".vert");
+  const std::string pair_hint = std::filesystem::exists(other) ? other : (vertex ? "FILE.frag" : "FILE.vert");
+  throw UsageError("'" + input + "' is a " + (vertex ? "vertex" : "fragment") +
+                   " shader, not a scene: give it as " +
+                   (vertex ? "--vertex " + input + " --fragment " + pair_hint
+                           : "--vertex " + pair_hint + " --fragment " + input) +
+                   " (the scene is then the lecture's)");
+}
+
 }  // namespace
 
 const char* float_model_name(FloatModel model) {
@@ -131,6 +148,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
   try {
     if (!options.input.empty()) loaded.inputs.push_back(file_part(options.input));
     if (!options.input.empty() && !is_page(options.input)) {
+      refuse_shader_as_scene(options.input);
       loaded.scene = load_scene_file(options.input);
     } else {
       if (!options.input.empty()) {
