@@ -390,6 +390,22 @@ TEST_F(CliTest, AShaderGivenAsTheSceneNamesItsOption) {
   EXPECT_NE(run.output.find("--vertex " + vertex + " --fragment " + fragment), std::string::npos) << run.output;
 }
 
+TEST_F(CliTest, AMistypedCommandGetsTheListAndAGuess) {
+  Outcome run = run_glint("rendr");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("did you mean 'render'?"), std::string::npos) << run.output;
+  for (const char* command : {"render", "trace", "debug", "diff", "check", "conform", "grade", "bench"})
+    EXPECT_NE(run.output.find(command), std::string::npos) << command << " is not listed:\n" << run.output;
+  run = run_glint("help");
+  EXPECT_EQ(run.exit_code, 0);
+  for (const char* command : {"render", "trace", "debug", "diff", "check", "conform", "grade", "bench"})
+    EXPECT_NE(run.output.find("  " + std::string(command) + " "), std::string::npos) << command << ":\n" << run.output;
+  run = run_glint("help render");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.output.find("--output"), std::string::npos) << run.output;
+  EXPECT_NE(run_glint("help chek").output.find("did you mean 'check'?"), std::string::npos);
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include "frontend/hint_names.h"
+
 namespace glint {
 
 namespace {
@@ -84,6 +86,20 @@ void print_error(const std::string& prefix, const std::string& text) {
   } else {
     std::cerr << prefix << ": " << text << "\n";
   }
+}
+
+std::string closest_spelling(const std::string& typed, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_distance = 3;
+  for (const std::string& candidate : candidates) {
+    const size_t distance =
+        !typed.empty() && candidate.rfind(typed, 0) == 0 ? 1 : edit_distance(typed, candidate);
+    if (distance < best_distance) {
+      best = candidate;
+      best_distance = distance;
+    }
+  }
+  return best;
 }
 
 }  // namespace glint

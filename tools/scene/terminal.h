@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace glint {
 
@@ -25,5 +26,9 @@ void print_warning(const std::string& text);
 // "PREFIX: TEXT" on standard error with PREFIX painted as an error, for the
 // one-line messages a command ends with ("glint render: cannot write …").
 void print_error(const std::string& prefix, const std::string& text);
+
+// The candidate `typed` most likely misspells (at most two edits away, or
+// one it begins), for "did you mean"; "" when none is close.
+std::string closest_spelling(const std::string& typed, const std::vector<std::string>& candidates);
 
 }  // namespace glint
