@@ -406,6 +406,15 @@ TEST_F(CliTest, AMistypedCommandGetsTheListAndAGuess) {
   EXPECT_NE(run_glint("help chek").output.find("did you mean 'check'?"), std::string::npos);
 }
 
+TEST_F(CliTest, OnlyPngIsWrittenAndSaidSo) {
+  Outcome run = run_glint("render --size 16x16 -o " + path("x.jpg"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("PNG"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(path("x.png")), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(path("x.jpg")));
+  EXPECT_EQ(run_glint("render --size 16x16 -o " + path("upper.PNG")).exit_code, 0);
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

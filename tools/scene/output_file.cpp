@@ -1,6 +1,7 @@
 #include "tools/scene/output_file.h"
 
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -45,6 +46,14 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   if (fs::is_directory(output, error)) throw UsageError("cannot write '" + output + "': it is a folder");
   if (fs::exists(output, error) && !is_png_file(output))
     throw UsageError("refusing to write '" + output + "': it exists and is not a PNG image");
+  // Another extension would name a format the file is not in.
+  const std::string extension = fs::path(output).extension().string();
+  std::string lowered;
+  for (char c : extension) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lowered != ".png") {
+    const std::string stem = output.substr(0, output.size() - extension.size());
+    throw UsageError("cannot write '" + output + "': glint writes PNG images only; name it " + stem + ".png");
+  }
 }
 
 void write_png_replacing(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {

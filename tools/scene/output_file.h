@@ -7,7 +7,9 @@
 
 namespace glint {
 
-// Throws UsageError when `output` is one of the inputs or cannot be written.
+// Throws UsageError when `output` is one of the inputs, cannot be written,
+// or does not end in .png (glint writes PNG only, and another extension
+// would name a format the file is not in).
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs);
 
 // Writes the PNG to a temporary file beside `path`, then renames it over
