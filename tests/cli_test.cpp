@@ -415,6 +415,20 @@ TEST_F(CliTest, OnlyPngIsWrittenAndSaidSo) {
   EXPECT_EQ(run_glint("render --size 16x16 -o " + path("upper.PNG")).exit_code, 0);
 }
 
+// The error names the user's path and the system's reason, never glint's temporary file.
+TEST_F(CliTest, AnUnwritableFolderIsNamedWithTheReason) {
+  const fs::path locked = folder / "locked";
+  fs::create_directories(locked);
+  ::chmod(locked.c_str(), 0555);
+  // Permissions do not stop root; sysfs refuses new files even to root.
+  const std::string target = ::geteuid() == 0 ? std::string("/sys/glint_cli_test.png") : (locked / "x.png").string();
+  Outcome run = run_glint("render --size 16x16 -o " + target);
+  ::chmod(locked.c_str(), 0755);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("cannot write '" + target + "': Permission denied"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find(".tmp"), std::string::npos) << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

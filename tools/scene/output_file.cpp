@@ -60,15 +60,20 @@ void write_png_replacing(const std::string& path, int width, int height, const s
   std::string temporary = path + ".tmp" + std::to_string(::getpid());
   try {
     write_png(temporary, width, height, rgba);
-  } catch (...) {
+  } catch (const std::exception& failure) {
     std::error_code ignored;
     fs::remove(temporary, ignored);
-    throw;
+    // The temporary file is glint's own business: name the user's path, with the reason write_png gives.
+    const std::string text = failure.what(), mentioned = "'" + temporary + "': ";
+    const size_t at = text.find(mentioned);
+    const std::string reason = at == std::string::npos ? text : text.substr(at + mentioned.size());
+    throw UsageError("cannot write '" + path + "': " + reason);
   }
   std::error_code error;
   fs::rename(temporary, path, error);
   if (error) {
-    fs::remove(temporary, error);
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
     throw UsageError("cannot write '" + path + "': " + error.message());
   }
 }

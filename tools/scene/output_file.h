@@ -13,7 +13,8 @@ namespace glint {
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs);
 
 // Writes the PNG to a temporary file beside `path`, then renames it over
-// `path`, so a failed write never leaves a truncated image behind.
+// `path`, so a failed write never leaves a truncated image behind. Throws
+// UsageError naming `path` and the system's reason.
 void write_png_replacing(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba);
 
 }  // namespace glint
