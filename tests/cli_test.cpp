@@ -429,6 +429,15 @@ TEST_F(CliTest, AnUnwritableFolderIsNamedWithTheReason) {
   EXPECT_EQ(run.output.find(".tmp"), std::string::npos) << run.output;
 }
 
+TEST_F(CliTest, FrameIsSaidToBeIgnoredForASceneFile) {
+  const std::string scene = samples("scenes/shapes_blinn_phong.json");
+  Outcome run = run_glint("render " + scene + " --size 32x24 --frame 3 -o " + path("a.png"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("warning: --frame 3 is ignored"), std::string::npos) << run.output;
+  run = run_glint("render " + scene + " --size 32x24 -o " + path("b.png"));
+  EXPECT_EQ(run.output.find("ignored"), std::string::npos) << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

@@ -150,6 +150,9 @@ LoadedScene load_scene_input(SceneOptions& options) {
     if (!options.input.empty() && !is_page(options.input)) {
       refuse_shader_as_scene(options.input);
       loaded.scene = load_scene_file(options.input);
+      if (options.frame != 0 && !options.quiet)
+        print_warning("--frame " + std::to_string(options.frame) + " is ignored: it turns the lecture's knot, and " +
+                      options.input + " is a scene file, drawn as saved");
     } else {
       if (!options.input.empty()) {
         page_pair = load_page(options.input);
