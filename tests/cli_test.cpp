@@ -438,6 +438,34 @@ TEST_F(CliTest, FrameIsSaidToBeIgnoredForASceneFile) {
   EXPECT_EQ(run.output.find("ignored"), std::string::npos) << run.output;
 }
 
+// The lecture's page sets the camera's aspect from its canvas: on a wide
+// canvas the knot keeps its shape, as wide as it is on a square one.
+TEST_F(CliTest, AWideCanvasKeepsTheLectureKnotsShape) {
+  ASSERT_EQ(run_glint("render -q --size 200x100 -o " + path("wide.png")).exit_code, 0);
+  ASSERT_EQ(run_glint("render -q --size 100x100 -o " + path("square.png")).exit_code, 0);
+  struct Box {
+    int left = 1 << 30, right = -1, top = 1 << 30, bottom = -1;
+  };
+  auto lit_box = [](const std::string& file) {
+    int width = 0, height = 0;
+    const std::vector<uint8_t> rgba = glint::read_png(file, width, height);
+    Box box;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        if (rgba[(static_cast<size_t>(y) * width + x) * 4] > 0) {
+          box.left = std::min(box.left, x);
+          box.right = std::max(box.right, x);
+          box.top = std::min(box.top, y);
+          box.bottom = std::max(box.bottom, y);
+        }
+    return box;
+  };
+  const Box wide = lit_box(path("wide.png")), square = lit_box(path("square.png"));
+  EXPECT_NEAR(wide.right - wide.left, square.right - square.left, 1);
+  EXPECT_NEAR(wide.bottom - wide.top, square.bottom - square.top, 1);
+  EXPECT_NEAR(wide.left + wide.right, square.left + square.right + 100, 1) << "centred on the wide canvas";
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

@@ -23,6 +23,7 @@
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
 #include "runtime/pipeline/worker_pool.h"
+#include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tools/check/draw_findings.h"
 #include "tools/scene/reference_input.h"
@@ -1095,6 +1096,38 @@ TEST(RenderNonFiniteColours, CountsTheFragmentsAndNamesTheFirst) {
   quiet.watch(finite_options);
   render(scene, scene.cameras[0], finite_programs, finite_options);
   EXPECT_FALSE(quiet.finding().has_value());
+}
+
+// three.js draws through the camera's own aspect: the lecture's page sets it
+// from its canvas, so a lecture scene of any size has aspect width / height,
+// and at a square size the very projection lecture_scene() builds; a scene
+// file's camera keeps the aspect it was saved with.
+TEST(RenderCameraAspect, TheLectureCameraTakesTheCanvasAspect) {
+  SceneOptions wide;
+  wide.size = "400x200";
+  const LoadedScene loaded = load_scene_input(wide);
+  EXPECT_FLOAT_EQ(loaded.camera->aspect, 2.0f);
+  CameraParameters expected;
+  expected.fov = 45;
+  expected.aspect = 2.0;
+  expected.near = 1;
+  expected.far = 1000;
+  EXPECT_EQ(loaded.camera->projection_exact, three_projection(expected));
+
+  SceneOptions square;
+  square.size = "317x317";
+  const LoadedScene drawn = load_scene_input(square);
+  const Scene lecture = lecture_scene(0, kLectureVertexShader, kLectureFragmentShader);
+  EXPECT_EQ(drawn.camera->projection_exact, lecture.cameras.front().projection_exact);
+  EXPECT_EQ(drawn.camera->projection, lecture.cameras.front().projection);
+
+  SceneOptions file;
+  file.input = std::string(GLINT_SOURCE_DIR) + "/samples/scenes/shapes_blinn_phong.json";
+  const Scene saved = load_scene_file(file.input);
+  file.size = "400x100";
+  const LoadedScene from_file = load_scene_input(file);
+  EXPECT_EQ(from_file.camera->aspect, saved.cameras.front().aspect);
+  EXPECT_EQ(from_file.camera->projection_exact, saved.cameras.front().projection_exact);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
 #include "tests/glint_process.h"
+#include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "runtime/image.h"
 
@@ -113,6 +114,13 @@ std::vector<std::unique_ptr<Sample>> all_samples() {
       sample->argument = pair_argument;
       const ShaderPair pair = load_page(pair_argument);
       sample->scene = lecture_scene(0, pair.vertex.text, pair.fragment.text);
+      // A page drawn on a canvas of another shape sets its camera's aspect from the canvas.
+      CameraParameters camera;
+      camera.fov = 45;
+      camera.aspect = static_cast<double>(kWidth) / kHeight;
+      camera.near = 1;
+      camera.far = 1000;
+      set_camera_projection(sample->scene.cameras.front(), camera);
       compile_meshes(*sample, &pair);
       samples.push_back(std::move(sample));
     }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "frontend/prelude.h"
+#include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tools/scene/terminal.h"
 
@@ -111,6 +112,26 @@ void refuse_shader_as_scene(const std::string& input) {
                    " (the scene is then the lecture's)");
 }
 
+// three.js draws with the camera's own aspect; the lecture's page made its
+// camera for its 500x500 canvas, and a page drawn at another size sets
+// camera.aspect = width / height and calls updateProjectionMatrix(), as
+// three.js's examples do on resize. A scene file's camera keeps the aspect
+// it was saved with.
+void fit_camera_to_canvas(Camera& camera, int width, int height) {
+  CameraParameters parameters;
+  parameters.perspective = camera.perspective;
+  parameters.fov = camera.fov;
+  parameters.aspect = static_cast<double>(width) / static_cast<double>(height);
+  parameters.zoom = camera.zoom;
+  parameters.near = camera.near;
+  parameters.far = camera.far;
+  parameters.left = camera.left;
+  parameters.right = camera.right;
+  parameters.top = camera.top;
+  parameters.bottom = camera.bottom;
+  set_camera_projection(camera, parameters);
+}
+
 }  // namespace
 
 const char* float_model_name(FloatModel model) {
@@ -159,6 +180,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
         have_pair = true;
       }
       loaded.scene = lecture_scene(options.frame, kLectureVertexShader, kLectureFragmentShader);
+      fit_camera_to_canvas(loaded.scene.cameras.front(), options.width, options.height);
     }
     if (!options.vertex_override.empty()) {
       loaded.inputs.push_back(file_part(options.vertex_override));
