@@ -466,6 +466,20 @@ TEST_F(CliTest, AWideCanvasKeepsTheLectureKnotsShape) {
   EXPECT_NEAR(wide.left + wide.right, square.left + square.right + 100, 1) << "centred on the wide canvas";
 }
 
+TEST_F(CliTest, SwappedShaderIdsAreNamedInOrder) {
+  const std::string page = samples("w06_task2_phong.html");
+  Outcome run = run_glint("render " + page + "#phong_phong.frag,phong.vert --size 16x16 -o " + path("a.png"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("names the fragment shader first"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(": " + page + "#phong.vert,phong_phong.frag\n"), std::string::npos) << run.output;
+  run = run_glint("render --vertex " + page + "#phong_phong.frag --fragment " + page + "#phong.vert --size 16x16 -o " +
+                  path("b.png"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("--vertex " + page + "#phong.vert --fragment " + page + "#phong_phong.frag"),
+            std::string::npos)
+      << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

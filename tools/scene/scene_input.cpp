@@ -112,6 +112,59 @@ void refuse_shader_as_scene(const std::string& input) {
                    " (the scene is then the lecture's)");
 }
 
+// The ids of "PAGE.html#FIRST,SECOND", as load_page reads them.
+bool page_ids(const std::string& spec, std::string& page, std::string& first, std::string& second) {
+  const size_t slash = spec.find_last_of('/');
+  const size_t hash = spec.find('#', slash == std::string::npos ? 0 : slash + 1);
+  if (hash == std::string::npos) return false;
+  const size_t comma = spec.find(',', hash);
+  if (comma == std::string::npos) return false;
+  page = spec.substr(0, hash);
+  first = spec.substr(hash + 1, comma - hash - 1);
+  second = spec.substr(comma + 1);
+  return true;
+}
+
+// load_page takes the two ids in either order, by their script types, as
+// a page that names them the other way round still draws; the commands
+// glint prints afterwards name them in order.
+void correct_swapped_page_ids(SceneOptions& options, const ShaderPair& pair) {
+  std::string page, first, second;
+  if (!page_ids(options.input, page, first, second)) return;
+  if (first == pair.vertex.id || first != pair.fragment.id || second != pair.vertex.id) return;
+  const std::string corrected = page + "#" + pair.vertex.id + "," + pair.fragment.id;
+  if (!options.quiet)
+    print_warning("'" + options.input + "' names the fragment shader first; the vertex shader's id comes first: " +
+                  corrected);
+  options.input = corrected;
+}
+
+// --vertex and --fragment given each other's shader: two files whose names
+// say so, or two script ids of one page whose types say so.
+bool overrides_swapped(const SceneOptions& options) {
+  const std::string vertex = lower(options.vertex_override), fragment = lower(options.fragment_override);
+  if (ends_with(vertex, ".frag") && ends_with(fragment, ".vert")) return true;
+  if (!is_page(options.vertex_override) || file_part(options.vertex_override) != file_part(options.fragment_override))
+    return false;
+  const size_t vertex_hash = options.vertex_override.find('#'), fragment_hash = options.fragment_override.find('#');
+  if (vertex_hash == std::string::npos || fragment_hash == std::string::npos) return false;
+  const std::string vertex_id = options.vertex_override.substr(vertex_hash + 1);
+  const std::string fragment_id = options.fragment_override.substr(fragment_hash + 1);
+  try {
+    return load_page(file_part(options.vertex_override) + "#" + vertex_id + "," + fragment_id).vertex.id != vertex_id;
+  } catch (const SourceError&) {
+    return false;  // loading each one says what is wrong
+  }
+}
+
+void correct_swapped_overrides(SceneOptions& options) {
+  if (!overrides_swapped(options)) return;
+  std::swap(options.vertex_override, options.fragment_override);
+  if (!options.quiet)
+    print_warning("--vertex and --fragment name each other's shader; glint takes them as --vertex " +
+                  options.vertex_override + " --fragment " + options.fragment_override);
+}
+
 // three.js draws with the camera's own aspect; the lecture's page made its
 // camera for its 500x500 canvas, and a page drawn at another size sets
 // camera.aspect = width / height and calls updateProjectionMatrix(), as
@@ -177,12 +230,14 @@ LoadedScene load_scene_input(SceneOptions& options) {
     } else {
       if (!options.input.empty()) {
         page_pair = load_page(options.input);
+        correct_swapped_page_ids(options, page_pair);
         have_pair = true;
       }
       loaded.scene = lecture_scene(options.frame, kLectureVertexShader, kLectureFragmentShader);
       fit_camera_to_canvas(loaded.scene.cameras.front(), options.width, options.height);
     }
     if (!options.vertex_override.empty()) {
+      correct_swapped_overrides(options);
       loaded.inputs.push_back(file_part(options.vertex_override));
       loaded.inputs.push_back(file_part(options.fragment_override));
       page_pair.vertex = load_one_shader(options.vertex_override, true);

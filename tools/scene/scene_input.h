@@ -67,7 +67,9 @@ struct LoadedScene {
 // Loads and compiles. Throws UsageError (exit 2) for bad usage or unreadable
 // input; compile errors are left in `diagnostics` (exit 1). Warns on
 // standard error, unless `options.quiet`, about what it takes otherwise than
-// written: `--frame` for a scene file.
+// written: `--frame` for a scene file, a vertex and fragment shader named in
+// the wrong order (then `options` is corrected, so that commands printed
+// later name them in order).
 LoadedScene load_scene_input(SceneOptions& options);
 
 // The lecture's Task 1 hint (Gouraud shading, Lambertian reflection), bugs fixed:
