@@ -79,6 +79,13 @@ add_executable(glint ${cli_sources})
 target_link_libraries(glint PRIVATE glint_tools CLI11::CLI11)
 # GNU readline for glint debug's prompt (line editing and history on a terminal).
 target_link_libraries(glint PRIVATE readline)
+# glint --version names the commit it was built from, found again at every build.
+add_custom_target(glint_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/glint_commit.h
+          -P ${CMAKE_SOURCE_DIR}/cli/glint_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/glint_commit.h)
+add_dependencies(glint glint_commit)
+target_include_directories(glint PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Tests: one tests/<module>_test.cpp per module, each its own ctest entry.
 enable_testing()

@@ -8,9 +8,15 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "glint_commit.h"
+#include "tools/scene/reference_input.h"
 #include "tools/scene/terminal.h"
 
 namespace {
+
+std::string version_text() {
+  return std::string("glint 0.1 (commit ") + GLINT_COMMIT + ")\n" + glint::library_versions();
+}
 
 std::vector<std::string> command_names(const CLI::App& app) {
   std::vector<std::string> names;
@@ -67,7 +73,7 @@ int main(int argc, char** argv) {
   CLI::App app{"glint: run GLSL ES 1.00 shaders (three.js r92 ShaderMaterial) on the CPU, exactly as a driver would",
                "glint"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "glint 0.1");
+  app.set_version_flag("--version", version_text, "print glint's commit and the glslang and Mesa it runs with");
   glint::CommandRegistry registry;
   glint::register_render_command(app, registry);
   glint::register_trace_command(app, registry);

@@ -275,4 +275,12 @@ CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& opti
   return result;
 }
 
+std::string glslang_version() {
+  const glslang::Version version = glslang::GetVersion();
+  std::string text = std::to_string(version.major) + "." + std::to_string(version.minor) + "." +
+                     std::to_string(version.patch);
+  if (version.flavor != nullptr && version.flavor[0] != '\0') text += std::string("-") + version.flavor;
+  return text;
+}
+
 }  // namespace glint

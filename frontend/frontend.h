@@ -78,6 +78,9 @@ struct CompiledPair {
 // lowers both stages and checks their interface against each other.
 CompiledPair compile_pair(const ShaderPair& sources, const MaterialOptions& options);
 
+// The version of the glslang glint is linked with, e.g. "12.0.0".
+std::string glslang_version();
+
 // One parameter of a user function as the student declared it.
 struct FunctionParameter {
   std::string qualifier;  // "in", "out", "inout" or "const in"

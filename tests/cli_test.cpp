@@ -480,6 +480,26 @@ TEST_F(CliTest, SwappedShaderIdsAreNamedInOrder) {
       << run.output;
 }
 
+// The commit is the one the binary was built from, which may be an earlier
+// commit than the checkout's when glint was not built again since.
+TEST_F(CliTest, VersionNamesTheCommitGlslangAndMesa) {
+  Outcome run = run_glint("--version");
+  EXPECT_EQ(run.exit_code, 0);
+  std::smatch commit;
+  const std::regex first_line(R"(^glint 0\.1 \(commit ([0-9a-f]{12}|unknown)(-modified)?\)\n)");
+  ASSERT_TRUE(std::regex_search(run.output, commit, first_line)) << run.output;
+  const std::string git = "git -C " + std::string(GLINT_SOURCE_DIR);
+  if (glint::testing_support::run_command(git + " rev-parse HEAD >/dev/null 2>&1").exit_code == 0) {
+    EXPECT_EQ(glint::testing_support::run_command(git + " cat-file -e " + commit[1].str() + "^{commit} 2>&1").exit_code,
+              0)
+        << commit[1] << " is no commit of " << GLINT_SOURCE_DIR;
+  } else {
+    EXPECT_EQ(commit[1], "unknown");
+  }
+  EXPECT_TRUE(std::regex_search(run.output, std::regex(R"(\nglslang \d+\.\d+\.\d+)"))) << run.output;
+  EXPECT_TRUE(std::regex_search(run.output, std::regex(R"(\nMesa (\d+\.\d+|: not asked))"))) << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");

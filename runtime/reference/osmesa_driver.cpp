@@ -83,6 +83,8 @@ class OsmesaDriver : public ReferenceDriver {
       gl_ = load_gl_functions(osmesa_proc_address);
       const GLubyte* renderer = gl_.GetString(GL_RENDERER);
       renderer_ = renderer != nullptr ? reinterpret_cast<const char*>(renderer) : "";
+      const GLubyte* version = gl_.GetString(GL_VERSION);
+      version_ = version != nullptr ? reinterpret_cast<const char*>(version) : "";
       // Mesa falls back to softpipe silently when llvmpipe is not built in.
       if (renderer_.rfind(name_, 0) != 0)
         throw std::runtime_error("reference driver " + name + " is unavailable: Mesa runs '" + renderer_ + "'");
@@ -104,6 +106,7 @@ class OsmesaDriver : public ReferenceDriver {
 
   std::string name() const override { return name_; }
   std::string renderer() const override { return renderer_; }
+  std::string version() const override { return version_; }
 
   ReferenceFrame draw(const ReferenceScene& scene) override {
     validate_reference_scene(scene);
@@ -124,7 +127,7 @@ class OsmesaDriver : public ReferenceDriver {
   }
 
   std::string name_;
-  std::string renderer_;
+  std::string renderer_, version_;
   OSMesaContext context_ = nullptr;
   std::vector<uint8_t> pixels_;
   GlFunctions gl_;

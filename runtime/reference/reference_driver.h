@@ -80,6 +80,8 @@ class ReferenceDriver {
   virtual std::string name() const = 0;
   // GL_RENDERER in full, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   virtual std::string renderer() const = 0;
+  // GL_VERSION in full, e.g. "4.5 (Compatibility Profile) Mesa 22.3.6"; "" when not asked.
+  virtual std::string version() const { return ""; }
   // Draws the scene. Throws ReferenceError. Not thread-safe: one draw at a
   // time per driver, and the driver's context is made current on the
   // calling thread.

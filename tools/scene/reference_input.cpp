@@ -1,5 +1,6 @@
 #include "tools/scene/reference_input.h"
 
+#include <algorithm>
 #include <cctype>
 #include <memory>
 
@@ -63,6 +64,21 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
     input.mesh_indices.push_back(index);
   }
   return input;
+}
+
+std::string library_versions() {
+  const std::string glslang = "glslang " + glslang_version() + "\n";
+  const std::vector<std::string> names = reference_driver_names();
+  if (std::find(names.begin(), names.end(), "llvmpipe") == names.end())
+    return glslang + "Mesa: not asked (glint was built without OSMesa)";
+  try {
+    const std::string version = make_reference_driver("llvmpipe")->version();
+    const size_t mesa = version.find("Mesa ");
+    const std::string number = mesa == std::string::npos ? std::string("(unknown)") : version.substr(mesa + 5);
+    return glslang + "Mesa " + number + " (OSMesa llvmpipe, GL_VERSION " + version + ")";
+  } catch (const std::exception& error) {
+    return glslang + "Mesa: unavailable (" + error.what() + ")";
+  }
 }
 
 ReferenceFrame draw_with_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,

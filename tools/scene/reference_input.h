@@ -30,6 +30,12 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
 
 // Draws the scene once through the named driver ("llvmpipe" or "softpipe"),
 // as `glint render --driver` does. Throws ReferenceError.
+// What glint runs with, a line each: "glslang 12.0.0", and "Mesa 22.3.6
+// (OSMesa llvmpipe, GL_VERSION 4.5 (Compatibility Profile) Mesa 22.3.6)" as
+// a context made through OSMesa reports it, or what is missing when glint
+// was built without OSMesa or Mesa cannot make one.
+std::string library_versions();
+
 ReferenceFrame draw_with_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,
                                 std::vector<std::string>& warnings);
 
