@@ -1,6 +1,7 @@
 // glint conform: runs dEQP shader-library .test files through the
 // interpreter and reports what fails, as text or JSON; -q leaves out the
 // skipped cases.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -43,6 +44,12 @@ struct ConformCommand {
                     << "\n";
         }
       }
+    }
+    if (!filter.empty() && passed + failed + skipped == 0) {
+      const std::string stem = std::filesystem::path(files.front()).stem().string();
+      throw UsageError("--filter '" + filter + "' matches no case of the " +
+                       (files.size() == 1 ? std::string("file") : std::to_string(files.size()) + " files") +
+                       "; it is matched against group.case and FILE.group.case, e.g. '" + stem + ".*'");
     }
     if (json) {
       report["passed"] = passed;

@@ -500,6 +500,14 @@ TEST_F(CliTest, VersionNamesTheCommitGlslangAndMesa) {
   EXPECT_TRUE(std::regex_search(run.output, std::regex(R"(\nMesa (\d+\.\d+|: not asked))"))) << run.output;
 }
 
+TEST_F(CliTest, AConformFilterThatMatchesNothingFails) {
+  const std::string suite = std::string(GLINT_SHARED_DIR) + "/deqp-gles2/swizzles.test";
+  Outcome run = run_glint("conform " + suite + " --filter 'no_such_case*'");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--filter 'no_such_case*' matches no case"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("'swizzles.*'"), std::string::npos) << run.output;
+}
+
 // Colour on a terminal only, and never with NO_COLOR set.
 TEST_F(CliTest, ErrorsAreColouredOnATerminalOnly) {
   const std::string bad = write("bad.vert", "void main()\n{\n    gl_Position = vec4( position, 1.0 ) + W;\n}\n");
