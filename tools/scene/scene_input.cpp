@@ -5,7 +5,9 @@
 #include <map>
 
 #include "frontend/prelude.h"
+#include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -93,6 +95,96 @@ ShaderSource load_one_shader(const std::string& spec, bool vertex) {
 
 std::string file_part(const std::string& spec) { return spec.substr(0, spec.find('#')); }
 
+// A shader file given where the scene goes ("glint render my.frag") would
+// be read as three.js JSON; say which option takes it instead.
+void refuse_shader_as_scene(const std::string& input) {
+  const std::string name = lower(input);
+  const bool vertex = ends_with(name, ".vert") || ends_with(name, ".vs");
+  const bool fragment = ends_with(name, ".frag") || ends_with(name, ".fs");
+  if (!vertex && !fragment) return;
+  const std::string base = input.substr(0, input.rfind('.'));
+  const std::string other = base + (vertex ? ".frag" : ".vert");
+  const std::string pair_hint = std::filesystem::exists(other) ? other : (vertex ? "FILE.frag" : "FILE.vert");
+  throw UsageError("'" + input + "' is a " + (vertex ? "vertex" : "fragment") +
+                   " shader, not a scene: give it as " +
+                   (vertex ? "--vertex " + input + " --fragment " + pair_hint
+                           : "--vertex " + pair_hint + " --fragment " + input) +
+                   " (the scene is then the lecture's)");
+}
+
+// The ids of "PAGE.html#FIRST,SECOND", as load_page reads them.
+bool page_ids(const std::string& spec, std::string& page, std::string& first, std::string& second) {
+  const size_t slash = spec.find_last_of('/');
+  const size_t hash = spec.find('#', slash == std::string::npos ? 0 : slash + 1);
+  if (hash == std::string::npos) return false;
+  const size_t comma = spec.find(',', hash);
+  if (comma == std::string::npos) return false;
+  page = spec.substr(0, hash);
+  first = spec.substr(hash + 1, comma - hash - 1);
+  second = spec.substr(comma + 1);
+  return true;
+}
+
+// load_page takes the two ids in either order, by their script types, as
+// a page that names them the other way round still draws; the commands
+// glint prints afterwards name them in order.
+void correct_swapped_page_ids(SceneOptions& options, const ShaderPair& pair) {
+  std::string page, first, second;
+  if (!page_ids(options.input, page, first, second)) return;
+  if (first == pair.vertex.id || first != pair.fragment.id || second != pair.vertex.id) return;
+  const std::string corrected = page + "#" + pair.vertex.id + "," + pair.fragment.id;
+  if (!options.quiet)
+    print_warning("'" + options.input + "' names the fragment shader first; the vertex shader's id comes first: " +
+                  corrected);
+  options.input = corrected;
+}
+
+// --vertex and --fragment given each other's shader: two files whose names
+// say so, or two script ids of one page whose types say so.
+bool overrides_swapped(const SceneOptions& options) {
+  const std::string vertex = lower(options.vertex_override), fragment = lower(options.fragment_override);
+  if (ends_with(vertex, ".frag") && ends_with(fragment, ".vert")) return true;
+  if (!is_page(options.vertex_override) || file_part(options.vertex_override) != file_part(options.fragment_override))
+    return false;
+  const size_t vertex_hash = options.vertex_override.find('#'), fragment_hash = options.fragment_override.find('#');
+  if (vertex_hash == std::string::npos || fragment_hash == std::string::npos) return false;
+  const std::string vertex_id = options.vertex_override.substr(vertex_hash + 1);
+  const std::string fragment_id = options.fragment_override.substr(fragment_hash + 1);
+  try {
+    return load_page(file_part(options.vertex_override) + "#" + vertex_id + "," + fragment_id).vertex.id != vertex_id;
+  } catch (const SourceError&) {
+    return false;  // loading each one says what is wrong
+  }
+}
+
+void correct_swapped_overrides(SceneOptions& options) {
+  if (!overrides_swapped(options)) return;
+  std::swap(options.vertex_override, options.fragment_override);
+  if (!options.quiet)
+    print_warning("--vertex and --fragment name each other's shader; glint takes them as --vertex " +
+                  options.vertex_override + " --fragment " + options.fragment_override);
+}
+
+// three.js draws with the camera's own aspect; the lecture's page made its
+// camera for its 500x500 canvas, and a page drawn at another size sets
+// camera.aspect = width / height and calls updateProjectionMatrix(), as
+// three.js's examples do on resize. A scene file's camera keeps the aspect
+// it was saved with.
+void fit_camera_to_canvas(Camera& camera, int width, int height) {
+  CameraParameters parameters;
+  parameters.perspective = camera.perspective;
+  parameters.fov = camera.fov;
+  parameters.aspect = static_cast<double>(width) / static_cast<double>(height);
+  parameters.zoom = camera.zoom;
+  parameters.near = camera.near;
+  parameters.far = camera.far;
+  parameters.left = camera.left;
+  parameters.right = camera.right;
+  parameters.top = camera.top;
+  parameters.bottom = camera.bottom;
+  set_camera_projection(camera, parameters);
+}
+
 }  // namespace
 
 const char* float_model_name(FloatModel model) {
@@ -130,15 +222,22 @@ LoadedScene load_scene_input(SceneOptions& options) {
   try {
     if (!options.input.empty()) loaded.inputs.push_back(file_part(options.input));
     if (!options.input.empty() && !is_page(options.input)) {
+      refuse_shader_as_scene(options.input);
       loaded.scene = load_scene_file(options.input);
+      if (options.frame != 0 && !options.quiet)
+        print_warning("--frame " + std::to_string(options.frame) + " is ignored: it turns the lecture's knot, and " +
+                      options.input + " is a scene file, drawn as saved");
     } else {
       if (!options.input.empty()) {
         page_pair = load_page(options.input);
+        correct_swapped_page_ids(options, page_pair);
         have_pair = true;
       }
       loaded.scene = lecture_scene(options.frame, kLectureVertexShader, kLectureFragmentShader);
+      fit_camera_to_canvas(loaded.scene.cameras.front(), options.width, options.height);
     }
     if (!options.vertex_override.empty()) {
+      correct_swapped_overrides(options);
       loaded.inputs.push_back(file_part(options.vertex_override));
       loaded.inputs.push_back(file_part(options.fragment_override));
       page_pair.vertex = load_one_shader(options.vertex_override, true);
@@ -175,6 +274,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
           entry->sources.vertex.text = material->vertex_shader;
           entry->sources.fragment.file = "lecture:gouraud.frag";
           entry->sources.fragment.text = material->fragment_shader;
+          entry->built_in = true;
         } else if (!material->vertex_shader.empty() || !material->fragment_shader.empty()) {
           std::string where = loaded.scene.source + ": material " +
                               (material->name.empty() ? material->uuid : material->name);
@@ -208,6 +308,21 @@ LoadedScene load_scene_input(SceneOptions& options) {
   return loaded;
 }
 
+std::string student_source_line(const LoadedScene& loaded, const std::string& file, uint32_t line) {
+  for (const auto& material : loaded.materials)
+    for (const ShaderSource* source : {&material->sources.vertex, &material->sources.fragment}) {
+      if (source->file != file || line < source->first_line) continue;
+      size_t skipped = line - source->first_line, start = 0;
+      while (skipped > 0 && start != std::string::npos) {
+        start = source->text.find('\n', start);
+        if (start != std::string::npos) ++start;
+        --skipped;
+      }
+      if (start != std::string::npos) return source->text.substr(start, source->text.find('\n', start) - start);
+    }
+  return "";
+}
+
 std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded) {
   Diagnostic diagnostic;
   diagnostic.file = error.file;
@@ -215,23 +330,15 @@ std::string format_execution_error(const ExecutionError& error, const LoadedScen
   diagnostic.column = error.where.column;
   diagnostic.message = std::string(stage_name(error.stage)) + " shader stopped: " + error.message;
   diagnostic.hint = "make sure every loop ends; raise --step-budget if this much work is intended";
-  for (const auto& material : loaded.materials)
-    for (const ShaderSource* source : {&material->sources.vertex, &material->sources.fragment})
-      if (source->file == error.file && error.where.line >= source->first_line) {
-        size_t line = error.where.line - source->first_line, start = 0;
-        while (line > 0 && start != std::string::npos) {
-          start = source->text.find('\n', start);
-          if (start != std::string::npos) ++start;
-          --line;
-        }
-        if (start != std::string::npos)
-          diagnostic.source_line = source->text.substr(start, source->text.find('\n', start) - start);
-      }
+  diagnostic.source_line = student_source_line(loaded, error.file, error.where.line);
   return format_diagnostic(diagnostic);
 }
 
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics) {
-  for (const Diagnostic& diagnostic : diagnostics) std::cerr << format_diagnostic(diagnostic) << "\n";
+  const bool colour = colour_enabled(Stream::Errors);
+  for (const Diagnostic& diagnostic : diagnostics)
+    if (diagnostic.severity == Diagnostic::Severity::Error)
+      std::cerr << painted(format_diagnostic(diagnostic), colour) << "\n";
 }
 
 }  // namespace glint

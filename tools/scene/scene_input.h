@@ -36,10 +36,10 @@ struct SceneOptions {
   std::string camera;
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
+  bool quiet = false;           // -q: nothing but errors and the command's own output
 
   int width = 500, height = 500;  // parsed from size
 };
-
 
 // The --precision spelling of a float model: "fp32", "fp64" or "fp16".
 const char* float_model_name(FloatModel model);
@@ -50,6 +50,7 @@ struct CompiledMaterial {
   ShaderPair sources;
   CompiledPair programs;
   std::string prelude_vertex, prelude_fragment;  // what glslang saw before the student's text
+  bool built_in = false;  // the lecture's own shaders, drawn when the user gives none
 };
 
 struct LoadedScene {
@@ -64,7 +65,11 @@ struct LoadedScene {
 };
 
 // Loads and compiles. Throws UsageError (exit 2) for bad usage or unreadable
-// input; compile errors are left in `diagnostics` (exit 1).
+// input; compile errors are left in `diagnostics` (exit 1). Warns on
+// standard error, unless `options.quiet`, about what it takes otherwise than
+// written: `--frame` for a scene file, a vertex and fragment shader named in
+// the wrong order (then `options` is corrected, so that commands printed
+// later name them in order).
 LoadedScene load_scene_input(SceneOptions& options);
 
 // The lecture's Task 1 hint (Gouraud shading, Lambertian reflection), bugs fixed:
@@ -72,10 +77,16 @@ LoadedScene load_scene_input(SceneOptions& options);
 extern const char* const kLectureVertexShader;
 extern const char* const kLectureFragmentShader;
 
+// Line `line` (the student's numbering) of the shader named `file`, as
+// written; "" when no shader of the scene has it.
+std::string student_source_line(const LoadedScene& loaded, const std::string& file, uint32_t line);
+
 // "file:line:col: error: message" for a shader that stopped while drawing.
 std::string format_execution_error(const ExecutionError& error, const LoadedScene& loaded);
 
-// Prints diagnostics to stderr, errors and warnings both.
+// Prints the errors among `diagnostics` to stderr, each with its line and
+// caret, in colour on a terminal. Warnings are glint check's to report: the
+// drawing commands count them in one line (tools/check/draw_findings.h).
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics);
 
 }  // namespace glint
