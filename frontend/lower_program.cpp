@@ -171,16 +171,8 @@ uint32_t Lowerer::bool_constant(bool value) {
 }
 
 uint32_t Lowerer::emit(Op op, uint32_t dst, uint32_t a, uint32_t b, uint32_t c, int32_t imm) {
-  Instruction instruction;
-  instruction.op = op;
-  instruction.dst = dst;
-  instruction.a = a;
-  instruction.b = b;
-  instruction.c = c;
-  instruction.imm = imm;
-  instruction.location = current_location_;
-  instruction.precision = current_precision_;
-  program_.code.push_back(instruction);
+  program_.code.push_back(Instruction{.op = op, .precision = current_precision_, .dst = dst, .a = a, .b = b, .c = c,
+                                      .imm = imm, .location = current_location_});
   return pc() - 1;
 }
 

@@ -19,6 +19,7 @@
 #include "interp/float_kernels.h"
 #include "interp/program.h"
 #include "tests/program_builder.h"
+#include "tests/test_support.h"
 
 namespace glint {
 namespace {
@@ -26,21 +27,9 @@ namespace {
 constexpr LaneMask kAllLanes = ~LaneMask{0};
 
 CompiledPair compile(const std::string& vertex, const std::string& fragment) {
-  ShaderPair pair;
-  pair.vertex.file = "test.vert";
-  pair.vertex.text = vertex;
-  pair.fragment.file = "test.frag";
-  pair.fragment.text = fragment;
-  MaterialOptions options;
-  options.raw = true;
-  return compile_pair(pair, options);
+  return testing_support::compile_sources(vertex, fragment, /*raw=*/true);
 }
-
-std::string diagnostics_text(const CompiledPair& compiled) {
-  std::string text;
-  for (const Diagnostic& diagnostic : compiled.diagnostics) text += format_diagnostic(diagnostic) + "\n";
-  return text;
-}
+using testing_support::diagnostics_text;
 
 const char* const kPassThroughFragment =
     "precision mediump float;\nvarying float result;\nvoid main() { gl_FragColor = vec4(result); }\n";

@@ -7,29 +7,16 @@
 
 #include "frontend/frontend.h"
 #include "interp/executor.h"
+#include "tests/test_support.h"
 
 namespace glint {
 namespace {
 
 const char* kVertex = "attribute vec4 corner;\nvoid main() { gl_Position = corner; }\n";
 
+using testing_support::diagnostics_text;
 CompiledPair compile(const std::string& vertex, const std::string& fragment, bool raw, uint32_t first_line = 1) {
-  ShaderPair pair;
-  pair.vertex.file = "test.vert";
-  pair.vertex.text = vertex;
-  pair.vertex.first_line = first_line;
-  pair.fragment.file = "test.frag";
-  pair.fragment.text = fragment;
-  pair.fragment.first_line = first_line;
-  MaterialOptions options;
-  options.raw = raw;
-  return compile_pair(pair, options);
-}
-
-std::string diagnostics_text(const CompiledPair& compiled) {
-  std::string text;
-  for (const Diagnostic& diagnostic : compiled.diagnostics) text += format_diagnostic(diagnostic) + "\n";
-  return text;
+  return testing_support::compile_sources(vertex, fragment, raw, first_line);
 }
 
 size_t count_ops(const Program& program, Op op) {

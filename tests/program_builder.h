@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "interp/program.h"
@@ -51,17 +52,34 @@ class ProgramBuilder {
 
   uint32_t emit(Op op, uint32_t dst = kNoRegister, uint32_t a = kNoRegister, uint32_t b = kNoRegister,
                 uint32_t c = kNoRegister, int32_t imm = 0) {
-    Instruction instruction;
-    instruction.op = op;
-    instruction.dst = dst;
-    instruction.a = a;
-    instruction.b = b;
-    instruction.c = c;
-    instruction.imm = imm;
-    instruction.location = location_;
-    program.code.push_back(instruction);
+    program.code.push_back(Instruction{.op = op, .dst = dst, .a = a, .b = b, .c = c, .imm = imm, .location = location_});
     return static_cast<uint32_t>(program.code.size() - 1);
   }
+
+  // Interface variables of float type, `size` components each.
+  static Variable float_variable(const std::string& name, uint8_t size, uint32_t first) {
+    Variable variable;
+    variable.name = name;
+    variable.type.base = Type::Base::Float;
+    variable.type.vector_size = size;
+    variable.first_register = first;
+    return variable;
+  }
+  uint32_t attribute(const std::string& name, uint8_t size) {
+    const uint32_t first = reg(ScalarKind::Float, size);
+    program.attributes.push_back(float_variable(name, size, first));
+    return first;
+  }
+  // A varying; `read` false declares it with no registers (the pruned case).
+  uint32_t varying(const std::string& name, uint8_t size, bool read = true) {
+    const uint32_t first = read ? reg(ScalarKind::Float, size) : kNoRegister;
+    program.varyings.push_back(float_variable(name, size, first));
+    return first;
+  }
+  uint32_t position() { return program.builtins.position = reg(ScalarKind::Float, 4); }
+  uint32_t frag_color() { return program.builtins.frag_color = reg(ScalarKind::Float, 4); }
+  uint32_t frag_coord() { return program.builtins.frag_coord = reg(ScalarKind::Float, 4); }
+  uint32_t front_facing() { return program.builtins.front_facing = bool_reg(); }
 
   void if_begin(uint32_t condition) { open_.push_back(emit(Op::IfBegin, kNoRegister, condition)); }
   void else_branch() {

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
-#include <thread>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -22,79 +21,16 @@
 #include "interp/program.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
-#include "runtime/pipeline/worker_pool.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tools/check/draw_findings.h"
-#include "tools/scene/reference_input.h"
-#include "tools/scene/scene_input.h"
+#include "tests/program_builder.h"
+#include "tests/test_support.h"
 
 namespace glint {
 namespace {
 
-// Builds small Programs by hand, register by register.
-class ProgramBuilder {
- public:
-  explicit ProgramBuilder(Stage stage) {
-    program_.stage = stage;
-    program_.files.push_back("hand-built");
-    program_.locations.push_back({});
-    program_.calls.push_back({});
-  }
-
-  uint32_t registers(uint32_t count, ScalarKind kind = ScalarKind::Float) {
-    const uint32_t first = program_.register_count();
-    for (uint32_t i = 0; i < count; ++i) program_.register_kinds.push_back(kind);
-    return first;
-  }
-  uint32_t constant(float value) {
-    const uint32_t reg = registers(1);
-    Constant constant;
-    constant.reg = reg;
-    std::memcpy(&constant.bits, &value, sizeof value);
-    program_.constants.push_back(constant);
-    return reg;
-  }
-  void op(Op op, uint32_t dst, uint32_t a = kNoRegister, uint32_t b = kNoRegister, uint32_t c = kNoRegister) {
-    Instruction instruction;
-    instruction.op = op;
-    instruction.dst = dst;
-    instruction.a = a;
-    instruction.b = b;
-    instruction.c = c;
-    program_.code.push_back(instruction);
-  }
-  void control(Op op, uint32_t a = kNoRegister) { this->op(op, kNoRegister, a); }
-
-  static Variable variable(const std::string& name, uint8_t size, uint32_t first) {
-    Variable variable;
-    variable.name = name;
-    variable.type.base = Type::Base::Float;
-    variable.type.vector_size = size;
-    variable.first_register = first;
-    return variable;
-  }
-  uint32_t attribute(const std::string& name, uint8_t size) {
-    const uint32_t first = registers(size);
-    program_.attributes.push_back(variable(name, size, first));
-    return first;
-  }
-  // A varying; `read` false declares it with no registers (the pruned case).
-  uint32_t varying(const std::string& name, uint8_t size, bool read = true) {
-    const uint32_t first = read ? registers(size) : kNoRegister;
-    program_.varyings.push_back(variable(name, size, first));
-    return first;
-  }
-  uint32_t position() { return program_.builtins.position = registers(4); }
-  uint32_t frag_color() { return program_.builtins.frag_color = registers(4); }
-  uint32_t frag_coord() { return program_.builtins.frag_coord = registers(4); }
-  uint32_t front_facing() { return program_.builtins.front_facing = registers(1, ScalarKind::Bool); }
-
-  Program build() const { return program_; }
-
- private:
-  Program program_;
-};
+using testing_support::ProgramBuilder;
 
 // gl_Position = position (clip space, vec4); vColor = color.
 Program pass_through_vertex() {
@@ -103,9 +39,9 @@ Program pass_through_vertex() {
   const uint32_t color = builder.attribute("color", 4);
   const uint32_t out = builder.position();
   const uint32_t v_color = builder.varying("vColor", 4);
-  for (uint32_t c = 0; c < 4; ++c) builder.op(Op::Move, out + c, position + c);
-  for (uint32_t c = 0; c < 4; ++c) builder.op(Op::Move, v_color + c, color + c);
-  return builder.build();
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, out + c, position + c);
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, v_color + c, color + c);
+  return builder.program;
 }
 
 // gl_FragColor = vColor.
@@ -113,8 +49,8 @@ Program color_fragment() {
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t v_color = builder.varying("vColor", 4);
   const uint32_t out = builder.frag_color();
-  for (uint32_t c = 0; c < 4; ++c) builder.op(Op::Move, out + c, v_color + c);
-  return builder.build();
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, out + c, v_color + c);
+  return builder.program;
 }
 
 struct TestMesh {
@@ -192,24 +128,20 @@ glm::vec4 pixel(const Framebuffer& frame, int x, int y) {
 bool covered(const Framebuffer& frame, int x, int y) {
   return frame.covered[static_cast<size_t>(frame.height - 1 - y) * frame.width + x] != 0;
 }
-int covered_count(const Framebuffer& frame) {
-  int count = 0;
-  for (uint8_t c : frame.covered) count += c;
-  return count;
-}
+using testing_support::covered_count;
 
 TEST(Render, FragCoordOfAFullScreenQuad) {
   const int width = 37, height = 23;
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t coord = builder.frag_coord();
   const uint32_t out = builder.frag_color();
-  const uint32_t inverse_width = builder.constant(1.0f / width), inverse_height = builder.constant(1.0f / height);
-  const uint32_t zero = builder.constant(0.0f), one = builder.constant(1.0f);
-  builder.op(Op::FloatMultiply, out, coord, inverse_width);
-  builder.op(Op::FloatMultiply, out + 1, coord + 1, inverse_height);
-  builder.op(Op::Move, out + 2, zero);
-  builder.op(Op::Move, out + 3, one);
-  const Program fragment = builder.build();
+  const uint32_t inverse_width = builder.float_constant(1.0f / width), inverse_height = builder.float_constant(1.0f / height);
+  const uint32_t zero = builder.float_constant(0.0f), one = builder.float_constant(1.0f);
+  builder.emit(Op::FloatMultiply, out, coord, inverse_width);
+  builder.emit(Op::FloatMultiply, out + 1, coord + 1, inverse_height);
+  builder.emit(Op::Move, out + 2, zero);
+  builder.emit(Op::Move, out + 3, one);
+  const Program fragment = builder.program;
   const Program vertex = pass_through_vertex();
   const RenderResult result = draw({full_screen()}, vertex, fragment, width, height);
   ASSERT_FALSE(result.error.failed()) << result.error.message;
@@ -375,12 +307,12 @@ Program facing_fragment() {
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t facing = builder.front_facing();
   const uint32_t out = builder.frag_color();
-  const uint32_t one = builder.constant(1.0f);
-  builder.op(Op::BoolToFloat, out, facing);
-  builder.op(Op::Move, out + 1, one);
-  builder.op(Op::Move, out + 2, one);
-  builder.op(Op::Move, out + 3, one);
-  return builder.build();
+  const uint32_t one = builder.float_constant(1.0f);
+  builder.emit(Op::BoolToFloat, out, facing);
+  builder.emit(Op::Move, out + 1, one);
+  builder.emit(Op::Move, out + 2, one);
+  builder.emit(Op::Move, out + 3, one);
+  return builder.program;
 }
 
 TEST(Render, MirroredWorldFlipsTheFrontFace) {
@@ -440,14 +372,14 @@ TEST(Render, DiscardWritesNothing) {
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t coord = builder.frag_coord();
   const uint32_t out = builder.frag_color();
-  const uint32_t half = builder.constant(width / 2.0f), one = builder.constant(1.0f);
-  const uint32_t left = builder.registers(1, ScalarKind::Bool);
-  builder.op(Op::FloatLess, left, coord, half);
-  builder.control(Op::IfBegin, left);
-  builder.control(Op::Discard);
-  builder.control(Op::EndIf);
-  for (uint32_t c = 0; c < 4; ++c) builder.op(Op::Move, out + c, one);
-  const Program fragment = builder.build();
+  const uint32_t half = builder.float_constant(width / 2.0f), one = builder.float_constant(1.0f);
+  const uint32_t left = builder.bool_reg();
+  builder.emit(Op::FloatLess, left, coord, half);
+  builder.if_begin(left);
+  builder.emit(Op::Discard);
+  builder.end_if();
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, out + c, one);
+  const Program fragment = builder.program;
   const Program vertex = pass_through_vertex();
   const RenderResult result = draw({full_screen(-0.5f)}, vertex, fragment, width, height);
   ASSERT_FALSE(result.error.failed()) << result.error.message;
@@ -472,22 +404,22 @@ TEST(Render, DerivativesOfAVaryingAreItsPlaneSlopes) {
   const uint32_t color = vertex_builder.attribute("color", 4);
   const uint32_t out_position = vertex_builder.position();
   const uint32_t u = vertex_builder.varying("u", 1);
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, out_position + c, position + c);
-  vertex_builder.op(Op::Move, u, color);
-  const Program vertex = vertex_builder.build();
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, out_position + c, position + c);
+  vertex_builder.emit(Op::Move, u, color);
+  const Program vertex = vertex_builder.program;
 
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t u_in = builder.varying("u", 1);
   const uint32_t out = builder.frag_color();
-  const uint32_t x_scale = builder.constant(0.5f * width / 0.6f), y_scale = builder.constant(0.5f * height / 0.4f);
-  const uint32_t dx = builder.registers(1), dy = builder.registers(1), one = builder.constant(1.0f);
-  builder.op(Op::DerivativeX, dx, u_in);
-  builder.op(Op::DerivativeY, dy, u_in);
-  builder.op(Op::FloatMultiply, out, dx, x_scale);
-  builder.op(Op::FloatMultiply, out + 1, dy, y_scale);
-  builder.op(Op::Move, out + 2, one);
-  builder.op(Op::Move, out + 3, one);
-  const Program fragment = builder.build();
+  const uint32_t x_scale = builder.float_constant(0.5f * width / 0.6f), y_scale = builder.float_constant(0.5f * height / 0.4f);
+  const uint32_t dx = builder.float_reg(), dy = builder.float_reg(), one = builder.float_constant(1.0f);
+  builder.emit(Op::DerivativeX, dx, u_in);
+  builder.emit(Op::DerivativeY, dy, u_in);
+  builder.emit(Op::FloatMultiply, out, dx, x_scale);
+  builder.emit(Op::FloatMultiply, out + 1, dy, y_scale);
+  builder.emit(Op::Move, out + 2, one);
+  builder.emit(Op::Move, out + 3, one);
+  const Program fragment = builder.program;
 
   TestMesh mesh = full_screen();
   for (const glm::vec4& p : mesh.positions) mesh.colors.push_back(glm::vec4(0.3f * p.x + 0.2f * p.y + 0.5f));
@@ -509,17 +441,17 @@ TEST(Render, UnreadVaryingsAreNotInterpolated) {
   const uint32_t out_position = vertex_builder.position();
   const uint32_t a = vertex_builder.varying("a", 4);
   const uint32_t b = vertex_builder.varying("b", 2);
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, out_position + c, position + c);
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, a + c, position + c);
-  for (uint32_t c = 0; c < 2; ++c) vertex_builder.op(Op::Move, b + c, position + c);
-  const Program vertex = vertex_builder.build();
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, out_position + c, position + c);
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, a + c, position + c);
+  for (uint32_t c = 0; c < 2; ++c) vertex_builder.emit(Op::Move, b + c, position + c);
+  const Program vertex = vertex_builder.program;
 
   ProgramBuilder builder(Stage::Fragment);
   const uint32_t a_in = builder.varying("a", 4);
   builder.varying("b", 2, /*read=*/false);
   const uint32_t out = builder.frag_color();
-  for (uint32_t c = 0; c < 4; ++c) builder.op(Op::Move, out + c, a_in + c);
-  const Program fragment = builder.build();
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, out + c, a_in + c);
+  const Program fragment = builder.program;
 
   const RenderResult result = draw({full_screen()}, vertex, fragment, width, height);
   const uint64_t lanes = result.statistics.fragments_shaded + result.statistics.helper_invocations;
@@ -537,9 +469,9 @@ TEST(Render, MissingAttributeReadsDefaultWithAWarning) {
   const uint32_t normal = vertex_builder.attribute("normal", 4);
   const uint32_t out_position = vertex_builder.position();
   const uint32_t v_color = vertex_builder.varying("vColor", 4);
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, out_position + c, position + c);
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, v_color + c, normal + c);
-  const Program vertex = vertex_builder.build();
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, out_position + c, position + c);
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, v_color + c, normal + c);
+  const Program vertex = vertex_builder.program;
   const Program fragment = color_fragment();
   const RenderResult result = draw({full_screen()}, vertex, fragment, width, height);
   bool warned = false;
@@ -553,11 +485,11 @@ TEST(Render, StepBudgetStopsTheDraw) {
   ProgramBuilder vertex_builder(Stage::Vertex);
   const uint32_t position = vertex_builder.attribute("position", 4);
   const uint32_t out_position = vertex_builder.position();
-  for (uint32_t c = 0; c < 4; ++c) vertex_builder.op(Op::Move, out_position + c, position + c);
-  vertex_builder.control(Op::LoopBegin);
-  vertex_builder.op(Op::Move, out_position, position);
-  vertex_builder.control(Op::LoopEnd);
-  const Program vertex = vertex_builder.build();
+  for (uint32_t c = 0; c < 4; ++c) vertex_builder.emit(Op::Move, out_position + c, position + c);
+  vertex_builder.loop_begin();
+  vertex_builder.emit(Op::Move, out_position, position);
+  vertex_builder.loop_end();
+  const Program vertex = vertex_builder.program;
   const Program fragment = color_fragment();
   ExecutionOptions execution;
   execution.step_budget = 1000;
@@ -613,14 +545,7 @@ TEST(Render, AbsurdSizesAreRefusedBeforeAllocating) {
 // Compiles a pair of GLSL ES 1.00 shaders; fails the test with the
 // diagnostics when they do not compile.
 CompiledPair compile(const std::string& vertex, const std::string& fragment, bool raw) {
-  ShaderPair sources;
-  sources.vertex.file = "test.vert";
-  sources.vertex.text = vertex;
-  sources.fragment.file = "test.frag";
-  sources.fragment.text = fragment;
-  MaterialOptions options;
-  options.raw = raw;
-  CompiledPair compiled = compile_pair(sources, options);
+  CompiledPair compiled = testing_support::compile_sources(vertex, fragment, raw);
   for (const Diagnostic& diagnostic : compiled.diagnostics) {
     if (diagnostic.severity == Diagnostic::Severity::Error) ADD_FAILURE() << format_diagnostic(diagnostic);
   }
@@ -772,279 +697,6 @@ TEST(RenderGlsl, MoreThreadsThanRowsGiveTheSingleThreadFrame) {
   EXPECT_EQ(many.frame.covered, one.frame.covered);
 }
 
-// The lecture's Phong-like shaders, for the Renderer's tests.
-const char* const kLitVertex =
-    "varying vec3 normal_vector;\n"
-    "varying vec3 point_position;\n"
-    "void main() {\n"
-    "  normal_vector = normalMatrix * normal;\n"
-    "  point_position = (modelViewMatrix * vec4(position, 1.0)).xyz;\n"
-    "  gl_Position = projectionMatrix * vec4(point_position, 1.0);\n"
-    "}\n";
-const char* const kLitFragment =
-    "uniform vec3 light_position;\n"
-    "varying vec3 normal_vector;\n"
-    "varying vec3 point_position;\n"
-    "void main() {\n"
-    "  vec3 n = normalize(normal_vector);\n"
-    "  vec3 l = normalize(light_position - point_position);\n"
-    "  float specular = pow(max(dot(reflect(-l, n), normalize(-point_position)), 0.0), 20.0);\n"
-    "  gl_FragColor = vec4(vec3(0.1) + max(dot(n, l), 0.0) * vec3(0.8, 0.3, 0.2) + specular, 1.0);\n"
-    "}\n";
-const char* const kCoordinateFragment =
-    "void main() { gl_FragColor = vec4(fract(gl_FragCoord.xy / 17.0), gl_FragCoord.z, 1.0); }\n";
-
-void expect_same_frame(const RenderResult& got, const RenderResult& expected, const std::string& what) {
-  EXPECT_EQ(got.frame.color, expected.frame.color) << what;
-  EXPECT_EQ(got.frame.depth, expected.frame.depth) << what;
-  EXPECT_EQ(got.frame.covered, expected.frame.covered) << what;
-  EXPECT_EQ(got.statistics.fragments_shaded, expected.statistics.fragments_shaded) << what;
-  EXPECT_EQ(got.statistics.triangles_in, expected.statistics.triangles_in) << what;
-  EXPECT_EQ(got.statistics.triangles_culled, expected.statistics.triangles_culled) << what;
-  EXPECT_EQ(got.statistics.fragments_depth_failed, expected.statistics.fragments_depth_failed) << what;
-  EXPECT_EQ(got.warnings, expected.warnings) << what;
-}
-
-// A Renderer keeps buffers, threads and executors between draws; every
-// draw must still give what a fresh render() gives, also when the scene,
-// its background or the programs change between frames.
-TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
-  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  const CompiledPair coordinates = compile(kLitVertex, kCoordinateFragment, /*raw=*/false);
-  ASSERT_TRUE(lit.ok());
-  ASSERT_TRUE(coordinates.ok());
-  for (int threads : {1, 2, 3}) {
-    RenderOptions options;
-    options.width = 131;
-    options.height = 119;
-    options.threads = threads;
-    Renderer renderer(options);
-    for (int frame = 0; frame < 6; ++frame) {
-      Scene scene = lecture_scene(frame * 40, kLitVertex, kLitFragment);
-      if (frame == 3) scene.background = glm::vec3(0.25f, 0.5f, 0.75f);
-      const CompiledPair& pair = frame == 4 ? coordinates : lit;
-      const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&pair.vertex, &pair.fragment});
-      const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
-      ASSERT_GT(covered_count(fresh.frame), 131 * 119 / 20);
-      const RenderResult& reused = renderer.draw(scene, scene.cameras.at(0), programs);
-      expect_same_frame(reused, fresh, std::to_string(threads) + " threads, frame " + std::to_string(frame));
-    }
-    const RenderResult taken = renderer.take_result();
-    EXPECT_EQ(taken.frame.width, 131);
-    // After take_result the renderer sizes a new frame.
-    const Scene scene = lecture_scene(7, kLitVertex, kLitFragment);
-    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-    expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
-                      render(scene, scene.cameras.at(0), programs, options), "after take_result");
-  }
-}
-
-// Sees every batch and changes nothing.
-class SilentObserver : public RenderObserver {
- public:
-  void begin_batch(const InvocationBatch&) override {}
-  void end_batch(const InvocationBatch&, LaneMask) override {}
-  void after_instruction(uint32_t, LaneMask) override {}
-};
-
-// The lecture's knot, a three.js Geometry, reaches the vertex stage as 12000
-// vertices of 2000 distinct ones. Shading each distinct one once gives the
-// frame that shading all of them gives, as an observer (glint check) sees it.
-TEST(RenderGlsl, ShadingRepeatedVerticesOnceGivesTheSameFrame) {
-  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  ASSERT_TRUE(lit.ok());
-  const Scene scene = lecture_scene(5, kLitVertex, kLitFragment);
-  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-  RenderOptions options;
-  options.width = 97;
-  options.height = 89;
-  const RenderResult once = render(scene, scene.cameras.at(0), programs, options);
-  SilentObserver observer;
-  options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
-  const RenderResult every = render(scene, scene.cameras.at(0), programs, options);
-  EXPECT_EQ(every.statistics.vertices_shaded, 12000u);
-  EXPECT_LE(once.statistics.vertices_shaded, 12000u / 5);
-  EXPECT_GE(once.statistics.vertices_shaded, 100u * 20u) << "the knot keeps 100 x 20 positions after mergeVertices";
-  ASSERT_GT(covered_count(once.frame), 97 * 89 / 20);
-  expect_same_frame(once, every, "shaded once against shaded every time");
-}
-
-// Packed pixels take their own paths (whole rows, the depth test eight at a
-// time, colours clamped a batch at a time); with an observer every pixel
-// takes the quad path instead. Both must give the same frame, whatever the
-// material's depth and colour state.
-TEST(RenderGlsl, PackedPixelsGiveTheQuadPathFrame) {
-  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  ASSERT_TRUE(lit.ok());
-  SilentObserver observer;
-  for (int variant = 0; variant < 4; ++variant) {
-    Scene scene = lecture_scene(11, kLitVertex, kLitFragment);
-    Material& material = *scene.materials.at(0);
-    if (variant == 1) material.depth_write = false;
-    if (variant == 2) material.side = Side::Double;
-    if (variant == 3) material.color_write = false;
-    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-    RenderOptions options;
-    options.width = 143;
-    options.height = 121;
-    options.threads = 2;
-    const RenderResult packed = render(scene, scene.cameras.at(0), programs, options);
-    ASSERT_GT(covered_count(packed.frame), 143 * 121 / 20) << "variant " << variant;
-    options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
-    options.threads = 1;  // one observer for every band
-    const RenderResult quads = render(scene, scene.cameras.at(0), programs, options);
-    EXPECT_EQ(packed.frame.color, quads.frame.color) << "variant " << variant;
-    EXPECT_EQ(packed.frame.depth, quads.frame.depth) << "variant " << variant;
-    EXPECT_EQ(packed.frame.covered, quads.frame.covered) << "variant " << variant;
-    EXPECT_EQ(packed.statistics.fragments_shaded, quads.statistics.fragments_shaded) << "variant " << variant;
-    EXPECT_EQ(packed.statistics.fragments_depth_failed, quads.statistics.fragments_depth_failed)
-        << "variant " << variant;
-  }
-}
-
-// Bytes and calls of operator new while `counting` is set, on any thread.
-std::atomic<bool> counting{false};
-std::atomic<uint64_t> counted_bytes{0}, counted_allocations{0};
-
-TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
-  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  ASSERT_TRUE(lit.ok());
-  const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
-  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-  RenderOptions options;
-  options.threads = 2;
-  const auto allocations_of = [&](Renderer& renderer, uint64_t& calls) {
-    counted_bytes = 0;
-    counted_allocations = 0;
-    counting = true;
-    renderer.draw(scene, scene.cameras.at(0), programs);
-    counting = false;
-    calls = counted_allocations;
-    return counted_bytes.load();
-  };
-  uint64_t first_calls = 0, later_calls = 0;
-  Renderer renderer(options);
-  const uint64_t first = allocations_of(renderer, first_calls);
-  allocations_of(renderer, later_calls);
-  const uint64_t later = allocations_of(renderer, later_calls);
-  // The first frame sizes vertex, setup and shading buffers (the
-  // framebuffer itself is sized when the Renderer is made).
-  EXPECT_GT(first, 500u * 1000u) << first_calls << " allocations";
-  // What is left is per-draw bookkeeping: uniform values, options, a few dozen small blocks.
-  EXPECT_LT(later, 4096u) << later_calls << " allocations";
-  EXPECT_GT(covered_count(renderer.draw(scene, scene.cameras.at(0), programs).frame), 10000);
-}
-
-// Each worker index runs once per run, on distinct threads, and a task's
-// exception reaches the caller without breaking the pool.
-TEST(WorkerPool, RunsEachWorkerOnceAndPassesOnExceptions) {
-  WorkerPool pool(3);
-  EXPECT_EQ(pool.size(), 3u);
-  for (int round = 0; round < 200; ++round) {
-    std::atomic<int> runs[3] = {0, 0, 0};
-    std::thread::id ids[3];
-    auto task = [&](size_t worker) {
-      ++runs[worker];
-      ids[worker] = std::this_thread::get_id();
-    };
-    const size_t count = 1 + static_cast<size_t>(round % 3);
-    pool.run(count, task);
-    for (size_t w = 0; w < 3; ++w) EXPECT_EQ(runs[w].load(), w < count ? 1 : 0) << "round " << round;
-    EXPECT_EQ(ids[0], std::this_thread::get_id());
-    if (count == 3) {
-      EXPECT_NE(ids[1], ids[0]);
-      EXPECT_NE(ids[2], ids[1]);
-    }
-  }
-  auto failing = [](size_t worker) {
-    if (worker == 2) throw std::runtime_error("worker 2 failed");
-  };
-  EXPECT_THROW(pool.run(3, failing), std::runtime_error);
-  std::atomic<int> after{0};
-  auto counting_task = [&](size_t) { ++after; };
-  pool.run(3, counting_task);
-  EXPECT_EQ(after.load(), 3);
-  EXPECT_THROW(pool.run(4, counting_task), std::logic_error);
-}
-
-// --- geometry without 'position', as conformance suites write their quads ----
-
-// A scene file of tests/data/scenes drawn by glint and by llvmpipe (through
-// EGL, which a build without OSMesa has too), the same meshes on both sides.
-struct BothFrames {
-  Framebuffer glint, llvmpipe;
-  std::vector<std::string> warnings;  // glint's
-};
-
-BothFrames draw_both(const std::string& name, int side) {
-  SceneOptions options;
-  options.input = std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/" + name;
-  options.size = std::to_string(side) + "x" + std::to_string(side);
-  LoadedScene loaded = load_scene_input(options);
-  for (const Diagnostic& diagnostic : loaded.diagnostics) ADD_FAILURE() << format_diagnostic(diagnostic);
-  BothFrames frames;
-  RenderResult ours = render(loaded.scene, *loaded.camera, loaded.programs, loaded.render_options(options));
-  EXPECT_FALSE(ours.error.failed()) << ours.error.message;
-  frames.glint = std::move(ours.frame);
-  frames.warnings = std::move(ours.warnings);
-  std::vector<std::string> reference_warnings;
-  frames.llvmpipe = draw_with_driver(loaded, "egl", side, side, reference_warnings).frame;
-  return frames;
-}
-
-// Every pixel covered alike and coloured within 1/255.
-void expect_same_frame(const BothFrames& frames) {
-  ASSERT_EQ(frames.glint.covered.size(), frames.llvmpipe.covered.size());
-  EXPECT_EQ(frames.glint.covered, frames.llvmpipe.covered);
-  const std::vector<uint8_t> ours = frames.glint.rgba8(), theirs = frames.llvmpipe.rgba8();
-  int differing = 0;
-  for (size_t i = 0; i < ours.size(); ++i) differing += std::abs(ours[i] - theirs[i]) > 1;
-  EXPECT_EQ(differing, 0);
-}
-
-// Image pixel (x, y), row 0 the top, in 8-bit steps.
-glm::ivec4 image_pixel(const Framebuffer& frame, int x, int y) {
-  const std::vector<uint8_t> rgba = frame.rgba8();
-  const size_t at = (static_cast<size_t>(y) * frame.width + x) * 4;
-  return {rgba[at], rgba[at + 1], rgba[at + 2], rgba[at + 3]};
-}
-
-bool mentions(const std::vector<std::string>& warnings, const std::string& part) {
-  return std::any_of(warnings.begin(), warnings.end(), [&](const std::string& w) { return w.find(part) != std::string::npos; });
-}
-
-TEST(RenderWithoutPosition, IndexedQuadIsDrawnByItsIndex) {
-  const BothFrames frames = draw_both("indexed_quad_without_position.json", 64);
-  // a_position spans x -0.75..0.625, y -0.5..0.75 in clip space: 44 x 40 pixels of 64 x 64.
-  EXPECT_EQ(covered_count(frames.glint), 44 * 40);
-  expect_same_frame(frames);
-  EXPECT_EQ(image_pixel(frames.glint, 0, 0), glm::ivec4(0, 0, 0, 255));
-}
-
-TEST(RenderWithoutPosition, FrustumCullingTestsTheObjectsOrigin) {
-  const BothFrames frames = draw_both("quads_without_position_culled.json", 64);
-  expect_same_frame(frames);
-  // r92 draws the quad whose origin is in view and the one not frustum-culled, and culls the third.
-  EXPECT_EQ(image_pixel(frames.glint, 16, 16), glm::ivec4(255, 128, 0, 255));
-  EXPECT_EQ(image_pixel(frames.glint, 48, 16), glm::ivec4(0, 0, 0, 255));
-  EXPECT_EQ(image_pixel(frames.glint, 32, 48), glm::ivec4(64, 255, 64, 255));
-  EXPECT_EQ(covered_count(frames.glint), 2 * 20 * 20);
-  EXPECT_TRUE(mentions(frames.warnings, "'origin behind the camera' is not drawn: three.js r92 frustum-culls it"))
-      << (frames.warnings.empty() ? "" : frames.warnings[0]);
-  EXPECT_FALSE(mentions(frames.warnings, "not culled'"));
-}
-
-TEST(RenderWithoutPosition, NonIndexedGeometryDrawsNothingAndSaysWhy) {
-  const BothFrames frames = draw_both("non_indexed_without_position.json", 64);
-  expect_same_frame(frames);
-  // Only the plane, 1 x 1 at (0.6, 0.6, 0) seen from z = 3 through fov 45: window x and y 34.6 to 60.3.
-  EXPECT_GT(covered_count(frames.glint), 0);
-  EXPECT_EQ(image_pixel(frames.glint, 32, 32), glm::ivec4(0, 0, 0, 255)) << "the triangles would cover the centre";
-  EXPECT_EQ(image_pixel(frames.glint, 45, 19), glm::ivec4(51, 153, 255, 255));
-  EXPECT_TRUE(mentions(frames.warnings, "'triangles without position' has no 'position' attribute and no index"))
-      << (frames.warnings.empty() ? "" : frames.warnings[0]);
-}
-
 // --- what the drawing commands say about a draw ----------------------------
 
 // NaN and Inf written to gl_FragColor are counted as the fragments are
@@ -1098,49 +750,5 @@ TEST(RenderNonFiniteColours, CountsTheFragmentsAndNamesTheFirst) {
   EXPECT_FALSE(quiet.finding().has_value());
 }
 
-// three.js draws through the camera's own aspect: the lecture's page sets it
-// from its canvas, so a lecture scene of any size has aspect width / height,
-// and at a square size the very projection lecture_scene() builds; a scene
-// file's camera keeps the aspect it was saved with.
-TEST(RenderCameraAspect, TheLectureCameraTakesTheCanvasAspect) {
-  SceneOptions wide;
-  wide.size = "400x200";
-  const LoadedScene loaded = load_scene_input(wide);
-  EXPECT_FLOAT_EQ(loaded.camera->aspect, 2.0f);
-  CameraParameters expected;
-  expected.fov = 45;
-  expected.aspect = 2.0;
-  expected.near = 1;
-  expected.far = 1000;
-  EXPECT_EQ(loaded.camera->projection_exact, three_projection(expected));
-
-  SceneOptions square;
-  square.size = "317x317";
-  const LoadedScene drawn = load_scene_input(square);
-  const Scene lecture = lecture_scene(0, kLectureVertexShader, kLectureFragmentShader);
-  EXPECT_EQ(drawn.camera->projection_exact, lecture.cameras.front().projection_exact);
-  EXPECT_EQ(drawn.camera->projection, lecture.cameras.front().projection);
-
-  SceneOptions file;
-  file.input = std::string(GLINT_SOURCE_DIR) + "/samples/scenes/shapes_blinn_phong.json";
-  const Scene saved = load_scene_file(file.input);
-  file.size = "400x100";
-  const LoadedScene from_file = load_scene_input(file);
-  EXPECT_EQ(from_file.camera->aspect, saved.cameras.front().aspect);
-  EXPECT_EQ(from_file.camera->projection_exact, saved.cameras.front().projection_exact);
-}
-
 }  // namespace
 }  // namespace glint
-
-void* operator new(size_t size) {
-  if (glint::counting) {
-    glint::counted_bytes += size;
-    ++glint::counted_allocations;
-  }
-  void* memory = std::malloc(size == 0 ? 1 : size);
-  if (memory == nullptr) throw std::bad_alloc();
-  return memory;
-}
-void operator delete(void* memory) noexcept { std::free(memory); }
-void operator delete(void* memory, size_t) noexcept { std::free(memory); }

@@ -16,6 +16,7 @@
 #include "runtime/threejs/uniforms.h"
 #include "runtime/threejs/scene_loader.h"
 #include "runtime/image.h"
+#include "tests/test_support.h"
 
 namespace glint {
 namespace {
@@ -125,17 +126,8 @@ TEST(TextureSampling, CubeFacesFollowTable321) {
 
 // Compiles a pair and returns it, failing the test on errors.
 CompiledPair compile(const std::string& vertex, const std::string& fragment) {
-  ShaderPair pair;
-  pair.vertex.file = "test.vert";
-  pair.vertex.text = vertex;
-  pair.fragment.file = "test.frag";
-  pair.fragment.text = fragment;
-  MaterialOptions options;
-  options.raw = true;
-  CompiledPair compiled = compile_pair(pair, options);
-  std::string messages;
-  for (const Diagnostic& diagnostic : compiled.diagnostics) messages += format_diagnostic(diagnostic) + "\n";
-  EXPECT_TRUE(compiled.ok()) << messages;
+  CompiledPair compiled = testing_support::compile_sources(vertex, fragment, /*raw=*/true);
+  EXPECT_TRUE(compiled.ok()) << testing_support::diagnostics_text(compiled);
   return compiled;
 }
 

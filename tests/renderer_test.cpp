@@ -1,0 +1,208 @@
+// Renderer: a renderer that keeps its buffers, threads and executors
+// between draws gives what one-off render() calls give, with or without an
+// observer, and allocates no buffers after its first frame.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "frontend/frontend.h"
+#include "runtime/observer.h"
+#include "runtime/pipeline/render.h"
+#include "runtime/scene.h"
+#include "runtime/threejs/scene_loader.h"
+#include "tests/test_support.h"
+
+namespace glint {
+namespace {
+
+CompiledPair compile(const std::string& vertex, const std::string& fragment, bool raw) {
+  CompiledPair compiled = testing_support::compile_sources(vertex, fragment, raw);
+  EXPECT_TRUE(compiled.ok()) << testing_support::diagnostics_text(compiled);
+  return compiled;
+}
+
+using testing_support::covered_count;
+
+// The lecture's Phong-like shaders, for the Renderer's tests.
+const char* const kLitVertex =
+    "varying vec3 normal_vector;\n"
+    "varying vec3 point_position;\n"
+    "void main() {\n"
+    "  normal_vector = normalMatrix * normal;\n"
+    "  point_position = (modelViewMatrix * vec4(position, 1.0)).xyz;\n"
+    "  gl_Position = projectionMatrix * vec4(point_position, 1.0);\n"
+    "}\n";
+const char* const kLitFragment =
+    "uniform vec3 light_position;\n"
+    "varying vec3 normal_vector;\n"
+    "varying vec3 point_position;\n"
+    "void main() {\n"
+    "  vec3 n = normalize(normal_vector);\n"
+    "  vec3 l = normalize(light_position - point_position);\n"
+    "  float specular = pow(max(dot(reflect(-l, n), normalize(-point_position)), 0.0), 20.0);\n"
+    "  gl_FragColor = vec4(vec3(0.1) + max(dot(n, l), 0.0) * vec3(0.8, 0.3, 0.2) + specular, 1.0);\n"
+    "}\n";
+const char* const kCoordinateFragment =
+    "void main() { gl_FragColor = vec4(fract(gl_FragCoord.xy / 17.0), gl_FragCoord.z, 1.0); }\n";
+
+void expect_same_frame(const RenderResult& got, const RenderResult& expected, const std::string& what) {
+  EXPECT_EQ(got.frame.color, expected.frame.color) << what;
+  EXPECT_EQ(got.frame.depth, expected.frame.depth) << what;
+  EXPECT_EQ(got.frame.covered, expected.frame.covered) << what;
+  EXPECT_EQ(got.statistics.fragments_shaded, expected.statistics.fragments_shaded) << what;
+  EXPECT_EQ(got.statistics.triangles_in, expected.statistics.triangles_in) << what;
+  EXPECT_EQ(got.statistics.triangles_culled, expected.statistics.triangles_culled) << what;
+  EXPECT_EQ(got.statistics.fragments_depth_failed, expected.statistics.fragments_depth_failed) << what;
+  EXPECT_EQ(got.warnings, expected.warnings) << what;
+}
+
+// A Renderer keeps buffers, threads and executors between draws; every
+// draw must still give what a fresh render() gives, also when the scene,
+// its background or the programs change between frames.
+TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  const CompiledPair coordinates = compile(kLitVertex, kCoordinateFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  ASSERT_TRUE(coordinates.ok());
+  for (int threads : {1, 2, 3}) {
+    RenderOptions options;
+    options.width = 131;
+    options.height = 119;
+    options.threads = threads;
+    Renderer renderer(options);
+    for (int frame = 0; frame < 6; ++frame) {
+      Scene scene = lecture_scene(frame * 40, kLitVertex, kLitFragment);
+      if (frame == 3) scene.background = glm::vec3(0.25f, 0.5f, 0.75f);
+      const CompiledPair& pair = frame == 4 ? coordinates : lit;
+      const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&pair.vertex, &pair.fragment});
+      const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
+      ASSERT_GT(covered_count(fresh.frame), 131 * 119 / 20);
+      const RenderResult& reused = renderer.draw(scene, scene.cameras.at(0), programs);
+      expect_same_frame(reused, fresh, std::to_string(threads) + " threads, frame " + std::to_string(frame));
+    }
+    const RenderResult taken = renderer.take_result();
+    EXPECT_EQ(taken.frame.width, 131);
+    // After take_result the renderer sizes a new frame.
+    const Scene scene = lecture_scene(7, kLitVertex, kLitFragment);
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+    expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
+                      render(scene, scene.cameras.at(0), programs, options), "after take_result");
+  }
+}
+
+// Sees every batch and changes nothing.
+class SilentObserver : public RenderObserver {
+ public:
+  void begin_batch(const InvocationBatch&) override {}
+  void end_batch(const InvocationBatch&, LaneMask) override {}
+  void after_instruction(uint32_t, LaneMask) override {}
+};
+
+// The lecture's knot, a three.js Geometry, reaches the vertex stage as 12000
+// vertices of 2000 distinct ones. Shading each distinct one once gives the
+// frame that shading all of them gives, as an observer (glint check) sees it.
+TEST(RenderGlsl, ShadingRepeatedVerticesOnceGivesTheSameFrame) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  const Scene scene = lecture_scene(5, kLitVertex, kLitFragment);
+  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+  RenderOptions options;
+  options.width = 97;
+  options.height = 89;
+  const RenderResult once = render(scene, scene.cameras.at(0), programs, options);
+  SilentObserver observer;
+  options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
+  const RenderResult every = render(scene, scene.cameras.at(0), programs, options);
+  EXPECT_EQ(every.statistics.vertices_shaded, 12000u);
+  EXPECT_LE(once.statistics.vertices_shaded, 12000u / 5);
+  EXPECT_GE(once.statistics.vertices_shaded, 100u * 20u) << "the knot keeps 100 x 20 positions after mergeVertices";
+  ASSERT_GT(covered_count(once.frame), 97 * 89 / 20);
+  expect_same_frame(once, every, "shaded once against shaded every time");
+}
+
+// Packed pixels take their own paths (whole rows, the depth test eight at a
+// time, colours clamped a batch at a time); with an observer every pixel
+// takes the quad path instead. Both must give the same frame, whatever the
+// material's depth and colour state.
+TEST(RenderGlsl, PackedPixelsGiveTheQuadPathFrame) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  SilentObserver observer;
+  for (int variant = 0; variant < 4; ++variant) {
+    Scene scene = lecture_scene(11, kLitVertex, kLitFragment);
+    Material& material = *scene.materials.at(0);
+    if (variant == 1) material.depth_write = false;
+    if (variant == 2) material.side = Side::Double;
+    if (variant == 3) material.color_write = false;
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+    RenderOptions options;
+    options.width = 143;
+    options.height = 121;
+    options.threads = 2;
+    const RenderResult packed = render(scene, scene.cameras.at(0), programs, options);
+    ASSERT_GT(covered_count(packed.frame), 143 * 121 / 20) << "variant " << variant;
+    options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
+    options.threads = 1;  // one observer for every band
+    const RenderResult quads = render(scene, scene.cameras.at(0), programs, options);
+    EXPECT_EQ(packed.frame.color, quads.frame.color) << "variant " << variant;
+    EXPECT_EQ(packed.frame.depth, quads.frame.depth) << "variant " << variant;
+    EXPECT_EQ(packed.frame.covered, quads.frame.covered) << "variant " << variant;
+    EXPECT_EQ(packed.statistics.fragments_shaded, quads.statistics.fragments_shaded) << "variant " << variant;
+    EXPECT_EQ(packed.statistics.fragments_depth_failed, quads.statistics.fragments_depth_failed)
+        << "variant " << variant;
+  }
+}
+
+// Bytes and calls of operator new while `counting` is set, on any thread.
+std::atomic<bool> counting{false};
+std::atomic<uint64_t> counted_bytes{0}, counted_allocations{0};
+
+TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok());
+  const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
+  const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
+  RenderOptions options;
+  options.threads = 2;
+  const auto allocations_of = [&](Renderer& renderer, uint64_t& calls) {
+    counted_bytes = 0;
+    counted_allocations = 0;
+    counting = true;
+    renderer.draw(scene, scene.cameras.at(0), programs);
+    counting = false;
+    calls = counted_allocations;
+    return counted_bytes.load();
+  };
+  uint64_t first_calls = 0, later_calls = 0;
+  Renderer renderer(options);
+  const uint64_t first = allocations_of(renderer, first_calls);
+  allocations_of(renderer, later_calls);
+  const uint64_t later = allocations_of(renderer, later_calls);
+  // The first frame sizes vertex, setup and shading buffers (the
+  // framebuffer itself is sized when the Renderer is made).
+  EXPECT_GT(first, 500u * 1000u) << first_calls << " allocations";
+  // What is left is per-draw bookkeeping: uniform values, options, a few dozen small blocks.
+  EXPECT_LT(later, 4096u) << later_calls << " allocations";
+  EXPECT_GT(covered_count(renderer.draw(scene, scene.cameras.at(0), programs).frame), 10000);
+}
+
+}  // namespace
+}  // namespace glint
+
+void* operator new(size_t size) {
+  if (glint::counting) {
+    glint::counted_bytes += size;
+    ++glint::counted_allocations;
+  }
+  void* memory = std::malloc(size == 0 ? 1 : size);
+  if (memory == nullptr) throw std::bad_alloc();
+  return memory;
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, size_t) noexcept { std::free(memory); }
