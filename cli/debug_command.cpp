@@ -8,8 +8,10 @@
 #include "cli/commands.h"
 #include "cli/line_input.h"
 #include "tools/debug/commands.h"
+#include "tools/check/draw_findings.h"
 #include "tools/debug/session.h"
 #include "tools/scene/scene_input.h"
+#include "tools/scene/terminal.h"
 
 namespace glint {
 
@@ -40,6 +42,13 @@ struct DebugCommand {
     }
 
     Session session(loaded, scene, target, std::cout);
+    if (!scene.quiet) {
+      // What the draw says explains values the session shows (a uniform that reads 0), as in trace.
+      for (const std::string& warning : session.draw_warnings()) print_warning(warning);
+      DrawFindings findings(loaded, scene);
+      findings.count_refusals();
+      std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
+    }
     CommandInterpreter interpreter(session, std::cout);
     LineInput input;
     if (input.interactive()) std::cout << "Type \"help\" for the commands, \"run\" to start.\n";

@@ -264,6 +264,14 @@ TEST_F(CliTest, RenderCountsWhatCheckReportsInOneLine) {
       << run.output;
   EXPECT_EQ(line_count(run.output), 2u) << "the count and where the image went:\n" << run.output;
 
+  // debug, like trace, says in full what explains its values and counts the rest.
+  Outcome debug = glint::testing_support::run_command("printf 'quit\\n' | " + glint::testing_support::glint_command("debug " + scene + " --pixel 24,20") + " 2>&1");
+  ASSERT_EQ(debug.exit_code, 0) << debug.output;
+  EXPECT_NE(debug.output.find("uniform 'shininess' is not set by the material; it reads 0"), std::string::npos)
+      << debug.output;
+  EXPECT_NE(debug.output.find("2 warnings: run glint check " + scene + " --frame 0\n"), std::string::npos)
+      << debug.output;
+
   Outcome check = run_glint_output("check --json " + scene);
   const nlohmann::json root = nlohmann::json::parse(check.output, nullptr, false);
   ASSERT_TRUE(root.is_object()) << check.output;

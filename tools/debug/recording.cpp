@@ -243,6 +243,7 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
   recording.unread = unread_fragment_inputs(loaded, scene, *fragment);
   recording.draw_stopped = !draw_error.empty();
   recording.draw_error = draw_error;
+  recording.draw_warnings = probed.render.warnings;
   recording.fragment = std::move(fragment);
   run_recording(recording, {});
   return recording;

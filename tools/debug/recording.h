@@ -84,6 +84,7 @@ struct Recording {
   // pixel's fragments are the rasterizer's (probe_pixel_unshaded).
   bool draw_stopped = false;
   std::string draw_error;  // the draw's message then
+  std::vector<std::string> draw_warnings;  // what the probed draw said (a uniform nobody sets)
   std::shared_ptr<const ProbedFragment> fragment;  // the start state replays load
 
   // Vertex only.

@@ -95,6 +95,8 @@ class Session {
     uint32_t vertex = 0;
   };
   Session(LoadedScene& loaded, SceneOptions& scene, const Target& target, std::ostream& out);
+  // What the draw that found the fragment said; empty for a vertex.
+  const std::vector<std::string>& draw_warnings() const { return primary_->recording.draw_warnings; }
 
   // ---- running, forwards and backwards ----
   void run();
