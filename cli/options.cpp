@@ -23,6 +23,13 @@ void add_scene_options(CLI::App& command, SceneOptions& options) {
       ->capture_default_str()
       ->check(CLI::Range(0, 100000000));
   command.add_option("--camera", options.camera, "camera by name or index (default: the scene's first)");
+  command.add_option("--light-position", options.light_position,
+                     "X,Y,Z: the lecture scene's light elsewhere (default 5,5,5), as an assignment's scene puts it");
+  command.add_option("--camera-position", options.camera_position,
+                     "X,Y,Z: the lecture scene's camera elsewhere (default 0,0,5); also sets the uniforms "
+                     "camera_position and eye_position, as glint grade does");
+  command.add_option("--geometry", options.geometry,
+                     "the lecture scene's mesh: torus_knot[:TUBULAR,RADIAL] (default 100,20) or sphere[:WIDTH,HEIGHT]");
   command.add_option("--step-budget", options.step_budget,
                      "instructions a batch of invocations may run before it is stopped as endless")
       ->capture_default_str()

@@ -3,9 +3,11 @@
 // malformed submissions) and on the labelled class in tests/data/grade/labelled;
 // results that belong to one submission; batch mode, time limits, the class page.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -385,6 +387,29 @@ TEST(Grade, ClassicMistakesLosePointsWithTheReasonNamed) {
   EXPECT_TRUE(contains(html, "_difference.png"));
   EXPECT_TRUE(fs::exists(graded.folder + "/images"));
   EXPECT_EQ(rotated.at("extra_data").at("pixels").at(0).at("pixel").size(), 2u);
+
+  // The pixel opens in glint debug on the very frame the grader judged: its scene's light and camera are
+  // spelled out, and the colour a trace of that command finds is the one the feedback calls "yours".
+  const nlohmann::json& note = rotated.at("extra_data").at("pixels").at(0);
+  const std::string command = note.at("command").get<std::string>();
+  const std::string pixel = std::to_string(note.at("pixel").at(0).get<int>()) + "," +
+                            std::to_string(note.at("pixel").at(1).get<int>());
+  EXPECT_TRUE(command.starts_with("glint debug w06.html#")) << command;
+  EXPECT_TRUE(contains(command, " --size 160x160 --frame 60 --light-position -5,3,5 --camera-position 0,0,5 ")) << command;
+  EXPECT_TRUE(command.ends_with(" --pixel " + pixel)) << command;
+  const std::string output = rotated.at("output").get<std::string>();
+  EXPECT_TRUE(contains(output, "open it in the submission's folder: " + command)) << output;
+  std::smatch yours;
+  ASSERT_TRUE(std::regex_search(output, yours, std::regex(R"(yours \((\d+), (\d+), (\d+)\))"))) << output;
+  const std::string arguments = command.substr(std::string("glint debug ").size());
+  auto traced = run_command("cd " + kFixtures + "/mistakes && " + glint_command("trace " + arguments + " --json -q"));
+  ASSERT_EQ(traced.exit_code, 0) << traced.output;
+  const nlohmann::json trace = nlohmann::json::parse(traced.output, nullptr, false);
+  ASSERT_TRUE(trace.is_object()) << traced.output;
+  for (int c = 0; c < 3; ++c) {
+    const double stored = trace.at("pixel").at("framebuffer").at(c).get<double>();
+    EXPECT_EQ(std::lround(stored * 255.0), std::stol(yours[c + 1].str())) << "component " << c << "\n" << traced.output;
+  }
 }
 
 TEST(Grade, MessySubmissionIsFound) {

@@ -136,3 +136,59 @@ TEST(RenderCameraAspect, TheLectureCameraTakesTheCanvasAspect) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// --light-position, --camera-position and --geometry vary the lecture scene
+// as an assignment's [scenes] table does, so a grader's pixel can be opened.
+TEST(LectureVariation, OptionsMoveTheLightAndCameraAndChangeTheMesh) {
+  SceneOptions options;
+  options.size = "64x64";
+  options.light_position = "-5,3,5";
+  options.camera_position = "0,0,3.5";
+  options.geometry = "sphere:8,6";
+  const LoadedScene loaded = load_scene_input(options);
+  EXPECT_EQ(loaded.scene.lights.front().world[3], glm::vec4(-5, 3, 5, 1));
+  EXPECT_EQ(glm::vec3(loaded.camera->world[3]), glm::vec3(0, 0, 3.5f));
+  const nlohmann::json& uniforms = loaded.scene.materials.front()->uniforms;
+  EXPECT_EQ(uniforms.at("light_position").at("value").at("x"), -5.0);
+  EXPECT_EQ(uniforms.at("camera_position").at("value").at("z"), 3.5);
+  EXPECT_EQ(uniforms.at("eye_position").at("value").at("z"), 3.5);
+  EXPECT_EQ(loaded.scene.meshes.front().geometry->type, "SphereGeometry");
+  // An 8 x 6 sphere, drawn non-indexed: 8 * (6 - 2) * 2 triangles between the poles' fans.
+  EXPECT_EQ(loaded.scene.meshes.front().geometry->vertex_count, 3u * (8 * 4 * 2 + 8 * 2));
+
+  SceneOptions plain;
+  plain.size = "64x64";
+  const LoadedScene lecture = load_scene_input(plain);
+  EXPECT_EQ(lecture.scene.lights.front().world[3], glm::vec4(5, 5, 5, 1));
+  EXPECT_FALSE(lecture.scene.materials.front()->uniforms.contains("camera_position"));
+}
+
+TEST(LectureVariation, BadSpellingsAreUsageErrors) {
+  auto message = [](const std::string& light, const std::string& camera, const std::string& geometry) {
+    SceneOptions options;
+    options.size = "16x16";
+    options.light_position = light;
+    options.camera_position = camera;
+    options.geometry = geometry;
+    try {
+      load_scene_input(options);
+    } catch (const UsageError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("1,2", "", ""), "--light-position must be X,Y,Z in world units, e.g. --light-position -5,3,5 (got '1,2')");
+  EXPECT_NE(message("1,2,nan", "", "").find("--light-position must be X,Y,Z"), std::string::npos);
+  EXPECT_NE(message("", "0,0,1e9", "").find("--camera-position must be X,Y,Z"), std::string::npos);
+  EXPECT_NE(message("", "", "cube").find("--geometry must be torus_knot[:TUBULAR,RADIAL] or sphere[:WIDTH,HEIGHT]"),
+            std::string::npos);
+  EXPECT_NE(message("", "", "sphere:0,6").find("--geometry must be"), std::string::npos);
+  EXPECT_NE(message("", "", "sphere:8").find("--geometry must be"), std::string::npos);
+  EXPECT_EQ(message("1,2,3", "0,0,4", "torus_knot:64,8"), "accepted");
+}
+
+}  // namespace
+}  // namespace glint

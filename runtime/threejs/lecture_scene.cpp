@@ -68,4 +68,54 @@ Scene lecture_scene(int frame, const std::string& vertex_shader, const std::stri
   return scene;
 }
 
+namespace {
+
+// Geometry generators in r92 are legacy Geometry: merged, then drawn non-indexed.
+std::shared_ptr<Geometry> varied_geometry(const LectureVariation& variation, const std::string& source_name) {
+  GeneratedBuffers buffers;
+  if (variation.geometry == "sphere") {
+    buffers = sphere_buffers(
+        {1, variation.width_segments, variation.height_segments, absent(), absent(), absent(), absent()}, source_name);
+  } else {
+    buffers = torus_knot_buffers(
+        {1, 0.3, variation.tubular_segments, variation.radial_segments, absent(), absent()}, source_name);
+  }
+  LegacyGeometry legacy = legacy_from_buffers(buffers);
+  merge_vertices(legacy);
+  auto geometry = std::make_shared<Geometry>(legacy_triangle_geometry(legacy));
+  geometry->uuid = "lecture-varied-geometry";
+  geometry->type = variation.geometry == "sphere" ? "SphereGeometry" : "TorusKnotGeometry";
+  return geometry;
+}
+
+nlohmann::json vector_uniform(glm::vec3 value) {
+  return {{"type", "v3"}, {"value", {{"x", value.x}, {"y", value.y}, {"z", value.z}}}};
+}
+
+}  // namespace
+
+void vary_lecture_scene(Scene& scene, const LectureVariation& variation, const std::string& source_name) {
+  const LectureVariation lecture;
+  if (variation.geometry != lecture.geometry || variation.tubular_segments != lecture.tubular_segments ||
+      variation.radial_segments != lecture.radial_segments) {
+    auto geometry = varied_geometry(variation, source_name);
+    scene.geometries = {geometry};
+    for (Mesh& mesh : scene.meshes) mesh.geometry = geometry;
+  }
+  for (auto& material : scene.materials) {
+    material->uniforms["light_position"] = vector_uniform(variation.light_position);
+    if (variation.camera_position) {
+      material->uniforms["camera_position"] = vector_uniform(*variation.camera_position);
+      material->uniforms["eye_position"] = vector_uniform(*variation.camera_position);
+    }
+  }
+  for (Light& light : scene.lights) light.world[3] = glm::vec4(variation.light_position, 1.0f);
+  if (!variation.camera_position) return;
+  for (Camera& camera : scene.cameras) {
+    camera.world_exact =
+        three_compose(glm::dvec3(*variation.camera_position), glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0));
+    camera.world = glm::mat4(camera.world_exact);
+  }
+}
+
 }  // namespace glint

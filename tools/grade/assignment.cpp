@@ -283,15 +283,16 @@ Assignment load_assignment(const std::string& path) {
       SceneSpec scene;
       scene.name = name;
       scene.frame = static_cast<int>(reader.number(*table, where, "frame", 0));
-      scene.geometry = reader.text(*table, where, "geometry", "torus_knot");
-      if (scene.geometry != "torus_knot" && scene.geometry != "sphere")
+      LectureVariation& lecture = scene.lecture;
+      lecture.geometry = reader.text(*table, where, "geometry", "torus_knot");
+      if (lecture.geometry != "torus_knot" && lecture.geometry != "sphere")
         reader.fail(where + ".geometry", "must be torus_knot or sphere");
-      scene.tubular_segments = reader.number(*table, where, "tubular_segments", 100);
-      scene.radial_segments = reader.number(*table, where, "radial_segments", 20);
-      scene.width_segments = reader.number(*table, where, "width_segments", 32);
-      scene.height_segments = reader.number(*table, where, "height_segments", 16);
-      scene.light_position = reader.vector3(*table, where, "light_position", scene.light_position);
-      scene.camera_position = reader.vector3(*table, where, "camera_position", scene.camera_position);
+      lecture.tubular_segments = reader.number(*table, where, "tubular_segments", 100);
+      lecture.radial_segments = reader.number(*table, where, "radial_segments", 20);
+      lecture.width_segments = reader.number(*table, where, "width_segments", 32);
+      lecture.height_segments = reader.number(*table, where, "height_segments", 16);
+      lecture.light_position = reader.vector3(*table, where, "light_position", lecture.light_position);
+      lecture.camera_position = reader.vector3(*table, where, "camera_position", *lecture.camera_position);
       assignment.scenes[name] = scene;
     }
   }

@@ -10,6 +10,8 @@
 
 #include <glm/glm.hpp>
 
+#include "runtime/threejs/scene_loader.h"
+
 namespace glint::grade {
 
 // A malformed or unreadable assignment file; `what()` is one line. Exit code 2.
@@ -31,11 +33,8 @@ struct ReferenceShaders {
 struct SceneSpec {
   std::string name;
   int frame = 0;
-  std::string geometry = "torus_knot";  // "torus_knot" or "sphere"
-  double tubular_segments = 100, radial_segments = 20;  // torus knot
-  double width_segments = 32, height_segments = 16;     // sphere
-  glm::vec3 light_position{5.0f, 5.0f, 5.0f};
-  glm::vec3 camera_position{0.0f, 0.0f, 5.0f};
+  // The grader always places the camera, and hands it to the shaders.
+  LectureVariation lecture{.camera_position = glm::vec3(0.0f, 0.0f, 5.0f)};
 };
 
 struct Argument {

@@ -101,6 +101,8 @@ void add_page_blocks(const std::string& text, const std::string& file, Submissio
         block.source.id = id;
         block.source.first_line = line_at(text, tag_end + 1);
         block.source.first_column = static_cast<uint32_t>(tag_end + 1 - (text.rfind('\n', tag_end) + 1)) + 1;
+        // glint's page loader reads .html and .htm, by the script's id.
+        block.openable = !id.empty() && !lower(file).ends_with(".xhtml");
         submission.blocks.push_back(std::move(block));
       }
     }
@@ -188,6 +190,7 @@ void add_file(const fs::path& path, const std::string& shown, Submission& submis
     block.source.file = shown;
     block.source.text = text;
     block.source.id = path.filename().string();
+    block.openable = true;
     submission.blocks.push_back(std::move(block));
   }
 }
@@ -468,6 +471,7 @@ std::vector<PairChoice> choose_pairs(const Submission& submission, const std::ve
     choice.found = true;
     choice.pair.vertex = scored.candidate.vertex->source;
     choice.pair.fragment = scored.candidate.fragment->source;
+    choice.openable = scored.candidate.vertex->openable && scored.candidate.fragment->openable;
     choice.explanation = describe_pair(scored.candidate);
     if (candidate_count[scored.task] > 1)
       choice.explanation += " (best of " + std::to_string(candidate_count[scored.task]) + " pairs)";

@@ -15,6 +15,9 @@ struct ShaderBlock {
   ShaderSource source;  // file is the path relative to the submission
   Stage stage = Stage::Vertex;
   std::vector<std::string> functions;  // names of the functions it defines, from the frontend
+  // glint's commands can load it by its file (and id): a shader file, or a
+  // page's <script> with an id; not a JavaScript template string.
+  bool openable = false;
 };
 
 struct Submission {
@@ -32,6 +35,7 @@ struct PairChoice {
   bool found = false;
   ShaderPair pair;
   std::string explanation;  // which shaders were chosen and why, or why none
+  bool openable = false;    // both blocks are: trace and debug can load the pair
 };
 
 // The pair of each task, by its find rules, for all tasks at once: a page

@@ -18,43 +18,11 @@ namespace {
 
 const char kFrameMagic[8] = {'G', 'L', 'G', 'R', 'F', 'R', 'M', '1'};
 
-std::shared_ptr<Geometry> scene_geometry(const SceneSpec& spec) {
-  GeneratedBuffers buffers;
-  if (spec.geometry == "sphere") {
-    buffers = sphere_buffers({1, spec.width_segments, spec.height_segments, absent(), absent(), absent(), absent()},
-                             "scene " + spec.name);
-  } else {
-    buffers = torus_knot_buffers({1, 0.3, spec.tubular_segments, spec.radial_segments, absent(), absent()},
-                                 "scene " + spec.name);
-  }
-  // Geometry generators in r92 are legacy Geometry: merged, then drawn non-indexed.
-  LegacyGeometry legacy = legacy_from_buffers(buffers);
-  merge_vertices(legacy);
-  auto geometry = std::make_shared<Geometry>(legacy_triangle_geometry(legacy));
-  geometry->uuid = "grade-" + spec.name;
-  geometry->type = spec.geometry == "sphere" ? "SphereGeometry" : "TorusKnotGeometry";
-  return geometry;
-}
-
 Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatUniforms& uniforms) {
   Scene scene = lecture_scene(spec.frame, sources.vertex.text, sources.fragment.text);
-  if (spec.geometry != "torus_knot" || spec.tubular_segments != 100 || spec.radial_segments != 20) {
-    auto geometry = scene_geometry(spec);
-    scene.geometries = {geometry};
-    for (Mesh& mesh : scene.meshes) mesh.geometry = geometry;
-  }
-  auto vector = [](glm::vec3 value) { return nlohmann::json{{"x", value.x}, {"y", value.y}, {"z", value.z}}; };
+  vary_lecture_scene(scene, spec.lecture, "scene " + spec.name);
   for (auto& material : scene.materials) {
-    material->uniforms["light_position"] = {{"type", "v3"}, {"value", vector(spec.light_position)}};
-    // Students hand the camera to their shaders under these names as well.
-    material->uniforms["camera_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
-    material->uniforms["eye_position"] = {{"type", "v3"}, {"value", vector(spec.camera_position)}};
     for (const auto& [name, value] : uniforms) material->uniforms[name] = {{"type", "f"}, {"value", value}};
-  }
-  for (Light& light : scene.lights) light.world[3] = glm::vec4(spec.light_position, 1.0f);
-  for (Camera& camera : scene.cameras) {
-    camera.world_exact = three_compose(glm::dvec3(spec.camera_position), glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0));
-    camera.world = glm::mat4(camera.world_exact);
   }
   return scene;
 }

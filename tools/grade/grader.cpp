@@ -11,6 +11,9 @@
 #include "tools/grade/function_check.h"
 #include "tools/grade/reflection_check.h"
 #include "tools/grade/scene_probes.h"
+#include "tools/invocation/invocation.h"
+#include "tools/scene/lecture_options.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint::grade {
 
@@ -75,6 +78,31 @@ uint32_t reflection_call_line(const ShaderSource& source, Stage stage) {
     return main.line;
   }
   return 0;
+}
+
+// The scene `spec` with the student's pair, spelled as glint's commands take
+// it, so that a pixel the grader names opens in glint debug on the very
+// frame it judged.
+SceneOptions command_scene(const PairChoice& choice, const SceneSpec& spec, const Limits& limits) {
+  SceneOptions scene;
+  const ShaderPair& pair = choice.pair;
+  auto named = [](const ShaderSource& source) { return is_page(source.file) ? source.file + "#" + source.id : source.file; };
+  if (pair.vertex.file == pair.fragment.file && is_page(pair.vertex.file)) {
+    scene.input = pair.vertex.file + "#" + pair.vertex.id + "," + pair.fragment.id;
+  } else {
+    scene.vertex_override = named(pair.vertex);
+    scene.fragment_override = named(pair.fragment);
+  }
+  scene.width = limits.width;
+  scene.height = limits.height;
+  scene.size = std::to_string(limits.width) + "x" + std::to_string(limits.height);
+  scene.frame = spec.frame;
+  scene.step_budget = limits.step_budget;
+  const LectureVariation lecture;
+  if (spec.lecture.light_position != lecture.light_position) scene.light_position = spell_vector(spec.lecture.light_position);
+  if (spec.lecture.camera_position) scene.camera_position = spell_vector(*spec.lecture.camera_position);
+  scene.geometry = spell_geometry(spec.lecture);
+  return scene;
 }
 
 }  // namespace
@@ -579,6 +607,14 @@ CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, s
     }
     case CheckKind::Quantization:
     case CheckKind::FollowsDiffuse: toon_check(task, check, state, outcome); break;
+  }
+  if (state.choice.openable) {
+    for (PixelNote& note : outcome.pixels) {
+      const SceneOptions scene = command_scene(state.choice, assignment_.scenes.at(note.scene), assignment_.limits);
+      note.command = note.stage == Stage::Vertex ? debug_vertex_command(scene, static_cast<uint32_t>(note.vertex), 0)
+                                                 : debug_pixel_command(scene, ImagePixel{note.x, note.y});
+    }
+    if (!outcome.pixels.empty()) outcome.output += "\nopen it in the submission's folder: " + outcome.pixels.front().command;
   }
   if (outcome.status != "passed" && !check.feedback.empty()) outcome.output += "\n" + check.feedback;
   return outcome;

@@ -88,6 +88,7 @@ nlohmann::json pixels_to_json(const std::vector<PixelNote>& pixels) {
     nlohmann::json entry = {{"scene", pixel.scene}, {"stage", stage_name(pixel.stage)}, {"what", valid_utf8(pixel.what)}};
     if (pixel.vertex >= 0) entry["vertex"] = pixel.vertex;
     else entry["pixel"] = {pixel.x, pixel.y};  // image coordinates, origin top left
+    if (!pixel.command.empty()) entry["command"] = valid_utf8(pixel.command);
     list.push_back(entry);
   }
   return list;
@@ -143,6 +144,7 @@ CheckOutcome outcome_from_json(const nlohmann::json& record) {
       pixel.scene = entry.at("scene").get<std::string>();
       pixel.stage = entry.at("stage").get<std::string>() == "vertex" ? Stage::Vertex : Stage::Fragment;
       pixel.what = entry.at("what").get<std::string>();
+      if (entry.contains("command")) pixel.command = entry.at("command").get<std::string>();
       if (entry.contains("vertex")) pixel.vertex = entry.at("vertex").get<int>();
       if (entry.contains("pixel")) {
         pixel.x = entry.at("pixel").at(0).get<int>();

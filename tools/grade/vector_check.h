@@ -21,6 +21,9 @@ struct PixelNote {
   int x = -1, y = -1;  // fragments
   int vertex = -1;     // vertices
   std::string what;    // e.g. "V differs"
+  // The glint debug command that opens it, run in the submission's folder;
+  // "" when glint cannot load the pair (shaders in JavaScript strings).
+  std::string command;
 };
 
 Verdict judge_vectors(const ReflectionFunction& function, const CallCapture& student, const CallCapture& reference,

@@ -260,6 +260,9 @@ std::string scene_arguments(const SceneOptions& scene) {
   arguments += "--size " + std::to_string(scene.width) + "x" + std::to_string(scene.height);
   arguments += " --frame " + std::to_string(scene.frame);
   if (!scene.camera.empty()) arguments += " --camera " + quoted(scene.camera);
+  if (!scene.light_position.empty()) arguments += " --light-position " + scene.light_position;
+  if (!scene.camera_position.empty()) arguments += " --camera-position " + scene.camera_position;
+  if (!scene.geometry.empty()) arguments += " --geometry " + scene.geometry;
   if (scene.step_budget != SceneOptions{}.step_budget) arguments += " --step-budget " + std::to_string(scene.step_budget);
   if (scene.float_model != FloatModel::Fp32) arguments += std::string(" --precision ") + float_model_name(scene.float_model);
   return arguments;

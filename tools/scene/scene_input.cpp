@@ -7,6 +7,7 @@
 #include "frontend/prelude.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
+#include "tools/scene/lecture_options.h"
 #include "tools/scene/terminal.h"
 
 namespace glint {
@@ -59,11 +60,15 @@ std::string lower(std::string text) {
   return text;
 }
 
+}  // namespace
+
 bool is_page(const std::string& spec) {
   std::string path = spec.substr(0, spec.find('#'));
   std::string name = lower(path);
   return ends_with(name, ".html") || ends_with(name, ".htm");
 }
+
+namespace {
 
 void parse_size(SceneOptions& options) {
   const std::string& text = options.size;
@@ -213,6 +218,7 @@ RenderOptions LoadedScene::render_options(const SceneOptions& options) const {
 
 LoadedScene load_scene_input(SceneOptions& options) {
   parse_size(options);
+  parse_lecture_variation(options);
   if (options.vertex_override.empty() != options.fragment_override.empty())
     throw UsageError("--vertex and --fragment go together: give both, or neither");
 
@@ -227,6 +233,9 @@ LoadedScene load_scene_input(SceneOptions& options) {
       if (options.frame != 0 && !options.quiet)
         print_warning("--frame " + std::to_string(options.frame) + " is ignored: it turns the lecture's knot, and " +
                       options.input + " is a scene file, drawn as saved");
+      if (options.lecture != LectureVariation{} && !options.quiet)
+        print_warning("--light-position, --camera-position and --geometry are ignored: they vary the lecture "
+                      "scene, and " + options.input + " is a scene file, drawn as saved");
     } else {
       if (!options.input.empty()) {
         page_pair = load_page(options.input);
@@ -234,6 +243,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
         have_pair = true;
       }
       loaded.scene = lecture_scene(options.frame, kLectureVertexShader, kLectureFragmentShader);
+      if (options.lecture != LectureVariation{}) vary_lecture_scene(loaded.scene, options.lecture, "--geometry");
       fit_camera_to_canvas(loaded.scene.cameras.front(), options.width, options.height);
     }
     if (!options.vertex_override.empty()) {

@@ -11,6 +11,7 @@
 #include "frontend/frontend.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
+#include "runtime/threejs/scene_loader.h"
 
 namespace glint {
 
@@ -37,12 +38,18 @@ struct SceneOptions {
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
   bool quiet = false;           // -q: nothing but errors and the command's own output
+  // The lecture scene varied (tools/scene/lecture_options.h); "" leaves it as the lecture has it.
+  std::string light_position, camera_position, geometry;
 
   int width = 500, height = 500;  // parsed from size
+  LectureVariation lecture;       // parsed from the three above
 };
 
 // The --precision spelling of a float model: "fp32", "fp64" or "fp16".
 const char* float_model_name(FloatModel model);
+
+// Whether `spec` (FILE or FILE#ids) names a page, which the loaders read by its <script> ids.
+bool is_page(const std::string& spec);
 
 // One material's shaders, compiled once and shared by every mesh that uses it.
 struct CompiledMaterial {
