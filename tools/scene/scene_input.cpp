@@ -187,6 +187,11 @@ LoadedScene load_scene_input(SceneOptions& options) {
                            "' uses a " + material->type +
                            ", which has no GLSL of its own; give --vertex and --fragment");
         }
+        for (ShaderSource* source : {&entry->sources.vertex, &entry->sources.fragment}) {
+          for (const ShaderSource& unsaved : options.unsaved_sources) {
+            if (unsaved.file == source->file && unsaved.id == source->id) source->text = unsaved.text;
+          }
+        }
         MaterialOptions material_options;
         material_options.raw = material->raw;
         material_options.vertex_colors = material->vertex_colors;

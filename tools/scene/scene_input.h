@@ -36,6 +36,10 @@ struct SceneOptions {
   std::string camera;
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
+  // Texts that stand in for what a shader's file holds, as an editor holds
+  // them before a save (glint view): each replaces the text of the source
+  // with the same file and script id.
+  std::vector<ShaderSource> unsaved_sources;
 
   int width = 500, height = 500;  // parsed from size
 };
