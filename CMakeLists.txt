@@ -73,6 +73,17 @@ endif()
 # the DAP server) and the tests call.
 glint_add_module(glint_tools tools)
 target_link_libraries(glint_tools PUBLIC glint_reference glint_runtime glint_frontend tomlplusplus::tomlplusplus)
+# glint view's server (tools/view/) and its page, whose files are built in as bytes.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(glint_tools PUBLIC PkgConfig::HTTPLIB)
+file(GLOB view_page_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/view/page/*)
+set(view_page_assets ${CMAKE_BINARY_DIR}/generated/view_page_assets.cpp)
+add_custom_command(OUTPUT ${view_page_assets}
+  COMMAND ${CMAKE_COMMAND} -DPAGE_FOLDER=${CMAKE_SOURCE_DIR}/tools/view/page -DOUTPUT=${view_page_assets}
+          -P ${CMAKE_SOURCE_DIR}/tools/view/embed_page.cmake
+  DEPENDS ${view_page_files} ${CMAKE_SOURCE_DIR}/tools/view/embed_page.cmake
+  COMMENT "Embedding glint view's page")
+target_sources(glint_tools PRIVATE ${view_page_assets})
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(glint ${cli_sources})
@@ -96,7 +107,7 @@ function(glint_add_test module)
 endfunction()
 
 # Tests that compare against llvmpipe or softpipe by name need OSMesa.
-set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence frame_diff reference)
+set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence frame_diff reference view)
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_file ${test_files})
   get_filename_component(test_name ${test_file} NAME_WE)

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   glint::register_check_command(app, registry);
   glint::register_grade_command(app, registry);
   glint::register_bench_command(app, registry);
+  glint::register_view_command(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

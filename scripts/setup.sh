@@ -11,7 +11,7 @@ targets=("$@")
 packages=(
   build-essential cmake pkg-config
   glslang-dev glslang-tools libglm-dev nlohmann-json3-dev libcli11-dev libpng-dev libgtest-dev
-  libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev
+  libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev libcpp-httplib-dev
   libegl-dev libegl-mesa0 libgbm-dev
 )
 missing=()
