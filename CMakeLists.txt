@@ -117,6 +117,12 @@ foreach(test_file ${test_files})
   endif()
   glint_add_test(${module})
 endforeach()
+# glint view in headless Chromium; scripts/setup-browser.sh installs Chromium and playwright-core.
+if(GLINT_WITH_OSMESA)
+  add_test(NAME view_browser COMMAND node ${CMAKE_SOURCE_DIR}/tests/browser/view_page.mjs
+           ${CMAKE_BINARY_DIR}/glint ${CMAKE_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(view_browser PROPERTIES TIMEOUT 900)
+endif()
 # The debugger's test drives glint under a pseudo-terminal (forkpty).
 if(TARGET debug_test)
   target_link_libraries(debug_test PRIVATE util)
