@@ -614,7 +614,9 @@ TEST(ViewServer, MalformedRequestsNeverBringItDown) {
         "x=1&y=1&pair=,", "x=1&y=1&pair=" + std::string(3000, 'p')}) {
     expect_refused(client->Get("/api/trace?" + query), "trace " + query.substr(0, 60));
   }
-  for (const std::string& query : std::vector<std::string>{"size=0x0", "size=-4x4", "size=4", "frame=x", "pair=a,b"}) {
+  // Bytes that are not UTF-8 come back in messages, spelled as JSON can.
+  for (const std::string& query : std::vector<std::string>{"size=0x0", "size=-4x4", "size=4", "frame=x", "pair=a,b",
+                                                           "size=64x6%FF", "pair=%C3%28,%FF", "frame=%80"}) {
     expect_refused(client->Get("/api/render?" + query), "render " + query);
     expect_refused(client->Get("/api/frame.png?" + query), "frame " + query);
     expect_refused(client->Get("/api/source?" + query), "source " + query);

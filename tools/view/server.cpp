@@ -32,14 +32,17 @@ const char* content_type(const std::string& name) {
   return "application/octet-stream";
 }
 
-void send_error(httplib::Response& response, int status, const std::string& message) {
-  response.status = status;
-  response.set_content(json{{"error", message}, {"status", status}}.dump() + "\n", "application/json");
+// Text from a request or a file need not be UTF-8; JSON spells what is not as U+FFFD.
+std::string json_text(const json& body) {
+  return body.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-void send_json(httplib::Response& response, const json& body) {
-  response.set_content(body.dump() + "\n", "application/json");
+void send_error(httplib::Response& response, int status, const std::string& message) {
+  response.status = status;
+  response.set_content(json_text(json{{"error", message}, {"status", status}}), "application/json");
 }
+
+void send_json(httplib::Response& response, const json& body) { response.set_content(json_text(body), "application/json"); }
 
 PaneRequest pane_of(const httplib::Request& request) {
   PaneRequest pane;
