@@ -121,7 +121,8 @@ endforeach()
 if(GLINT_WITH_OSMESA)
   add_test(NAME view_browser COMMAND node ${CMAKE_SOURCE_DIR}/tests/browser/view_page.mjs
            ${CMAKE_BINARY_DIR}/glint ${CMAKE_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(view_browser PROPERTIES TIMEOUT 900)
+  # Alone, so that its latencies are the page's and not the other tests'.
+  set_tests_properties(view_browser PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 # The debugger's test drives glint under a pseudo-terminal (forkpty).
 if(TARGET debug_test)

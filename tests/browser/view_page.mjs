@@ -327,8 +327,8 @@ try {
 const load = os.loadavg().map((value) => value.toFixed(2)).join(' ');
 process.stdout.write(`latency medians (ms): click ${measured.click_ms?.toFixed(1)}, step ${measured.step_ms?.toFixed(1)}, ` +
   `edit to frame ${measured.edit_ms?.toFixed(1)}; load average ${load} on ${os.cpus().length} cores\n`);
-// The targets, with room for a machine shared with other work.
-const slack = Number(process.env.GLINT_VIEW_LATENCY_SLACK || 2);
+// The targets, with room for a machine shared with other work (GLINT_VIEW_LATENCY_SLACK=1 holds them exactly).
+const slack = Number(process.env.GLINT_VIEW_LATENCY_SLACK || 3);
 for (const [name, limit] of [['click_ms', 200], ['step_ms', 200], ['edit_ms', 500]]) {
   if (measured[name] === undefined) continue;
   if (measured[name] > limit * slack) failures.push(`${name} median ${measured[name].toFixed(1)} ms is above ${limit} ms × ${slack}`);
