@@ -7,6 +7,8 @@ import { spawn } from 'node:child_process';
 export function startView(glint, args) {
   return new Promise((resolve, reject) => {
     const child = spawn(glint, ['view', ...args], { stdio: ['ignore', 'pipe', 'pipe'] });
+    // A test that gives up (exit code 3 from the browser's time limit) still ends the server it started.
+    process.once('exit', () => { if (child.exitCode === null) child.kill('SIGTERM'); });
     let printed = '', errors = '';
     const timer = setTimeout(() => reject(new Error(`glint view printed no URL: ${printed}${errors}`)), 30000);
     child.stderr.on('data', (chunk) => { errors += chunk; });
