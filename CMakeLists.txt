@@ -75,6 +75,17 @@ endif()
 # the DAP server) and the tests call.
 glint_add_module(glint_tools tools)
 target_link_libraries(glint_tools PUBLIC glint_reference glint_runtime glint_frontend tomlplusplus::tomlplusplus ZLIB::ZLIB)
+# glint view's server (tools/view/) and its page, whose files are built in as bytes.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(glint_tools PUBLIC PkgConfig::HTTPLIB)
+file(GLOB view_page_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/view/page/*)
+set(view_page_assets ${CMAKE_BINARY_DIR}/generated/view_page_assets.cpp)
+add_custom_command(OUTPUT ${view_page_assets}
+  COMMAND ${CMAKE_COMMAND} -DPAGE_FOLDER=${CMAKE_SOURCE_DIR}/tools/view/page -DOUTPUT=${view_page_assets}
+          -P ${CMAKE_SOURCE_DIR}/tools/view/embed_page.cmake
+  DEPENDS ${view_page_files} ${CMAKE_SOURCE_DIR}/tools/view/embed_page.cmake
+  COMMENT "Embedding glint view's page")
+target_sources(glint_tools PRIVATE ${view_page_assets})
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(glint ${cli_sources})
@@ -105,7 +116,7 @@ function(glint_add_test module)
 endfunction()
 
 # Tests that compare against llvmpipe or softpipe by name need OSMesa.
-set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence float_semantics frame_diff reference)
+set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence float_semantics frame_diff reference view)
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_file ${test_files})
   get_filename_component(test_name ${test_file} NAME_WE)
@@ -115,6 +126,13 @@ foreach(test_file ${test_files})
   endif()
   glint_add_test(${module})
 endforeach()
+# glint view in headless Chromium; scripts/setup-browser.sh installs Chromium and playwright-core.
+if(GLINT_WITH_OSMESA)
+  add_test(NAME view_browser COMMAND node ${CMAKE_SOURCE_DIR}/tests/browser/view_page.mjs
+           ${CMAKE_BINARY_DIR}/glint ${CMAKE_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  # Alone, so that its latencies are the page's and not the other tests'.
+  set_tests_properties(view_browser PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
 # The debugger's test drives glint under a pseudo-terminal (forkpty).
 if(TARGET debug_test)
   target_link_libraries(debug_test PRIVATE util)

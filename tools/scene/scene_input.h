@@ -40,6 +40,10 @@ struct SceneOptions {
   bool quiet = false;           // -q: nothing but errors and the command's own output
   // The lecture scene varied (tools/scene/lecture_options.h); "" leaves it as the lecture has it.
   std::string light_position, camera_position, geometry;
+  // Texts that stand in for what a shader's file holds, as an editor holds
+  // them before a save (glint view): each replaces the text of the source
+  // with the same file and script id.
+  std::vector<ShaderSource> unsaved_sources;
 
   int width = 500, height = 500;  // parsed from size
   LectureVariation lecture;       // parsed from the three above
