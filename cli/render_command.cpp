@@ -46,8 +46,7 @@ struct RenderCommand {
 
     auto compiled = std::chrono::steady_clock::now();
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
-    RenderOptions options = loaded.render_options(scene);
-    if (!scene.quiet) findings.watch(options);
+    const RenderOptions options = loaded.render_options(scene);
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, options);
     auto drawn = std::chrono::steady_clock::now();
     if (result.error.failed()) {
@@ -56,6 +55,7 @@ struct RenderCommand {
     }
     write_png_replacing(output, result.frame.width, result.frame.height, result.frame.rgba8());
     if (!scene.quiet) {
+      findings.find_non_finite_colours(result, options);
       findings.add_draw_warnings(result.warnings);
       std::cerr << painted(findings.summary(), colour_enabled(Stream::Errors));
       std::cerr << "wrote " << output << " (" << result.frame.width << "x" << result.frame.height << ", "

@@ -730,6 +730,10 @@ TEST(RenderNonFiniteColours, CountsTheFragmentsAndNamesTheFirst) {
   const std::optional<CheckFinding> finding = watch.finding();
   ASSERT_TRUE(finding.has_value());
   EXPECT_EQ(finding->count, 5u * 3 + 4u * 1);
+  // The fragment stage counts them too, on the packed path and on the quad path an observer takes,
+  // so a draw with none needs no watch.
+  EXPECT_EQ(plain.statistics.fragments_non_finite_colour, finding->count);
+  EXPECT_EQ(watched.statistics.fragments_non_finite_colour, finding->count);
   EXPECT_EQ(finding->kind, "nan-inf");
   ASSERT_TRUE(finding->invocation.known);
   // The top row's +Inf comes first in reading order: x = 12, image row 0.
@@ -746,8 +750,9 @@ TEST(RenderNonFiniteColours, CountsTheFragmentsAndNamesTheFirst) {
   finite_options.width = width;
   finite_options.height = height;
   quiet.watch(finite_options);
-  render(scene, scene.cameras[0], finite_programs, finite_options);
+  const RenderResult finite_draw = render(scene, scene.cameras[0], finite_programs, finite_options);
   EXPECT_FALSE(quiet.finding().has_value());
+  EXPECT_EQ(finite_draw.statistics.fragments_non_finite_colour, 0u);
 }
 
 }  // namespace

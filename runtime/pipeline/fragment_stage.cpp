@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -167,6 +168,7 @@ const ExecutionError& FragmentStage::flush() {
         ++statistics_.fragments_discarded;
         continue;
       }
+      if (color_register_ != kNoRegister) statistics_.fragments_non_finite_colour += non_finite_colour(slot);
       const int x = quad_lane_x(pending.quad, lane), y = quad_lane_y(pending.quad, lane);
       if (!early_depth_) {
         if (!merge_.depth_passes(x, y, pending.depth[lane])) {
@@ -435,9 +437,15 @@ void FragmentStage::flush_pixels() {
     // The common case: every pixel is written, so the clamp runs a
     // component at a time over the batch (vectorized), then one store per pixel.
     alignas(64) float clamped[4][kBatchLanes];
+    uint32_t non_finite[kBatchLanes] = {};
     for (int c = 0; c < 4; ++c) {
-      for (int slot = 0; slot < count; ++slot) clamped[c][slot] = OutputMerge::clamp_unit(color_lanes[c][slot].f);
+      for (int slot = 0; slot < count; ++slot) {
+        const float value = color_lanes[c][slot].f;
+        non_finite[slot] |= static_cast<uint32_t>(!std::isfinite(value));
+        clamped[c][slot] = OutputMerge::clamp_unit(value);
+      }
     }
+    for (int slot = 0; slot < count; ++slot) statistics_.fragments_non_finite_colour += non_finite[slot];
     merge_.write_clamped_colors(count, pixel_x_, pixel_y_, clamped);
     return;
   }
@@ -446,6 +454,7 @@ void FragmentStage::flush_pixels() {
       ++statistics_.fragments_discarded;
       continue;
     }
+    if (color_register_ != kNoRegister) statistics_.fragments_non_finite_colour += non_finite_colour(slot);
     const int x = pixel_x_[slot], y = pixel_y_[slot];
     if (!early_depth_) {
       if (!merge_.depth_passes(x, y, pixel_depth_[slot])) {

@@ -3,6 +3,8 @@
 // surviving fragments to the output merge.
 #pragma once
 
+#include <cmath>
+
 #include <cstdint>
 #include <vector>
 
@@ -81,6 +83,12 @@ class alignas(64) FragmentStage : public QuadSink {
   // run_triangle_, one component at a time across the run, so the loops vectorize.
   void interpolate_run();
   void flush_pixels();
+  // 1 when the colour output of `slot` holds NaN or ±Inf, for RenderStatistics.
+  uint64_t non_finite_colour(int slot) const {
+    bool finite = true;
+    for (uint32_t c = 0; c < 4; ++c) finite = finite && std::isfinite(executor_.lanes(color_register_ + c)[slot].f);
+    return finite ? 0 : 1;
+  }
 
   struct PendingQuad {
     Quad quad;

@@ -60,6 +60,7 @@ void add_statistics(RenderStatistics& total, const RenderStatistics& part) {
   total.fragments_discarded += part.fragments_discarded;
   total.fragments_depth_failed += part.fragments_depth_failed;
   total.varying_components_interpolated += part.varying_components_interpolated;
+  total.fragments_non_finite_colour += part.fragments_non_finite_colour;
 }
 
 // Rows per stripe of the framebuffer; even, so no 2×2 quad straddles two.

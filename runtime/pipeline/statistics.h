@@ -15,6 +15,9 @@ struct RenderStatistics {
   uint64_t fragments_discarded = 0;
   uint64_t fragments_depth_failed = 0;
   uint64_t varying_components_interpolated = 0;
+  // Fragments not discarded whose colour output holds NaN or ±Inf (before
+  // the depth test), which the framebuffer stores clamped, NaN as 0.
+  uint64_t fragments_non_finite_colour = 0;
 };
 
 }  // namespace glint

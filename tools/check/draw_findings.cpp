@@ -144,9 +144,12 @@ void DrawFindings::count_refusals() {
   refusals_.clear();
 }
 
-void DrawFindings::watch(RenderOptions& options) {
+void DrawFindings::find_non_finite_colours(const RenderResult& drawn, const RenderOptions& options) {
+  if (drawn.statistics.fragments_non_finite_colour == 0) return;
   colours_ = std::make_unique<NonFiniteColourWatch>(loaded_.programs);
-  colours_->watch(options);
+  RenderOptions watched = options;
+  colours_->watch(watched);
+  render(loaded_.scene, *loaded_.camera, loaded_.programs, watched);
 }
 
 void DrawFindings::add_draw_warnings(const std::vector<std::string>& warnings) {

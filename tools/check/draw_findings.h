@@ -62,8 +62,10 @@ class DrawFindings {
   // Counts the refusals with the other findings instead (the user draws anyway).
   void count_refusals();
 
-  // Watches the draw for NaN and Inf colours.
-  void watch(RenderOptions& options);
+  // After a draw with `options` that counted NaN or Inf colours, draws
+  // again watching the fragment stages to find the first; a draw that
+  // counted none costs nothing more.
+  void find_non_finite_colours(const RenderResult& drawn, const RenderOptions& options);
   void add_draw_warnings(const std::vector<std::string>& warnings);
 
   // For standard error: the NaN fragments with the command that opens the
