@@ -13,8 +13,8 @@ namespace glint {
 namespace {
 
 // A finite blow-up is a warning: the colour saturates, but nothing is undefined.
-bool is_warning_kind(CheckKind kind) {
-  return kind == CheckKind::PrecisionLoss || kind == CheckKind::NearSingular || kind == CheckKind::DivisorSignChange;
+bool is_finite_instability(CheckKind kind) {
+  return kind == CheckKind::NearSingular || kind == CheckKind::DivisorSignChange;
 }
 
 std::string plural(size_t count, const std::string& word) {
@@ -39,7 +39,9 @@ CheckFinding from_static(const StaticFinding& finding) {
 CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program, const std::string& scenario) {
   CheckFinding result;
   result.kind = check_kind_name(finding.kind);
-  result.error = !is_warning_kind(finding.kind);
+  // A stress case is a scene the student never drew: what only it reaches is a warning.
+  result.note = finding.kind == CheckKind::PrecisionLoss;
+  result.error = !result.note && !is_finite_instability(finding.kind) && scenario.empty();
   result.file = finding.where.file < program.files.size() ? program.files[finding.where.file] : "";
   result.line = finding.where.line;
   result.column = finding.where.column;
@@ -113,14 +115,16 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
 }
 
 std::string format_finding(const CheckFinding& finding) {
-  const std::string severity = finding.error ? "error" : "warning";
+  const std::string severity = severity_name(finding);
   const std::string message = "[" + finding.kind + "] " + finding.message;
   std::string out;
   if (finding.file.empty()) {
     out = severity + ": " + message + "\n";
   } else {
     Diagnostic diagnostic;
-    diagnostic.severity = finding.error ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+    diagnostic.severity = finding.error  ? Diagnostic::Severity::Error
+                          : finding.note ? Diagnostic::Severity::Note
+                                         : Diagnostic::Severity::Warning;
     diagnostic.file = finding.file;
     diagnostic.line = finding.line;
     diagnostic.column = finding.column;
@@ -141,18 +145,23 @@ std::string format_finding(const CheckFinding& finding) {
   return out + more.str();
 }
 
-std::string findings_count_text(size_t errors, size_t warnings) {
-  if (errors == 0 && warnings == 0) return "no findings";
-  if (warnings == 0) return plural(errors, "error");
-  if (errors == 0) return plural(warnings, "warning");
-  return plural(errors, "error") + ", " + plural(warnings, "warning");
+const char* severity_name(const CheckFinding& finding) {
+  return finding.error ? "error" : finding.note ? "note" : "warning";
+}
+
+std::string findings_count_text(size_t errors, size_t warnings, size_t notes) {
+  std::string text;
+  for (const auto& [count, word] : {std::pair{errors, "error"}, std::pair{warnings, "warning"}, std::pair{notes, "note"}}) {
+    if (count > 0) text += (text.empty() ? "" : ", ") + plural(count, word);
+  }
+  return text.empty() ? "no findings" : text;
 }
 
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options) {
   std::ostringstream out;
   for (const CheckFinding& finding : findings) {
-    if (options.quiet && !finding.error && !options.strict) continue;
+    if (options.quiet && !finding.error && (!options.strict || finding.note)) continue;
     out << format_finding(finding) << "\n";
   }
   if (options.quiet) return painted(out.str(), options.colour);
@@ -169,9 +178,9 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
     }
   }
   for (const std::string& note : extras.notes) out << "note: " << note << "\n";
-  size_t errors = 0, warnings = 0;
-  for (const CheckFinding& finding : findings) (finding.error ? errors : warnings)++;
-  out << findings_count_text(errors, warnings) << "\n";
+  size_t errors = 0, warnings = 0, notes = 0;
+  for (const CheckFinding& finding : findings) (finding.error ? errors : finding.note ? notes : warnings)++;
+  out << findings_count_text(errors, warnings, notes) << "\n";
   return painted(out.str(), options.colour);
 }
 
@@ -180,7 +189,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
   for (const CheckFinding& finding : findings) {
     nlohmann::json item;
     item["kind"] = finding.kind;
-    item["severity"] = finding.error ? "error" : "warning";
+    item["severity"] = severity_name(finding);
     item["file"] = finding.file;
     item["line"] = finding.line;
     item["column"] = finding.column;
@@ -211,7 +220,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
 
 int exit_code_for(const std::vector<CheckFinding>& findings, bool strict) {
   for (const CheckFinding& finding : findings) {
-    if (finding.error || strict) return 1;
+    if (finding.error || (strict && !finding.note)) return 1;
   }
   return 0;
 }

@@ -16,7 +16,10 @@ namespace glint {
 
 struct CheckFinding {
   std::string kind;
-  bool error = false;   // severity: error, else warning
+  // Severity: an error when the scene as given reaches undefined behaviour or
+  // a non-finite value, a note for a precision finding, else a warning.
+  bool error = false;
+  bool note = false;    // only when !error
   std::string file;
   uint32_t line = 0, column = 0;
   std::string source_line;  // the student's line `line`, as written; "" when unknown
@@ -61,12 +64,15 @@ struct CheckExtras {
 // stage, the example, the command that opens it and the hint.
 std::string format_finding(const CheckFinding& finding);
 
-// "no findings", "1 error", "2 warnings", "1 error, 2 warnings": the one spelling of a tally.
-std::string findings_count_text(size_t errors, size_t warnings);
+// "error", "warning" or "note".
+const char* severity_name(const CheckFinding& finding);
+
+// "no findings", "1 error", "2 warnings", "1 error, 2 warnings, 1 note": the one spelling of a tally.
+std::string findings_count_text(size_t errors, size_t warnings, size_t notes = 0);
 
 // The report. `colour` paints the severities for a terminal; `quiet` keeps
 // only the findings that decide the exit code (errors, and warnings when
-// `strict`), without notes and tally.
+// `strict`), without notes (the report's and the findings') and tally.
 struct TextOptions {
   bool colour = false;
   bool quiet = false;
@@ -76,7 +82,7 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
                         const TextOptions& options = {});
 nlohmann::json format_json(const std::vector<CheckFinding>& findings, const CheckExtras& extras);
 
-// 0 when clean, 1 on errors (and on warnings when `strict`).
+// 0 when clean, 1 on errors (and on warnings when `strict`); notes never fail.
 int exit_code_for(const std::vector<CheckFinding>& findings, bool strict);
 
 }  // namespace glint
