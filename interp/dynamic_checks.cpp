@@ -171,8 +171,20 @@ void DynamicChecker::end_batch(LaneMask finished) {
     entry.finding.count += static_cast<uint64_t>(std::popcount(entry.batch_lanes));
     entry.batch_lanes = 0;
   }
-  if (!options_.shadow_fp64 || executor_ == nullptr) return;
   const bool fragment = program_.stage == Stage::Fragment;
+  // The colour a finite blow-up shows in: red, green or blue off [0, 1].
+  LaneMask off_range = 0;
+  if (fragment && executor_ != nullptr && options_.output_registers.size() >= 3) {
+    for (LaneMask lanes = finished & real_lanes_; lanes != 0; lanes &= lanes - 1) {
+      const int lane = std::countr_zero(lanes);
+      for (size_t c = 0; c < 3; ++c) {
+        const float value = executor_->lanes(options_.output_registers[c])[lane].f;
+        if (value > 1.0f || value < 0.0f) off_range |= LaneMask{1} << lane;
+      }
+    }
+  }
+  near_singular_.end_batch(off_range);
+  if (!options_.shadow_fp64 || executor_ == nullptr) return;
   LaneMask lanes = finished & real_lanes_;
   while (lanes != 0) {
     const int lane = std::countr_zero(lanes);

@@ -17,6 +17,12 @@ constexpr int kCloseBinades = 15;
 // is this many binades above the largest of all the others, so an operand
 // whose result stays tame (exp(-x / tiny) is 0) is not reported.
 constexpr int kBlowUpBinades = 10;
+// The colour's verdict on a division: its divisor 6 binades (64 times)
+// below the largest it took, its quotient 3 binades (8 times) above every
+// quotient of the divisor's top two binades, and the colour off [0, 1] there. A quotient
+// that its numerator tames (Cook-Torrance's G cancels N·V) does not rise.
+constexpr int kSmallBinades = 6;
+constexpr int kRiseBinades = 3;
 
 std::string number(double value) {
   char text[32];
@@ -66,6 +72,23 @@ bool NearSingularWatch::record(Statistics& statistics, float operand, float valu
   return true;
 }
 
+void NearSingularWatch::end_batch(LaneMask off_range) {
+  for (const Pending& pending : pending_) {
+    if (((off_range >> pending.lane) & 1u) == 0) continue;
+    Statistics& statistics = by_pc_[pending.pc];
+    if (pending.divisor >= statistics.off_range_example_divisor) continue;
+    statistics.off_range_example_divisor = pending.divisor;
+    statistics.off_range_example = pending.text;
+    statistics.off_range_example_tag = pending.tag;
+  }
+  pending_.clear();
+  for (auto& [pc, statistics] : by_pc_) {
+    for (LaneMask lanes = statistics.batch_lanes & off_range; lanes != 0; lanes &= lanes - 1)
+      ++statistics.off_range_by_binade[statistics.batch_binade[std::countr_zero(lanes)]];
+    statistics.batch_lanes = 0;
+  }
+}
+
 void NearSingularWatch::merge(const NearSingularWatch& other) {
   for (const auto& [pc, theirs] : other.by_pc_) {
     auto [it, inserted] = by_pc_.try_emplace(pc, theirs);
@@ -75,6 +98,12 @@ void NearSingularWatch::merge(const NearSingularWatch& other) {
       ours.operand_binades[binade] += theirs.operand_binades[binade];
       ours.largest_result_by_binade[binade] =
           std::max(ours.largest_result_by_binade[binade], theirs.largest_result_by_binade[binade]);
+      ours.off_range_by_binade[binade] += theirs.off_range_by_binade[binade];
+    }
+    if (theirs.off_range_example_divisor < ours.off_range_example_divisor) {
+      ours.off_range_example_divisor = theirs.off_range_example_divisor;
+      ours.off_range_example = theirs.off_range_example;
+      ours.off_range_example_tag = theirs.off_range_example_tag;
     }
     if (ours.negative_example.empty()) {
       ours.negative_example = theirs.negative_example;
@@ -108,6 +137,22 @@ std::vector<NearSingularReport> NearSingularWatch::reports() const {
       largest = std::max(largest, statistics.largest_result_by_binade[binade]);
     }
     const bool blows_up = close_result > 0.0f && close_result >= std::ldexp(other_result, kBlowUpBinades);
+    // The colour's verdict, for a division whose operand never came that
+    // close: its small divisors' quotients against those of its two largest
+    // binades of divisor, where the division is well conditioned.
+    uint64_t small = 0, small_off_range = 0;
+    float small_result = 0.0f, large_result = 0.0f;
+    for (int binade = 1; binade < 255; ++binade) {
+      if (binade < top - kSmallBinades) {
+        small += statistics.operand_binades[binade];
+        small_off_range += statistics.off_range_by_binade[binade];
+        small_result = std::max(small_result, statistics.largest_result_by_binade[binade]);
+      } else if (binade >= top - 1) {
+        large_result = std::max(large_result, statistics.largest_result_by_binade[binade]);
+      }
+    }
+    const bool saturates = statistics.op == Op::FloatDivide && small_off_range > 0 && small_result > 0.0f &&
+                           small_result >= std::ldexp(large_result, kRiseBinades);
     if (close > 0 && blows_up) {
       NearSingularReport report;
       report.pc = pc;
@@ -119,6 +164,19 @@ std::vector<NearSingularReport> NearSingularWatch::reports() const {
                        " elsewhere (finite, but it saturates or darkens the colour)";
       report.example = statistics.example;
       report.example_tag = statistics.example_tag;
+      reports.push_back(report);
+    } else if (saturates) {
+      NearSingularReport report;
+      report.pc = pc;
+      report.count = small_off_range;
+      report.message = "unstable where the divisor is small (at grazing angles, for a product of N·L and N·V): it "
+                       "falls to " + number(statistics.smallest_operand) + " (range " + number(statistics.lowest) +
+                       " to " + number(statistics.highest) + ") and the quotient grows to " + number(small_result) +
+                       ", against at most " + number(large_result) + " where the divisor is near its largest; the " +
+                       "colour leaves [0, 1] (saturates or darkens) at " + std::to_string(small_off_range) + " of the " +
+                       std::to_string(small) + " invocations whose divisor is below 1/64 of its largest";
+      report.example = statistics.off_range_example.empty() ? statistics.example : statistics.off_range_example;
+      report.example_tag = statistics.off_range_example.empty() ? statistics.example_tag : statistics.off_range_example_tag;
       reports.push_back(report);
     }
     if (statistics.op == Op::FloatDivide && statistics.positive > 0 && statistics.negative > 0) {

@@ -19,8 +19,10 @@ struct NamedLane {
   uint64_t tag = 0;
 };
 
-// Runs one division over lanes with these numerators and divisors.
-NearSingularWatch divide(const std::vector<float>& numerators, const std::vector<float>& divisors) {
+// Runs one division over lanes with these numerators and divisors; the
+// lanes in `off_range` end the batch with their colour off [0, 1].
+NearSingularWatch divide(const std::vector<float>& numerators, const std::vector<float>& divisors,
+                         LaneMask off_range = 0) {
   NearSingularWatch watch;
   Instruction division;
   division.op = Op::FloatDivide;
@@ -36,6 +38,7 @@ NearSingularWatch divide(const std::vector<float>& numerators, const std::vector
   watch.observe(7, division, sources, result, lanes, [](int lane) {
     return NamedLane{"lane " + std::to_string(lane), static_cast<uint64_t>(lane)};
   });
+  watch.end_batch(off_range);
   return watch;
 }
 
@@ -63,6 +66,26 @@ TEST(NearSingular, TameQuotientsAndOrdinarySpreadsAreNot) {
   EXPECT_TRUE(divide({1.0f, 1.0f, 0.0f}, {0.5f, 1.0f, 3e-7f}).reports().empty());
   EXPECT_TRUE(divide({1.0f, 1.0f, 1.0f}, {1.0f, 400.0f, 1600.0f}).reports().empty()) << "1 / d^2 for d in 1..40";
   EXPECT_TRUE(divide({1.0f, 1.0f}, {1e-4f, 1.0f}).reports().empty()) << "max(dot(N, V), 1e-4) is a guard";
+}
+
+// 1 / (N.L * N.V) at grazing angles: the divisor is only 9 binades below
+// its largest, but the quotient grows 100 times past the well-conditioned
+// lanes' and the colour saturates there.
+TEST(NearSingular, AQuotientThatGrowsSmoothlyIsJudgedByTheColour) {
+  const std::vector<float> divisors = {4.0f, 3.0f, 2.5f, 0.01f, 0.02f};
+  const LaneMask small_lanes = (LaneMask{1} << 3) | (LaneMask{1} << 4);
+  const std::vector<NearSingularReport> reports = divide({0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, divisors, small_lanes).reports();
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].kind, NearSingularReport::Kind::NearSingular);
+  EXPECT_EQ(reports[0].count, 2u);
+  EXPECT_EQ(reports[0].example, "lane 3") << "the smallest divisor whose colour left [0, 1]";
+  EXPECT_NE(reports[0].message.find("unstable where the divisor is small"), std::string::npos) << reports[0].message;
+  EXPECT_NE(reports[0].message.find("the quotient grows to 50, against at most 0.2"), std::string::npos)
+      << reports[0].message;
+
+  EXPECT_TRUE(divide({0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, divisors).reports().empty()) << "the colour stayed in range";
+  // A numerator that falls with the divisor (Cook-Torrance's G): the quotient does not rise.
+  EXPECT_TRUE(divide({3.6f, 2.7f, 2.25f, 0.009f, 0.018f}, divisors, small_lanes).reports().empty());
 }
 
 TEST(NearSingular, ADivisorOfBothSignsIsReportedWithANegativeExample) {
@@ -105,9 +128,13 @@ TEST(NearSingular, CheckReportsTheUnguardedDivisionAsAWarningAtItsLine) {
 }
 
 TEST(NearSingular, TheInstructorsCookTorranceHasNoStabilityFinding) {
-  const nlohmann::json report = check_json("samples/assignments/w06/reference.html#phong.vert,cook_torrance.frag");
-  for (const nlohmann::json& finding : report.value("findings", nlohmann::json::array()))
-    EXPECT_TRUE(finding["kind"] != "divisor-sign-change" && finding["kind"] != "near-singular") << finding.dump();
+  for (const char* stress : {"", " --stress"}) {
+    const nlohmann::json report =
+        check_json("samples/assignments/w06/reference.html#phong.vert,cook_torrance.frag" + std::string(stress));
+    for (const nlohmann::json& finding : report.value("findings", nlohmann::json::array()))
+      EXPECT_TRUE(finding["kind"] != "divisor-sign-change" && finding["kind"] != "near-singular")
+          << stress << ": " << finding.dump();
+  }
 }
 
 }  // namespace
