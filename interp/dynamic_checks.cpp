@@ -307,6 +307,13 @@ uint32_t DynamicChecker::loaded_register(const Instruction& instruction, int lan
 }
 
 std::string DynamicChecker::operand_text(const Instruction& instruction, int lane) const {
+  // Arithmetic as the student writes it (1 - 1.00000012), not as the op's mnemonic.
+  const char* infix = instruction.op == Op::FloatAdd        ? " + "
+                      : instruction.op == Op::FloatSubtract ? " - "
+                      : instruction.op == Op::FloatMultiply ? " * "
+                      : instruction.op == Op::FloatDivide   ? " / "
+                                                            : nullptr;
+  if (infix != nullptr) return number(source_values_[0][lane]) + infix + number(source_values_[1][lane]);
   const int sources = op_source_count(instruction.op);
   std::string text = op_mnemonic(instruction.op);
   text += "(";

@@ -76,8 +76,10 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
     if (a.file != b.file) return a.file < b.file;
     return a.line < b.line;
   });
-  for (CheckFinding& finding : findings)
+  for (CheckFinding& finding : findings) {
     if (finding.source_line.empty()) finding.source_line = student_source_line(loaded, finding.file, finding.line);
+    name_expression(finding);
+  }
   attach_debug_commands(findings, loaded, scene);
   return result;
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "tools/check/expression_span.h"
 #include "tools/scene/terminal.h"
 
 namespace glint {
@@ -21,7 +22,50 @@ std::string plural(size_t count, const std::string& word) {
   return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
 }
 
+// "( 4.0 * NL * NV )" without the parentheses that enclose all of it.
+std::string unparenthesized(const std::string& text) {
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')') return text;
+  int depth = 0;
+  for (size_t at = 0; at + 1 < text.size(); ++at) {
+    if (text[at] == '(') ++depth;
+    if (text[at] == ')' && --depth == 0) return text;  // the first group closes early: "(a) * (b)"
+  }
+  const size_t begin = text.find_first_not_of(" \t", 1), end = text.find_last_not_of(" \t", text.size() - 2);
+  return begin == std::string::npos || end < begin ? text : text.substr(begin, end - begin + 1);
+}
+
 }  // namespace
+
+void name_expression(CheckFinding& finding) {
+  if (finding.count == 0 || finding.column == 0 || finding.source_line.empty()) return;
+  const bool of_normalize = finding.kind == "normalize-zero" || finding.kind == "inversesqrt-domain" ||
+                            finding.kind == "near-singular";
+  ExpressionSpan span = expression_at(finding.source_line, finding.column);
+  if (of_normalize) {
+    const ExpressionSpan call = enclosing_call(finding.source_line, finding.column);
+    if (call.callee == "normalize" || call.callee == "inversesqrt") span = call;
+  }
+  finding.expression = span.text;
+  if (span.text.empty()) return;
+  const std::string& kind = finding.kind;
+  if (span.operation == '/' && (kind == "divide-by-zero" || kind == "near-singular" || kind == "divisor-sign-change")) {
+    finding.hint = "guard the divisor: " + span.left + " / max(" + unparenthesized(span.right) + ", 1e-4)";
+    if (kind == "divisor-sign-change")
+      finding.hint += ", which also keeps it from going negative where interpolated normals face away from the eye "
+                      "or the light";
+  } else if (span.callee == "pow" && kind == "pow-domain") {
+    finding.hint = "clamp the base: pow(max(" + span.left + ", 0.0), ...), and keep the exponent > 0";
+  } else if (span.callee == "sqrt" && kind == "sqrt-domain") {
+    finding.hint = "clamp the argument: sqrt(max(" + span.left + ", 0.0))";
+  } else if (span.callee == "log" && kind == "log-domain") {
+    finding.hint = "keep the argument positive: log(max(" + span.left + ", 1e-6))";
+  } else if ((span.callee == "acos" || span.callee == "asin") && kind == "asin-acos-domain") {
+    finding.hint = "clamp the argument: " + span.callee + "(clamp(" + span.left + ", -1.0, 1.0))";
+  } else if (span.operation == '-' && kind == "precision-loss") {
+    finding.hint = "the difference of two close values cancels and may fall out of range by an ulp: clamp it, "
+                   "max(" + span.text + ", 0.0), or reorder the computation";
+  }
+}
 
 CheckFinding from_static(const StaticFinding& finding) {
   CheckFinding result;
@@ -116,7 +160,8 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
 
 std::string format_finding(const CheckFinding& finding) {
   const std::string severity = severity_name(finding);
-  const std::string message = "[" + finding.kind + "] " + finding.message;
+  const std::string message =
+      "[" + finding.kind + "] " + (finding.expression.empty() ? "" : "in `" + finding.expression + "`: ") + finding.message;
   std::string out;
   if (finding.file.empty()) {
     out = severity + ": " + message + "\n";
@@ -197,6 +242,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
     item["count"] = finding.count;
     item["example"] = finding.example;
     item["message"] = finding.message;
+    if (!finding.expression.empty()) item["expression"] = finding.expression;
     item["hint"] = finding.hint;
     if (!finding.scenario.empty()) item["case"] = finding.scenario;
     if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {

@@ -23,6 +23,7 @@ struct CheckFinding {
   std::string file;
   uint32_t line = 0, column = 0;
   std::string source_line;  // the student's line `line`, as written; "" when unknown
+  std::string expression;   // the operation as the student wrote it (`1.0 - VH`); "" when unknown
   Stage stage = Stage::Vertex;
   bool has_stage = true;    // false for what the draw says of the scene (kind "draw")
   uint64_t count = 0;   // invocations that hit it; 0 for a static finding
@@ -45,6 +46,11 @@ struct CheckFinding {
 CheckFinding from_static(const StaticFinding& finding);
 // `program` is the one the checker watched: it names the file.
 CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program, const std::string& scenario);
+
+// Reads a dynamic finding's operation out of its source line (which must be
+// set) into `expression`, and words the hint with the student's operands:
+// "max(4.0 * NL * NV, 1e-4)" for the divisor of that division.
+void name_expression(CheckFinding& finding);
 
 // Drops a static "read-before-write" where the dynamic check saw the same
 // line, and repeated findings (same kind, file, line, stage, scenario; for
