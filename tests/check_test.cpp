@@ -1,6 +1,7 @@
 // glint check: planted defects found at their lines, clean shaders clean,
 // the JSON form and exit codes, the stress sweep on a student's
 // Cook-Torrance, and pruning that changes the work done.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -241,6 +242,23 @@ TEST(CheckTest, StressFindsCookTorranceInstabilities) {
   EXPECT_TRUE(explained) << describe(findings);
   EXPECT_TRUE(named_case) << "stress findings name their case";
   EXPECT_EQ(outcome.exit_code, 1);
+}
+
+// One operation that several stress cases reach is one finding that lists
+// them, not one finding per case.
+TEST(CheckTest, AFindingOfSeveralStressCasesIsReportedOnceWithItsCases) {
+  const CheckRun run = run_check("--stress " + std::string(GLINT_SOURCE_DIR) +
+                                 "/samples/assignments/w06/reference.html#phong.vert,cook_torrance.frag");
+  int normalize_findings = 0;
+  for (const nlohmann::json& finding : run.findings) {
+    if (finding["kind"] != "normalize-zero") continue;
+    ++normalize_findings;
+    const nlohmann::json cases = finding.value("cases", nlohmann::json::array());
+    EXPECT_EQ(finding["case"], cases.empty() ? nlohmann::json() : cases[0]) << finding.dump();
+    for (const char* expected : {"degenerate-triangles", "denormal-inputs"})
+      EXPECT_NE(std::find(cases.begin(), cases.end(), expected), cases.end()) << expected << ": " << finding.dump();
+  }
+  EXPECT_EQ(normalize_findings, 1) << describe(run.findings);
 }
 
 // Every finding whose example is a pixel of the scene gives the command that

@@ -153,6 +153,16 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
       existing->count += finding.count;
       continue;
     }
+    auto in_another_case = std::find_if(kept.begin(), kept.end(), [&](const CheckFinding& k) {
+      return !finding.scenario.empty() && k.kind == finding.kind && k.kind != "draw" && k.file == finding.file &&
+             k.line == finding.line && k.stage == finding.stage;
+    });
+    if (in_another_case != kept.end()) {
+      std::vector<std::string>& cases = in_another_case->more_scenarios;
+      if (std::find(cases.begin(), cases.end(), finding.scenario) == cases.end()) cases.push_back(finding.scenario);
+      if (!in_another_case->scenario.empty()) in_another_case->count += finding.count;
+      continue;
+    }
     kept.push_back(std::move(finding));
   }
   findings = std::move(kept);
@@ -180,8 +190,12 @@ std::string format_finding(const CheckFinding& finding) {
   std::ostringstream more;
   if (finding.has_stage) {
     more << "  " << stage_name(finding.stage) << " shader";
-    if (!finding.scenario.empty()) more << ", stress case " << finding.scenario;
+    std::string cases;
+    for (const std::string& name : finding.more_scenarios) cases += ", " + name;
+    if (!finding.scenario.empty())
+      more << (finding.more_scenarios.empty() ? ", stress case " : ", stress cases ") << finding.scenario << cases;
     if (finding.count > 0) more << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
+    if (finding.scenario.empty() && !cases.empty()) more << "; also under stress case" << (finding.more_scenarios.size() == 1 ? " " : "s ") << cases.substr(2);
     more << "\n";
   }
   if (!finding.example.empty()) more << "  e.g. " << finding.example << "\n";
@@ -245,6 +259,11 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
     if (!finding.expression.empty()) item["expression"] = finding.expression;
     item["hint"] = finding.hint;
     if (!finding.scenario.empty()) item["case"] = finding.scenario;
+    if (!finding.scenario.empty() || !finding.more_scenarios.empty()) {
+      nlohmann::json cases = finding.scenario.empty() ? nlohmann::json::array() : nlohmann::json::array({finding.scenario});
+      for (const std::string& name : finding.more_scenarios) cases.push_back(name);
+      item["cases"] = cases;
+    }
     if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {
       item["pixel"] = {{"x", finding.invocation.pixel.x}, {"y", finding.invocation.pixel.y}};
       item["triangle"] = finding.invocation.triangle;

@@ -31,6 +31,7 @@ struct CheckFinding {
   std::string message;
   std::string hint;
   std::string scenario;  // the stress case it appeared in; "" for the scene as given
+  std::vector<std::string> more_scenarios;  // the other stress cases that reached the same finding
   // The example's invocation, when a dynamic check names one.
   struct Invocation {
     bool known = false;
@@ -54,7 +55,9 @@ void name_expression(CheckFinding& finding);
 
 // Drops a static "read-before-write" where the dynamic check saw the same
 // line, and repeated findings (same kind, file, line, stage, scenario; for
-// what the draw says, the same message).
+// what the draw says, the same message). A finding of several stress cases
+// is kept once, in the first case (or the scene as given) that reached it,
+// listing the others in `more_scenarios`.
 void merge_duplicates(std::vector<CheckFinding>& findings);
 
 // The extra sections a run may add to the report.
