@@ -3,6 +3,7 @@
 // at silhouettes, against the instructor's, which guards it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -135,6 +136,28 @@ TEST(NearSingular, TheInstructorsCookTorranceHasNoStabilityFinding) {
       EXPECT_TRUE(finding["kind"] != "divisor-sign-change" && finding["kind"] != "near-singular")
           << stress << ": " << finding.dump();
   }
+}
+
+// The student's specular term grows as 1 / (N.L * N.V) where a grazing view
+// meets a bright lobe: reported at the division, with the case, the range,
+// and the guard in the student's own operands.
+TEST(NearSingular, StressReportsTheUnguardedDivisionAsUnstableAtGrazingAngles) {
+  const nlohmann::json report =
+      check_json("tests/data/stability/cook_torrance_unguarded.html#phong.vert,cook_torrance.frag --stress");
+  bool found = false;
+  for (const nlohmann::json& finding : report.value("findings", nlohmann::json::array())) {
+    if (finding["kind"] != "near-singular" || finding["line"] != 47) continue;
+    found = true;
+    EXPECT_EQ(finding["severity"], "warning");
+    EXPECT_EQ(finding["expression"], "D * F * G / ( 4.0 * NL * NV )");
+    const std::string message = finding["message"];
+    EXPECT_NE(message.find("at grazing angles"), std::string::npos) << message;
+    EXPECT_NE(message.find("(range -"), std::string::npos) << message;
+    const nlohmann::json cases = finding.value("cases", nlohmann::json::array());
+    EXPECT_NE(std::find(cases.begin(), cases.end(), "grazing-view-lit"), cases.end()) << finding.dump();
+    EXPECT_NE(finding["hint"].get<std::string>().find("max(4.0 * NL * NV, 1e-4)"), std::string::npos) << finding.dump();
+  }
+  EXPECT_TRUE(found) << report.dump(2);
 }
 
 }  // namespace

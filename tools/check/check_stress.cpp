@@ -152,6 +152,12 @@ std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& came
     with_light("light-on-surface-world", "the light uniform at a vertex of the surface (world space)", world_point);
     with_light("light-at-camera", "the light uniform at the eye (view-space origin): L = V, H = V", glm::dvec3(0.0));
     with_light("light-behind", "the light uniform behind the surface (N.L < 0)", view_point - 100.0 * view_normal);
+    // In the tangent plane of a vertex, far off: N.L -> 0 there and on much of the mesh.
+    glm::dvec3 tangent = glm::cross(view_normal, glm::dvec3(0.0, 0.0, 1.0));
+    if (glm::length(tangent) < 1e-6) tangent = glm::cross(view_normal, glm::dvec3(0.0, 1.0, 0.0));
+    if (glm::length(tangent) > 0.0) tangent = glm::normalize(tangent);
+    with_light("light-grazing", "the light uniform far off in a vertex's tangent plane (grazing incidence, N.L -> 0)",
+               view_point + 100.0 * tangent);
     with_light("light-denormal", "the light uniform at denormal coordinates (1e-40)", glm::dvec3(1e-40, 1e-40, 1e-40));
   } else {
     notes.push_back("--stress: no vec3/vec4 uniform named like 'light'; the light cases are left out");
@@ -161,7 +167,8 @@ std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& came
   for (const Variable* uniform : uniforms) {
     if (!is_shininess_uniform(*uniform)) continue;
     has_shininess = true;
-    for (double value : {0.0, 1.0, 1e3, 1e4}) {
+    // n -> 0 and m -> 0, n = 1 and n >= 1000.
+    for (double value : {0.0, 1e-3, 1.0, 1e3, 1e4}) {
       char name[64];
       std::snprintf(name, sizeof name, "%s=%g", uniform->name.c_str(), value);
       StressCase stress = base(name, "the uniform " + uniform->name + " set to " + name);
@@ -183,36 +190,90 @@ std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& came
   with_model("coordinates-1e20", "model matrix scaled by 1e20 (coordinates of 1e20)", glm::dvec3(1e20));
   with_model("coordinates-1e-20", "model matrix scaled by 1e-20 (coordinates of 1e-20)", glm::dvec3(1e-20));
 
-  {
-    StressCase stress = base("near-far-1e6", "camera near plane at far / 1e6");
+  const auto with_planes = [&](const std::string& name, const std::string& description, double near, double far) {
+    StressCase stress = base(name, description);
     CameraParameters parameters;
     parameters.perspective = camera.perspective;
     parameters.fov = camera.fov;
     parameters.aspect = camera.aspect;
     parameters.zoom = camera.zoom;
-    parameters.far = camera.far;
-    parameters.near = camera.far / 1e6;
+    parameters.far = far;
+    parameters.near = near;
     parameters.left = camera.left;
     parameters.right = camera.right;
     parameters.top = camera.top;
     parameters.bottom = camera.bottom;
     set_camera_projection(stress.camera, parameters);
     cases.push_back(std::move(stress));
+  };
+  with_planes("near-far-1e6", "camera near plane at far / 1e6", camera.far / 1e6, camera.far);
+  with_planes("near-1e-7-far-1e7", "camera near plane at 1e-7 and far plane at 1e7 (a 1e14 ratio)", 1e-7, 1e7);
+
+  // The camera orbiting its target, to views where much of the mesh is seen edge-on.
+  const glm::dvec3 eye(camera.world_exact[3]);
+  const double orbit_radius = std::max(1.0, glm::length(eye));
+  const glm::dvec3 orbit_target = camera_target(camera, orbit_radius);
+  const auto with_orbit = [&](const std::string& name, const std::string& description, const glm::dvec3& axis,
+                              double degrees) {
+    StressCase stress = base(name, description);
+    const double half = 0.5 * degrees * M_PI / 180.0;
+    const glm::dvec3 unit = glm::normalize(axis);
+    const glm::dvec4 rotation(unit * std::sin(half), std::cos(half));
+    const glm::dmat4 orbit = three_multiply(
+        three_multiply(three_compose(orbit_target, glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0)),
+                       three_compose(glm::dvec3(0.0), rotation, glm::dvec3(1.0))),
+        three_compose(-orbit_target, glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0)));
+    stress.camera.world_exact = three_multiply(orbit, camera.world_exact);
+    stress.camera.world = glm::mat4(stress.camera.world_exact);
+    cases.push_back(std::move(stress));
+  };
+  const glm::dvec3 camera_up(camera.world_exact[1]), camera_right(camera.world_exact[0]);
+  with_orbit("camera-orbit-80", "the camera orbited 80 degrees about its target, around its up axis", camera_up, 80.0);
+  with_orbit("camera-orbit-above", "the camera orbited 89 degrees over its target, looking down", camera_right, -89.0);
+
+  {
+    // Few, large triangles: interpolated normals fall well short of unit length between vertices.
+    StressCase stress = base("low-tessellation", "the mesh as a torus knot of 12 x 3 segments (interpolated normals "
+                                                 "short of unit length)");
+    GeneratedBuffers buffers = torus_knot_buffers({1, 0.3, 12, 3, absent(), absent()}, "stress case low-tessellation");
+    LegacyGeometry legacy = legacy_from_buffers(buffers);
+    merge_vertices(legacy);
+    auto geometry = std::make_shared<Geometry>(legacy_triangle_geometry(legacy));
+    geometry->uuid = "stress-low-tessellation";
+    geometry->type = "TorusKnotGeometry";
+    stress.scene.geometries.push_back(geometry);
+    for (Mesh& mesh : stress.scene.meshes) mesh.geometry = geometry;
+    cases.push_back(std::move(stress));
   }
 
-  const double distance = std::max(1.0, glm::length(glm::dvec3(camera.world_exact[3])));
-  const glm::dvec3 target = camera_target(camera, distance);
+  const glm::dvec3 target = orbit_target;
   const glm::dmat4 camera_rotation = glm::dmat4(glm::dmat3(camera.world_exact));
   const glm::dmat4 in_front = three_multiply(three_compose(target, glm::dvec4(0, 0, 0, 1), glm::dvec3(1.0)), camera_rotation);
-  {
-    // A square seen almost edge-on: its normal 0.5 degrees from perpendicular to the view.
-    StressCase stress = base("grazing-view", "a square seen almost edge-on (N.V -> 0)");
-    const float tilt = static_cast<float>(0.5 * M_PI / 180.0);
-    const glm::vec3 n(0.0f, std::cos(tilt), std::sin(tilt));
-    const glm::vec3 u(1.0f, 0.0f, 0.0f), v = glm::cross(n, u);
+  // A square seen almost edge-on: its normal 0.5 degrees from perpendicular to the view.
+  const float tilt = static_cast<float>(0.5 * M_PI / 180.0);
+  const glm::vec3 square_normal(0.0f, std::cos(tilt), std::sin(tilt));
+  const auto with_grazing_square = [&](StressCase stress) {
+    const glm::vec3 u(1.0f, 0.0f, 0.0f), v = glm::cross(square_normal, u);
     std::vector<glm::vec3> positions = {-u - v, u - v, u + v, -u - v, u + v, -u + v};
-    add_mesh(stress, triangle_geometry(positions, std::vector<glm::vec3>(6, n), "grazing-square"), in_front);
+    add_mesh(stress, triangle_geometry(positions, std::vector<glm::vec3>(6, square_normal), "grazing-square"), in_front);
     cases.push_back(std::move(stress));
+  };
+  with_grazing_square(base("grazing-view", "a square seen almost edge-on (N.V -> 0)"));
+  if (has_light) {
+    // Lit from 53.5 degrees on the far side of the normal, so that H is 18
+    // degrees from N: the specular lobe is bright where N.V is 0.0087.
+    StressCase stress = base("grazing-view-lit", "a square seen almost edge-on (N.V = 0.0087), lit from the far "
+                                                 "side of its normal (H 18 degrees from N)");
+    const glm::dvec3 center(0.0, 0.0, -orbit_radius), normal(square_normal), eye_direction(0.0, 0.0, 1.0);
+    const glm::dvec3 along = glm::normalize(eye_direction - glm::dot(normal, eye_direction) * normal);
+    const double angle = 53.5 * M_PI / 180.0;
+    const glm::dvec3 light = center + 10.0 * orbit_radius * (std::cos(angle) * normal - std::sin(angle) * along);
+    for (Mesh& mesh : stress.scene.meshes) {
+      for (const Variable* uniform : uniforms) {
+        if (is_light_uniform(*uniform)) material_of(mesh).uniforms[uniform->name] = vector_value(light, uniform->type.vector_size);
+      }
+    }
+    with_grazing_square(std::move(stress));
   }
   {
     StressCase stress = base("degenerate-triangles", "zero-area and sub-pixel triangles, zero normals");

@@ -1,7 +1,10 @@
 // glint check --stress: the scene redrawn under generated, hostile inputs
-// (the light on the surface or behind it, grazing view, extreme shininess,
-// near-singular and mirrored model matrices, huge and tiny coordinates, a
-// 1e6 near/far ratio, degenerate and sub-pixel triangles, denormals), each
+// (the light on the surface, at the eye, behind it and at grazing
+// incidence; the camera orbited to grazing views and a square seen edge-on,
+// dark and under a bright specular lobe; shininess and roughness at 0, 1e-3
+// and 1e3 and beyond; near-singular and mirrored model matrices, huge and
+// tiny coordinates; near and far planes 1e6 and 1e14 apart; a coarsely
+// tessellated mesh; degenerate and sub-pixel triangles, denormals), each
 // with the fp64 shadow on.
 #pragma once
 
