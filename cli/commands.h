@@ -34,6 +34,8 @@ class CommandRegistry {
 // a scene have it with the scene's options.
 void add_quiet_flag(CLI::App& command, bool& quiet);
 void add_scene_options(CLI::App& command, SceneOptions& options);
+// --stress CASE, for the commands that open one invocation (debug, trace).
+void add_stress_case_option(CLI::App& command, SceneOptions& options);
 void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& options);
 void add_diff_modes_options(CLI::App& diff, DiffModesOptions& options);
 

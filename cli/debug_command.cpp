@@ -63,6 +63,7 @@ void register_debug_command(CLI::App& app, CommandRegistry& registry) {
       "  is recorded once, so reverse execution is exact; one the step budget stopped opens where it stopped.\n"
       "  Commands may be piped on standard input.");
   add_scene_options(*debug_app, command->scene);
+  add_stress_case_option(*debug_app, command->scene);
   debug_app->add_option("--pixel", command->pixel,
                         "X,Y in image coordinates, origin at the TOP LEFT as in the PNG: debug the fragment shown "
                         "there");

@@ -36,6 +36,13 @@ void add_scene_options(CLI::App& command, SceneOptions& options) {
       ->option_text("fp32|fp64|fp16");
 }
 
+void add_stress_case_option(CLI::App& command, SceneOptions& options) {
+  command.add_option("--stress", options.stress_case,
+                     "draw the scene as glint check --stress's case CASE (e.g. grazing-view-lit), as a stress "
+                     "finding's command gives it")
+      ->option_text("CASE");
+}
+
 void add_first_divergence_options(CLI::App& command, FirstDivergenceOptions& options) {
   command.add_flag("--first-divergence", options.enabled,
                    "follow the worst pixel back to the first fragment-shader statement whose value differs from "

@@ -56,6 +56,7 @@ void register_trace_command(CLI::App& app, CommandRegistry& registry) {
       "  --vertex N picks vertex N (a whole number that is not a file); --vertex FILE with --fragment FILE\n"
       "  replaces the shaders, as in 'glint render'. --vertex-index N always picks a vertex.");
   add_scene_options(*trace_app, command->scene);
+  add_stress_case_option(*trace_app, command->scene);
   trace_app->add_option("--pixel", command->pixel,
                         "X,Y in image coordinates, origin at the TOP LEFT as in the PNG; traces the fragment the "
                         "image shows there");

@@ -2,8 +2,10 @@
 // the JSON form and exit codes, the stress sweep on a student's
 // Cook-Torrance, and pruning that changes the work done.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -259,6 +261,42 @@ TEST(CheckTest, AFindingOfSeveralStressCasesIsReportedOnceWithItsCases) {
       EXPECT_NE(std::find(cases.begin(), cases.end(), expected), cases.end()) << expected << ": " << finding.dump();
   }
   EXPECT_EQ(normalize_findings, 1) << describe(run.findings);
+}
+
+// A stress finding names the command that opens its invocation in its case,
+// and glint debug --stress CASE opens it there: the debugger stops at the
+// finding's line in the pixel it names.
+TEST(CheckTest, AStressFindingOpensInItsCase) {
+  const std::string page =
+      std::string(GLINT_SOURCE_DIR) + "/tests/data/stability/cook_torrance_unguarded.html#phong.vert,cook_torrance.frag";
+  const CheckRun run = run_check("--stress " + page);
+  std::string command, scenario, example;
+  for (const nlohmann::json& finding : run.findings) {
+    if (finding["kind"] != "near-singular" || finding["line"] != 47 || !finding.contains("command")) continue;
+    command = finding["command"];
+    scenario = finding["case"];
+    example = finding["example"];
+  }
+  ASSERT_FALSE(command.empty()) << describe(run.findings);
+  EXPECT_NE(command.find(" --stress " + scenario), std::string::npos) << command;
+  EXPECT_NE(command.find(" --size 160x160"), std::string::npos) << command << ": the stress cases' size";
+  ASSERT_EQ(command.rfind("glint debug ", 0), 0u) << command;
+  // The example reads "pixel (X, Y): NUMERATOR / DIVISOR = QUOTIENT [case]": the debugger's ds is that quotient.
+  const size_t equals = example.find(" = ");
+  ASSERT_NE(equals, std::string::npos) << example;
+  char quotient[32];
+  std::snprintf(quotient, sizeof quotient, "%g", std::stod(example.substr(equals + 3)));
+  const auto opened = run_command("printf 'break 47\\nrun\\nnext\\nprint ds\\nquit\\n' | " +
+                                  glint_command(command.substr(std::string("glint ").size())) + " 2>&1");
+  EXPECT_EQ(opened.exit_code, 0) << opened.output;
+  EXPECT_NE(opened.output.find("Breakpoint 1, CookTorranceReflection"), std::string::npos) << opened.output;
+  EXPECT_NE(opened.output.find(std::string("= ") + quotient + "\n"), std::string::npos)
+      << "ds at the example's pixel is the example's quotient " << quotient << "\n" << opened.output;
+
+  const auto unknown = run_command(glint_command("debug " + page + " --stress no-such-case --pixel 1,1 < /dev/null") +
+                                   " 2>&1");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("grazing-view-lit"), std::string::npos) << "the cases are listed: " << unknown.output;
 }
 
 // Every finding whose example is a pixel of the scene gives the command that

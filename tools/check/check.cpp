@@ -5,7 +5,7 @@
 
 #include "tools/check/check_extras.h"
 #include "tools/check/check_run.h"
-#include "tools/check/check_stress.h"
+#include "tools/scene/stress_cases.h"
 #include "tools/check/draw_findings.h"
 
 namespace glint {
@@ -41,6 +41,30 @@ void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, c
       finding.example = finding.example.empty() ? stress.description : finding.example + " [" + stress.description + "]";
       findings.push_back(finding);
     }
+  }
+}
+
+// A stress finding's invocation opens in its case's scene, drawn at the
+// stress size: glint debug ... --stress CASE --pixel X,Y.
+void attach_stress_commands(std::vector<CheckFinding>& findings, const SceneOptions& scene, const RenderOptions& size) {
+  std::map<std::string, std::vector<CheckFinding*>> by_case;
+  for (CheckFinding& finding : findings)
+    if (finding.invocation.known && !finding.scenario.empty()) by_case[finding.scenario].push_back(&finding);
+  for (const auto& [name, in_case] : by_case) {
+    SceneOptions options = scene;
+    options.stress_case = name;
+    options.width = size.width;
+    options.height = size.height;
+    options.size = std::to_string(size.width) + "x" + std::to_string(size.height);
+    options.quiet = true;
+    const LoadedScene loaded = load_scene_input(options);
+    std::vector<CheckFinding> opened;
+    for (const CheckFinding* finding : in_case) {
+      opened.push_back(*finding);
+      opened.back().scenario.clear();
+    }
+    attach_debug_commands(opened, loaded, options);
+    for (size_t i = 0; i < in_case.size(); ++i) in_case[i]->command = opened[i].command;
   }
 }
 
@@ -81,6 +105,8 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
     name_expression(finding);
   }
   attach_debug_commands(findings, loaded, scene);
+  if (check.stress && loaded.ok() && !check.static_only)
+    attach_stress_commands(findings, scene, stress_options(loaded.render_options(scene), check.stress_size));
   return result;
 }
 

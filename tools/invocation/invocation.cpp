@@ -262,6 +262,7 @@ std::string scene_arguments(const SceneOptions& scene) {
   if (!scene.camera.empty()) arguments += " --camera " + quoted(scene.camera);
   if (scene.step_budget != SceneOptions{}.step_budget) arguments += " --step-budget " + std::to_string(scene.step_budget);
   if (scene.float_model != FloatModel::Fp32) arguments += std::string(" --precision ") + float_model_name(scene.float_model);
+  if (!scene.stress_case.empty()) arguments += " --stress " + quoted(scene.stress_case);
   return arguments;
 }
 

@@ -1,4 +1,5 @@
 #include "tools/scene/scene_input.h"
+#include "tools/scene/stress_cases.h"
 
 #include <filesystem>
 #include <iostream>
@@ -305,6 +306,7 @@ LoadedScene load_scene_input(SceneOptions& options) {
     }
     loaded.programs.push_back(programs);
   }
+  if (!options.stress_case.empty() && loaded.ok()) apply_stress_case(loaded, options.stress_case);
   return loaded;
 }
 

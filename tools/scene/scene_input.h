@@ -37,6 +37,7 @@ struct SceneOptions {
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
   bool quiet = false;           // -q: nothing but errors and the command's own output
+  std::string stress_case;      // debug, trace --stress CASE: drawn as glint check's stress case CASE
 
   int width = 500, height = 500;  // parsed from size
 };

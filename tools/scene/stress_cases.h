@@ -1,4 +1,6 @@
-// glint check --stress: the scene redrawn under generated, hostile inputs
+// The stress cases of glint check --stress, and the same case for glint
+// debug and trace (--stress CASE), so that a stress finding's invocation can
+// be opened: the scene redrawn under generated, hostile inputs
 // (the light on the surface, at the eye, behind it and at grazing
 // incidence; the camera orbited to grazing views and a square seen edge-on,
 // dark and under a bright specular lobe; shininess and roughness at 0, 1e-3
@@ -30,5 +32,10 @@ struct StressCase {
 // shininess-like float) is left out, and `notes` says so.
 std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& camera,
                                           const std::vector<MeshPrograms>& programs, std::vector<std::string>& notes);
+
+struct LoadedScene;
+// Replaces the loaded scene, its camera and its programs with stress case
+// `name`'s. Throws UsageError, listing the cases, when there is none of that name.
+void apply_stress_case(LoadedScene& loaded, const std::string& name);
 
 }  // namespace glint

@@ -1,6 +1,6 @@
 // Building the stress cases with runtime's scene API: each is a copy of the
 // scene with its materials' uniforms, matrices, camera or geometry changed.
-#include "tools/check/check_stress.h"
+#include "tools/scene/stress_cases.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,6 +9,7 @@
 
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/uniforms.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 
@@ -305,6 +306,26 @@ std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& came
     cases.push_back(std::move(stress));
   }
   return cases;
+}
+
+void apply_stress_case(LoadedScene& loaded, const std::string& name) {
+  std::vector<std::string> notes;
+  std::vector<StressCase> cases = make_stress_cases(loaded.scene, *loaded.camera, loaded.programs, notes);
+  for (StressCase& stress : cases) {
+    if (stress.name != name) continue;
+    // The case's scene keeps the scene's materials alive, which the compiled programs name.
+    loaded.scene = std::move(stress.scene);
+    loaded.scene.cameras.push_back(stress.camera);
+    loaded.camera = &loaded.scene.cameras.back();
+    loaded.programs = std::move(stress.programs);
+    return;
+  }
+  std::string names;
+  for (const StressCase& stress : cases) names += (names.empty() ? "" : ", ") + stress.name;
+  std::string why;
+  for (const std::string& note : notes) why += "; " + note;
+  throw UsageError("--stress: no stress case '" + name + "' for these shaders; the cases are: " +
+                   (names.empty() ? "none" : names) + why);
 }
 
 }  // namespace glint
