@@ -299,6 +299,25 @@ TEST(CheckTest, AStressFindingOpensInItsCase) {
   EXPECT_NE(unknown.output.find("grazing-view-lit"), std::string::npos) << "the cases are listed: " << unknown.output;
 }
 
+// --precision-report --stress measures fp16, fp32 and fp64 on every stress
+// case too, with each mode's time.
+TEST(CheckTest, PrecisionReportCoversEachStressCase) {
+  const auto outcome = run_command(glint_command("check --json --precision-report --stress --stress-size 48x48 --size 32x32 " +
+                                                 std::string(GLINT_SOURCE_DIR) +
+                                                 "/samples/assignments/w06/reference.html#phong.vert,phong_phong.frag") +
+                                   " 2>/dev/null");
+  const nlohmann::json root = nlohmann::json::parse(outcome.output, nullptr, false);
+  ASSERT_TRUE(root.is_object() && root["precision"].is_array()) << outcome.output;
+  std::map<std::string, std::set<std::string>> models_by_case;
+  for (const nlohmann::json& row : root["precision"]) {
+    models_by_case[row.value("case", "")].insert(row["model"].get<std::string>());
+    EXPECT_GE(row["milliseconds"].get<double>(), 0.0);
+  }
+  for (const char* name : {"", "light-grazing", "camera-orbit-80", "low-tessellation", "near-1e-7-far-1e7"}) {
+    EXPECT_EQ(models_by_case[name], (std::set<std::string>{"fp64", "highp", "mediump"})) << "case '" << name << "'";
+  }
+}
+
 // Every finding whose example is a pixel of the scene gives the command that
 // opens it, in image coordinates, and that command reaches the very
 // invocation: the same mesh and triangle, through the finding's line.

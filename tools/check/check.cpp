@@ -41,6 +41,11 @@ void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, c
       finding.example = finding.example.empty() ? stress.description : finding.example + " [" + stress.description + "]";
       findings.push_back(finding);
     }
+    if (!check.precision) continue;
+    for (nlohmann::json& row : precision_report(stress.scene, stress.camera, stress.programs, options, check.threshold)) {
+      row["case"] = stress.name;
+      extras.precision.push_back(row);
+    }
   }
 }
 
@@ -87,8 +92,9 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
       result.extras.explain = explanation.lines;
       result.extras.explain_json = explanation.json;
     }
+    if (check.precision)
+      result.extras.precision = precision_report(loaded.scene, *loaded.camera, loaded.programs, options, check.threshold);
     if (check.stress) run_stress(loaded, options, check, findings, result.extras);
-    if (check.precision) result.extras.precision = precision_report(loaded, options, check.threshold);
   } else if (!loaded.ok()) {
     result.extras.notes.push_back("the shaders do not compile, so they were not run");
   }

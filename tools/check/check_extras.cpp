@@ -58,7 +58,8 @@ std::string join(const std::vector<std::string>& names) {
 
 }  // namespace
 
-nlohmann::json precision_report(const LoadedScene& loaded, const RenderOptions& options, double threshold) {
+nlohmann::json precision_report(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs,
+                                const RenderOptions& options, double threshold) {
   struct Model {
     const char* name;
     FloatModel model;
@@ -70,7 +71,7 @@ nlohmann::json precision_report(const LoadedScene& loaded, const RenderOptions& 
     RenderOptions run = options;
     run.execution.float_model = model.model;
     const auto started = std::chrono::steady_clock::now();
-    RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, run);
+    RenderResult result = render(scene, camera, programs, run);
     const double milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
     if (reference.empty()) reference = result.frame.color;

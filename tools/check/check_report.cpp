@@ -227,13 +227,18 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
   for (const std::string& line : extras.explain) out << line << "\n";
   if (extras.precision.is_array()) {
     out << "precision report (error against fp64, in 8-bit levels of the final colour):\n";
+    std::string last_case;
     for (const nlohmann::json& row : extras.precision) {
+      const std::string name = row.value("case", "");
+      if (name != last_case) out << "  stress case " << name << ":\n";
+      last_case = name;
       char text[200];
-      std::snprintf(text, sizeof text, "  %-8s max %7.2f  mean %8.4f  pixels over %g: %6lld  time %8.1f ms\n",
+      std::snprintf(text, sizeof text, "  %-8s max %7.2f  mean %8.4f  pixels over %g: %6lld  time %8.1f ms%s\n",
                     row["model"].get<std::string>().c_str(), row["max_levels"].get<double>(),
                     row["mean_levels"].get<double>(), row["threshold"].get<double>(),
-                    row["pixels_over"].get<long long>(), row["milliseconds"].get<double>());
-      out << text;
+                    row["pixels_over"].get<long long>(), row["milliseconds"].get<double>(),
+                    row.value("stopped", false) ? "  (stopped: step budget)" : "");
+      out << (name.empty() ? "" : "  ") << text;
     }
   }
   for (const std::string& note : extras.notes) out << "note: " << note << "\n";
