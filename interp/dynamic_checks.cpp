@@ -218,7 +218,10 @@ void DynamicChecker::end_batch(LaneMask finished) {
     std::string message =
         amplifier.pc != kNoRegister
             ? "the fp32 result departs from fp64 by up to " + number(worst) + (fragment ? " levels" : " (relative x255)") +
-                  "; this line loses " + lost
+                  "; this line is the first to depart from fp64, and amplifies its inputs' error by " +
+                  (digits >= kFloatDigits ? std::string("more than 10^7")
+                                          : "~10^" + std::to_string(static_cast<int>(std::lround(digits)))) +
+                  ", losing " + lost
             : "the fp32 result departs from fp64 by up to " + number(worst) +
                   (fragment ? " levels" : " (relative x255)") + ", from rounding accumulated over many ops";
     const uint32_t location = program_.code[pc].location;
@@ -602,8 +605,10 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
       amplifier.condition = std::max(condition_number(instruction.op, a, b, c, reference),
                                      output_error / std::max(input_error, kFloatEpsilon));
       amplifier.digits = std::log10(output_error / std::max(input_error, kFloatEpsilon));
-      amplifier.operands = operand_text(instruction, lane) + " = " + number(result[lane].f) + " (fp64: " +
-                           number(reference) + ")";
+      // fp64 at full precision (17 digits), so the two values show where they part.
+      char exact[40];
+      std::snprintf(exact, sizeof exact, "%.17g", reference);
+      amplifier.operands = operand_text(instruction, lane) + " = " + number(result[lane].f) + " (fp64: " + exact + ")";
     }
   }
 }

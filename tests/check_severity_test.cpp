@@ -76,6 +76,10 @@ TEST(CheckSeverity, PrecisionFindingsAreNotes) {
     if (finding["kind"] != "precision-loss") continue;
     ++precision;
     EXPECT_EQ(finding["severity"], "note") << finding.dump();
+    const std::string message = finding["message"];
+    if (message.find("many ops") != std::string::npos) continue;
+    EXPECT_NE(message.find("amplifies its inputs' error by "), std::string::npos) << message;
+    EXPECT_NE(finding["example"].get<std::string>().find("(fp64: "), std::string::npos) << finding.dump();
   }
   EXPECT_GT(precision, 0u) << run.output;
   const auto text = run_command(glint_command("check -q --strict --stress --stress-size 64x64 --size 32x32 --vertex " +
