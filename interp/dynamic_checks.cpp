@@ -171,8 +171,20 @@ void DynamicChecker::end_batch(LaneMask finished) {
     entry.finding.count += static_cast<uint64_t>(std::popcount(entry.batch_lanes));
     entry.batch_lanes = 0;
   }
-  if (!options_.shadow_fp64 || executor_ == nullptr) return;
   const bool fragment = program_.stage == Stage::Fragment;
+  // The colour a finite blow-up shows in: red, green or blue off [0, 1].
+  LaneMask off_range = 0;
+  if (fragment && executor_ != nullptr && options_.output_registers.size() >= 3) {
+    for (LaneMask lanes = finished & real_lanes_; lanes != 0; lanes &= lanes - 1) {
+      const int lane = std::countr_zero(lanes);
+      for (size_t c = 0; c < 3; ++c) {
+        const float value = executor_->lanes(options_.output_registers[c])[lane].f;
+        if (value > 1.0f || value < 0.0f) off_range |= LaneMask{1} << lane;
+      }
+    }
+  }
+  near_singular_.end_batch(off_range);
+  if (!options_.shadow_fp64 || executor_ == nullptr) return;
   LaneMask lanes = finished & real_lanes_;
   while (lanes != 0) {
     const int lane = std::countr_zero(lanes);
@@ -206,7 +218,10 @@ void DynamicChecker::end_batch(LaneMask finished) {
     std::string message =
         amplifier.pc != kNoRegister
             ? "the fp32 result departs from fp64 by up to " + number(worst) + (fragment ? " levels" : " (relative x255)") +
-                  "; this line loses " + lost
+                  "; this line is the first to depart from fp64, and amplifies its inputs' error by " +
+                  (digits >= kFloatDigits ? std::string("more than 10^7")
+                                          : "~10^" + std::to_string(static_cast<int>(std::lround(digits)))) +
+                  ", losing " + lost
             : "the fp32 result departs from fp64 by up to " + number(worst) +
                   (fragment ? " levels" : " (relative x255)") + ", from rounding accumulated over many ops";
     const uint32_t location = program_.code[pc].location;
@@ -295,6 +310,13 @@ uint32_t DynamicChecker::loaded_register(const Instruction& instruction, int lan
 }
 
 std::string DynamicChecker::operand_text(const Instruction& instruction, int lane) const {
+  // Arithmetic as the student writes it (1 - 1.00000012), not as the op's mnemonic.
+  const char* infix = instruction.op == Op::FloatAdd        ? " + "
+                      : instruction.op == Op::FloatSubtract ? " - "
+                      : instruction.op == Op::FloatMultiply ? " * "
+                      : instruction.op == Op::FloatDivide   ? " / "
+                                                            : nullptr;
+  if (infix != nullptr) return number(source_values_[0][lane]) + infix + number(source_values_[1][lane]);
   const int sources = op_source_count(instruction.op);
   std::string text = op_mnemonic(instruction.op);
   text += "(";
@@ -583,8 +605,10 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
       amplifier.condition = std::max(condition_number(instruction.op, a, b, c, reference),
                                      output_error / std::max(input_error, kFloatEpsilon));
       amplifier.digits = std::log10(output_error / std::max(input_error, kFloatEpsilon));
-      amplifier.operands = operand_text(instruction, lane) + " = " + number(result[lane].f) + " (fp64: " +
-                           number(reference) + ")";
+      // fp64 at full precision (17 digits), so the two values show where they part.
+      char exact[40];
+      std::snprintf(exact, sizeof exact, "%.17g", reference);
+      amplifier.operands = operand_text(instruction, lane) + " = " + number(result[lane].f) + " (fp64: " + exact + ")";
     }
   }
 }

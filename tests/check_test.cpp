@@ -1,8 +1,11 @@
 // glint check: planted defects found at their lines, clean shaders clean,
 // the JSON form and exit codes, the stress sweep on a student's
 // Cook-Torrance, and pruning that changes the work done.
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -241,6 +244,78 @@ TEST(CheckTest, StressFindsCookTorranceInstabilities) {
   EXPECT_TRUE(explained) << describe(findings);
   EXPECT_TRUE(named_case) << "stress findings name their case";
   EXPECT_EQ(outcome.exit_code, 1);
+}
+
+// One operation that several stress cases reach is one finding that lists
+// them, not one finding per case.
+TEST(CheckTest, AFindingOfSeveralStressCasesIsReportedOnceWithItsCases) {
+  const CheckRun run = run_check("--stress " + std::string(GLINT_SOURCE_DIR) +
+                                 "/samples/assignments/w06/reference.html#phong.vert,cook_torrance.frag");
+  int normalize_findings = 0;
+  for (const nlohmann::json& finding : run.findings) {
+    if (finding["kind"] != "normalize-zero") continue;
+    ++normalize_findings;
+    const nlohmann::json cases = finding.value("cases", nlohmann::json::array());
+    EXPECT_EQ(finding["case"], cases.empty() ? nlohmann::json() : cases[0]) << finding.dump();
+    for (const char* expected : {"degenerate-triangles", "denormal-inputs"})
+      EXPECT_NE(std::find(cases.begin(), cases.end(), expected), cases.end()) << expected << ": " << finding.dump();
+  }
+  EXPECT_EQ(normalize_findings, 1) << describe(run.findings);
+}
+
+// A stress finding names the command that opens its invocation in its case,
+// and glint debug --stress CASE opens it there: the debugger stops at the
+// finding's line in the pixel it names.
+TEST(CheckTest, AStressFindingOpensInItsCase) {
+  const std::string page =
+      std::string(GLINT_SOURCE_DIR) + "/tests/data/stability/cook_torrance_unguarded.html#phong.vert,cook_torrance.frag";
+  const CheckRun run = run_check("--stress " + page);
+  std::string command, scenario, example;
+  for (const nlohmann::json& finding : run.findings) {
+    if (finding["kind"] != "near-singular" || finding["line"] != 47 || !finding.contains("command")) continue;
+    command = finding["command"];
+    scenario = finding["case"];
+    example = finding["example"];
+  }
+  ASSERT_FALSE(command.empty()) << describe(run.findings);
+  EXPECT_NE(command.find(" --stress " + scenario), std::string::npos) << command;
+  EXPECT_NE(command.find(" --size 160x160"), std::string::npos) << command << ": the stress cases' size";
+  ASSERT_EQ(command.rfind("glint debug ", 0), 0u) << command;
+  // The example reads "pixel (X, Y): NUMERATOR / DIVISOR = QUOTIENT [case]": the debugger's ds is that quotient.
+  const size_t equals = example.find(" = ");
+  ASSERT_NE(equals, std::string::npos) << example;
+  char quotient[32];
+  std::snprintf(quotient, sizeof quotient, "%g", std::stod(example.substr(equals + 3)));
+  const auto opened = run_command("printf 'break 47\\nrun\\nnext\\nprint ds\\nquit\\n' | " +
+                                  glint_command(command.substr(std::string("glint ").size())) + " 2>&1");
+  EXPECT_EQ(opened.exit_code, 0) << opened.output;
+  EXPECT_NE(opened.output.find("Breakpoint 1, CookTorranceReflection"), std::string::npos) << opened.output;
+  EXPECT_NE(opened.output.find(std::string("= ") + quotient + "\n"), std::string::npos)
+      << "ds at the example's pixel is the example's quotient " << quotient << "\n" << opened.output;
+
+  const auto unknown = run_command(glint_command("debug " + page + " --stress no-such-case --pixel 1,1 < /dev/null") +
+                                   " 2>&1");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("grazing-view-lit"), std::string::npos) << "the cases are listed: " << unknown.output;
+}
+
+// --precision-report --stress measures fp16, fp32 and fp64 on every stress
+// case too, with each mode's time.
+TEST(CheckTest, PrecisionReportCoversEachStressCase) {
+  const auto outcome = run_command(glint_command("check --json --precision-report --stress --stress-size 48x48 --size 32x32 " +
+                                                 std::string(GLINT_SOURCE_DIR) +
+                                                 "/samples/assignments/w06/reference.html#phong.vert,phong_phong.frag") +
+                                   " 2>/dev/null");
+  const nlohmann::json root = nlohmann::json::parse(outcome.output, nullptr, false);
+  ASSERT_TRUE(root.is_object() && root["precision"].is_array()) << outcome.output;
+  std::map<std::string, std::set<std::string>> models_by_case;
+  for (const nlohmann::json& row : root["precision"]) {
+    models_by_case[row.value("case", "")].insert(row["model"].get<std::string>());
+    EXPECT_GE(row["milliseconds"].get<double>(), 0.0);
+  }
+  for (const char* name : {"", "light-grazing", "camera-orbit-80", "low-tessellation", "near-1e-7-far-1e7"}) {
+    EXPECT_EQ(models_by_case[name], (std::set<std::string>{"fp64", "highp", "mediump"})) << "case '" << name << "'";
+  }
 }
 
 // Every finding whose example is a pixel of the scene gives the command that

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "tools/check/expression_span.h"
 #include "tools/scene/terminal.h"
 
 namespace glint {
@@ -13,15 +14,58 @@ namespace glint {
 namespace {
 
 // A finite blow-up is a warning: the colour saturates, but nothing is undefined.
-bool is_warning_kind(CheckKind kind) {
-  return kind == CheckKind::PrecisionLoss || kind == CheckKind::NearSingular || kind == CheckKind::DivisorSignChange;
+bool is_finite_instability(CheckKind kind) {
+  return kind == CheckKind::NearSingular || kind == CheckKind::DivisorSignChange;
 }
 
 std::string plural(size_t count, const std::string& word) {
   return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
 }
 
+// "( 4.0 * NL * NV )" without the parentheses that enclose all of it.
+std::string unparenthesized(const std::string& text) {
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')') return text;
+  int depth = 0;
+  for (size_t at = 0; at + 1 < text.size(); ++at) {
+    if (text[at] == '(') ++depth;
+    if (text[at] == ')' && --depth == 0) return text;  // the first group closes early: "(a) * (b)"
+  }
+  const size_t begin = text.find_first_not_of(" \t", 1), end = text.find_last_not_of(" \t", text.size() - 2);
+  return begin == std::string::npos || end < begin ? text : text.substr(begin, end - begin + 1);
+}
+
 }  // namespace
+
+void name_expression(CheckFinding& finding) {
+  if (finding.count == 0 || finding.column == 0 || finding.source_line.empty()) return;
+  const bool of_normalize = finding.kind == "normalize-zero" || finding.kind == "inversesqrt-domain" ||
+                            finding.kind == "near-singular";
+  ExpressionSpan span = expression_at(finding.source_line, finding.column);
+  if (of_normalize) {
+    const ExpressionSpan call = enclosing_call(finding.source_line, finding.column);
+    if (call.callee == "normalize" || call.callee == "inversesqrt") span = call;
+  }
+  finding.expression = span.text;
+  if (span.text.empty()) return;
+  const std::string& kind = finding.kind;
+  if (span.operation == '/' && (kind == "divide-by-zero" || kind == "near-singular" || kind == "divisor-sign-change")) {
+    finding.hint = "guard the divisor: " + span.left + " / max(" + unparenthesized(span.right) + ", 1e-4)";
+    if (kind == "divisor-sign-change")
+      finding.hint += ", which also keeps it from going negative where interpolated normals face away from the eye "
+                      "or the light";
+  } else if (span.callee == "pow" && kind == "pow-domain") {
+    finding.hint = "clamp the base: pow(max(" + span.left + ", 0.0), ...), and keep the exponent > 0";
+  } else if (span.callee == "sqrt" && kind == "sqrt-domain") {
+    finding.hint = "clamp the argument: sqrt(max(" + span.left + ", 0.0))";
+  } else if (span.callee == "log" && kind == "log-domain") {
+    finding.hint = "keep the argument positive: log(max(" + span.left + ", 1e-6))";
+  } else if ((span.callee == "acos" || span.callee == "asin") && kind == "asin-acos-domain") {
+    finding.hint = "clamp the argument: " + span.callee + "(clamp(" + span.left + ", -1.0, 1.0))";
+  } else if (span.operation == '-' && kind == "precision-loss") {
+    finding.hint = "the difference of two close values cancels and may fall out of range by an ulp: clamp it, "
+                   "max(" + span.text + ", 0.0), or reorder the computation";
+  }
+}
 
 CheckFinding from_static(const StaticFinding& finding) {
   CheckFinding result;
@@ -39,7 +83,9 @@ CheckFinding from_static(const StaticFinding& finding) {
 CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program, const std::string& scenario) {
   CheckFinding result;
   result.kind = check_kind_name(finding.kind);
-  result.error = !is_warning_kind(finding.kind);
+  // A stress case is a scene the student never drew: what only it reaches is a warning.
+  result.note = finding.kind == CheckKind::PrecisionLoss;
+  result.error = !result.note && !is_finite_instability(finding.kind) && scenario.empty();
   result.file = finding.where.file < program.files.size() ? program.files[finding.where.file] : "";
   result.line = finding.where.line;
   result.column = finding.where.column;
@@ -107,20 +153,33 @@ void merge_duplicates(std::vector<CheckFinding>& findings) {
       existing->count += finding.count;
       continue;
     }
+    auto in_another_case = std::find_if(kept.begin(), kept.end(), [&](const CheckFinding& k) {
+      return !finding.scenario.empty() && k.kind == finding.kind && k.kind != "draw" && k.file == finding.file &&
+             k.line == finding.line && k.stage == finding.stage;
+    });
+    if (in_another_case != kept.end()) {
+      std::vector<std::string>& cases = in_another_case->more_scenarios;
+      if (std::find(cases.begin(), cases.end(), finding.scenario) == cases.end()) cases.push_back(finding.scenario);
+      if (!in_another_case->scenario.empty()) in_another_case->count += finding.count;
+      continue;
+    }
     kept.push_back(std::move(finding));
   }
   findings = std::move(kept);
 }
 
 std::string format_finding(const CheckFinding& finding) {
-  const std::string severity = finding.error ? "error" : "warning";
-  const std::string message = "[" + finding.kind + "] " + finding.message;
+  const std::string severity = severity_name(finding);
+  const std::string message =
+      "[" + finding.kind + "] " + (finding.expression.empty() ? "" : "in `" + finding.expression + "`: ") + finding.message;
   std::string out;
   if (finding.file.empty()) {
     out = severity + ": " + message + "\n";
   } else {
     Diagnostic diagnostic;
-    diagnostic.severity = finding.error ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+    diagnostic.severity = finding.error  ? Diagnostic::Severity::Error
+                          : finding.note ? Diagnostic::Severity::Note
+                                         : Diagnostic::Severity::Warning;
     diagnostic.file = finding.file;
     diagnostic.line = finding.line;
     diagnostic.column = finding.column;
@@ -131,8 +190,12 @@ std::string format_finding(const CheckFinding& finding) {
   std::ostringstream more;
   if (finding.has_stage) {
     more << "  " << stage_name(finding.stage) << " shader";
-    if (!finding.scenario.empty()) more << ", stress case " << finding.scenario;
+    std::string cases;
+    for (const std::string& name : finding.more_scenarios) cases += ", " + name;
+    if (!finding.scenario.empty())
+      more << (finding.more_scenarios.empty() ? ", stress case " : ", stress cases ") << finding.scenario << cases;
     if (finding.count > 0) more << ", " << finding.count << (finding.count == 1 ? " invocation" : " invocations");
+    if (finding.scenario.empty() && !cases.empty()) more << "; also under stress case" << (finding.more_scenarios.size() == 1 ? " " : "s ") << cases.substr(2);
     more << "\n";
   }
   if (!finding.example.empty()) more << "  e.g. " << finding.example << "\n";
@@ -141,37 +204,47 @@ std::string format_finding(const CheckFinding& finding) {
   return out + more.str();
 }
 
-std::string findings_count_text(size_t errors, size_t warnings) {
-  if (errors == 0 && warnings == 0) return "no findings";
-  if (warnings == 0) return plural(errors, "error");
-  if (errors == 0) return plural(warnings, "warning");
-  return plural(errors, "error") + ", " + plural(warnings, "warning");
+const char* severity_name(const CheckFinding& finding) {
+  return finding.error ? "error" : finding.note ? "note" : "warning";
+}
+
+std::string findings_count_text(size_t errors, size_t warnings, size_t notes) {
+  std::string text;
+  for (const auto& [count, word] : {std::pair{errors, "error"}, std::pair{warnings, "warning"}, std::pair{notes, "note"}}) {
+    if (count > 0) text += (text.empty() ? "" : ", ") + plural(count, word);
+  }
+  return text.empty() ? "no findings" : text;
 }
 
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options) {
   std::ostringstream out;
   for (const CheckFinding& finding : findings) {
-    if (options.quiet && !finding.error && !options.strict) continue;
+    if (options.quiet && !finding.error && (!options.strict || finding.note)) continue;
     out << format_finding(finding) << "\n";
   }
   if (options.quiet) return painted(out.str(), options.colour);
   for (const std::string& line : extras.explain) out << line << "\n";
   if (extras.precision.is_array()) {
     out << "precision report (error against fp64, in 8-bit levels of the final colour):\n";
+    std::string last_case;
     for (const nlohmann::json& row : extras.precision) {
+      const std::string name = row.value("case", "");
+      if (name != last_case) out << "  stress case " << name << ":\n";
+      last_case = name;
       char text[200];
-      std::snprintf(text, sizeof text, "  %-8s max %7.2f  mean %8.4f  pixels over %g: %6lld  time %8.1f ms\n",
+      std::snprintf(text, sizeof text, "  %-8s max %7.2f  mean %8.4f  pixels over %g: %6lld  time %8.1f ms%s\n",
                     row["model"].get<std::string>().c_str(), row["max_levels"].get<double>(),
                     row["mean_levels"].get<double>(), row["threshold"].get<double>(),
-                    row["pixels_over"].get<long long>(), row["milliseconds"].get<double>());
-      out << text;
+                    row["pixels_over"].get<long long>(), row["milliseconds"].get<double>(),
+                    row.value("stopped", false) ? "  (stopped: step budget)" : "");
+      out << (name.empty() ? "" : "  ") << text;
     }
   }
   for (const std::string& note : extras.notes) out << "note: " << note << "\n";
-  size_t errors = 0, warnings = 0;
-  for (const CheckFinding& finding : findings) (finding.error ? errors : warnings)++;
-  out << findings_count_text(errors, warnings) << "\n";
+  size_t errors = 0, warnings = 0, notes = 0;
+  for (const CheckFinding& finding : findings) (finding.error ? errors : finding.note ? notes : warnings)++;
+  out << findings_count_text(errors, warnings, notes) << "\n";
   return painted(out.str(), options.colour);
 }
 
@@ -180,7 +253,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
   for (const CheckFinding& finding : findings) {
     nlohmann::json item;
     item["kind"] = finding.kind;
-    item["severity"] = finding.error ? "error" : "warning";
+    item["severity"] = severity_name(finding);
     item["file"] = finding.file;
     item["line"] = finding.line;
     item["column"] = finding.column;
@@ -188,8 +261,14 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
     item["count"] = finding.count;
     item["example"] = finding.example;
     item["message"] = finding.message;
+    if (!finding.expression.empty()) item["expression"] = finding.expression;
     item["hint"] = finding.hint;
     if (!finding.scenario.empty()) item["case"] = finding.scenario;
+    if (!finding.scenario.empty() || !finding.more_scenarios.empty()) {
+      nlohmann::json cases = finding.scenario.empty() ? nlohmann::json::array() : nlohmann::json::array({finding.scenario});
+      for (const std::string& name : finding.more_scenarios) cases.push_back(name);
+      item["cases"] = cases;
+    }
     if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {
       item["pixel"] = {{"x", finding.invocation.pixel.x}, {"y", finding.invocation.pixel.y}};
       item["triangle"] = finding.invocation.triangle;
@@ -211,7 +290,7 @@ nlohmann::json format_json(const std::vector<CheckFinding>& findings, const Chec
 
 int exit_code_for(const std::vector<CheckFinding>& findings, bool strict) {
   for (const CheckFinding& finding : findings) {
-    if (finding.error || strict) return 1;
+    if (finding.error || (strict && !finding.note)) return 1;
   }
   return 0;
 }

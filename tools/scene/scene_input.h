@@ -38,6 +38,7 @@ struct SceneOptions {
   uint64_t step_budget = ExecutionOptions{}.step_budget;
   FloatModel float_model = FloatModel::Fp32;  // --precision fp32|fp64|fp16
   bool quiet = false;           // -q: nothing but errors and the command's own output
+  std::string stress_case;      // debug, trace --stress CASE: drawn as glint check's stress case CASE
   // The lecture scene varied (tools/scene/lecture_options.h); "" leaves it as the lecture has it.
   std::string light_position, camera_position, geometry;
   // Texts that stand in for what a shader's file holds, as an editor holds
