@@ -1,6 +1,5 @@
 // The chart of glint diff --modes: error (log scale) against frame time,
-// one labelled marker per row, drawn into an RGBA image with a tiny
-// built-in 3x5 bitmap font, so no font or plotting library is needed.
+// one labelled marker per row, drawn into an RGBA image (tools/scene/canvas.h).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "tools/diff/diff_modes_plot.h"
+#include "tools/scene/canvas.h"
 
 namespace glint {
 
@@ -16,81 +16,9 @@ namespace {
 
 constexpr int kWidth = 720, kHeight = 440;
 constexpr int kLeft = 80, kRight = 170, kTop = 40, kBottom = 60;  // margins around the plot area
-constexpr int kFontScale = 2;  // each font pixel drawn as a 2x2 block
-constexpr int kGlyphAdvance = 4 * kFontScale;
-
-// Rows top to bottom, three bits each (4 = left column). Letters are
-// drawn in one case; anything missing draws as '?'.
-struct Glyph {
-  char character;
-  uint8_t rows[5];
-};
-
-constexpr Glyph kFont[] = {
-    {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}}, {'3', {7, 1, 7, 1, 7}},
-    {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}}, {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}},
-    {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 7}}, {'a', {2, 5, 7, 5, 5}}, {'b', {6, 5, 6, 5, 6}},
-    {'c', {7, 4, 4, 4, 7}}, {'d', {6, 5, 5, 5, 6}}, {'e', {7, 4, 6, 4, 7}}, {'f', {7, 4, 6, 4, 4}},
-    {'g', {7, 4, 5, 5, 7}}, {'h', {5, 5, 7, 5, 5}}, {'i', {7, 2, 2, 2, 7}}, {'j', {1, 1, 1, 5, 7}},
-    {'k', {5, 5, 6, 5, 5}}, {'l', {4, 4, 4, 4, 7}}, {'m', {5, 7, 7, 5, 5}}, {'n', {6, 5, 5, 5, 5}},
-    {'o', {2, 5, 5, 5, 2}}, {'p', {7, 5, 7, 4, 4}}, {'q', {2, 5, 5, 6, 3}}, {'r', {6, 5, 6, 5, 5}},
-    {'s', {3, 4, 2, 1, 6}}, {'t', {7, 2, 2, 2, 2}}, {'u', {5, 5, 5, 5, 7}}, {'v', {5, 5, 5, 5, 2}},
-    {'w', {5, 5, 7, 7, 5}}, {'x', {5, 5, 2, 5, 5}}, {'y', {5, 5, 2, 2, 2}}, {'z', {7, 1, 2, 4, 7}},
-    {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}}, {'+', {0, 2, 7, 2, 0}}, {'(', {1, 2, 2, 2, 1}},
-    {')', {4, 2, 2, 2, 4}}, {'/', {1, 1, 2, 4, 4}}, {'%', {5, 1, 2, 4, 5}}, {':', {0, 2, 0, 2, 0}},
-    {'=', {0, 7, 0, 7, 0}}, {'_', {0, 0, 0, 0, 7}}, {',', {0, 0, 0, 2, 4}}, {'#', {5, 7, 5, 7, 5}},
-    {' ', {0, 0, 0, 0, 0}}, {'?', {7, 1, 2, 0, 2}},
-};
-
-const Glyph& glyph_of(char character) {
-  if (character >= 'A' && character <= 'Z') character = static_cast<char>(character - 'A' + 'a');
-  for (const Glyph& glyph : kFont)
-    if (glyph.character == character) return glyph;
-  return kFont[sizeof kFont / sizeof kFont[0] - 1];
-}
-
-struct Color {
-  uint8_t r, g, b;
-};
-
 constexpr Color kBlack{0, 0, 0}, kGrey{200, 200, 200}, kWhite{255, 255, 255};
 constexpr Color kMarkerColors[] = {{214, 39, 40}, {31, 119, 180}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14},
                                    {140, 86, 75}};
-
-class Canvas {
- public:
-  Canvas() : pixels_(static_cast<size_t>(kWidth) * kHeight * 4, 255) {}
-
-  void set(int x, int y, Color color) {
-    if (x < 0 || y < 0 || x >= kWidth || y >= kHeight) return;
-    uint8_t* pixel = &pixels_[(static_cast<size_t>(y) * kWidth + x) * 4];
-    pixel[0] = color.r;
-    pixel[1] = color.g;
-    pixel[2] = color.b;
-    pixel[3] = 255;
-  }
-  void fill(int x0, int y0, int x1, int y1, Color color) {
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) set(x, y, color);
-  }
-  // Text with its top-left corner at (x, y).
-  void text(int x, int y, const std::string& text, Color color) {
-    for (char character : text) {
-      const Glyph& glyph = glyph_of(character);
-      for (int row = 0; row < 5; ++row)
-        for (int column = 0; column < 3; ++column)
-          if ((glyph.rows[row] >> (2 - column)) & 1)
-            fill(x + column * kFontScale, y + row * kFontScale, x + column * kFontScale + kFontScale - 1,
-                 y + row * kFontScale + kFontScale - 1, color);
-      x += kGlyphAdvance;
-    }
-  }
-  static int text_width(const std::string& text) { return static_cast<int>(text.size()) * kGlyphAdvance; }
-  const std::vector<uint8_t>& pixels() const { return pixels_; }
-
- private:
-  std::vector<uint8_t> pixels_;
-};
 
 std::string tick_text(double value) {
   char text[32];
@@ -113,7 +41,7 @@ std::vector<uint8_t> draw_modes_plot(const std::vector<PlotPoint>& points, const
                                      const std::string& x_label, const std::string& y_label, int& width, int& height) {
   width = kWidth;
   height = kHeight;
-  Canvas canvas;
+  Canvas canvas(kWidth, kHeight, kWhite);
   const int plot_left = kLeft, plot_right = kWidth - kRight, plot_top = kTop, plot_bottom = kHeight - kBottom;
 
   // Errors of zero (the fp64 reference against itself) sit on the floor of the log axis.
