@@ -105,7 +105,7 @@ function(glint_add_test module)
 endfunction()
 
 # Tests that compare against llvmpipe or softpipe by name need OSMesa.
-set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence float_semantics frame_diff reference)
+set(GLINT_OSMESA_TESTS bench browser crosscheck diff_modes first_divergence float_semantics frame_diff reference show)
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
 foreach(test_file ${test_files})
   get_filename_component(test_name ${test_file} NAME_WE)

@@ -10,6 +10,7 @@
 #include "tools/scene/reference_input.h"
 #include "tools/scene/scene_input.h"
 #include "tools/scene/terminal.h"
+#include "tools/show/show.h"
 
 namespace glint {
 
@@ -28,10 +29,13 @@ struct RenderCommand {
   std::string output = "glint.png";
   std::string driver = "interp";
   bool draw_anyway = false;
+  ShowOptions show;
+  bool json = false;
 
   int run() {
     auto started = std::chrono::steady_clock::now();
-    LoadedScene loaded = load_scene_input(scene);
+    loaded_ = load_scene_input(scene);
+    LoadedScene& loaded = loaded_;
     check_output_path(output, loaded.inputs);
     print_diagnostics(loaded.diagnostics);
     if (!loaded.ok()) return 1;
@@ -45,6 +49,7 @@ struct RenderCommand {
     }
 
     auto compiled = std::chrono::steady_clock::now();
+    if (show.requested()) return run_show_command();
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
     RenderOptions options = loaded.render_options(scene);
     if (!scene.quiet) findings.watch(options);
@@ -62,6 +67,24 @@ struct RenderCommand {
                 << result.statistics.fragments_shaded << " fragments; compile " << milliseconds(compiled - started)
                 << ", draw " << milliseconds(drawn - compiled) << ")\n";
     }
+    return 0;
+  }
+
+  // --show and --map: the value of an expression, or a map of the run, over the frame.
+  int run_show_command() {
+    if (driver != "interp") throw UsageError("--show and --map draw with the interpreter; leave out --driver");
+    ShowResult result;
+    try {
+      result = run_show(loaded_, scene, show);
+    } catch (const ShowExpressionError& error) {
+      print_error("glint render", error.what());
+      return 1;
+    }
+    write_png_replacing(output, result.image.width, result.image.height, result.image.pixels);
+    if (json) std::cout << show_json(result).dump(2) << "\n";
+    if (!scene.quiet)
+      std::cerr << show_summary(result) << "wrote " << output << " (" << result.image.width << "x"
+                << result.image.height << ")\n";
     return 0;
   }
 
@@ -86,7 +109,38 @@ struct RenderCommand {
     }
     return 0;
   }
+
+  LoadedScene loaded_;
 };
+
+constexpr const char* kShowEncoding =
+    "the value of a GLSL expression for every covered fragment, as an image: a scalar through the colormap over "
+    "the range (by default the frame's min and max, printed), a vec2/vec3/vec4 as R, G, B (and A) with the range "
+    "mapped to [0, 1] and clamped (--range -1,1 shows a normal as a normal map), a bool white for true and black "
+    "for false; NaN magenta, +Inf red, -Inf blue, a fragment that never reaches the statement grey, a discarded "
+    "fragment orange. Given several times: panels side by side, each under its expression";
+
+void add_show_options(CLI::App& render, ShowOptions& show) {
+  render.add_option("--show", show.expressions, std::string("EXPR: ") + kShowEncoding)->group("Show");
+  render.add_option("--at", show.line,
+                    "with --show: take the value at the end of the statement on this line (the student's line); "
+                    "default: the end of main")
+      ->group("Show")
+      ->check(CLI::Range(1u, 100000000u));
+  render.add_option("--stage", show.stage, "with --show: evaluate in this shader stage")
+      ->group("Show")
+      ->check(CLI::IsMember({"fragment", "vertex"}))
+      ->capture_default_str();
+  render.add_option("--range", show.range, "with --show: LO,HI mapped to the ends of the colormap, or to 0 and 1")
+      ->group("Show");
+  render.add_option("--colormap", show.colormap, "with --show of a scalar: viridis, gray or diverging")
+      ->group("Show")
+      ->capture_default_str();
+  render.add_flag("--no-legend", show.no_legend, "with --show: the image alone, without the legend beside it")
+      ->group("Show");
+  render.add_flag("--grid", show.grid, "with --show: panels in a square grid, each under its title")
+      ->group("Show");
+}
 
 }  // namespace
 
@@ -100,6 +154,8 @@ void register_render_command(CLI::App& app, CommandRegistry& registry) {
       ->check(CLI::IsMember({"interp", "llvmpipe", "softpipe", "egl"}));
   render_app->add_flag(kDrawAnywayFlag, command->draw_anyway,
                        "draw shaders a browser refuses (WebGL 1's loop and indexing rules), as glint runs them");
+  add_show_options(*render_app, command->show);
+  render_app->add_flag("--json", command->json, "with --show or --map: print each panel's statistics as JSON");
   registry.add(render_app, [command] { return command->run(); });
 }
 

@@ -49,7 +49,7 @@ std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) 
   // Edits by offset in the original text; applied from the end backwards.
   std::multimap<size_t, std::pair<size_t, std::string>, std::greater<size_t>> edits;  // offset -> (erase, insert)
   edits.emplace(tokens[main_token].start, std::make_pair(4, std::string("glint_student_main")));
-  for (size_t i = body_open; i < body_close && i < tokens.size(); ++i)
+  for (size_t i = body_open; i < body_close && i < tokens.size() && !point.keep_discard; ++i)
     if (spelled(i) == "discard") edits.emplace(tokens[i].start, std::make_pair(7, std::string("return")));
 
   const std::string executions = kProbeExecutions;
@@ -58,7 +58,13 @@ std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) 
     store = " { " + executions + " += 1; if (" + executions + " == " + std::to_string(point.execution) + ")" + store +
             " }";
   std::string new_main = "\nvoid main() { " + std::string(kProbeVariable) + " = vec4(0.0); " + executions + " = 0;";
-  if (point.line == 0) new_main += store;
+  if (point.at_end_of_main) {
+    if (point.line != 0) throw ProbeRewriteError("a probe at the end of main names no line");
+    if (body_close == tokens.size()) throw ProbeRewriteError("main has no closing brace the probe can find");
+    edits.emplace(tokens[body_close].start, std::make_pair(0, store + " "));
+  } else if (point.line == 0) {
+    new_main += store;
+  }
   new_main += " glint_student_main(); " + point.output + " = " + std::string(kProbeVariable) + "; }\n";
 
   if (point.line != 0) {

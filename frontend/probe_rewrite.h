@@ -26,6 +26,12 @@ struct ProbePoint {
   // stores after every one, so the last stays.
   uint32_t execution = 0;
   std::string output = "gl_FragColor";  // or "gl_FragData[0]", whichever the shader writes
+  // Stores right before main's closing brace instead of after `line` (which
+  // must then be 0): the value at the end of main, with main's locals in scope.
+  bool at_end_of_main = false;
+  // Leaves `discard` as it is: for glint's own run, which reports discarded
+  // fragments itself; a driver needs it turned into return to write the pixel.
+  bool keep_discard = false;
 };
 
 // A statement the text rewrite cannot probe (a loop header, a compound

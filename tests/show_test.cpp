@@ -1,0 +1,265 @@
+// glint render --show: the frame of an expression against the same shader
+// rewritten to write the expression to gl_FragColor and drawn by llvmpipe
+// (OSMesa), for a vector, a scalar, a line inside a branch and a line
+// inside a loop; the special colours; the statistics; bad input.
+#include "tools/show/show.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "frontend/probe_rewrite.h"
+#include "runtime/image.h"
+#include "runtime/reference/reference_driver.h"
+#include "tests/glint_process.h"
+#include "tools/scene/reference_input.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using namespace glint;
+using glint::testing_support::glint_command;
+using glint::testing_support::run_command;
+
+const std::string kData = std::string(GLINT_SOURCE_DIR) + "/tests/data/show/";
+
+SceneOptions scene_with(const std::string& fragment, const std::string& size = "160x160") {
+  SceneOptions scene;
+  scene.vertex_override = kData + "phong.vert";
+  scene.fragment_override = kData + fragment;
+  scene.size = size;
+  scene.quiet = true;
+  return scene;
+}
+
+// llvmpipe's frame of the scene with every fragment shader rewritten to
+// store `capture` after the request's statement and write it out.
+Framebuffer driver_frame(const LoadedScene& loaded, const SceneOptions& scene, const ShowRequest& request,
+                         const std::string& capture) {
+  std::vector<std::string> warnings;
+  ReferenceInput input = make_reference_input(loaded, scene.width, scene.height, false, warnings);
+  for (ReferenceMesh& mesh : input.scene.meshes) {
+    const CompiledMaterial* material = nullptr;
+    for (const auto& candidate : loaded.materials)
+      if (&candidate->programs.fragment == mesh.fragment) material = candidate.get();
+    EXPECT_NE(material, nullptr);
+    mesh.fragment_source = reference_shader_text(material->prelude_fragment,
+                                                 driver_probe_text(*material, request, capture), Stage::Fragment);
+  }
+  return make_reference_driver("llvmpipe")->draw(input.scene).frame;
+}
+
+struct Agreement {
+  size_t compared = 0, within_one_level = 0;
+};
+
+// Pixels where glint shows a value and the driver drew, compared channel by channel.
+Agreement compare(const ShowFrame& frame, const RgbaImage& image, const Framebuffer& driver) {
+  EXPECT_EQ(image.width, driver.width);
+  EXPECT_EQ(image.height, driver.height);
+  const std::vector<uint8_t> theirs = driver.rgba8();
+  Agreement agreement;
+  for (size_t pixel = 0; pixel < frame.samples.size(); ++pixel) {
+    if (frame.samples[pixel].state != ShowState::Value || !driver.covered[pixel]) continue;
+    ++agreement.compared;
+    bool close = true;
+    for (int c = 0; c < 3; ++c) close = close && std::abs(image.pixels[pixel * 4 + c] - theirs[pixel * 4 + c]) <= 1;
+    if (close) ++agreement.within_one_level;
+  }
+  return agreement;
+}
+
+void expect_agreement(const Agreement& agreement, size_t at_least) {
+  EXPECT_GE(agreement.compared, at_least);
+  // The drivers' own bar (DESIGN.md): 99.9% of pixels within a level or two.
+  EXPECT_GE(agreement.within_one_level, agreement.compared * 999 / 1000)
+      << agreement.within_one_level << " of " << agreement.compared << " within 1/255";
+}
+
+// The lecture's torus knot at 160x160 with one of the test's shaders.
+class ShowScene : public ::testing::Test {
+ protected:
+  void SetUp() override { load("branch_loop.frag"); }
+  void load(const std::string& fragment) {
+    scene = scene_with(fragment);
+    loaded = load_scene_input(scene);
+    ASSERT_TRUE(loaded.ok());
+  }
+  // dot(N, L) at the end of main: which way the test shaders' branches go.
+  ShowFrame dd() const { return draw_show_frame(loaded, scene, ShowRequest{"dd", 0}); }
+  // glint's image of `frame` against llvmpipe's with `capture` stored at the request's statement.
+  Agreement against_driver(const ShowFrame& frame, const ShowRequest& request, ShowRange range, Colormap colormap,
+                           const std::string& capture) const {
+    return compare(frame, encode_show_frame(frame, range, colormap), driver_frame(loaded, scene, request, capture));
+  }
+
+  SceneOptions scene;
+  LoadedScene loaded;
+};
+using Show = ShowScene;
+
+TEST_F(Show, VectorOverRangeEqualsTheDriversNormalMap) {
+  const ShowRequest request{"N", 0};
+  const ShowFrame frame = draw_show_frame(loaded, scene, request);
+  EXPECT_EQ(frame.type.glsl, "vec3");
+  expect_agreement(
+      against_driver(frame, request, ShowRange{-1, 1}, Colormap::Viridis, "vec4((N - (-1.0)) / (1.0 - (-1.0)), 1.0)"),
+      3000);
+}
+
+TEST_F(Show, ScalarThroughGrayEqualsTheDriver) {
+  const ShowRequest request{"dd", 0};
+  const ShowFrame frame = draw_show_frame(loaded, scene, request);
+  EXPECT_EQ(frame.type.glsl, "float");
+  const ShowStatistics statistics = show_statistics(frame);
+  EXPECT_LT(statistics.min, 0.0);
+  EXPECT_GT(statistics.max, 0.0);
+  expect_agreement(against_driver(frame, request, ShowRange{-1, 1}, Colormap::Gray,
+                                  "vec4(vec3((dd - (-1.0)) / (1.0 - (-1.0))), 1.0)"),
+                   3000);
+}
+
+TEST_F(Show, LineInsideABranchIsGreyWhereTheBranchIsNotTaken) {
+  const ShowRequest request{"shade", 15};  // shade = shade + 0.25; inside if (dd > 0.0)
+  const ShowFrame frame = draw_show_frame(loaded, scene, request);
+  const ShowFrame dd = this->dd();
+  size_t not_reached = 0;
+  for (size_t pixel = 0; pixel < frame.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    const bool taken = dd.samples[pixel].value[0] > 0.0f;
+    EXPECT_EQ(frame.samples[pixel].state, taken ? ShowState::Value : ShowState::NotReached) << "pixel " << pixel;
+    if (!taken) ++not_reached;
+  }
+  EXPECT_GT(not_reached, 100u);
+  const RgbaImage image = encode_show_frame(frame, ShowRange{0, 1}, Colormap::Gray);
+  for (size_t pixel = 0; pixel < frame.samples.size(); ++pixel)
+    if (frame.samples[pixel].state == ShowState::NotReached) {
+      EXPECT_EQ(image.pixels[pixel * 4], kNotReachedColor.r);
+      break;
+    }
+  expect_agreement(against_driver(frame, request, ShowRange{0, 1}, Colormap::Gray, "vec4(vec3(shade), 1.0)"), 1000);
+}
+
+TEST_F(Show, LineInsideALoopKeepsTheLastExecution) {
+  const ShowRequest request{"sum", 20};  // sum += ...; four times
+  const ShowFrame frame = draw_show_frame(loaded, scene, request);
+  size_t values = 0;
+  for (const ShowSample& sample : frame.samples)
+    if (sample.state == ShowState::Value) {
+      EXPECT_EQ(sample.executions, 4u);
+      ++values;
+    }
+  EXPECT_GT(values, 3000u);
+  expect_agreement(
+      against_driver(frame, request, ShowRange{0, 8}, Colormap::Gray, "vec4(vec3((sum - 0.0) / (8.0 - 0.0)), 1.0)"),
+      3000);
+}
+
+TEST_F(Show, NanAndInfinityHaveTheirColoursAndAreCounted) {
+  // log of a negative is NaN; 1/0 is +Inf and -1/0 is -Inf where shade is 0.
+  const ShowFrame nan_frame = draw_show_frame(loaded, scene, ShowRequest{"log(dd)", 0});
+  const ShowFrame inf_frame = draw_show_frame(loaded, scene, ShowRequest{"(dd > 0.0 ? 1.0 : -1.0) / shade", 0});
+  const ShowFrame dd = this->dd();
+  const RgbaImage nan_image = encode_show_frame(nan_frame, ShowRange{-1, 1}, Colormap::Viridis);
+  const RgbaImage inf_image = encode_show_frame(inf_frame, ShowRange{-1, 1}, Colormap::Viridis);
+  size_t negative = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value || !(dd.samples[pixel].value[0] < 0.0f)) continue;
+    ++negative;
+    EXPECT_TRUE(std::isnan(nan_frame.samples[pixel].value[0]));
+    EXPECT_EQ(nan_image.pixels[pixel * 4 + 0], kNanColor.r);
+    EXPECT_EQ(nan_image.pixels[pixel * 4 + 1], kNanColor.g);
+    EXPECT_EQ(inf_image.pixels[pixel * 4 + 0], kNegativeInfinityColor.r);
+    EXPECT_EQ(inf_image.pixels[pixel * 4 + 2], kNegativeInfinityColor.b);
+  }
+  EXPECT_GT(negative, 100u);
+  EXPECT_EQ(show_statistics(nan_frame).nan, negative);
+  EXPECT_EQ(show_statistics(inf_frame).negative_infinity, negative);
+}
+
+TEST_F(Show, DiscardedFragmentsHaveTheirOwnColour) {
+  load("discard.frag");
+  const ShowFrame frame = draw_show_frame(loaded, scene, ShowRequest{"dd", 0});
+  const ShowStatistics statistics = show_statistics(frame);
+  EXPECT_GT(statistics.discarded, 100u);
+  EXPECT_GE(statistics.min, 0.0) << "no fragment with dd < 0 gets past the discard";
+  const RgbaImage image = encode_show_frame(frame, frame_range(statistics), Colormap::Viridis);
+  for (size_t pixel = 0; pixel < frame.samples.size(); ++pixel)
+    if (frame.samples[pixel].state == ShowState::Discarded) {
+      EXPECT_EQ(image.pixels[pixel * 4 + 1], kDiscardedColor.g);
+    }
+}
+
+TEST(ShowProbeRewrite, EndOfMainAndKeptDiscard) {
+  const std::string text = "void main() {\n  float a = 1.0;\n  if (a > 0.0) discard;\n  a = 2.0;\n}\n";
+  ProbePoint point;
+  point.capture = "vec4(a)";
+  point.at_end_of_main = true;
+  point.keep_discard = true;
+  const std::string rewritten = rewrite_for_probe(text, point);
+  EXPECT_NE(rewritten.find("a = 2.0;\n glint_probe_value = vec4(a); }"), std::string::npos) << rewritten;
+  EXPECT_NE(rewritten.find("discard;"), std::string::npos) << rewritten;
+  point.keep_discard = false;
+  EXPECT_EQ(rewrite_for_probe(text, point).find("discard"), std::string::npos);
+  point.line = 2;
+  EXPECT_THROW(rewrite_for_probe(text, point), ProbeRewriteError) << "the end of main names no line";
+}
+
+// ---- The command --------------------------------------------------------
+
+std::string scene_arguments() {
+  return "--vertex " + kData + "phong.vert --fragment " + kData + "branch_loop.frag --size 64x64";
+}
+
+TEST(ShowCommand, WritesTheImageWithItsLegendAndPrintsStatistics) {
+  const fs::path output = fs::temp_directory_path() / ("glint_show_" + std::to_string(getpid()) + ".png");
+  const auto run =
+      run_command(glint_command("render -q " + scene_arguments() + " --show dd --json -o " + output.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = nlohmann::json::parse(run.output);
+  const nlohmann::json& panel = json["panels"][0];
+  EXPECT_EQ(panel["type"], "float");
+  EXPECT_GT(panel["fragments"].get<int>(), 100);
+  EXPECT_LT(panel["min"].get<double>(), panel["mean"].get<double>());
+  EXPECT_LT(panel["mean"].get<double>(), panel["max"].get<double>());
+  EXPECT_EQ(panel["nan"], 0);
+  int width = 0, height = 0;
+  read_png(output.string(), width, height);
+  EXPECT_GT(width, 64) << "the legend sits beside the image";
+  EXPECT_EQ(
+      run_command(glint_command("render -q " + scene_arguments() + " --show dd --no-legend -o " + output.string()))
+          .exit_code,
+      0);
+  read_png(output.string(), width, height);
+  EXPECT_EQ(width, 64);
+  EXPECT_EQ(height, 64);
+  fs::remove(output);
+}
+
+TEST(ShowCommand, BadExpressionOrLineNamesTheStudentsLineAndExitsOne) {
+  const fs::path output = fs::temp_directory_path() / ("glint_show_bad_" + std::to_string(getpid()) + ".png");
+  const std::string base = "render -q " + scene_arguments() + " -o " + output.string();
+  const auto unknown = run_command(glint_command(base + " --show nosuch --at 15 2>&1"));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output.find("branch_loop.frag:15"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("nosuch"), std::string::npos) << unknown.output;
+  const auto blank = run_command(glint_command(base + " --show dd --at 5 2>&1"));
+  EXPECT_EQ(blank.exit_code, 1);
+  EXPECT_NE(blank.output.find("branch_loop.frag:5"), std::string::npos) << blank.output;
+  const auto header = run_command(glint_command(base + " --show sum --at 18 2>&1"));
+  EXPECT_EQ(header.exit_code, 1) << header.output;
+  const auto matrix = run_command(glint_command(base + " --show 'mat3(dd)' 2>&1"));
+  EXPECT_EQ(matrix.exit_code, 1);
+  EXPECT_NE(matrix.output.find("not a float, int, bool or vector"), std::string::npos) << matrix.output;
+  const auto range = run_command(glint_command(base + " --show dd --range 1,0 2>&1"));
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_NE(range.output.find("--range"), std::string::npos) << range.output;
+  EXPECT_FALSE(fs::exists(output)) << "nothing is written for bad input";
+}
+
+}  // namespace

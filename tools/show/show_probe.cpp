@@ -1,0 +1,239 @@
+#include "tools/show/show_probe.h"
+
+#include "frontend/probe_rewrite.h"
+#include "frontend/source_tokens.h"
+
+namespace glint {
+
+namespace {
+
+// How each GLSL type the encoding knows becomes the stored vec4, tried in
+// this order; the first that compiles is the expression's type.
+struct ShowOverload {
+  ShowKind kind;
+  int components;
+  const char* glsl;
+  const char* parameter;  // the parameter's declaration
+  const char* stored;     // the vec4 stored, from `v`
+};
+
+constexpr ShowOverload kShowOverloads[] = {
+    {ShowKind::Scalar, 1, "float", "highp float v", "vec4(v, 0.0, 0.0, 1.0)"},
+    {ShowKind::Vector, 3, "vec3", "highp vec3 v", "vec4(v, 1.0)"},
+    {ShowKind::Vector, 4, "vec4", "highp vec4 v", "v"},
+    {ShowKind::Vector, 2, "vec2", "highp vec2 v", "vec4(v, 0.0, 1.0)"},
+    {ShowKind::Bool, 1, "bool", "bool v", "vec4(v ? 1.0 : 0.0, 0.0, 0.0, 1.0)"},
+    {ShowKind::Scalar, 1, "int", "highp int v", "vec4(float(v), 0.0, 0.0, 1.0)"},
+    {ShowKind::Vector, 2, "ivec2", "highp ivec2 v", "vec4(vec2(v), 0.0, 1.0)"},
+    {ShowKind::Vector, 3, "ivec3", "highp ivec3 v", "vec4(vec3(v), 1.0)"},
+    {ShowKind::Vector, 4, "ivec4", "highp ivec4 v", "vec4(v)"},
+    {ShowKind::Vector, 2, "bvec2", "bvec2 v", "vec4(vec2(v), 0.0, 1.0)"},
+    {ShowKind::Vector, 3, "bvec3", "bvec3 v", "vec4(vec3(v), 1.0)"},
+    {ShowKind::Vector, 4, "bvec4", "bvec4 v", "vec4(v)"},
+};
+
+constexpr const char* kShowFunction = "glint_show";
+constexpr const char* kBranchFunction = "glint_branch";
+
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n') c = ' ';
+  return text;
+}
+
+// The declarations go in front of the first token of code, on its line, so
+// that every line keeps its number and preprocessor lines stay first.
+std::string with_declarations(const std::string& text, const std::string& declarations) {
+  const std::vector<SourceToken> tokens = code_tokens(text);
+  const size_t at = tokens.empty() ? text.size() : tokens.front().start;
+  return text.substr(0, at) + one_line(declarations) + " " + text.substr(at);
+}
+
+std::string place(const ShaderSource& source, const ShowRequest& request) {
+  if (request.line == 0) return source.file + " (end of main)";
+  return source.file + ":" + std::to_string(request.line);
+}
+
+// The tokens of code on the student's line `line` of `source`, and the
+// line's number in the text. Throws when the text has no such line.
+struct LineTokens {
+  uint32_t text_line = 0;
+  size_t line_start = 0;
+  std::vector<SourceToken> tokens;
+};
+
+LineTokens line_tokens(const ShaderSource& source, uint32_t student_line, const std::string& where) {
+  if (student_line < source.first_line)
+    throw ShowExpressionError(where + ": the fragment shader starts at line " + std::to_string(source.first_line));
+  LineTokens found;
+  found.text_line = student_line - source.first_line + 1;
+  for (uint32_t line = 1; line < found.text_line; ++line) {
+    found.line_start = source.text.find('\n', found.line_start);
+    if (found.line_start == std::string::npos)
+      throw ShowExpressionError(where + ": the fragment shader has no such line (it ends at line " +
+                                std::to_string(source.first_line + line - 1) + ")");
+    ++found.line_start;
+  }
+  const size_t line_end = std::min(source.text.find('\n', found.line_start), source.text.size());
+  for (const SourceToken& token : code_tokens(source.text))
+    if (token.start >= found.line_start && token.start < line_end) found.tokens.push_back(token);
+  return found;
+}
+
+// The probe point of the request in the fragment text: LINE's first statement.
+ProbePoint probe_point(const ShaderSource& source, const ShowRequest& request, const std::string& capture) {
+  ProbePoint point;
+  point.capture = capture;
+  if (request.line == 0) {
+    point.at_end_of_main = true;
+    return point;
+  }
+  const std::string where = place(source, request);
+  const LineTokens line = line_tokens(source, request.line, where);
+  point.line = line.text_line;
+  if (!line.tokens.empty()) {
+    point.column = static_cast<uint32_t>(line.tokens.front().start - line.line_start + 1);
+    return point;
+  }
+  throw ShowExpressionError(where +
+                            ": the line holds no statement to show a value after (a comment or a blank line); "
+                            "give --at a line with a statement, such as an assignment");
+}
+
+std::string rewritten(const ShaderSource& source, const ProbePoint& point, const ShowRequest& request) {
+  if (find_version_directive(source.text).version >= 300)
+    throw ShowExpressionError(source.file +
+                              ": --show supports GLSL ES 1.00 shaders only (this one is #version 300 es)");
+  try {
+    return rewrite_for_probe(source.text, point);
+  } catch (const ProbeRewriteError& error) {
+    throw ShowExpressionError(place(source, request) + ": " + error.what() +
+                              "; give --at the line of an assignment or a call that ends in ';'");
+  }
+}
+
+MaterialOptions material_options(const CompiledMaterial& material) {
+  MaterialOptions options;
+  options.raw = material.material->raw;
+  options.vertex_colors = material.material->vertex_colors;
+  return options;
+}
+
+const Variable* find_global(const Program& program, const std::string& name) {
+  for (const Variable& variable : program.globals)
+    if (variable.name == name) return &variable;
+  return nullptr;
+}
+
+// Compiles the probed text; on success finds the probe's registers. An
+// error is returned as the diagnostic's message in `error`.
+ShowProbe compile_probe(const CompiledMaterial& material, const std::string& text, const std::string& declarations,
+                        const std::string& where) {
+  ShowProbe probe;
+  probe.text = with_declarations(text, declarations);
+  ShaderPair pair = material.sources;
+  pair.fragment.text = probe.text;
+  probe.programs = compile_pair(pair, material_options(material));
+  if (!probe.programs.ok()) return probe;
+  const Variable* value = find_global(probe.programs.fragment, kProbeVariable);
+  const Variable* executions = find_global(probe.programs.fragment, kProbeExecutions);
+  if (value == nullptr || executions == nullptr || value->first_register == kNoRegister ||
+      executions->first_register == kNoRegister)
+    throw ShowExpressionError(where + ": the probe's value is not kept by the compiled shader");
+  probe.value_register = value->first_register;
+  probe.executions_register = executions->first_register;
+  return probe;
+}
+
+const Diagnostic* first_error(const CompiledPair& programs, const char* unless_about) {
+  for (const Diagnostic& diagnostic : programs.diagnostics) {
+    if (diagnostic.severity != Diagnostic::Severity::Error) continue;
+    if (unless_about != nullptr && diagnostic.message.find(unless_about) != std::string::npos) continue;
+    return &diagnostic;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+ShowProbe make_show_probe(const CompiledMaterial& material, const ShowRequest& request) {
+  const ShaderSource& source = material.sources.fragment;
+  ProbePoint point = probe_point(source, request, std::string(kShowFunction) + "(" + request.expression + ")");
+  point.keep_discard = true;
+  const std::string text = rewritten(source, point, request);
+  for (const ShowOverload& overload : kShowOverloads) {
+    const std::string declarations = std::string(kProbeDeclaration) + "vec4 " + kShowFunction + "(" +
+                                     overload.parameter + ") { " + kProbeExecutions + " += 1; return " +
+                                     overload.stored + "; }";
+    ShowProbe probe = compile_probe(material, text, declarations, place(source, request));
+    probe.type = ShowType{overload.kind, overload.components, overload.glsl};
+    if (probe.programs.ok()) return probe;
+    // An error that is not about the overload is the expression's own.
+    if (const Diagnostic* error = first_error(probe.programs, kShowFunction))
+      throw ShowExpressionError(place(source, request) + ": --show '" + request.expression +
+                                "' does not compile there: " + error->message);
+  }
+  throw ShowExpressionError(place(source, request) + ": --show '" + request.expression +
+                            "' is not a float, int, bool or vector there, so it has no colour; show one component or "
+                            "a vector of it");
+}
+
+ShowProbe make_branch_probe(const CompiledMaterial& material, uint32_t line) {
+  const ShaderSource& source = material.sources.fragment;
+  const ShowRequest request{"", line};
+  const std::string where = place(source, request);
+  const LineTokens tokens = line_tokens(source, line, where);
+  const auto spelled = [&](const SourceToken& token) {
+    return source.text.substr(token.start, token.end - token.start);
+  };
+  size_t if_token = tokens.tokens.size();
+  for (size_t i = 0; i < tokens.tokens.size(); ++i)
+    if (spelled(tokens.tokens[i]) == "if") {
+      if_token = i;
+      break;
+    }
+  if (if_token + 1 >= tokens.tokens.size() || spelled(tokens.tokens[if_token + 1]) != "(")
+    throw ShowExpressionError(where +
+                              ": --map branch needs the line of an 'if (' (the condition's opening "
+                              "parenthesis on the same line)");
+  // The condition's closing parenthesis may be on a later line.
+  const std::vector<SourceToken> all = code_tokens(source.text);
+  size_t open = 0;
+  while (all[open].start != tokens.tokens[if_token + 1].start) ++open;
+  size_t close = open;
+  for (int depth = 0; close < all.size(); ++close) {
+    const std::string token = spelled(all[close]);
+    if (token == "(") ++depth;
+    if (token == ")" && --depth == 0) break;
+  }
+  if (close == all.size()) throw ShowExpressionError(where + ": the if's condition has no closing parenthesis");
+  std::string text = source.text;
+  text.insert(all[close].start, ")");
+  text.insert(all[open].end, std::string(kBranchFunction) + "(");
+  ProbePoint point;
+  point.at_end_of_main = true;
+  point.capture = kProbeVariable;
+  point.keep_discard = true;
+  std::string probed;
+  try {
+    probed = rewrite_for_probe(text, point);
+  } catch (const ProbeRewriteError& error) {
+    throw ShowExpressionError(where + ": " + error.what());
+  }
+  const std::string declarations = std::string(kProbeDeclaration) + "bool " + kBranchFunction + "(bool c) { " +
+                                   kProbeExecutions + " += 1; if (c) " + kProbeVariable + ".x = 1.0; else " +
+                                   kProbeVariable + ".y = 1.0; return c; }";
+  ShowProbe probe = compile_probe(material, probed, declarations, where);
+  probe.type = ShowType{ShowKind::Vector, 2, "branch"};
+  if (const Diagnostic* error = first_error(probe.programs, nullptr))
+    throw ShowExpressionError(where + ": --map branch cannot follow this if: " + error->message);
+  return probe;
+}
+
+std::string driver_probe_text(const CompiledMaterial& material, const ShowRequest& request,
+                              const std::string& capture) {
+  const ShaderSource& source = material.sources.fragment;
+  return with_declarations(rewritten(source, probe_point(source, request, capture), request), kProbeDeclaration);
+}
+
+}  // namespace glint
