@@ -122,6 +122,12 @@ constexpr const char* kShowEncoding =
 
 void add_show_options(CLI::App& render, ShowOptions& show) {
   render.add_option("--show", show.expressions, std::string("EXPR: ") + kShowEncoding)->group("Show");
+  render.add_option("--map", show.maps,
+                    "a map of the run, with its legend: ub (where a NaN or Inf was first produced, coloured by "
+                    "the op and value), cost (instructions per fragment), branch:LINE (which way the if on LINE "
+                    "went: green true, blue false, yellow both), hits:LINE (fragments that ran LINE, by how "
+                    "often) or overdraw (fragments per pixel)")
+      ->group("Show");
   render.add_option("--at", show.line,
                     "with --show: take the value at the end of the statement on this line (the student's line); "
                     "default: the end of main")

@@ -17,6 +17,7 @@
 #include "runtime/reference/reference_driver.h"
 #include "tests/glint_process.h"
 #include "tools/scene/reference_input.h"
+#include "tools/show/show_maps.h"
 
 namespace fs = std::filesystem;
 
@@ -102,6 +103,7 @@ class ShowScene : public ::testing::Test {
   LoadedScene loaded;
 };
 using Show = ShowScene;
+using ShowMap = ShowScene;
 
 TEST_F(Show, VectorOverRangeEqualsTheDriversNormalMap) {
   const ShowRequest request{"N", 0};
@@ -208,6 +210,84 @@ TEST(ShowProbeRewrite, EndOfMainAndKeptDiscard) {
   EXPECT_EQ(rewrite_for_probe(text, point).find("discard"), std::string::npos);
   point.line = 2;
   EXPECT_THROW(rewrite_for_probe(text, point), ProbeRewriteError) << "the end of main names no line";
+}
+
+// ---- Maps ---------------------------------------------------------------
+
+TEST_F(ShowMap, HitsCountTheRunsOfALineInsideALoopAndBranch) {
+  const ShowMapImage loop = draw_show_map(loaded, scene, parse_show_map("hits:20"));
+  EXPECT_GT(loop.statistics.fragments, 3000u);
+  EXPECT_EQ(loop.statistics.min, 4.0);
+  EXPECT_EQ(loop.statistics.max, 4.0);
+  const ShowMapImage branch = draw_show_map(loaded, scene, parse_show_map("hits:15"));
+  EXPECT_GT(branch.statistics.not_reached, 100u);
+  EXPECT_EQ(branch.statistics.fragments + branch.statistics.not_reached, loop.statistics.fragments);
+}
+
+TEST_F(ShowMap, BranchSaysWhichWayTheIfWentAsTheConditionDoes) {
+  const ShowFrame branch = draw_branch_frame(loaded, scene, 12);  // if ( dd > 0.0 )
+  const ShowFrame dd = this->dd();
+  const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map("branch:12"));
+  size_t taken = 0, skipped = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    ASSERT_EQ(branch.samples[pixel].state, ShowState::Value);
+    const bool expected = dd.samples[pixel].value[0] > 0.0f;
+    EXPECT_EQ(branch.samples[pixel].value[0], expected ? 1.0f : 0.0f);
+    EXPECT_EQ(branch.samples[pixel].value[1], expected ? 0.0f : 1.0f);
+    const Color colour = expected ? kBranchThenColor : kBranchElseColor;
+    EXPECT_EQ(map.image.pixels[pixel * 4 + 1], colour.g);
+    ++(expected ? taken : skipped);
+  }
+  EXPECT_GT(taken, 100u);
+  EXPECT_GT(skipped, 100u);
+  EXPECT_THROW(draw_show_map(loaded, scene, parse_show_map("branch:15")), ShowExpressionError) << "no if there";
+}
+
+TEST_F(ShowMap, CostCountsMoreStepsWhereTheBranchRuns) {
+  const ShowFrame cost = draw_watched_frame(loaded, scene, ShowWatch{true, false});
+  const ShowFrame dd = this->dd();
+  uint64_t taken = 0, skipped = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    EXPECT_GT(cost.samples[pixel].steps, 10u);
+    uint64_t& steps = dd.samples[pixel].value[0] > 0.0f ? taken : skipped;
+    if (steps == 0) steps = cost.samples[pixel].steps;
+  }
+  EXPECT_GT(taken, skipped) << "the taken branch runs two more statements";
+  EXPECT_GT(draw_show_map(loaded, scene, parse_show_map("cost")).statistics.max, 10.0);
+}
+
+TEST_F(ShowMap, UbFindsTheOpThatFirstMadeANan) {
+  load("nan.frag");
+  const ShowFrame frame = draw_watched_frame(loaded, scene, ShowWatch{false, true});
+  const ShowFrame dd = this->dd();
+  size_t negative = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    const bool bad = dd.samples[pixel].value[0] < 0.0f;
+    EXPECT_EQ(frame.samples[pixel].non_finite, bad ? NonFinite::Nan : NonFinite::None);
+    if (bad) {
+      EXPECT_STREQ(op_mnemonic(frame.samples[pixel].non_finite_op), "sqrt");
+      ++negative;
+    }
+  }
+  EXPECT_GT(negative, 100u);
+  const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map("ub"));
+  EXPECT_EQ(map.statistics.nan, negative);
+  ASSERT_GE(map.legend.swatches.size(), 2u);
+  EXPECT_EQ(map.legend.swatches[1].second, "sqrt nan " + std::to_string(negative));
+}
+
+TEST_F(ShowMap, OverdrawCountsFragmentsPerPixel) {
+  const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map("overdraw"));
+  // The knot crosses itself: some pixels are shaded twice or more, none
+  // fewer than once where anything is drawn.
+  EXPECT_EQ(map.statistics.min, 1.0);
+  EXPECT_GE(map.statistics.max, 2.0);
+  EXPECT_THROW(parse_show_map("overdraw:3"), UsageError);
+  EXPECT_THROW(parse_show_map("hits"), UsageError);
+  EXPECT_THROW(parse_show_map("heat"), UsageError);
 }
 
 // ---- The command --------------------------------------------------------

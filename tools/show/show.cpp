@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tools/show/show_maps.h"
+
 namespace glint {
 
 ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const ShowOptions& options) {
@@ -10,6 +12,7 @@ ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const 
   const Colormap colormap = parse_colormap(options.colormap);
   const bool range_given = !options.range.empty();
   const ShowRange given = range_given ? parse_show_range(options.range, "--range") : ShowRange{};
+  for (const std::string& map : options.maps) parse_show_map(map);  // bad usage before any drawing
 
   ShowResult result;
   std::vector<RgbaImage> images;
@@ -25,6 +28,17 @@ ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const 
     if (!options.no_legend) image = with_legend(image, show_legend(frame, panel.range, colormap));
     images.push_back(std::move(image));
     titles.push_back(expression);
+    result.panels.push_back(panel);
+  }
+  for (const std::string& text : options.maps) {
+    const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map(text));
+    ShowPanel panel;
+    panel.title = "map " + text;
+    panel.type = map.unit;
+    panel.statistics = map.statistics;
+    panel.range = map.legend.range;
+    images.push_back(options.no_legend ? map.image : with_legend(map.image, map.legend));
+    titles.push_back(panel.title);
     result.panels.push_back(panel);
   }
   if (images.size() == 1 && !options.grid) {
