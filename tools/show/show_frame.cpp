@@ -85,51 +85,66 @@ class ShowObserver : public RenderObserver {
   Op non_finite_op_[kBatchLanes] = {};
 };
 
-using ProbeMaker = std::function<ShowProbe(const CompiledMaterial&)>;
+}  // namespace
 
-ShowFrame draw_probed(const LoadedScene& loaded, const SceneOptions& scene, const ProbeMaker& make_probe,
-                      ShowWatch watch, const std::string& what) {
+struct ShowRenderer::Probes {
   // One probe per material, found through the original fragment program.
-  std::map<const Program*, std::unique_ptr<ShowProbe>> probes;
+  std::map<const Program*, std::unique_ptr<ShowProbe>> by_program;
+  std::vector<MeshPrograms> programs;         // the scene's, probed
+  std::vector<const ShowProbe*> mesh_probes;  // per mesh; null for a mesh not probed
+  std::vector<std::unique_ptr<ShowObserver>> observers;
+};
+
+ShowRenderer::ShowRenderer(const LoadedScene& loaded, RenderOptions options, const ProbeMaker& make_probe,
+                           ShowWatch watch, const std::string& what)
+    : loaded_(loaded), probes_(std::make_unique<Probes>()) {
   for (const auto& material : loaded.materials) {
     if (!material->programs.ok()) continue;
-    probes[&material->programs.fragment] = std::make_unique<ShowProbe>(make_probe(*material));
+    probes_->by_program[&material->programs.fragment] = std::make_unique<ShowProbe>(make_probe(*material));
   }
-  ShowFrame frame;
-  frame.width = scene.width;
-  frame.height = scene.height;
-  frame.samples.assign(static_cast<size_t>(frame.width) * frame.height, ShowSample{});
-  frame.fragments.assign(frame.samples.size(), 0);
+  frame_.width = options.width;
+  frame_.height = options.height;
   bool typed = false;
-  std::vector<MeshPrograms> programs = loaded.programs;
-  std::vector<const ShowProbe*> mesh_probes(programs.size(), nullptr);
-  for (size_t mesh = 0; mesh < programs.size(); ++mesh) {
-    auto found = probes.find(programs[mesh].fragment);
-    if (found == probes.end()) continue;
+  probes_->programs = loaded.programs;
+  probes_->mesh_probes.assign(probes_->programs.size(), nullptr);
+  for (size_t mesh = 0; mesh < probes_->programs.size(); ++mesh) {
+    auto found = probes_->by_program.find(probes_->programs[mesh].fragment);
+    if (found == probes_->by_program.end()) continue;
     const ShowProbe& probe = *found->second;
-    if (typed && probe.type.glsl != frame.type.glsl)
-      throw ShowExpressionError("--show '" + what + "' is a " + frame.type.glsl + " in one material and a " +
+    if (typed && probe.type.glsl != frame_.type.glsl)
+      throw ShowExpressionError("--show '" + what + "' is a " + frame_.type.glsl + " in one material and a " +
                                 probe.type.glsl + " in another; show it for one mesh's shader at a time");
-    frame.type = probe.type;
+    frame_.type = probe.type;
     typed = true;
-    programs[mesh] = MeshPrograms{&probe.programs.vertex, &probe.programs.fragment};
-    mesh_probes[mesh] = &probe;
+    probes_->programs[mesh] = MeshPrograms{&probe.programs.vertex, &probe.programs.fragment};
+    probes_->mesh_probes[mesh] = &probe;
   }
   if (!typed) throw ShowExpressionError(what + ": no mesh of the scene has a fragment shader to watch");
-
-  RenderOptions options = loaded.render_options(scene);
-  std::vector<std::unique_ptr<ShowObserver>> observers;
-  options.observers = [&](size_t mesh, Stage stage, size_t) -> RenderObserver* {
-    if (stage != Stage::Fragment || mesh >= mesh_probes.size() || mesh_probes[mesh] == nullptr) return nullptr;
-    observers.push_back(std::make_unique<ShowObserver>(frame, *mesh_probes[mesh], watch));
-    return observers.back().get();
+  options.observers = [this, watch](size_t mesh, Stage stage, size_t) -> RenderObserver* {
+    const std::vector<const ShowProbe*>& probes = probes_->mesh_probes;
+    if (stage != Stage::Fragment || mesh >= probes.size() || probes[mesh] == nullptr) return nullptr;
+    probes_->observers.push_back(std::make_unique<ShowObserver>(frame_, *probes[mesh], watch));
+    return probes_->observers.back().get();
   };
-  RenderResult result = render(loaded.scene, *loaded.camera, programs, options);
-  if (result.error.failed()) throw ShaderFailure(format_execution_error(result.error, loaded));
-  return frame;
+  renderer_ = std::make_unique<Renderer>(options);
 }
 
-}  // namespace
+ShowRenderer::ShowRenderer(const LoadedScene& loaded, const RenderOptions& options, const ShowRequest& request,
+                           ShowWatch watch)
+    : ShowRenderer(
+          loaded, options, [&](const CompiledMaterial& material) { return make_show_probe(material, request); },
+          watch, request.expression) {}
+
+ShowRenderer::~ShowRenderer() = default;
+
+const ShowFrame& ShowRenderer::draw() {
+  frame_.samples.assign(static_cast<size_t>(frame_.width) * frame_.height, ShowSample{});
+  frame_.fragments.assign(frame_.samples.size(), 0);
+  probes_->observers.clear();
+  const RenderResult& result = renderer_->draw(loaded_.scene, *loaded_.camera, probes_->programs);
+  if (result.error.failed()) throw ShaderFailure(format_execution_error(result.error, loaded_));
+  return frame_;
+}
 
 ShowStatistics show_statistics(const ShowFrame& frame) {
   ShowStatistics statistics;
@@ -161,27 +176,28 @@ ShowStatistics show_statistics(const ShowFrame& frame) {
 
 ShowFrame draw_show_frame(const LoadedScene& loaded, const SceneOptions& scene, const ShowRequest& request,
                           ShowWatch watch) {
-  return draw_probed(
-      loaded, scene, [&](const CompiledMaterial& material) { return make_show_probe(material, request); }, watch,
-      request.expression);
+  return ShowRenderer(loaded, loaded.render_options(scene), request, watch).draw();
 }
 
 ShowFrame draw_watched_frame(const LoadedScene& loaded, const SceneOptions& scene, ShowWatch watch) {
-  return draw_probed(
-      loaded, scene,
-      [](const CompiledMaterial& material) {
+  return ShowRenderer(
+             loaded, loaded.render_options(scene),
+             [](const CompiledMaterial& material) {
         ShowProbe probe;
         probe.type = ShowType{ShowKind::Scalar, 1, "steps"};
         probe.programs = material.programs;
         return probe;
       },
-      watch, "the map");
+             watch, "the map")
+      .draw();
 }
 
 ShowFrame draw_branch_frame(const LoadedScene& loaded, const SceneOptions& scene, uint32_t line) {
-  return draw_probed(
-      loaded, scene, [&](const CompiledMaterial& material) { return make_branch_probe(material, line); }, {},
-      "--map branch:" + std::to_string(line));
+  return ShowRenderer(
+             loaded, loaded.render_options(scene),
+             [&](const CompiledMaterial& material) { return make_branch_probe(material, line); }, {},
+             "--map branch:" + std::to_string(line))
+      .draw();
 }
 
 }  // namespace glint

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,32 @@ ShowStatistics show_statistics(const ShowFrame& frame);
 struct ShowWatch {
   bool steps = false;
   bool non_finite = false;
+};
+
+using ProbeMaker = std::function<ShowProbe(const CompiledMaterial&)>;
+
+// Draws the scene frame after frame with every material's fragment shader
+// probed, compiled once, into one renderer, as glint bench times it.
+class ShowRenderer {
+ public:
+  // `what` names the probe in messages. Throws ShowExpressionError.
+  ShowRenderer(const LoadedScene& loaded, RenderOptions options, const ProbeMaker& make_probe, ShowWatch watch,
+               const std::string& what);
+  ShowRenderer(const LoadedScene& loaded, const RenderOptions& options, const ShowRequest& request,
+               ShowWatch watch = {});
+  ~ShowRenderer();
+  ShowRenderer(const ShowRenderer&) = delete;
+  ShowRenderer& operator=(const ShowRenderer&) = delete;
+
+  // Draws the frame again; valid until the next draw. Throws ShaderFailure.
+  const ShowFrame& draw();
+
+ private:
+  struct Probes;
+  const LoadedScene& loaded_;
+  std::unique_ptr<Probes> probes_;
+  ShowFrame frame_;
+  std::unique_ptr<Renderer> renderer_;
 };
 
 // Draws the scene once with the probe. Throws ShowExpressionError for a bad
