@@ -142,6 +142,7 @@ SceneBenchmark bench_scene(const BenchOptions& run, SceneOptions& options, std::
   for (int repeat = 0; repeat < std::min(run.frames, 3); ++repeat)
     traces.push_back(time_pixel_trace(*loaded, render_options(run, *loaded, options), traced));
   bench.trace_ms = median(traces);
+  bench.show_ms = time_show_frames(*loaded, render_options(run, *loaded, options), run.frames);
   bench.peak_rss_mb = peak_rss_mb();
   std::vector<double> samples = timing->samples;
   timing.reset();

@@ -10,6 +10,7 @@
 #include "runtime/compare.h"
 #include "tools/invocation/invocation.h"
 #include "tools/scene/reference_input.h"
+#include "tools/show/show_frame.h"
 #include "interp/trace.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/reference/reference_driver.h"
@@ -104,6 +105,23 @@ ImagePixel pixel_to_trace(const Framebuffer& frame) {
     }
   }
   return pixel;
+}
+
+std::optional<double> time_show_frames(const LoadedScene& loaded, const RenderOptions& options, int frames) {
+  std::unique_ptr<ShowRenderer> renderer;
+  try {
+    renderer = std::make_unique<ShowRenderer>(loaded, options, ShowRequest{"gl_FragColor", 0});
+  } catch (const ShowExpressionError&) {
+    return std::nullopt;
+  }
+  renderer->draw();
+  std::vector<double> samples;
+  for (int frame = 0; frame < frames; ++frame) {
+    const auto started = std::chrono::steady_clock::now();
+    renderer->draw();
+    samples.push_back(elapsed_ms(started));
+  }
+  return median(samples);
 }
 
 double time_pixel_trace(const LoadedScene& loaded, const RenderOptions& options, ImagePixel pixel) {

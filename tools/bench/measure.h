@@ -1,6 +1,7 @@
 // The measurements of `glint bench`, each on an already loaded scene.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,12 @@ InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOption
 // count may be used per process. Throws ReferenceError or std::runtime_error.
 double time_reference_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,
                              int threads, int frames);
+
+// Median draw time of `frames` frames of `glint render --show gl_FragColor`
+// (the probe at the end of main, read back per fragment) in one renderer,
+// after one untimed frame; the probes are compiled before any timing.
+// nullopt when the scene's shaders do not write gl_FragColor.
+std::optional<double> time_show_frames(const LoadedScene& loaded, const RenderOptions& options, int frames);
 
 // A covered pixel nearest the image centre, in image coordinates (origin at
 // the top left); the centre when nothing is covered.

@@ -51,6 +51,8 @@ std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const 
            padded(fixed(bench.load_ms), 15) + " ms\n";
     out += "  trace one pixel     " + padded(fixed(bench.trace_ms), 9) + " ms   whole glint trace process " +
            padded(optional_ms(bench.trace_process_ms), 6) + " ms\n";
+    out += "  --show frame        " + padded(optional_ms(bench.show_ms), 9) + " ms   --show / plain frame " +
+           padded(bench.show_ms ? ratio(*bench.show_ms, bench.interp_ms) : "-", 8) + "\n";
     out += "  peak memory         " + padded(fixed(bench.peak_rss_mb), 9) + " MB\n";
   }
   for (const ScalingSeries& series : scaling) {
@@ -86,6 +88,7 @@ std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const s
                               {"load_ms", bench.load_ms},
                               {"trace_ms", bench.trace_ms},
                               {"trace_process_ms", optional_json(bench.trace_process_ms)},
+                              {"show_ms", optional_json(bench.show_ms)},
                               {"peak_rss_mb", bench.peak_rss_mb}});
   }
   if (!scaling.empty()) {

@@ -16,6 +16,7 @@ struct SceneBenchmark {
   double parse_ms = 0;  // glslang's parse and the lowering to IR, of every material
   double load_ms = 0;   // reading, building the scene and compiling, as `glint render` does before drawing
   double trace_ms = 0;
+  std::optional<double> show_ms;  // a --show gl_FragColor frame; empty when the shaders write gl_FragData
   std::optional<double> trace_process_ms;  // a whole `glint trace --pixel` process
   double peak_rss_mb = 0;
 };
@@ -37,7 +38,7 @@ struct ScalingSeries {
 
 std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling);
 // {"scenes": [{"scene", "width", "height", "threads", "interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms",
-// "trace_ms", "peak_rss_mb", …}], "scaling": […]}; a driver that could not run gives null.
+// "trace_ms", "show_ms", "peak_rss_mb", …}], "scaling": […]}; a driver that could not run gives null.
 std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling);
 
 }  // namespace glint
