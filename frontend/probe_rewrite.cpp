@@ -58,6 +58,7 @@ std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) 
     store = " { " + executions + " += 1; if (" + executions + " == " + std::to_string(point.execution) + ")" + store +
             " }";
   std::string new_main = "\nvoid main() { " + std::string(kProbeVariable) + " = vec4(0.0); " + executions + " = 0;";
+  if (!point.prologue.empty()) new_main += " " + point.prologue;
   if (point.at_end_of_main) {
     if (point.line != 0) throw ProbeRewriteError("a probe at the end of main names no line");
     if (body_close == tokens.size()) throw ProbeRewriteError("main has no closing brace the probe can find");

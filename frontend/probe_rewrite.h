@@ -32,6 +32,9 @@ struct ProbePoint {
   // Leaves `discard` as it is: for glint's own run, which reports discarded
   // fragments itself; a driver needs it turned into return to write the pixel.
   bool keep_discard = false;
+  // Statements the new main runs first, before the student's main (e.g. to
+  // give a varying the probe may leave unwritten a value).
+  std::string prologue;
 };
 
 // A statement the text rewrite cannot probe (a loop header, a compound

@@ -197,6 +197,31 @@ TEST_F(Show, DiscardedFragmentsHaveTheirOwnColour) {
     }
 }
 
+TEST_F(Show, VertexStageValueIsInterpolatedAsAVarying) {
+  // normal_vector is written at the vertex shader's line 9 and read as a
+  // varying by the fragment shader: the vertex-stage value at that line,
+  // interpolated, is the fragment shader's input.
+  const ShowFrame vertex = draw_show_frame(loaded, scene, ShowRequest{"normalMatrix * normal", 9, Stage::Vertex});
+  const ShowFrame fragment = draw_show_frame(loaded, scene, ShowRequest{"normal_vector", 0});
+  EXPECT_EQ(vertex.type.glsl, "vec3");
+  size_t compared = 0;
+  for (size_t pixel = 0; pixel < fragment.samples.size(); ++pixel) {
+    if (fragment.samples[pixel].state != ShowState::Value) continue;
+    ASSERT_EQ(vertex.samples[pixel].state, ShowState::Value) << "pixel " << pixel;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(vertex.samples[pixel].value[c], fragment.samples[pixel].value[c], 1e-5) << "pixel " << pixel;
+    ++compared;
+  }
+  EXPECT_GT(compared, 3000u);
+  // A vertex-stage expression over a fragment-only name is the expression's error, at the vertex line.
+  try {
+    draw_show_frame(loaded, scene, ShowRequest{"gl_FragCoord", 9, Stage::Vertex});
+    ADD_FAILURE() << "gl_FragCoord is no vertex-stage name";
+  } catch (const ShowExpressionError& error) {
+    EXPECT_NE(std::string(error.what()).find("phong.vert:9"), std::string::npos) << error.what();
+  }
+}
+
 TEST(ShowProbeRewrite, EndOfMainAndKeptDiscard) {
   const std::string text = "void main() {\n  float a = 1.0;\n  if (a > 0.0) discard;\n  a = 2.0;\n}\n";
   ProbePoint point;

@@ -7,8 +7,9 @@
 namespace glint {
 
 ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const ShowOptions& options) {
-  if (options.stage != "fragment")
-    throw UsageError("--stage " + options.stage + " is not drawn yet: --show evaluates in the fragment shader only");
+  if (options.stage != "fragment" && options.stage != "vertex")
+    throw UsageError("--stage must be fragment or vertex (got '" + options.stage + "')");
+  const Stage stage = options.stage == "vertex" ? Stage::Vertex : Stage::Fragment;
   const Colormap colormap = parse_colormap(options.colormap);
   const bool range_given = !options.range.empty();
   const ShowRange given = range_given ? parse_show_range(options.range, "--range") : ShowRange{};
@@ -18,7 +19,7 @@ ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const 
   std::vector<RgbaImage> images;
   std::vector<std::string> titles;
   for (const std::string& expression : options.expressions) {
-    const ShowFrame frame = draw_show_frame(loaded, scene, ShowRequest{expression, options.line});
+    const ShowFrame frame = draw_show_frame(loaded, scene, ShowRequest{expression, options.line, stage});
     ShowPanel panel;
     panel.title = expression;
     panel.type = frame.type.glsl;

@@ -132,8 +132,8 @@ ShowRenderer::ShowRenderer(const LoadedScene& loaded, RenderOptions options, con
 ShowRenderer::ShowRenderer(const LoadedScene& loaded, const RenderOptions& options, const ShowRequest& request,
                            ShowWatch watch)
     : ShowRenderer(
-          loaded, options, [&](const CompiledMaterial& material) { return make_show_probe(material, request); },
-          watch, request.expression) {}
+          loaded, options, [&](const CompiledMaterial& material) { return make_show_probe(material, request); }, watch,
+          request.expression) {}
 
 ShowRenderer::~ShowRenderer() = default;
 
@@ -183,11 +183,11 @@ ShowFrame draw_watched_frame(const LoadedScene& loaded, const SceneOptions& scen
   return ShowRenderer(
              loaded, loaded.render_options(scene),
              [](const CompiledMaterial& material) {
-        ShowProbe probe;
-        probe.type = ShowType{ShowKind::Scalar, 1, "steps"};
-        probe.programs = material.programs;
-        return probe;
-      },
+               ShowProbe probe;
+               probe.type = ShowType{ShowKind::Scalar, 1, "steps"};
+               probe.programs = material.programs;
+               return probe;
+             },
              watch, "the map")
       .draw();
 }

@@ -34,6 +34,9 @@ constexpr ShowOverload kShowOverloads[] = {
 
 constexpr const char* kShowFunction = "glint_show";
 constexpr const char* kBranchFunction = "glint_branch";
+// The varyings of --stage vertex.
+constexpr const char* kVertexValue = "glint_show_value";
+constexpr const char* kVertexReached = "glint_show_reached";
 
 std::string one_line(std::string text) {
   for (char& c : text)
@@ -125,14 +128,16 @@ const Variable* find_global(const Program& program, const std::string& name) {
   return nullptr;
 }
 
-// Compiles the probed text; on success finds the probe's registers. An
-// error is returned as the diagnostic's message in `error`.
+// Compiles the probed fragment text (and vertex text, when not empty); on
+// success finds the probe's registers. A compile error is left in the
+// programs' diagnostics.
 ShowProbe compile_probe(const CompiledMaterial& material, const std::string& text, const std::string& declarations,
-                        const std::string& where) {
+                        const std::string& where, const std::string& vertex_text = "") {
   ShowProbe probe;
   probe.text = with_declarations(text, declarations);
   ShaderPair pair = material.sources;
   pair.fragment.text = probe.text;
+  if (!vertex_text.empty()) pair.vertex.text = vertex_text;
   probe.programs = compile_pair(pair, material_options(material));
   if (!probe.programs.ok()) return probe;
   const Variable* value = find_global(probe.programs.fragment, kProbeVariable);
@@ -157,15 +162,36 @@ const Diagnostic* first_error(const CompiledPair& programs, const char* unless_a
 }  // namespace
 
 ShowProbe make_show_probe(const CompiledMaterial& material, const ShowRequest& request) {
-  const ShaderSource& source = material.sources.fragment;
+  const bool vertex = request.stage == Stage::Vertex;
+  const ShaderSource& source = vertex ? material.sources.vertex : material.sources.fragment;
   ProbePoint point = probe_point(source, request, std::string(kShowFunction) + "(" + request.expression + ")");
   point.keep_discard = true;
+  // The storing function's body before its return, and what the stage
+  // the value is shown from declares besides.
+  std::string counted = std::string(kProbeExecutions) + " += 1;";
+  std::string extra_declarations, fragment_text, fragment_declarations = kProbeDeclaration;
+  if (vertex) {
+    // The vertex shader hands the value, and whether it was reached, to the
+    // fragment shader as varyings; the fragment shader stores them as its main starts.
+    extra_declarations =
+        std::string("varying highp vec4 ") + kVertexValue + "; varying highp float " + kVertexReached + "; ";
+    fragment_declarations += extra_declarations + "vec4 glint_show_vertex() { if (" + kVertexReached + " > 0.999) " +
+                             kProbeExecutions + " += 1; return " + kVertexValue + "; }";
+    ProbePoint fragment_point;
+    fragment_point.capture = "glint_show_vertex()";
+    fragment_point.keep_discard = true;
+    fragment_text = rewritten(material.sources.fragment, fragment_point, request);
+    point.output = kVertexValue;
+    point.prologue = std::string(kVertexReached) + " = 0.0;";
+    counted += std::string(" ") + kVertexReached + " = 1.0;";
+  }
   const std::string text = rewritten(source, point, request);
   for (const ShowOverload& overload : kShowOverloads) {
-    const std::string declarations = std::string(kProbeDeclaration) + "vec4 " + kShowFunction + "(" +
-                                     overload.parameter + ") { " + kProbeExecutions + " += 1; return " +
-                                     overload.stored + "; }";
-    ShowProbe probe = compile_probe(material, text, declarations, place(source, request));
+    const std::string declarations = std::string(kProbeDeclaration) + extra_declarations + "vec4 " + kShowFunction +
+                                     "(" + overload.parameter + ") { " + counted + " return " + overload.stored + "; }";
+    ShowProbe probe = vertex ? compile_probe(material, fragment_text, fragment_declarations, place(source, request),
+                                             with_declarations(text, declarations))
+                             : compile_probe(material, text, declarations, place(source, request));
     probe.type = ShowType{overload.kind, overload.components, overload.glsl};
     if (probe.programs.ok()) return probe;
     // An error that is not about the overload is the expression's own.

@@ -33,6 +33,9 @@ class ShowExpressionError : public std::runtime_error {
 struct ShowRequest {
   std::string expression;  // anything the debugger's print accepts in scope there
   uint32_t line = 0;       // the student's line; 0: the end of main
+  // Vertex: the expression is evaluated in the vertex shader and handed to
+  // the fragment shader as a varying, interpolated as every varying is.
+  Stage stage = Stage::Fragment;
 };
 
 // One material's fragment shader with the probe in, compiled by glint.
