@@ -358,6 +358,19 @@ TEST(ShowCommand, BadExpressionOrLineNamesTheStudentsLineAndExitsOne) {
   EXPECT_NE(blank.output.find("branch_loop.frag:5"), std::string::npos) << blank.output;
   const auto header = run_command(glint_command(base + " --show sum --at 18 2>&1"));
   EXPECT_EQ(header.exit_code, 1) << header.output;
+  // A page's script block: the student's lines are the page's, not the block's.
+  const std::string phong = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";
+  const auto page =
+      run_command(glint_command("render -q " + phong + " --show C --at 61 -o " + output.string() + " 2>&1"));
+  EXPECT_EQ(page.exit_code, 1);
+  EXPECT_NE(page.output.find("w06_task2_phong.html:61: the statement at line 61 is not a simple statement"),
+            std::string::npos)
+      << page.output;
+  // On `if (dd <= 0.0) { ds = 0.0; }` the value is taken after the statement inside the braces.
+  const auto inside =
+      run_command(glint_command("render -q " + phong + " --show ds --at 70 --json -o " + output.string()));
+  EXPECT_EQ(inside.exit_code, 0) << inside.output;
+  fs::remove(output);
   const auto matrix = run_command(glint_command(base + " --show 'mat3(dd)' 2>&1"));
   EXPECT_EQ(matrix.exit_code, 1);
   EXPECT_NE(matrix.output.find("not a float, int, bool or vector"), std::string::npos) << matrix.output;

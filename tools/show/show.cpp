@@ -56,10 +56,12 @@ std::string show_summary(const ShowResult& result) {
   std::string text;
   for (const ShowPanel& panel : result.panels) {
     const ShowStatistics& s = panel.statistics;
-    text += panel.title + ": " + panel.type + " over " + std::to_string(s.fragments) + " fragments, min " +
-            number_text(s.min, 6) + ", max " + number_text(s.max, 6) + ", mean " + number_text(s.mean, 6) +
-            "; shown over " + number_text(panel.range.low, 6) + " to " + number_text(panel.range.high, 6) + "; " +
-            std::to_string(s.nan) + " NaN, " + std::to_string(s.positive_infinity) + " +Inf, " +
+    text += panel.title + ": " + panel.type + " over " + std::to_string(s.fragments) + " fragments";
+    // Maps of kinds (branch, ub) and frames of nothing but NaN and Inf have no finite range.
+    if (s.finite > 0)
+      text += ", min " + number_text(s.min, 6) + ", max " + number_text(s.max, 6) + ", mean " + number_text(s.mean, 6) +
+              "; shown over " + number_text(panel.range.low, 6) + " to " + number_text(panel.range.high, 6);
+    text += "; " + std::to_string(s.nan) + " NaN, " + std::to_string(s.positive_infinity) + " +Inf, " +
             std::to_string(s.negative_infinity) + " -Inf";
     if (s.not_reached > 0) text += ", " + std::to_string(s.not_reached) + " never reached (grey)";
     if (s.discarded > 0) text += ", " + std::to_string(s.discarded) + " discarded (orange)";

@@ -1,5 +1,7 @@
 #include "tools/show/show_probe.h"
 
+#include <cctype>
+
 #include "frontend/probe_rewrite.h"
 #include "frontend/source_tokens.h"
 
@@ -103,16 +105,47 @@ ProbePoint probe_point(const ShaderSource& source, const ShowRequest& request, c
                             "give --at a line with a statement, such as an assignment");
 }
 
+// Where statements start on the point's line: its first token, then each
+// token after a '{', ';', '}' or 'else' on it, so that the line
+// `if (c) { x = 0.0; }` is probed after `x = 0.0;`.
+std::vector<uint32_t> statement_columns(const ShaderSource& source, const ShowRequest& request) {
+  const LineTokens line = line_tokens(source, request.line, place(source, request));
+  std::vector<uint32_t> columns;
+  for (size_t i = 0; i < line.tokens.size(); ++i) {
+    const std::string before =
+        i == 0 ? "" : source.text.substr(line.tokens[i - 1].start, line.tokens[i - 1].end - line.tokens[i - 1].start);
+    if (i == 0 || before == "{" || before == ";" || before == "}" || before == "else")
+      columns.push_back(static_cast<uint32_t>(line.tokens[i].start - line.line_start + 1));
+  }
+  return columns;
+}
+
 std::string rewritten(const ShaderSource& source, const ProbePoint& point, const ShowRequest& request) {
   if (find_version_directive(source.text).version >= 300)
     throw ShowExpressionError(source.file +
                               ": --show supports GLSL ES 1.00 shaders only (this one is #version 300 es)");
-  try {
-    return rewrite_for_probe(source.text, point);
-  } catch (const ProbeRewriteError& error) {
-    throw ShowExpressionError(place(source, request) + ": " + error.what() +
-                              "; give --at the line of an assignment or a call that ends in ';'");
+  const std::vector<uint32_t> columns =
+      point.line == 0 ? std::vector<uint32_t>{point.column} : statement_columns(source, request);
+  std::string first_error;
+  for (uint32_t column : columns) {
+    ProbePoint at = point;
+    at.column = column;
+    try {
+      return rewrite_for_probe(source.text, at);
+    } catch (const ProbeRewriteError& error) {
+      if (first_error.empty()) first_error = error.what();
+    }
   }
+  // The rewrite counts lines in the shader's text; the student counts them in the file.
+  if (request.line >= source.first_line) {
+    const std::string text_line = "line " + std::to_string(request.line - source.first_line + 1);
+    for (size_t at = first_error.find(text_line); at != std::string::npos; at = first_error.find(text_line, at + 1))
+      if (at + text_line.size() == first_error.size() ||
+          !std::isdigit(static_cast<unsigned char>(first_error[at + text_line.size()])))
+        first_error.replace(at, text_line.size(), "line " + std::to_string(request.line));
+  }
+  throw ShowExpressionError(place(source, request) + ": " + first_error +
+                            "; give --at the line of an assignment or a call that ends in ';'");
 }
 
 MaterialOptions material_options(const CompiledMaterial& material) {
