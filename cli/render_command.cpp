@@ -50,6 +50,8 @@ struct RenderCommand {
 
     auto compiled = std::chrono::steady_clock::now();
     if (show.requested()) return run_show_command();
+    if (show.line != 0 || !show.range.empty() || show.grid || show.no_legend || show.stage != "fragment" || json)
+      throw UsageError("--at, --stage, --range, --no-legend, --grid and --json go with --show or --map");
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
     RenderOptions options = loaded.render_options(scene);
     if (!scene.quiet) findings.watch(options);
@@ -133,7 +135,9 @@ void add_show_options(CLI::App& render, ShowOptions& show) {
                     "default: the end of main")
       ->group("Show")
       ->check(CLI::Range(1u, 100000000u));
-  render.add_option("--stage", show.stage, "with --show: evaluate in this shader stage")
+  render.add_option("--stage", show.stage,
+                    "with --show: the stage EXPR is evaluated in; vertex: per vertex (--at is then a line of the "
+                    "vertex shader), interpolated to the fragments as a varying is")
       ->group("Show")
       ->check(CLI::IsMember({"fragment", "vertex"}))
       ->capture_default_str();

@@ -374,6 +374,9 @@ TEST(ShowCommand, BadExpressionOrLineNamesTheStudentsLineAndExitsOne) {
   const auto matrix = run_command(glint_command(base + " --show 'mat3(dd)' 2>&1"));
   EXPECT_EQ(matrix.exit_code, 1);
   EXPECT_NE(matrix.output.find("not a float, int, bool or vector"), std::string::npos) << matrix.output;
+  const auto alone = run_command(glint_command(base + " --at 15 2>&1"));
+  EXPECT_EQ(alone.exit_code, 2) << "--at without --show draws nothing of its own";
+  EXPECT_NE(alone.output.find("go with --show"), std::string::npos) << alone.output;
   const auto range = run_command(glint_command(base + " --show dd --range 1,0 2>&1"));
   EXPECT_EQ(range.exit_code, 2);
   EXPECT_NE(range.output.find("--range"), std::string::npos) << range.output;
