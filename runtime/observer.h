@@ -30,6 +30,10 @@ class RenderObserver : public ExecutionObserver {
   virtual void begin_batch(const InvocationBatch& batch) = 0;
   // `finished`: the real lanes whose outputs are used (not discarded).
   virtual void end_batch(const InvocationBatch& batch, LaneMask finished) = 0;
+  // True for an observer that needs neither helper lanes nor each lane's
+  // triangle: it may then see the batches of pixels packed from many quads
+  // that a shader without derivatives is drawn in (`triangle` is then 0).
+  virtual bool takes_packed_pixels() const { return false; }
 };
 
 // The observer of one mesh's stage in one band (band 0 for the vertex

@@ -420,7 +420,18 @@ void FragmentStage::flush_pixels() {
   run_start_ = 0;
   if (count == 0 || error_.failed()) return;
   const LaneMask present = first_lanes(count);
-  const ExecutionError error = executor_.run(present, options_);
+  InvocationBatch batch;
+  if (observer_ != nullptr) {
+    batch.executor = &executor_;
+    batch.stage = Stage::Fragment;
+    batch.mesh = mesh_;
+    batch.real_lanes = present;
+    std::copy(pixel_x_, pixel_x_ + count, batch.x);
+    std::copy(pixel_y_, pixel_y_ + count, batch.y);
+    observer_->begin_batch(batch);
+  }
+  const ExecutionError error = executor_.run(present, options_, observer_);
+  if (observer_ != nullptr) observer_->end_batch(batch, error.failed() ? 0 : present & ~executor_.discarded());
   if (error.failed()) {
     error_ = error;
     return;

@@ -68,7 +68,9 @@ class alignas(64) FragmentStage : public QuadSink {
   // Whether only covered pixels run, packed 64 to a batch with no helpers:
   // when no lane reads a neighbour, a helper's work is never used. A probe
   // or observer sees the quad layout instead.
-  bool packs_pixels() const { return packable_ && probe_ == nullptr && observer_ == nullptr; }
+  bool packs_pixels() const {
+    return packable_ && probe_ == nullptr && (observer_ == nullptr || observer_->takes_packed_pixels());
+  }
 
  private:
   void packed_quad(const Quad& quad);

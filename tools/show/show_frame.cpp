@@ -20,6 +20,8 @@ class ShowObserver : public RenderObserver {
   ShowObserver(ShowFrame& frame, const ShowProbe& probe, ShowWatch watch)
       : frame_(frame), probe_(probe), program_(probe.programs.fragment), watch_(watch) {}
 
+  // Every value is read per lane; no lane needs its quad or triangle.
+  bool takes_packed_pixels() const override { return true; }
   void begin_batch(const InvocationBatch& batch) override {
     executor_ = batch.executor;
     for (int lane = 0; lane < kBatchLanes; ++lane) {
