@@ -312,6 +312,47 @@ TEST(ViewServer, FrameIsWhatGlintRenderDraws) {
   EXPECT_EQ(status["width"], 320);
 }
 
+// A whole frame of an expression is what glint render --show draws, with --json's statistics.
+TEST(ViewServer, ShowIsWhatGlintRenderShowDraws) {
+  Scratch scratch;
+  const std::string input = scratch.copy(kSamples / "w06_task2_phong.html").string() + kPhongPair;
+  RunningView view(input);
+  const auto statistics = view.client()->Get("/api/show?size=160x120&expr=dot(N,%20L)");
+  ASSERT_TRUE(statistics);
+  ASSERT_EQ(statistics->status, 200) << statistics->body;
+  const json shown = json::parse(statistics->body);
+  const auto answer = view.client()->Get("/api/show.png?size=160x120&expr=dot(N,%20L)");
+  ASSERT_TRUE(answer);
+  ASSERT_EQ(answer->status, 200);
+  EXPECT_EQ(answer->get_header_value("Content-Type"), "image/png");
+  int width = 0, height = 0;
+  const std::vector<uint8_t> served =
+      glint::read_png_memory(std::vector<uint8_t>(answer->body.begin(), answer->body.end()), width, height);
+  const fs::path drawn = scratch.folder / "shown.png";
+  const auto command = run_command(glint_command("render " + quoted(input) + " --size 160x120 --show 'dot(N, L)' --json -o " +
+                                                 quoted(drawn.string())));
+  ASSERT_EQ(command.exit_code, 0) << command.output;
+  int drawn_width = 0, drawn_height = 0;
+  EXPECT_EQ(served, glint::read_png(drawn.string(), drawn_width, drawn_height));
+  EXPECT_EQ(width, drawn_width);
+  const json printed = json::parse(command.output.substr(command.output.find('{')), nullptr, false);
+  ASSERT_TRUE(printed.is_object()) << command.output;
+  shown.contains("summary") ? void() : ADD_FAILURE() << shown.dump();
+  json without_summary = shown;
+  without_summary.erase("summary");
+  EXPECT_EQ(without_summary, printed);
+
+  // A map; then what a script gets wrong is answered, and the server goes on.
+  EXPECT_EQ(view.client()->Get("/api/show.png?size=160x120&map=cost")->status, 200);
+  const auto unknown = view.client()->Get("/api/show?size=160x120&expr=no_such_name");
+  EXPECT_EQ(unknown->status, 400);
+  EXPECT_NE(unknown->body.find("no_such_name"), std::string::npos) << unknown->body;
+  EXPECT_EQ(view.client()->Get("/api/show?size=160x120")->status, 400);
+  EXPECT_EQ(view.client()->Get("/api/show?size=160x120&expr=N&at=12x")->status, 400);
+  EXPECT_EQ(view.client()->Get("/api/show?size=160x120&expr=N&map=cost")->status, 400);
+  EXPECT_EQ(view.client()->Get("/api/frame.png?size=160x120")->status, 200);
+}
+
 TEST(ViewServer, EditsRunAgainWithDiagnosticsAtTheirLines) {
   Scratch scratch;
   const fs::path page = scratch.copy(kSamples / "w06_task2_phong.html");

@@ -221,6 +221,38 @@ try {
       await browserPage.selectOption('.mode', 'overlay');
     });
 
+    await check('a --show frame of an expression appears, with its statistics', async () => {
+      const times = [];
+      for (const expression of ['dot(N, L)', 'N', 'L', 'V', 'shaded_color']) {
+        times.push(await browserPage.evaluate((expression) => new Promise((resolve) => {
+          const image = document.querySelector('.show-frame');
+          const before = image.src;
+          const started = performance.now();
+          const wait = () => {
+            if (image.src !== before && image.complete && image.naturalWidth > 0 && !image.classList.contains('hidden'))
+              resolve(performance.now() - started);
+            else requestAnimationFrame(wait);
+          };
+          document.querySelector('.show-expression').value = expression;
+          document.querySelector('.show-button').click();
+          wait();
+        }), expression));
+        const summary = await browserPage.textContent('.show-summary');
+        assert.match(summary, new RegExp(`${expression.replace(/[()]/g, '\\$&')}: (float|vec3) over \\d+ fragments`), summary);
+      }
+      measured.show_ms = median(times);
+      if (shots) {
+        await browserPage.fill('.show-expression', 'dot(N, L)');
+        await browserPage.click('.show-button');
+        await browserPage.waitForFunction(() => document.querySelector('.show-summary').textContent.startsWith('dot(N, L)'));
+        await browserPage.screenshot({ path: path.join(shots, 'show_frame.png') });
+      }
+      await browserPage.fill('.show-expression', 'no_such_name');
+      await browserPage.click('.show-button');
+      await browserPage.waitForFunction(() => document.querySelector('.show-summary').classList.contains('problem'));
+      assert.match(await browserPage.textContent('.show-summary'), /no_such_name/);
+    });
+
     await check('the frame number turns the knot, and a second pane shows another pair', async () => {
       const before = await browserPage.getAttribute('.glint-frame', 'src');
       await browserPage.fill('#frame-number', '30');
@@ -326,10 +358,10 @@ try {
 
 const load = os.loadavg().map((value) => value.toFixed(2)).join(' ');
 process.stdout.write(`latency medians (ms): click ${measured.click_ms?.toFixed(1)}, step ${measured.step_ms?.toFixed(1)}, ` +
-  `edit to frame ${measured.edit_ms?.toFixed(1)}; load average ${load} on ${os.cpus().length} cores\n`);
+  `edit to frame ${measured.edit_ms?.toFixed(1)}, show frame ${measured.show_ms?.toFixed(1)}; load average ${load} on ${os.cpus().length} cores\n`);
 // The targets, with room for a machine shared with other work (GLINT_VIEW_LATENCY_SLACK=1 holds them exactly).
 const slack = Number(process.env.GLINT_VIEW_LATENCY_SLACK || 3);
-for (const [name, limit] of [['click_ms', 200], ['step_ms', 200], ['edit_ms', 500]]) {
+for (const [name, limit] of [['click_ms', 200], ['step_ms', 200], ['edit_ms', 500], ['show_ms', 500]]) {
   if (measured[name] === undefined) continue;
   if (measured[name] > limit * slack) failures.push(`${name} median ${measured[name].toFixed(1)} ms is above ${limit} ms × ${slack}`);
 }

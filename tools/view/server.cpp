@@ -172,6 +172,19 @@ struct Server::Routes {
     http.Get("/api/reference.png", guarded([&work](const httplib::Request& request, httplib::Response& response) {
                response.set_content(work.reference_png(pane_of(request)), "image/png");
              }));
+    auto show_query = [](const httplib::Request& request) {
+      std::map<std::string, std::string> query;
+      for (const char* name : {"expr", "map", "at", "range", "colormap", "legend"}) {
+        if (request.has_param(name)) query[name] = request.get_param_value(name);
+      }
+      return query;
+    };
+    http.Get("/api/show", guarded([&work, show_query](const httplib::Request& request, httplib::Response& response) {
+               send_json(response, work.show(pane_of(request), show_query(request)));
+             }));
+    http.Get("/api/show.png", guarded([&work, show_query](const httplib::Request& request, httplib::Response& response) {
+               response.set_content(work.show_png(pane_of(request), show_query(request)), "image/png");
+             }));
     http.Get("/api/heatmap.png", guarded([&work](const httplib::Request& request, httplib::Response& response) {
                response.set_content(work.heat_map_png(pane_of(request)), "image/png");
              }));

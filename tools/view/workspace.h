@@ -73,6 +73,11 @@ class Workspace {
   nlohmann::json diff(const PaneRequest& pane);
   std::string reference_png(const PaneRequest& pane);
   std::string heat_map_png(const PaneRequest& pane);
+  // `glint render --show` / `--map` over the pane's frame: its statistics
+  // (`--json`'s) and its image, drawn once per request and kept. `query`
+  // holds expr or map, and at, range, colormap, legend as render takes them.
+  nlohmann::json show(const PaneRequest& pane, const std::map<std::string, std::string>& query);
+  std::string show_png(const PaneRequest& pane, const std::map<std::string, std::string>& query);
   // Watches and the quad through the debugger, at one stop of an invocation.
   nlohmann::json evaluate(const PaneRequest& pane, const nlohmann::json& request);
   // One of the input files by the name info() lists; false when it is not one.
@@ -84,6 +89,9 @@ class Workspace {
   // The same, compared with llvmpipe; RequestError 503 when it cannot be.
   Drawing& compared(const PaneRequest& pane);
   SceneOptions pane_options(const PaneRequest& pane);
+  // The statistics and PNG of one --show request, drawn on first use; held by the pane's drawing.
+  const std::pair<nlohmann::json, std::string>& shown(const PaneRequest& pane,
+                                                      const std::map<std::string, std::string>& query);
   std::string png_bytes(int width, int height, const std::vector<uint8_t>& rgba);
 
   std::mutex mutex_;

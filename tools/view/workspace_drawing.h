@@ -46,6 +46,9 @@ struct Drawing {
   std::string compare_error;  // why there is no comparison (no OSMesa, the driver refused)
   nlohmann::json diff;
   std::string reference_png, heat_map_png;
+
+  // --show frames by their request, with their statistics.
+  std::map<std::string, std::pair<nlohmann::json, std::string>> shows;
 };
 
 // A Diagnostic as the page reads it, its caret text included.

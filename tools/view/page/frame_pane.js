@@ -58,7 +58,57 @@ export class FramePane {
 
     this.legend = element('div', 'legend hidden');
     this.message = element('div', 'pane-message');
-    this.root.append(this.legend, this.message);
+    this.root.append(this.legend, this.message, this.showPanel());
+  }
+
+  // glint render --show over this pane's frame: an expression at a line, or a map, with its legend.
+  showPanel() {
+    const panel = element('div', 'show-panel');
+    const controls = element('div', 'show-controls');
+    this.showExpression = element('input', 'show-expression');
+    this.showExpression.placeholder = 'show a GLSL expression over the frame, e.g. dot(N, L)';
+    this.showLine = element('input', 'show-line');
+    this.showLine.placeholder = 'at line';
+    this.showLine.size = 6;
+    this.showMap = element('select', 'show-map');
+    for (const [value, label] of [['', 'or a map…'], ['ub', 'ub: NaN and Inf'], ['cost', 'cost: steps'], ['overdraw', 'overdraw']]) {
+      const option = element('option', '', label);
+      option.value = value;
+      this.showMap.append(option);
+    }
+    const button = element('button', 'show-button', 'show');
+    button.addEventListener('click', () => this.showFrame());
+    this.showExpression.addEventListener('keydown', (event) => { if (event.key === 'Enter') this.showFrame(); });
+    controls.append(this.showExpression, this.showLine, this.showMap, button);
+    this.showSummary = element('div', 'show-summary muted');
+    this.showImage = element('img', 'show-frame hidden');
+    this.showImage.alt = 'the frame of the expression';
+    panel.append(controls, this.showSummary, this.showImage);
+    return panel;
+  }
+
+  async showFrame() {
+    const expression = this.showExpression.value.trim(), map = this.showMap.value;
+    const query = { ...this.query(), generation: this.status ? this.status.generation : '' };
+    if (map) query.map = map; else query.expr = expression;
+    if (this.showLine.value.trim()) query.at = this.showLine.value.trim();
+    this.showSummary.className = 'show-summary muted';
+    this.showSummary.textContent = 'drawing…';
+    try {
+      const shown = await getJson('/api/show', query);
+      const loaded = new Promise((resolve) => {
+        this.showImage.onload = () => resolve(true);
+        this.showImage.onerror = () => resolve(false);
+      });
+      this.showImage.src = withQuery('/api/show.png', query);
+      this.showImage.classList.remove('hidden');
+      await loaded;
+      this.showSummary.textContent = shown.summary;
+    } catch (error) {
+      this.showImage.classList.add('hidden');
+      this.showSummary.className = 'show-summary problem';
+      this.showSummary.textContent = error.message;
+    }
   }
 
   checkbox(container, label, className) {
