@@ -247,6 +247,14 @@ try {
         await browserPage.waitForFunction(() => document.querySelector('.show-summary').textContent.startsWith('dot(N, L)'));
         await browserPage.screenshot({ path: path.join(shots, 'show_frame.png') });
       }
+      // A map of one line: the fragments that reached line 70, the `if` whose body zeroes the specular.
+      await browserPage.fill('.show-line', '70');
+      await browserPage.selectOption('.show-map', 'hits');
+      await browserPage.click('.show-button');
+      await browserPage.waitForFunction(() => document.querySelector('.show-summary').textContent.startsWith('map hits:70'),
+        null, { timeout: 30000 });
+      await browserPage.selectOption('.show-map', '');
+      await browserPage.fill('.show-line', '');
       await browserPage.fill('.show-expression', 'no_such_name');
       await browserPage.click('.show-button');
       await browserPage.waitForFunction(() => document.querySelector('.show-summary').classList.contains('problem'));

@@ -71,7 +71,8 @@ export class FramePane {
     this.showLine.placeholder = 'at line';
     this.showLine.size = 6;
     this.showMap = element('select', 'show-map');
-    for (const [value, label] of [['', 'or a map…'], ['ub', 'ub: NaN and Inf'], ['cost', 'cost: steps'], ['overdraw', 'overdraw']]) {
+    for (const [value, label] of [['', 'or a map…'], ['ub', 'ub: NaN and Inf'], ['cost', 'cost: steps'], ['overdraw', 'overdraw'],
+      ['branch', 'branch: the if at line'], ['hits', 'hits: reached line']]) {
       const option = element('option', '', label);
       option.value = value;
       this.showMap.append(option);
@@ -90,8 +91,12 @@ export class FramePane {
   async showFrame() {
     const expression = this.showExpression.value.trim(), map = this.showMap.value;
     const query = { ...this.query(), generation: this.status ? this.status.generation : '' };
-    if (map) query.map = map; else query.expr = expression;
-    if (this.showLine.value.trim()) query.at = this.showLine.value.trim();
+    const line = this.showLine.value.trim();
+    // branch and hits are maps of one line: glint render --map branch:LINE, hits:LINE.
+    if (map === 'branch' || map === 'hits') query.map = `${map}:${line}`;
+    else if (map) query.map = map;
+    else query.expr = expression;
+    if (line && !query.map) query.at = line;
     this.showSummary.className = 'show-summary muted';
     this.showSummary.textContent = 'drawing…';
     try {
