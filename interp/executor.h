@@ -89,6 +89,9 @@ class ExecutionObserver {
   virtual void before_instruction(uint32_t pc, LaneMask active) {}
   // Called after `program.code[pc]` ran with `active` lanes enabled.
   virtual void after_instruction(uint32_t pc, LaneMask active) = 0;
+  // False for an observer that reads only the registers a run ends with:
+  // the run then takes the unobserved path, with no call per instruction.
+  virtual bool watches_instructions() const { return true; }
 };
 
 // Thrown by the Executor's constructor when a Program is malformed (a register

@@ -32,7 +32,7 @@ ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& opt
   active_ = lanes_present;
   all_active_ = true;
   if (lanes_present == 0) return {};
-  const bool observed = observer != nullptr;
+  const bool observed = observer != nullptr && observer->watches_instructions();
   // The float models compute with denormals flushed, as llvmpipe does; the
   // Fp64 reference keeps IEEE's (interp/float_environment.h).
   const FloatModes modes(options.float_model != FloatModel::Fp64);

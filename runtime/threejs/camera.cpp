@@ -39,4 +39,19 @@ void set_camera_projection(Camera& camera, const CameraParameters& parameters) {
   camera.projection = glm::mat4(camera.projection_exact);
 }
 
+CameraParameters camera_parameters(const Camera& camera) {
+  CameraParameters parameters;
+  parameters.perspective = camera.perspective;
+  parameters.fov = camera.fov;
+  parameters.aspect = camera.aspect;
+  parameters.zoom = camera.zoom;
+  parameters.near = camera.near;
+  parameters.far = camera.far;
+  parameters.left = camera.left;
+  parameters.right = camera.right;
+  parameters.top = camera.top;
+  parameters.bottom = camera.bottom;
+  return parameters;
+}
+
 }  // namespace glint

@@ -175,5 +175,7 @@ struct CameraParameters {
 glm::dmat4 three_projection(const CameraParameters& camera);
 // Fills camera's fields, projection and projection_exact from `parameters`.
 void set_camera_projection(Camera& camera, const CameraParameters& parameters);
+// The parameters `camera` was made with, to change one (the aspect, the planes) and set again.
+CameraParameters camera_parameters(const Camera& camera);
 
 }  // namespace glint

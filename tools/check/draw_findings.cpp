@@ -47,6 +47,8 @@ class NonFiniteColourWatch::Observer : public RenderObserver {
 
   void begin_batch(const InvocationBatch&) override {}
   void after_instruction(uint32_t, LaneMask) override {}
+  // Only the colour a fragment ends with is read.
+  bool watches_instructions() const override { return false; }
   void end_batch(const InvocationBatch& batch, LaneMask finished) override {
     for (int lane = 0; lane < kBatchLanes; ++lane) {
       if (((finished >> lane) & 1u) == 0) continue;

@@ -105,6 +105,19 @@ SceneOptions command_scene(const PairChoice& choice, const SceneSpec& spec, cons
   return scene;
 }
 
+// An outcome of `check` that names it, with no score yet.
+CheckOutcome named_outcome(const Task& task, const Check& check, size_t index, const std::string& status) {
+  CheckOutcome outcome;
+  outcome.index = index;
+  outcome.task_id = task.id;
+  outcome.task_name = task.name;
+  outcome.name = check.name;
+  outcome.max_score = check.points;
+  outcome.visibility = check.visibility;
+  outcome.status = status;
+  return outcome;
+}
+
 }  // namespace
 
 ReferenceFrames::ReferenceFrames(const Assignment& assignment, std::string folder, bool read_files)
@@ -533,14 +546,7 @@ void SubmissionGrader::toon_check(const Task& task, const Check& check, TaskStat
 }
 
 CheckOutcome SubmissionGrader::run_check(const Task& task, const Check& check, size_t index) {
-  CheckOutcome outcome;
-  outcome.index = index;
-  outcome.task_id = task.id;
-  outcome.task_name = task.name;
-  outcome.name = check.name;
-  outcome.max_score = check.points;
-  outcome.visibility = check.visibility;
-  outcome.status = "failed";
+  CheckOutcome outcome = named_outcome(task, check, index, "failed");
   TaskState& state = state_of(task);
   // No pair, or none a browser compiles: said once, in the compile check; the others say why they did not run.
   if (!state.choice.found) {
@@ -651,14 +657,7 @@ CheckOutcome unrun_outcome(const Assignment& assignment, size_t index, const std
   for (const Task& task : assignment.tasks)
     for (const Check& check : task.checks) {
       if (at++ != index) continue;
-      CheckOutcome outcome;
-      outcome.index = index;
-      outcome.task_id = task.id;
-      outcome.task_name = task.name;
-      outcome.name = check.name;
-      outcome.max_score = check.points;
-      outcome.visibility = check.visibility;
-      outcome.status = status;
+      CheckOutcome outcome = named_outcome(task, check, index, status);
       outcome.output = reason;
       return outcome;
     }

@@ -177,17 +177,8 @@ void correct_swapped_overrides(SceneOptions& options) {
 // three.js's examples do on resize. A scene file's camera keeps the aspect
 // it was saved with.
 void fit_camera_to_canvas(Camera& camera, int width, int height) {
-  CameraParameters parameters;
-  parameters.perspective = camera.perspective;
-  parameters.fov = camera.fov;
+  CameraParameters parameters = camera_parameters(camera);
   parameters.aspect = static_cast<double>(width) / static_cast<double>(height);
-  parameters.zoom = camera.zoom;
-  parameters.near = camera.near;
-  parameters.far = camera.far;
-  parameters.left = camera.left;
-  parameters.right = camera.right;
-  parameters.top = camera.top;
-  parameters.bottom = camera.bottom;
   set_camera_projection(camera, parameters);
 }
 

@@ -193,17 +193,9 @@ std::vector<StressCase> make_stress_cases(const Scene& scene, const Camera& came
 
   const auto with_planes = [&](const std::string& name, const std::string& description, double near, double far) {
     StressCase stress = base(name, description);
-    CameraParameters parameters;
-    parameters.perspective = camera.perspective;
-    parameters.fov = camera.fov;
-    parameters.aspect = camera.aspect;
-    parameters.zoom = camera.zoom;
+    CameraParameters parameters = camera_parameters(camera);
     parameters.far = far;
     parameters.near = near;
-    parameters.left = camera.left;
-    parameters.right = camera.right;
-    parameters.top = camera.top;
-    parameters.bottom = camera.bottom;
     set_camera_projection(stress.camera, parameters);
     cases.push_back(std::move(stress));
   };

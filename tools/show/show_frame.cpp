@@ -22,6 +22,8 @@ class ShowObserver : public RenderObserver {
 
   // Every value is read per lane; no lane needs its quad or triangle.
   bool takes_packed_pixels() const override { return true; }
+  // The probe's value is read as the batch ends; only the cost and ub maps follow the instructions.
+  bool watches_instructions() const override { return watch_.steps || watch_.non_finite; }
   void begin_batch(const InvocationBatch& batch) override {
     executor_ = batch.executor;
     for (int lane = 0; lane < kBatchLanes; ++lane) {
