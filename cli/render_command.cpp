@@ -119,14 +119,14 @@ constexpr const char* kShowEncoding =
     "the value of a GLSL expression for every covered fragment, as an image: a scalar through the colormap over "
     "the range (by default the frame's min and max, printed), a vec2/vec3/vec4 as R, G, B (and A) with the range "
     "mapped to [0, 1] and clamped (--range -1,1 shows a normal as a normal map), a bool white for true and black "
-    "for false; NaN magenta, +Inf red, -Inf blue, a fragment that never reaches the statement grey, a discarded "
-    "fragment orange. Given several times: panels side by side, each under its expression";
+    "for false; NaN magenta, +Inf red, -Inf blue, a fragment that never reaches the statement grey, one whose value "
+    "reads a variable its path never assigned light grey, a discarded fragment orange. Given several times: panels side by side, each under its expression";
 
 void add_show_options(CLI::App& render, ShowOptions& show) {
   render.add_option("--show", show.expressions, std::string("EXPR: ") + kShowEncoding)->group("Show");
   render.add_option("--map", show.maps,
-                    "a map of the run, with its legend: ub (where a NaN or Inf was first produced, coloured by "
-                    "the op and value), cost (instructions per fragment), branch:LINE (which way the if on LINE "
+                    "a map of the run, with its legend: ub (where a fragment first met undefined behaviour or "
+                    "produced a NaN or Inf, coloured by the cause and its line), cost (instructions per fragment), branch:LINE (which way the if on LINE "
                     "went: green true, blue false, yellow both), hits:LINE (fragments that ran LINE, by how "
                     "often) or overdraw (fragments per pixel)")
       ->group("Show");

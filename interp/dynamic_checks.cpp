@@ -151,6 +151,8 @@ void DynamicChecker::begin_batch(const Executor& executor, LaneMask real_lanes, 
   real_lanes_ = real_lanes;
   describe_ = std::move(describe);
   for (auto& [key, entry] : entries_) entry.batch_lanes = 0;
+  for (LaneMask hit = hit_lanes_; hit != 0; hit &= hit - 1) first_hits_[std::countr_zero(hit)] = LaneHit{};
+  hit_lanes_ = 0;
   std::fill(written_.begin(), written_.end(), LaneMask{0});
   if (options_.shadow_fp64) {
     for (uint32_t reg = 0; reg < program_.register_count(); ++reg) {
@@ -282,6 +284,9 @@ void DynamicChecker::report(CheckKind kind, uint32_t pc, LaneMask lanes, const s
                             const std::string& message) {
   lanes &= real_lanes_;
   if (lanes == 0) return;
+  for (LaneMask first = lanes & ~hit_lanes_; first != 0; first &= first - 1)
+    first_hits_[std::countr_zero(first)] = LaneHit{true, kind, student_location(pc)};
+  hit_lanes_ |= lanes;
   const uint32_t location = program_.code[pc].location;
   auto [it, inserted] = entries_.try_emplace({location, kind});
   Entry& entry = it->second;

@@ -100,6 +100,16 @@ class DynamicChecker : public ExecutionObserver {
 
   uint64_t invocations() const { return invocations_; }
 
+  // What lane `lane` of the current batch hit first, in execution order,
+  // and where; kind NanOrInf with no location when it hit nothing. Valid
+  // until end_batch, so that a map can colour each invocation by its cause.
+  struct LaneHit {
+    bool hit = false;
+    CheckKind kind = CheckKind::NanOrInf;
+    SourceLocation where;
+  };
+  const LaneHit& first_hit(int lane) const { return first_hits_[lane]; }
+
   // In shadow mode, the fp64 shadow of a register's lanes in the current
   // batch (each float op computed as the Fp64 model computes it); nullptr
   // otherwise.
@@ -153,6 +163,9 @@ class DynamicChecker : public ExecutionObserver {
   float source_values_[4][kBatchLanes] = {};
 
   NearSingularWatch near_singular_;
+
+  LaneHit first_hits_[kBatchLanes] = {};
+  LaneMask hit_lanes_ = 0;
 
   // Shadow mode.
   std::vector<double> shadow_;  // register_count * kBatchLanes

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -145,6 +146,52 @@ TEST_F(Show, LineInsideABranchIsGreyWhereTheBranchIsNotTaken) {
       break;
     }
   expect_agreement(against_driver(frame, request, ShowRange{0, 1}, Colormap::Gray, "vec4(vec3(shade), 1.0)"), 1000);
+}
+
+TEST_F(Show, ValueNotAssignedOnItsPathIsLightGreyNotALeftover) {
+  // `vec3 diffuse;` is assigned only inside if (dd > 0.0); elsewhere its
+  // registers hold whatever the lane's last fragment left there.
+  load("unassigned.frag");
+  const ShowFrame dd = this->dd();
+  const ShowFrame diffuse = draw_show_frame(loaded, scene, ShowRequest{"diffuse", 0});
+  const ShowFrame scaled = draw_show_frame(loaded, scene, ShowRequest{"diffuse * 0.0", 0});
+  const ShowFrame picked = draw_show_frame(loaded, scene, ShowRequest{"dd > 0.0 ? diffuse.x : 0.0", 0});
+  // partly.x is assigned on every path, partly.y and .z on none.
+  const ShowFrame component = draw_show_frame(loaded, scene, ShowRequest{"partly.x", 0});
+  const ShowFrame whole = draw_show_frame(loaded, scene, ShowRequest{"partly", 0});
+  // gl_FragColor before the line that writes it.
+  const ShowFrame output = draw_show_frame(loaded, scene, ShowRequest{"gl_FragColor", 10});
+  size_t facing = 0, away = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    const bool lit = dd.samples[pixel].value[0] > 0.0f;
+    ++(lit ? facing : away);
+    EXPECT_EQ(diffuse.samples[pixel].state, lit ? ShowState::Value : ShowState::NotAssigned) << "pixel " << pixel;
+    EXPECT_EQ(scaled.samples[pixel].state, lit ? ShowState::Value : ShowState::NotAssigned) << "pixel " << pixel;
+    EXPECT_EQ(picked.samples[pixel].state, ShowState::Value) << "the select reads diffuse only where it is assigned";
+    EXPECT_EQ(component.samples[pixel].state, ShowState::Value);
+    EXPECT_EQ(whole.samples[pixel].state, ShowState::NotAssigned);
+    EXPECT_EQ(output.samples[pixel].state, ShowState::NotAssigned);
+  }
+  EXPECT_GT(facing, 1000u);
+  EXPECT_GT(away, 100u);
+  EXPECT_EQ(show_statistics(diffuse).not_assigned, away);
+  EXPECT_EQ(show_statistics(diffuse).fragments, facing);
+  const RgbaImage image = encode_show_frame(diffuse, ShowRange{0, 1}, Colormap::Gray);
+  for (size_t pixel = 0; pixel < diffuse.samples.size(); ++pixel)
+    if (diffuse.samples[pixel].state == ShowState::NotAssigned) {
+      EXPECT_EQ(image.pixels[pixel * 4], kNotAssignedColor.r);
+      EXPECT_EQ(image.pixels[pixel * 4 + 2], kNotAssignedColor.b);
+    }
+  const ShowResult result = run_show(loaded, scene, [] {
+    ShowOptions options;
+    options.expressions = {"diffuse"};
+    return options;
+  }());
+  EXPECT_NE(show_summary(result).find(std::to_string(away) + " read a variable not assigned on their path"),
+            std::string::npos)
+      << show_summary(result);
+  EXPECT_EQ(show_json(result)["panels"][0]["not_assigned"], away);
 }
 
 TEST_F(Show, LineInsideALoopKeepsTheLastExecution) {
@@ -301,7 +348,51 @@ TEST_F(ShowMap, UbFindsTheOpThatFirstMadeANan) {
   const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map("ub"));
   EXPECT_EQ(map.statistics.nan, negative);
   ASSERT_GE(map.legend.swatches.size(), 2u);
-  EXPECT_EQ(map.legend.swatches[1].second, "sqrt nan " + std::to_string(negative));
+  // The sqrt of a negative is undefined behaviour before it is a NaN: the map names the cause, at its line.
+  EXPECT_EQ(map.legend.swatches[1].second, "sqrt-domain at line 10 " + std::to_string(negative));
+}
+
+TEST_F(ShowMap, UbColoursFiniteUndefinedBehaviourByCauseAndLine) {
+  // clamp(0.5, dd, 0.25) has min > max where dd > 0.25 (line 11); the loop
+  // reads weights[3] of a float[3] where dd < -0.5 (line 18). Both stay finite.
+  load("ub.frag");
+  const ShowFrame frame = draw_watched_frame(loaded, scene, ShowWatch{false, true, false});
+  const ShowFrame dd = this->dd();
+  size_t clamped = 0, indexed = 0, clean = 0;
+  for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
+    if (dd.samples[pixel].state != ShowState::Value) continue;
+    const float value = dd.samples[pixel].value[0];
+    const DynamicChecker::LaneHit& hit = frame.samples[pixel].first_hit;
+    EXPECT_EQ(frame.samples[pixel].non_finite, NonFinite::None);
+    if (value > 0.25f) {
+      ASSERT_TRUE(hit.hit) << "pixel " << pixel;
+      EXPECT_EQ(hit.kind, CheckKind::ClampBounds);
+      EXPECT_EQ(hit.where.line, 11u);
+      ++clamped;
+    } else if (value < -0.5f) {
+      ASSERT_TRUE(hit.hit) << "pixel " << pixel;
+      EXPECT_EQ(hit.kind, CheckKind::IndexOutOfRange);
+      EXPECT_EQ(hit.where.line, 18u);
+      ++indexed;
+    } else {
+      EXPECT_FALSE(hit.hit) << "pixel " << pixel << " dd " << value;
+      ++clean;
+    }
+  }
+  EXPECT_GT(clamped, 100u);
+  EXPECT_GT(indexed, 10u);
+  EXPECT_GT(clean, 100u);
+  const ShowMapImage map = draw_show_map(loaded, scene, parse_show_map("ub"));
+  std::vector<std::string> names;
+  for (const auto& swatch : map.legend.swatches) names.push_back(swatch.second);
+  EXPECT_NE(std::find(names.begin(), names.end(), "clamp-bounds at line 11 " + std::to_string(clamped)), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "index-out-of-range at line 18 " + std::to_string(indexed)),
+            names.end());
+  // The legend is as wide as its longest name.
+  EXPECT_GE(map.image.width, frame.width);
+  const RgbaImage drawn = with_legend(map.image, map.legend);
+  EXPECT_GE(drawn.width - map.image.width,
+            Canvas::text_width("index-out-of-range at line 18 " + std::to_string(indexed)) + 20);
 }
 
 TEST_F(ShowMap, OverdrawCountsFragmentsPerPixel) {

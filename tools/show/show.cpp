@@ -64,6 +64,8 @@ std::string show_summary(const ShowResult& result) {
     text += "; " + std::to_string(s.nan) + " NaN, " + std::to_string(s.positive_infinity) + " +Inf, " +
             std::to_string(s.negative_infinity) + " -Inf";
     if (s.not_reached > 0) text += ", " + std::to_string(s.not_reached) + " never reached (grey)";
+    if (s.not_assigned > 0)
+      text += ", " + std::to_string(s.not_assigned) + " read a variable not assigned on their path (light grey)";
     if (s.discarded > 0) text += ", " + std::to_string(s.discarded) + " discarded (orange)";
     text += "\n";
   }
@@ -82,6 +84,7 @@ nlohmann::json show_json(const ShowResult& result) {
                             {"negative_infinity", s.negative_infinity},
                             {"inf", s.positive_infinity + s.negative_infinity},
                             {"not_reached", s.not_reached},
+                            {"not_assigned", s.not_assigned},
                             {"discarded", s.discarded},
                             {"range", {panel.range.low, panel.range.high}}};
     // With no finite value there is no min, max or mean to give.

@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 
+#include "interp/defined_values.h"
 #include "interp/op_writes.h"
 #include "tools/invocation/invocation.h"
 
@@ -18,12 +19,17 @@ namespace {
 class ShowObserver : public RenderObserver {
  public:
   ShowObserver(ShowFrame& frame, const ShowProbe& probe, ShowWatch watch)
-      : frame_(frame), probe_(probe), program_(probe.programs.fragment), watch_(watch) {}
+      : frame_(frame), probe_(probe), program_(probe.programs.fragment), watch_(watch) {
+    if (watch_.undefined_behaviour) checker_ = std::make_unique<DynamicChecker>(program_, DynamicCheckOptions{});
+    if (watch_.definedness && probe_.value_register != kNoRegister)
+      defined_ = std::make_unique<DefinedValues>(program_);
+  }
 
   // Every value is read per lane; no lane needs its quad or triangle.
   bool takes_packed_pixels() const override { return true; }
-  // The probe's value is read as the batch ends; only the cost and ub maps follow the instructions.
-  bool watches_instructions() const override { return watch_.steps || watch_.non_finite; }
+  // The probe's value is read as the batch ends; the maps and whether the
+  // value was assigned follow the instructions.
+  bool watches_instructions() const override { return watch_.steps || checker_ != nullptr || defined_ != nullptr; }
   void begin_batch(const InvocationBatch& batch) override {
     executor_ = batch.executor;
     for (int lane = 0; lane < kBatchLanes; ++lane) {
@@ -31,11 +37,19 @@ class ShowObserver : public RenderObserver {
       non_finite_[lane] = NonFinite::None;
       non_finite_op_[lane] = Op::Nop;
     }
+    // The map colours by cause, not by example, so lanes need no names.
+    if (checker_) checker_->begin_batch(*executor_, batch.real_lanes, [](int) { return LaneName{}; });
+    if (defined_) defined_->begin_batch(*executor_);
+  }
+  void before_instruction(uint32_t pc, LaneMask active) override {
+    if (checker_) checker_->before_instruction(pc, active);
+    if (defined_) defined_->before_instruction(pc, active);
   }
   void after_instruction(uint32_t pc, LaneMask active) override {
     if (watch_.steps)
       for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) ++steps_[std::countr_zero(lanes)];
-    if (!watch_.non_finite) return;
+    if (!checker_) return;
+    checker_->after_instruction(pc, active);
     const Instruction& instruction = program_.code[pc];
     if (op_table::kOpFacts[static_cast<size_t>(instruction.op)].writes != OpWrites::One ||
         instruction.dst >= program_.register_count() || program_.register_kinds[instruction.dst] != ScalarKind::Float)
@@ -67,6 +81,7 @@ class ShowObserver : public RenderObserver {
       sample.steps = steps_[lane];
       sample.non_finite = non_finite_[lane];
       sample.non_finite_op = non_finite_op_[lane];
+      sample.first_hit = checker_ ? checker_->first_hit(lane) : DynamicChecker::LaneHit{};
       if (probe_.value_register == kNoRegister) {
         sample.state = ShowState::Value;
         continue;
@@ -74,8 +89,15 @@ class ShowObserver : public RenderObserver {
       const int32_t executions = executor.lanes(probe_.executions_register)[lane].i;
       sample.executions = static_cast<uint32_t>(std::max(executions, 0));
       sample.state = sample.executions > 0 ? ShowState::Value : ShowState::NotReached;
+      // Only the probe writes its value, so its definedness is that of the last value it stored.
+      if (sample.state == ShowState::Value && defined_) {
+        LaneMask defined = ~LaneMask{0};
+        for (uint32_t c = 0; c < 4; ++c) defined &= defined_->defined(probe_.value_register + c);
+        if (((defined >> lane) & 1u) == 0) sample.state = ShowState::NotAssigned;
+      }
       for (uint32_t c = 0; c < 4; ++c) sample.value[c] = executor.lanes(probe_.value_register + c)[lane].f;
     }
+    if (checker_) checker_->end_batch(finished);
   }
 
  private:
@@ -84,10 +106,19 @@ class ShowObserver : public RenderObserver {
   const Program& program_;
   ShowWatch watch_;
   const Executor* executor_ = nullptr;
+  std::unique_ptr<DynamicChecker> checker_;
+  std::unique_ptr<DefinedValues> defined_;
   uint64_t steps_[kBatchLanes] = {};
   NonFinite non_finite_[kBatchLanes] = {};
   Op non_finite_op_[kBatchLanes] = {};
 };
+
+// A fragment-stage value is followed to see whether it was assigned; a
+// vertex-stage one arrives as a varying, which every fragment has.
+ShowWatch expression_watch(ShowWatch watch, const ShowRequest& request) {
+  watch.definedness = request.stage == Stage::Fragment;
+  return watch;
+}
 
 }  // namespace
 
@@ -136,8 +167,8 @@ ShowRenderer::ShowRenderer(const LoadedScene& loaded, RenderOptions options, con
 ShowRenderer::ShowRenderer(const LoadedScene& loaded, const RenderOptions& options, const ShowRequest& request,
                            ShowWatch watch)
     : ShowRenderer(
-          loaded, options, [&](const CompiledMaterial& material) { return make_show_probe(material, request); }, watch,
-          request.expression) {}
+          loaded, options, [&](const CompiledMaterial& material) { return make_show_probe(material, request); },
+          expression_watch(watch, request), request.expression) {}
 
 ShowRenderer::~ShowRenderer() = default;
 
@@ -156,6 +187,7 @@ ShowStatistics show_statistics(const ShowFrame& frame) {
   bool first = true;
   for (const ShowSample& sample : frame.samples) {
     if (sample.state == ShowState::NotReached) ++statistics.not_reached;
+    if (sample.state == ShowState::NotAssigned) ++statistics.not_assigned;
     if (sample.state == ShowState::Discarded) ++statistics.discarded;
     if (sample.state != ShowState::Value) continue;
     ++statistics.fragments;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "interp/dynamic_checks.h"
 #include "tools/show/show_probe.h"
 
 namespace glint {
@@ -19,6 +20,10 @@ enum class ShowState : uint8_t {
   Background,  // no fragment
   Value,       // reached the statement at least once: `value` is its last value there
   NotReached,  // the fragment never ran the statement
+  // It ran the statement, but the value read a variable its path never
+  // assigned (GLSL ES 1.00 §4.5.3: undefined), so what the register holds
+  // is another fragment's leftover.
+  NotAssigned,
   Discarded,   // the fragment was discarded
 };
 
@@ -32,6 +37,9 @@ struct ShowSample {
   uint64_t steps = 0;                      // ShowWatch::steps: instructions the fragment's lane executed
   NonFinite non_finite = NonFinite::None;  // ShowWatch::non_finite
   Op non_finite_op = Op::Nop;              // the op that produced it
+  // ShowWatch::undefined_behaviour: the first undefined behaviour or
+  // non-finite value the checker saw, in execution order, and its line.
+  DynamicChecker::LaneHit first_hit;
 };
 
 // The whole frame's samples. Where several fragments land on one pixel the
@@ -51,7 +59,7 @@ struct ShowStatistics {
   double min = 0, max = 0, mean = 0;  // over finite components; 0 when there are none
   uint64_t finite = 0, nan = 0, positive_infinity = 0, negative_infinity = 0;
   uint64_t fragments = 0;  // pixels with a value
-  uint64_t not_reached = 0, discarded = 0;
+  uint64_t not_reached = 0, not_assigned = 0, discarded = 0;
 };
 
 ShowStatistics show_statistics(const ShowFrame& frame);
@@ -60,7 +68,8 @@ ShowStatistics show_statistics(const ShowFrame& frame);
 // a look at every executed instruction.
 struct ShowWatch {
   bool steps = false;
-  bool non_finite = false;
+  bool undefined_behaviour = false;  // interp/dynamic_checks.h, and the first non-finite value
+  bool definedness = false;          // interp/defined_values.h: whether the value was assigned on its path
 };
 
 using ProbeMaker = std::function<ShowProbe(const CompiledMaterial&)>;

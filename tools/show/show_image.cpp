@@ -108,6 +108,9 @@ RgbaImage encode_show_frame(const ShowFrame& frame, const ShowRange& range, Colo
       case ShowState::NotReached:
         special = kNotReachedColor;
         break;
+      case ShowState::NotAssigned:
+        special = kNotAssignedColor;
+        break;
       case ShowState::Discarded:
         special = kDiscardedColor;
         break;
@@ -151,11 +154,17 @@ RgbaImage encode_show_frame(const ShowFrame& frame, const ShowRange& range, Colo
 }
 
 RgbaImage with_legend(const RgbaImage& image, const Legend& legend) {
-  const int height = std::max(image.height, 280);
-  Canvas canvas(image.width + kLegendWidth, height, kLegendBackground);
+  // The legend grows to hold its longest name and all its swatches (a map of many causes).
+  const int line = Canvas::kGlyphHeight + 6;
+  int width = kLegendWidth, content = kMargin * 2 + line * static_cast<int>(legend.lines.size() + legend.swatches.size());
+  for (const std::string& text : legend.lines) width = std::max(width, Canvas::text_width(text) + 2 * kMargin);
+  for (const auto& swatch : legend.swatches)
+    width = std::max(width, Canvas::text_width(swatch.second) + 20 + 2 * kMargin);
+  if (legend.bar) content += Canvas::kGlyphHeight + 4 + 120 + 8;
+  const int height = std::max({image.height, 280, content});
+  Canvas canvas(image.width + width, height, kLegendBackground);
   canvas.paste(0, 0, image.width, image.height, image.pixels);
   const int left = image.width + kMargin;
-  const int line = Canvas::kGlyphHeight + 6;
   int y = kMargin;
   for (const std::string& text : legend.lines) {
     canvas.text(left, y, text, kLegendText);
@@ -197,6 +206,7 @@ Legend show_legend(const ShowFrame& frame, const ShowRange& range, Colormap colo
   legend.swatches.push_back({kPositiveInfinityColor, "+inf"});
   legend.swatches.push_back({kNegativeInfinityColor, "-inf"});
   legend.swatches.push_back({kNotReachedColor, "not reached"});
+  legend.swatches.push_back({kNotAssignedColor, "not assigned"});
   legend.swatches.push_back({kDiscardedColor, "discarded"});
   return legend;
 }

@@ -2,7 +2,8 @@
 // --help and the README: scalars through a colormap over a range, vectors'
 // components as R, G, B (and A) over a range, bools white and black, and
 // one stated colour each for NaN, +Inf, -Inf, fragments that never reached
-// the statement, and discarded fragments. Also the legend and the panels.
+// the statement or whose value read a variable their path never assigned,
+// and discarded fragments. Also the legend and the panels.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,7 @@ inline constexpr Color kNanColor{255, 0, 255};             // magenta
 inline constexpr Color kPositiveInfinityColor{255, 0, 0};  // red
 inline constexpr Color kNegativeInfinityColor{0, 0, 255};  // blue
 inline constexpr Color kNotReachedColor{128, 128, 128};    // grey
+inline constexpr Color kNotAssignedColor{176, 176, 176};   // light grey: read a variable its path never assigned
 inline constexpr Color kDiscardedColor{255, 160, 0};       // orange
 
 // A number as legends and summaries print it, to `digits` significant digits.

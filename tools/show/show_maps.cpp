@@ -79,42 +79,53 @@ ShowMapImage branch_map(const ShowFrame& frame, uint32_t line) {
   return map;
 }
 
-// The colours of --map ub's kinds; each op that produced a first non-finite
-// value gets the next one, in the order of the first pixel it is seen at.
+// The colours of --map ub's causes; each gets the next one, in the order
+// of the first pixel it is seen at.
 constexpr Color kKindColors[] = {{255, 0, 255}, {255, 0, 0},     {0, 128, 255}, {255, 160, 0},
                                  {0, 220, 120}, {200, 120, 255}, {255, 255, 0}, {0, 255, 255}};
 
+const char* non_finite_name(NonFinite value) {
+  return value == NonFinite::Nan ? "nan" : value == NonFinite::PositiveInfinity ? "+inf" : "-inf";
+}
+
+// What a fragment's first undefined behaviour or non-finite value was, as
+// the legend names it: "clamp-bounds at line 12", or "sqrt nan at line 9"
+// (the op that produced the first non-finite value); empty for neither.
+std::string ub_cause(const ShowSample& sample) {
+  const DynamicChecker::LaneHit& hit = sample.first_hit;
+  const std::string line = hit.hit && hit.where.line > 0 ? " at line " + std::to_string(hit.where.line) : "";
+  if (hit.hit && hit.kind != CheckKind::NanOrInf) return check_kind_name(hit.kind) + line;
+  if (sample.non_finite == NonFinite::None) return "";
+  return std::string(op_mnemonic(sample.non_finite_op)) + " " + non_finite_name(sample.non_finite) + line;
+}
+
 ShowMapImage ub_map(const ShowFrame& frame) {
   ShowMapImage map;
-  map.unit = "non-finite";
+  map.unit = "undefined behaviour";
   map.image = encode_show_frame(frame, ShowRange{0, 1}, Colormap::Gray);
-  std::map<std::pair<Op, NonFinite>, std::pair<size_t, uint64_t>> kinds;  // -> (colour, fragments)
-  std::vector<std::pair<Op, NonFinite>> order;
+  std::map<std::string, std::pair<size_t, uint64_t>> causes;  // -> (colour, fragments)
+  std::vector<std::string> order;
   for (size_t pixel = 0; pixel < frame.samples.size(); ++pixel) {
     const ShowSample& sample = frame.samples[pixel];
-    if (sample.state == ShowState::Value) {
-      ++map.statistics.fragments;
-      paint(map.image, pixel, Color{40, 40, 40});
-    }
-    if (sample.state != ShowState::Value || sample.non_finite == NonFinite::None) continue;
-    const auto key = std::make_pair(sample.non_finite_op, sample.non_finite);
-    auto [entry, inserted] = kinds.emplace(key, std::make_pair(order.size(), 0));
-    if (inserted) order.push_back(key);
-    ++entry->second.second;
-    paint(map.image, pixel, kKindColors[entry->second.first % (sizeof kKindColors / sizeof kKindColors[0])]);
+    if (sample.state != ShowState::Value) continue;
+    ++map.statistics.fragments;
+    paint(map.image, pixel, Color{40, 40, 40});
     if (sample.non_finite == NonFinite::Nan) ++map.statistics.nan;
     if (sample.non_finite == NonFinite::PositiveInfinity) ++map.statistics.positive_infinity;
     if (sample.non_finite == NonFinite::NegativeInfinity) ++map.statistics.negative_infinity;
+    const std::string cause = ub_cause(sample);
+    if (cause.empty()) continue;
+    auto [entry, inserted] = causes.emplace(cause, std::make_pair(order.size(), 0));
+    if (inserted) order.push_back(cause);
+    ++entry->second.second;
+    paint(map.image, pixel, kKindColors[entry->second.first % (sizeof kKindColors / sizeof kKindColors[0])]);
   }
-  map.legend.lines = {"first non-finite", "value, by op"};
-  map.legend.swatches.push_back({Color{40, 40, 40}, "all finite"});
-  for (const auto& key : order) {
-    const auto& [colour, count] = kinds[key];
-    const char* value = key.second == NonFinite::Nan                ? "nan"
-                        : key.second == NonFinite::PositiveInfinity ? "+inf"
-                                                                    : "-inf";
-    map.legend.swatches.push_back({kKindColors[colour % (sizeof kKindColors / sizeof kKindColors[0])],
-                                   std::string(op_mnemonic(key.first)) + " " + value + " " + std::to_string(count)});
+  map.legend.lines = {"first undefined", "behaviour or", "non-finite value"};
+  map.legend.swatches.push_back({Color{40, 40, 40}, "none"});
+  for (const std::string& cause : order) {
+    const auto& [colour, count] = causes[cause];
+    map.legend.swatches.push_back(
+        {kKindColors[colour % (sizeof kKindColors / sizeof kKindColors[0])], cause + " " + std::to_string(count)});
   }
   map.legend.swatches.push_back({kDiscardedColor, "discarded"});
   return map;
@@ -145,9 +156,9 @@ ShowMapImage draw_show_map(const LoadedScene& loaded, const SceneOptions& scene,
         [&](size_t pixel) { return frame.samples[pixel].executions; },
         [&](size_t pixel) { return frame.samples[pixel].state == ShowState::Value; });
   }
-  if (request.name == "ub") return ub_map(draw_watched_frame(loaded, scene, ShowWatch{false, true}));
+  if (request.name == "ub") return ub_map(draw_watched_frame(loaded, scene, ShowWatch{false, true, false}));
   const bool cost = request.name == "cost";
-  const ShowFrame frame = draw_watched_frame(loaded, scene, ShowWatch{cost, false});
+  const ShowFrame frame = draw_watched_frame(loaded, scene, ShowWatch{cost, false, false});
   if (cost)
     return count_map(
         frame, "steps", [&](size_t pixel) { return frame.samples[pixel].steps; },

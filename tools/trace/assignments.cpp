@@ -1,28 +1,11 @@
 #include "tools/trace/assignments.h"
 
+#include "interp/defined_values.h"
+
 namespace glint {
 
 Assignments::Assignments(const Program& program)
-    : tracked_(program.register_count(), 0), writes_(program.register_count(), 0) {
-  const auto track = [&](uint32_t first, uint32_t count) {
-    if (first == kNoRegister) return;
-    for (uint32_t k = 0; k < count && first + k < tracked_.size(); ++k) tracked_[first + k] = 1;
-  };
-  for (const LocalVariable& local : program.locals) {
-    track(local.variable.first_register, local.variable.type.register_count());
-  }
-  for (const Variable& global : program.globals) track(global.first_register, global.type.register_count());
-  const BuiltinRegisters& builtins = program.builtins;
-  if (program.stage == Stage::Vertex) {
-    // A vertex shader's varyings are its outputs, written like locals.
-    for (const Variable& varying : program.varyings) track(varying.first_register, varying.type.register_count());
-    track(builtins.position, 4);
-    track(builtins.point_size, 1);
-  } else {
-    track(builtins.frag_color, 4);
-    track(builtins.frag_data, 4 * builtins.frag_data_count);
-  }
-}
+    : tracked_(registers_written_before_read(program, true)), writes_(program.register_count(), 0) {}
 
 void Assignments::apply(const TraceStep& step) {
   for (const TraceWrite& write : step.writes) {
