@@ -24,7 +24,8 @@ size_t offset_of(const std::string& text, uint32_t line, uint32_t column) {
 
 }  // namespace
 
-std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) {
+void rewrite_for_probe(EditedText& edited, const ProbePoint& point) {
+  const std::string text = edited.text();
   const std::vector<SourceToken> tokens = code_tokens(text);
   const auto spelled = [&](size_t index) {
     return text.substr(tokens[index].start, tokens[index].end - tokens[index].start);
@@ -103,9 +104,14 @@ std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) 
     edits.emplace(tokens[last].end, std::make_pair(0, store + (body ? " }" : "")));
   }
 
-  std::string result = text;
-  for (const auto& [offset, edit] : edits) result.replace(offset, edit.first, edit.second);
-  return result + new_main;
+  for (const auto& [offset, edit] : edits) edited.replace(offset, edit.first, edit.second);
+  edited.insert(edited.text().size(), new_main);
+}
+
+std::string rewrite_for_probe(const std::string& text, const ProbePoint& point) {
+  EditedText edited(text);
+  rewrite_for_probe(edited, point);
+  return edited.text();
 }
 
 }  // namespace glint

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "frontend/edited_text.h"
+
 namespace glint {
 
 // The globals the probe stores into and counts the statement's executions
@@ -49,5 +51,8 @@ class ProbeRewriteError : public std::runtime_error {
 // `discard` in main turned into `return` so the pixel is still written, and
 // a new main that runs the student's and writes the capture to gl_FragColor.
 std::string rewrite_for_probe(const std::string& text, const ProbePoint& point);
+// The same rewrite made on a text being edited, its edits recorded, so
+// that positions can be read back in the student's text.
+void rewrite_for_probe(EditedText& text, const ProbePoint& point);
 
 }  // namespace glint

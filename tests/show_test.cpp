@@ -474,4 +474,26 @@ TEST(ShowCommand, BadExpressionOrLineNamesTheStudentsLineAndExitsOne) {
   EXPECT_FALSE(fs::exists(output)) << "nothing is written for bad input";
 }
 
+TEST(ShowCommand, AShaderOnOneLineIsShownAndItsErrorsPointAtTheStudentsColumn) {
+  const fs::path output = fs::temp_directory_path() / ("glint_show_line_" + std::to_string(getpid()) + ".png");
+  const std::string scene = "render -q --vertex " + kData + "phong.vert --fragment " + kData +
+                            "one_line.frag --size 48x48 -o " + output.string();
+  // The line's first statement is a declaration the probe cannot follow; N is in scope after the third.
+  const auto shown = run_command(glint_command(scene + " --show N --at 2 --json"));
+  EXPECT_EQ(shown.exit_code, 0) << shown.output;
+  EXPECT_NE(shown.output.find("\"type\": \"vec3\""), std::string::npos) << shown.output;
+  // The loop runs past a small budget: the plain draw and the probed one name the same column.
+  const auto plain = run_command(glint_command(scene + " --step-budget 1000 2>&1"));
+  const auto probed = run_command(glint_command(scene + " --step-budget 1000 --show N 2>&1"));
+  const std::string at = "one_line.frag:2:";
+  const size_t plain_at = plain.output.find(at), probed_at = probed.output.find(at);
+  ASSERT_NE(plain_at, std::string::npos) << plain.output;
+  ASSERT_NE(probed_at, std::string::npos) << probed.output;
+  const std::string column = plain.output.substr(plain_at + at.size(), plain.output.find(':', plain_at + at.size()) -
+                                                                           plain_at - at.size());
+  EXPECT_EQ(column, "93") << "the for loop's column in the student's text";
+  EXPECT_EQ(probed.output.substr(probed_at + at.size(), column.size() + 1), column + ":") << probed.output;
+  fs::remove(output);
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tools/show/show_probe.h"
 
+#include <algorithm>
 #include <cctype>
 
 #include "frontend/probe_rewrite.h"
@@ -48,10 +49,28 @@ std::string one_line(std::string text) {
 
 // The declarations go in front of the first token of code, on its line, so
 // that every line keeps its number and preprocessor lines stay first.
-std::string with_declarations(const std::string& text, const std::string& declarations) {
-  const std::vector<SourceToken> tokens = code_tokens(text);
-  const size_t at = tokens.empty() ? text.size() : tokens.front().start;
-  return text.substr(0, at) + one_line(declarations) + " " + text.substr(at);
+EditedText with_declarations(EditedText text, const std::string& declarations) {
+  const std::vector<SourceToken> tokens = code_tokens(text.text());
+  text.insert(tokens.empty() ? text.text().size() : tokens.front().start, one_line(declarations) + " ");
+  return text;
+}
+
+// The compiled probe's positions read back in the student's text: the
+// rewrite inserts code on the student's lines (and renames main), which
+// would shift every later column on them.
+void to_student_positions(Program& program, const EditedText& edited, const ShaderSource& source) {
+  const auto convert = [&](SourceLocation& where) {
+    if (where.file != 0 || where.line < source.first_line) return;
+    uint32_t line = where.line - source.first_line + 1;
+    uint32_t column = where.column;
+    if (line == 1 && column != 0) column -= std::min(column - 1, source.first_column - 1);
+    edited.original_position(line, column);
+    if (line == 1 && column != 0) column += source.first_column - 1;
+    where.line = line + source.first_line - 1;
+    where.column = column;
+  };
+  for (SourceLocation& where : program.locations) convert(where);
+  for (InlineCall& call : program.calls) convert(call.call_site);
 }
 
 std::string place(const ShaderSource& source, const ShowRequest& request) {
@@ -120,22 +139,28 @@ std::vector<uint32_t> statement_columns(const ShaderSource& source, const ShowRe
   return columns;
 }
 
-std::string rewritten(const ShaderSource& source, const ProbePoint& point, const ShowRequest& request) {
+// Each statement on the point's line that the rewrite can probe after, in order.
+std::vector<EditedText> rewritten_each(const ShaderSource& source, const ProbePoint& point,
+                                       const ShowRequest& request) {
   if (find_version_directive(source.text).version >= 300)
     throw ShowExpressionError(source.file +
                               ": --show supports GLSL ES 1.00 shaders only (this one is #version 300 es)");
   const std::vector<uint32_t> columns =
       point.line == 0 ? std::vector<uint32_t>{point.column} : statement_columns(source, request);
   std::string first_error;
+  std::vector<EditedText> texts;
   for (uint32_t column : columns) {
     ProbePoint at = point;
     at.column = column;
     try {
-      return rewrite_for_probe(source.text, at);
+      EditedText text(source.text);
+      rewrite_for_probe(text, at);
+      texts.push_back(std::move(text));
     } catch (const ProbeRewriteError& error) {
       if (first_error.empty()) first_error = error.what();
     }
   }
+  if (!texts.empty()) return texts;
   // The rewrite counts lines in the shader's text; the student counts them in the file.
   if (request.line >= source.first_line) {
     const std::string text_line = "line " + std::to_string(request.line - source.first_line + 1);
@@ -146,6 +171,10 @@ std::string rewritten(const ShaderSource& source, const ProbePoint& point, const
   }
   throw ShowExpressionError(place(source, request) + ": " + first_error +
                             "; give --at the line of an assignment or a call that ends in ';'");
+}
+
+EditedText rewritten(const ShaderSource& source, const ProbePoint& point, const ShowRequest& request) {
+  return rewritten_each(source, point, request).front();
 }
 
 MaterialOptions material_options(const CompiledMaterial& material) {
@@ -164,15 +193,18 @@ const Variable* find_global(const Program& program, const std::string& name) {
 // Compiles the probed fragment text (and vertex text, when not empty); on
 // success finds the probe's registers. A compile error is left in the
 // programs' diagnostics.
-ShowProbe compile_probe(const CompiledMaterial& material, const std::string& text, const std::string& declarations,
-                        const std::string& where, const std::string& vertex_text = "") {
+ShowProbe compile_probe(const CompiledMaterial& material, const EditedText& text, const std::string& declarations,
+                        const std::string& where, const EditedText* vertex_text = nullptr) {
   ShowProbe probe;
-  probe.text = with_declarations(text, declarations);
+  const EditedText fragment = with_declarations(text, declarations);
+  probe.text = fragment.text();
   ShaderPair pair = material.sources;
   pair.fragment.text = probe.text;
-  if (!vertex_text.empty()) pair.vertex.text = vertex_text;
+  if (vertex_text != nullptr) pair.vertex.text = vertex_text->text();
   probe.programs = compile_pair(pair, material_options(material));
   if (!probe.programs.ok()) return probe;
+  to_student_positions(probe.programs.fragment, fragment, material.sources.fragment);
+  if (vertex_text != nullptr) to_student_positions(probe.programs.vertex, *vertex_text, material.sources.vertex);
   const Variable* value = find_global(probe.programs.fragment, kProbeVariable);
   const Variable* executions = find_global(probe.programs.fragment, kProbeExecutions);
   if (value == nullptr || executions == nullptr || value->first_register == kNoRegister ||
@@ -202,7 +234,8 @@ ShowProbe make_show_probe(const CompiledMaterial& material, const ShowRequest& r
   // The storing function's body before its return, and what the stage
   // the value is shown from declares besides.
   std::string counted = std::string(kProbeExecutions) + " += 1;";
-  std::string extra_declarations, fragment_text, fragment_declarations = kProbeDeclaration;
+  std::string extra_declarations, fragment_declarations = kProbeDeclaration;
+  EditedText fragment_text(material.sources.fragment.text);
   if (vertex) {
     // The vertex shader hands the value, and whether it was reached, to the
     // fragment shader as varyings; the fragment shader stores them as its main starts.
@@ -218,20 +251,32 @@ ShowProbe make_show_probe(const CompiledMaterial& material, const ShowRequest& r
     point.prologue = std::string(kVertexReached) + " = 0.0;";
     counted += std::string(" ") + kVertexReached + " = 1.0;";
   }
-  const std::string text = rewritten(source, point, request);
-  for (const ShowOverload& overload : kShowOverloads) {
-    const std::string declarations = std::string(kProbeDeclaration) + extra_declarations + "vec4 " + kShowFunction +
-                                     "(" + overload.parameter + ") { " + counted + " return " + overload.stored + "; }";
-    ShowProbe probe = vertex ? compile_probe(material, fragment_text, fragment_declarations, place(source, request),
-                                             with_declarations(text, declarations))
-                             : compile_probe(material, text, declarations, place(source, request));
-    probe.type = ShowType{overload.kind, overload.components, overload.glsl};
-    if (probe.programs.ok()) return probe;
-    // An error that is not about the overload is the expression's own.
-    if (const Diagnostic* error = first_error(probe.programs, kShowFunction))
-      throw ShowExpressionError(place(source, request) + ": --show '" + request.expression +
-                                "' does not compile there: " + error->message);
+  // On a line of several statements (a shader written on one line), the
+  // value is taken after the first at which the expression compiles.
+  std::string expression_error;
+  for (const EditedText& text : rewritten_each(source, point, request)) {
+    bool typed = false;
+    for (const ShowOverload& overload : kShowOverloads) {
+      const std::string declarations = std::string(kProbeDeclaration) + extra_declarations + "vec4 " + kShowFunction +
+                                       "(" + overload.parameter + ") { " + counted + " return " + overload.stored + "; }";
+      const EditedText vertex_text = with_declarations(text, declarations);
+      ShowProbe probe = vertex ? compile_probe(material, fragment_text, fragment_declarations, place(source, request),
+                                               &vertex_text)
+                               : compile_probe(material, text, declarations, place(source, request));
+      probe.type = ShowType{overload.kind, overload.components, overload.glsl};
+      if (probe.programs.ok()) return probe;
+      // An error that is not about the overload is the expression's own.
+      if (const Diagnostic* error = first_error(probe.programs, kShowFunction)) {
+        if (expression_error.empty()) expression_error = error->message;
+        typed = true;
+        break;
+      }
+    }
+    if (!typed) break;  // it compiles, but as no type with a colour
   }
+  if (!expression_error.empty())
+    throw ShowExpressionError(place(source, request) + ": --show '" + request.expression +
+                              "' does not compile there: " + expression_error);
   throw ShowExpressionError(place(source, request) + ": --show '" + request.expression +
                             "' is not a float, int, bool or vector there, so it has no colour; show one component or "
                             "a vector of it");
@@ -266,23 +311,22 @@ ShowProbe make_branch_probe(const CompiledMaterial& material, uint32_t line) {
     if (token == ")" && --depth == 0) break;
   }
   if (close == all.size()) throw ShowExpressionError(where + ": the if's condition has no closing parenthesis");
-  std::string text = source.text;
+  EditedText text(source.text);
   text.insert(all[close].start, ")");
   text.insert(all[open].end, std::string(kBranchFunction) + "(");
   ProbePoint point;
   point.at_end_of_main = true;
   point.capture = kProbeVariable;
   point.keep_discard = true;
-  std::string probed;
   try {
-    probed = rewrite_for_probe(text, point);
+    rewrite_for_probe(text, point);
   } catch (const ProbeRewriteError& error) {
     throw ShowExpressionError(where + ": " + error.what());
   }
   const std::string declarations = std::string(kProbeDeclaration) + "bool " + kBranchFunction + "(bool c) { " +
                                    kProbeExecutions + " += 1; if (c) " + kProbeVariable + ".x = 1.0; else " +
                                    kProbeVariable + ".y = 1.0; return c; }";
-  ShowProbe probe = compile_probe(material, probed, declarations, where);
+  ShowProbe probe = compile_probe(material, text, declarations, where);
   probe.type = ShowType{ShowKind::Vector, 2, "branch"};
   if (const Diagnostic* error = first_error(probe.programs, nullptr))
     throw ShowExpressionError(where + ": --map branch cannot follow this if: " + error->message);
@@ -292,7 +336,8 @@ ShowProbe make_branch_probe(const CompiledMaterial& material, uint32_t line) {
 std::string driver_probe_text(const CompiledMaterial& material, const ShowRequest& request,
                               const std::string& capture) {
   const ShaderSource& source = material.sources.fragment;
-  return with_declarations(rewritten(source, probe_point(source, request, capture), request), kProbeDeclaration);
+  return with_declarations(rewritten(source, probe_point(source, request, capture), request), kProbeDeclaration)
+      .text();
 }
 
 }  // namespace glint
