@@ -20,6 +20,8 @@ struct CheckCommand {
   bool strict = false;
 
   int run() {
+    // A plot of the precision report asks for the report.
+    if (!check.precision_plot.empty()) check.precision = true;
     const LoadedScene loaded = load_scene_input(scene);
     const CheckResult result = run_check(loaded, scene, check);
     if (json) {
@@ -50,6 +52,14 @@ void register_check_command(CLI::App& app, CommandRegistry& registry) {
   check->add_flag("--precision-report", command->check.precision, "draw with fp16 (mediump), fp32 (highp) and fp64 and compare");
   check->add_flag("--explain", command->check.explain, "list what the run left out (pruned inputs, dropped functions)");
   check->add_flag("--static-only", command->check.static_only, "only the static checks; do not run the shaders");
+  check->add_option("--precision-plot", command->check.precision_plot,
+                    "draw the precision report's fp16 and fp32 error against run time, a point for the "
+                    "scene and for each stress case, to this PNG");
+  check->add_option("--ulps", command->check.ulps,
+                    "with --precision-report: the fp32-vs-fp64 departure, in ulps, at which a line is named the "
+                    "first where fp32 leaves fp64")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, 1u << 24));
   check->add_option("--threshold", command->check.threshold, "fp32-vs-fp64 departure to report, in 8-bit levels")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 255.0));

@@ -6,6 +6,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 
 #include "interp/float_ops.h"
 #include "interp/op_writes.h"
@@ -95,6 +97,8 @@ const char* check_kind_name(CheckKind kind) {
     case CheckKind::PrecisionLoss: return "precision-loss";
     case CheckKind::NearSingular: return "near-singular";
     case CheckKind::DivisorSignChange: return "divisor-sign-change";
+    case CheckKind::Amplification: return "amplification";
+    case CheckKind::UlpDeparture: return "fp32-departure";
   }
   return "?";
 }
@@ -164,6 +168,7 @@ void DynamicChecker::begin_batch(const Executor& executor, LaneMask real_lanes, 
       }
     }
     std::fill(amplifiers_.begin(), amplifiers_.end(), Amplifier{});
+    departed_ = 0;
   }
 }
 
@@ -596,6 +601,7 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
     const double a = sa ? sa[lane] : 0.0, b = sb ? sb[lane] : 0.0, c = sc ? sc[lane] : 0.0;
     const double reference = kernels::float_op_at_run_time(instruction.op, a, b, c);
     out[lane] = reference;
+    if (((real_lanes_ >> lane) & 1u) != 0) measure_statement(pc, instruction, lane, a, b, c, reference, result[lane].f);
     Amplifier& amplifier = amplifiers_[lane];
     if (amplifier.pc != kNoRegister || ((real_lanes_ >> lane) & 1u) == 0) continue;
     double input_error = 0.0;
@@ -618,6 +624,62 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
   }
 }
 
+namespace {
+
+// Distance in fp32 ulps: how many floats lie between the two.
+double ulps_apart(float x, float y) {
+  const auto ordered = [](float v) {
+    const int32_t bits = std::bit_cast<int32_t>(v);
+    return bits < 0 ? static_cast<int64_t>(INT32_MIN) - bits : static_cast<int64_t>(bits);
+  };
+  return static_cast<double>(std::llabs(ordered(x) - ordered(y)));
+}
+
+std::string hex_of(float value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08x", std::bit_cast<uint32_t>(value));
+  return text;
+}
+
+std::string full_precision(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+}  // namespace
+
+void DynamicChecker::measure_statement(uint32_t pc, const Instruction& instruction, int lane, double a, double b,
+                                       double c, double reference, float computed) {
+  if (statements_.empty()) statements_.resize(program_.code.size());
+  Statement& statement = statements_[pc];
+  const double condition = condition_number(instruction.op, a, b, c, reference);
+  // A result that is exactly 0 in both (an underflow, a product with 0) carries no relative error to amplify.
+  const bool both_zero = reference == 0.0 && computed == 0.0f;
+  if (!both_zero && std::isfinite(condition) && condition > statement.condition) {
+    statement.condition = condition;
+    const LaneName name = lane_name(lane);
+    statement.condition_example = name.text + ": " + operand_text(instruction, lane) + " = " + number(computed) +
+                                  " (fp64: " + full_precision(reference) + ")";
+    statement.condition_tag = name.tag;
+  }
+  const LaneMask bit = LaneMask{1} << lane;
+  if ((departed_ & bit) != 0 || !std::isfinite(computed) || !std::isfinite(reference)) return;
+  const float rounded = static_cast<float>(reference);
+  const double ulps = ulps_apart(computed, rounded);
+  if (ulps <= options_.ulps_threshold) return;
+  departed_ |= bit;
+  ++statement.departures;
+  if (ulps > statement.worst_ulps) {
+    statement.worst_ulps = ulps;
+    const LaneName name = lane_name(lane);
+    statement.departure_example = name.text + ": " + operand_text(instruction, lane) + " gives fp32 " +
+                                  number(computed) + " (" + hex_of(computed) + "), fp64 " + full_precision(reference) +
+                                  " (" + hex_of(rounded) + " in fp32), " + number(ulps) + " ulps apart";
+    statement.departure_tag = name.tag;
+  }
+}
+
 std::vector<DynamicFinding> DynamicChecker::findings() const {
   std::vector<DynamicFinding> list;
   for (const auto& [key, entry] : entries_) {
@@ -626,6 +688,49 @@ std::vector<DynamicFinding> DynamicChecker::findings() const {
       finding.count += static_cast<uint64_t>(std::popcount(entry.batch_lanes));
       list.push_back(finding);
     }
+  }
+  // Each statement's op that amplifies most, and the lines fp32 first departs at.
+  std::map<uint32_t, std::pair<DynamicFinding, DynamicFinding>> by_location;
+  for (uint32_t pc = 0; pc < statements_.size(); ++pc) {
+    const Statement& statement = statements_[pc];
+    if (statement.condition <= 0.0 && statement.departures == 0) continue;
+    auto [it, inserted] = by_location.try_emplace(program_.code[pc].location);
+    auto& [amplification, departure] = it->second;
+    if (statement.condition > amplification.condition) {
+      amplification.kind = CheckKind::Amplification;
+      amplification.stage = program_.stage;
+      amplification.pc = pc;
+      amplification.where = student_location(pc);
+      amplification.condition = statement.condition;
+      amplification.example = statement.condition_example;
+      amplification.example_tag = statement.condition_tag;
+      amplification.count = 1;
+      const double digits = std::log10(std::max(1.0, statement.condition));
+      amplification.message = "this line amplifies its inputs' relative error by " +
+                              (digits >= 7.0 ? std::string("more than 10^7") : "~10^" + std::to_string(static_cast<int>(std::lround(digits)))) +
+                              " (relative condition number " + number(statement.condition) + ", from the fp64 shadow)";
+    }
+    if (statement.departures > 0) {
+      if (departure.count == 0) {
+        departure.kind = CheckKind::UlpDeparture;
+        departure.stage = program_.stage;
+        departure.pc = pc;
+        departure.where = student_location(pc);
+      }
+      departure.count += statement.departures;
+      if (statement.worst_ulps > departure.departure) {
+        departure.departure = statement.worst_ulps;
+        departure.example = statement.departure_example;
+        departure.example_tag = statement.departure_tag;
+      }
+      departure.message = "the first line at which fp32 departs from fp64 by more than " +
+                          std::to_string(options_.ulps_threshold) + " ulps, in " + std::to_string(departure.count) +
+                          (departure.count == 1 ? " invocation" : " invocations");
+    }
+  }
+  for (const auto& [location, pair] : by_location) {
+    if (pair.first.count > 0) list.push_back(pair.first);
+    if (pair.second.count > 0) list.push_back(pair.second);
   }
   for (const NearSingularReport& report : near_singular_.reports()) {
     DynamicFinding finding;
@@ -649,6 +754,22 @@ std::vector<DynamicFinding> DynamicChecker::findings() const {
 
 void DynamicChecker::merge(const DynamicChecker& other) {
   invocations_ += other.invocations_;
+  if (statements_.empty()) statements_.resize(other.statements_.size());
+  for (size_t pc = 0; pc < other.statements_.size() && pc < statements_.size(); ++pc) {
+    Statement& mine = statements_[pc];
+    const Statement& theirs = other.statements_[pc];
+    if (theirs.condition > mine.condition) {
+      mine.condition = theirs.condition;
+      mine.condition_example = theirs.condition_example;
+      mine.condition_tag = theirs.condition_tag;
+    }
+    mine.departures += theirs.departures;
+    if (theirs.worst_ulps > mine.worst_ulps) {
+      mine.worst_ulps = theirs.worst_ulps;
+      mine.departure_example = theirs.departure_example;
+      mine.departure_tag = theirs.departure_tag;
+    }
+  }
   near_singular_.merge(other.near_singular_);
   for (const auto& [key, entry] : other.entries_) {
     auto [it, inserted] = entries_.try_emplace(key, entry);

@@ -38,6 +38,11 @@ enum class CheckKind : uint8_t {
   PrecisionLoss,
   NearSingular,       // interp/near_singular.h: a finite blow-up
   DivisorSignChange,
+  // Shadow mode, per statement, for the precision report: how much the
+  // line amplifies its inputs' relative error, and where fp32 first departs
+  // from fp64 by more than the ulps threshold.
+  Amplification,
+  UlpDeparture,
 };
 
 // The finding kind's name as printed and in JSON, e.g. "pow-domain".
@@ -53,7 +58,8 @@ struct DynamicFinding {
   uint64_t example_tag = 0; // the describer's tag of the example's lane
   std::string message;      // what happened, one sentence
   double condition = 0.0;   // PrecisionLoss: estimated condition number of the op
-  double departure = 0.0;   // PrecisionLoss: largest fp32-vs-fp64 departure seen (8-bit levels, or relative)
+  double departure = 0.0;   // PrecisionLoss: largest fp32-vs-fp64 departure seen (8-bit levels, or relative);
+                            // UlpDeparture: the largest, in ulps
 };
 
 // Names lane `lane` of the coming batch for an example ("pixel (x, y)",
@@ -74,6 +80,9 @@ struct DynamicCheckOptions {
   // Registers compared at the end of a batch in shadow mode: the colour (4
   // floats) of a fragment Program, gl_Position and varyings of a vertex one.
   std::vector<uint32_t> output_registers;
+  // In shadow mode: the ulps by which an fp32 result may depart from fp64
+  // (rounded to fp32) before its line is named the first to depart.
+  uint32_t ulps_threshold = 16;
 };
 
 class DynamicChecker : public ExecutionObserver {
@@ -137,6 +146,10 @@ class DynamicChecker : public ExecutionObserver {
   void check_index(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   void check_reads(uint32_t pc, const Instruction& instruction, LaneMask lanes);
   void shadow_after(uint32_t pc, const Instruction& instruction, LaneMask lanes);
+  // Per statement, in shadow mode: the op's relative condition number and
+  // whether this lane's fp32 result first departs from fp64 here.
+  void measure_statement(uint32_t pc, const Instruction& instruction, int lane, double a, double b, double c,
+                         double reference, float computed);
   int32_t index_value(uint32_t reg, int lane) const;
   LaneName lane_name(int lane) const;
   // The register an indexed load reads in `lane`.
@@ -170,6 +183,19 @@ class DynamicChecker : public ExecutionObserver {
   // Shadow mode.
   std::vector<double> shadow_;  // register_count * kBatchLanes
   std::vector<Amplifier> amplifiers_;
+  // Per pc, in shadow mode: the largest condition number seen and where,
+  // and the invocations whose first departure beyond the ulps threshold it was.
+  struct Statement {
+    double condition = 0.0;
+    std::string condition_example;
+    uint64_t condition_tag = 0;
+    uint64_t departures = 0;
+    double worst_ulps = 0.0;
+    std::string departure_example;
+    uint64_t departure_tag = 0;
+  };
+  std::vector<Statement> statements_;
+  LaneMask departed_ = 0;
   uint32_t last_output_pc_ = 0;
 };
 

@@ -4,10 +4,13 @@
 // gets no errors under --stress.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "runtime/image.h"
 #include "tests/glint_process.h"
 
 namespace glint {
@@ -86,6 +89,66 @@ TEST(CheckSeverity, PrecisionFindingsAreNotes) {
                                               data + "base.vert --fragment " + data + "cook_torrance.frag") +
                                 " 2>/dev/null");
   EXPECT_EQ(text.output.find("[precision-loss]"), std::string::npos) << "-q leaves notes out\n" << text.output;
+}
+
+}  // namespace
+}  // namespace glint
+
+namespace glint {
+namespace {
+
+// --precision-report's table of statements (issue: amplification per line,
+// and the first line fp32 departs from fp64 at by more than N ulps) and its
+// plot, on the Cook-Torrance that divides by N·V unguarded.
+TEST(CheckPrecisionReport, EachLineGetsItsAmplificationAndTheFirstDepartureItsValues) {
+  const std::string unguarded = page("tests/data/stability/cook_torrance_unguarded.html");
+  const std::string plot = testing::TempDir() + "glint_precision_plot.png";
+  std::remove(plot.c_str());
+  const auto outcome = run_command(glint_command("check --json --stress --stress-size 64x64 --size 64x64 " + unguarded +
+                                                 " --precision-plot " + plot) +
+                                   " 2>/dev/null");
+  const nlohmann::json root = nlohmann::json::parse(outcome.output, nullptr, false);
+  ASSERT_TRUE(root.is_object() && root.contains("statements")) << outcome.output.substr(0, 2000);
+  std::map<uint32_t, nlohmann::json> amplification;
+  size_t departures = 0;
+  for (const nlohmann::json& row : root["statements"]) {
+    if (row["kind"] == "amplification") amplification[row["line"].get<uint32_t>()] = row;
+    if (row["kind"] != "fp32-departure") continue;
+    ++departures;
+    const std::string example = row["example"];
+    EXPECT_GT(row["count"].get<uint64_t>(), 0u);
+    EXPECT_GT(row["measure"].get<double>(), 16.0) << "beyond the default 16 ulps";
+    // Both values at full precision, the fp32 one with its bits.
+    EXPECT_NE(example.find("gives fp32 "), std::string::npos) << example;
+    EXPECT_NE(example.find("(0x"), std::string::npos) << example;
+    EXPECT_NE(example.find(", fp64 "), std::string::npos) << example;
+  }
+  EXPECT_GT(departures, 0u);
+  // `1.0 - VH` with VH = 1 + 1 ulp where the light is at the eye: every digit is lost.
+  ASSERT_EQ(amplification.count(46), 1u);
+  EXPECT_GT(amplification[46]["measure"].get<double>(), 1e7);
+  EXPECT_EQ(amplification[46]["expression"], "1.0 - VH");
+  EXPECT_NE(amplification[46]["command"].get<std::string>().find("--stress "), std::string::npos);
+  // A product of well-scaled values amplifies nothing.
+  ASSERT_EQ(amplification.count(43), 1u);
+  EXPECT_LT(amplification[43]["measure"].get<double>(), 10.0);
+  for (const nlohmann::json& finding : root["findings"])
+    EXPECT_NE(finding["kind"], "amplification") << "the table's rows are not findings";
+  int width = 0, height = 0;
+  EXPECT_FALSE(read_png(plot, width, height).empty());
+  EXPECT_EQ(width, 720);
+  EXPECT_GT(height, 440) << "a point for the scene and every case, each labelled";
+  std::remove(plot.c_str());
+  // A higher threshold leaves fewer invocations departing.
+  const auto strict = run_command(glint_command("check --json --precision-report --size 64x64 --ulps 100000 " + unguarded) +
+                                  " 2>/dev/null");
+  const nlohmann::json lenient = nlohmann::json::parse(strict.output, nullptr, false);
+  ASSERT_TRUE(lenient.is_object());
+  EXPECT_EQ(lenient["ulps_threshold"], 100000);
+  for (const nlohmann::json& row : lenient["statements"])
+    if (row["kind"] == "fp32-departure") EXPECT_GT(row["measure"].get<double>(), 100000.0);
+  const auto without = run_command(glint_command("check --json --size 64x64 " + unguarded) + " 2>/dev/null");
+  EXPECT_EQ(without.output.find("\"statements\""), std::string::npos) << "only --precision-report measures them";
 }
 
 }  // namespace

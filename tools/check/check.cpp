@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 #include "tools/check/check_extras.h"
 #include "tools/check/check_run.h"
 #include "tools/scene/stress_cases.h"
 #include "tools/check/draw_findings.h"
+#include "tools/scene/error_plot.h"
+#include "tools/scene/output_file.h"
 
 namespace glint {
 
@@ -35,6 +38,7 @@ void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, c
     DynamicRunOptions run;
     run.shadow_fp64 = true;
     run.level_threshold = check.threshold;
+    run.ulps_threshold = check.ulps;
     run.scenario = stress.name;
     DynamicRunResult result = run_dynamic_checks(stress.scene, stress.camera, stress.programs, options, run);
     for (CheckFinding& finding : result.findings) {
@@ -73,6 +77,46 @@ void attach_stress_commands(std::vector<CheckFinding>& findings, const SceneOpti
   }
 }
 
+// Moves the precision report's per-line measures out of the findings,
+// keeping for each line and kind the case that measured most (for a
+// departure, the most invocations), ordered by kind, file and line.
+std::vector<CheckFinding> take_statements(std::vector<CheckFinding>& findings) {
+  std::map<std::tuple<std::string, std::string, uint32_t, int>, CheckFinding> rows;
+  std::vector<CheckFinding> kept;
+  for (CheckFinding& finding : findings) {
+    if (!is_statement_measure(finding)) {
+      kept.push_back(std::move(finding));
+      continue;
+    }
+    const auto key = std::make_tuple(finding.kind, finding.file, finding.line, static_cast<int>(finding.stage));
+    auto [it, inserted] = rows.try_emplace(key, finding);
+    const bool departure = finding.kind == check_kind_name(CheckKind::UlpDeparture);
+    if (!inserted && (departure ? finding.count > it->second.count : finding.measure > it->second.measure))
+      it->second = finding;
+  }
+  findings = std::move(kept);
+  std::vector<CheckFinding> statements;
+  for (auto& [key, row] : rows) statements.push_back(std::move(row));
+  return statements;
+}
+
+// The precision report as a chart: each case's fp16 (mediump) and fp32
+// (highp) error against fp64, over the run time of that mode.
+void write_precision_plot(const nlohmann::json& rows, const std::string& path) {
+  std::vector<PlotPoint> points;
+  for (const nlohmann::json& row : rows) {
+    const std::string model = row.value("model", "");
+    if (model == "fp64") continue;
+    const std::string name = row.value("case", "scene");
+    points.push_back({name + (model == "mediump" ? " fp16" : " fp32"), row.value("milliseconds", 0.0),
+                      row.value("max_levels", 0.0)});
+  }
+  int width = 0, height = 0;
+  const std::vector<uint8_t> image = draw_error_plot(points, "glint check --precision-report", "run time (ms)",
+                                                     "max error vs fp64 (8-bit levels, log)", width, height);
+  write_png_replacing(path, width, height, image);
+}
+
 }  // namespace
 
 CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, const CheckOptions& check) {
@@ -92,11 +136,32 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
       result.extras.explain = explanation.lines;
       result.extras.explain_json = explanation.json;
     }
-    if (check.precision)
+    if (check.precision) {
       result.extras.precision = precision_report(loaded.scene, *loaded.camera, loaded.programs, options, check.threshold);
+      // The scene as given drawn again with the fp64 shadow, for the table of statements.
+      DynamicRunOptions shadow = run;
+      shadow.shadow_fp64 = true;
+      shadow.ulps_threshold = check.ulps;
+      for (CheckFinding& finding : run_dynamic_checks(loaded.scene, *loaded.camera, loaded.programs, options, shadow).findings)
+        if (is_statement_measure(finding)) findings.push_back(std::move(finding));
+    }
     if (check.stress) run_stress(loaded, options, check, findings, result.extras);
   } else if (!loaded.ok()) {
     result.extras.notes.push_back("the shaders do not compile, so they were not run");
+  }
+  if (check.precision && !check.precision_plot.empty() && result.extras.precision.is_array())
+    write_precision_plot(result.extras.precision, check.precision_plot);
+  std::vector<CheckFinding> statements = take_statements(findings);
+  if (check.precision) {
+    for (CheckFinding& row : statements) {
+      row.source_line = student_source_line(loaded, row.file, row.line);
+      name_expression(row);
+    }
+    attach_debug_commands(statements, loaded, scene);
+    if (check.stress && loaded.ok() && !check.static_only)
+      attach_stress_commands(statements, scene, stress_options(loaded.render_options(scene), check.stress_size));
+    result.extras.statements = std::move(statements);
+    result.extras.ulps_threshold = check.ulps;
   }
   merge_duplicates(findings);
   std::stable_sort(findings.begin(), findings.end(), [](const CheckFinding& a, const CheckFinding& b) {

@@ -22,6 +22,8 @@ struct CheckOptions {
   bool explain = false;
   bool static_only = false;
   double threshold = 2.0;             // fp32-vs-fp64 departure to report, in 8-bit levels
+  uint32_t ulps = 16;
+  std::string precision_plot;         // --precision-plot OUT.png: the report's error against run time                 // --ulps: departure that names the line fp32 first leaves fp64 at
   std::string stress_size = "160x160";
   int threads = 1;
 };

@@ -2,6 +2,7 @@
 #include "tools/check/check_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -84,7 +85,11 @@ CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program,
   CheckFinding result;
   result.kind = check_kind_name(finding.kind);
   // A stress case is a scene the student never drew: what only it reaches is a warning.
-  result.note = finding.kind == CheckKind::PrecisionLoss;
+  result.note = finding.kind == CheckKind::PrecisionLoss || finding.kind == CheckKind::Amplification ||
+                finding.kind == CheckKind::UlpDeparture;
+  result.measure = finding.kind == CheckKind::Amplification  ? finding.condition
+                   : finding.kind == CheckKind::UlpDeparture ? finding.departure
+                                                             : 0.0;
   result.error = !result.note && !is_finite_instability(finding.kind) && scenario.empty();
   result.file = finding.where.file < program.files.size() ? program.files[finding.where.file] : "";
   result.line = finding.where.line;
@@ -126,8 +131,20 @@ CheckFinding from_dynamic(const DynamicFinding& finding, const Program& program,
       result.hint = "rewrite the expression to avoid cancellation or a huge intermediate (e.g. guard small "
                     "denominators, compute in a better-scaled form)";
       break;
+    case CheckKind::Amplification:
+      result.hint = "a large amplification near a zero result (a cancellation) is harmless unless the value is divided "
+                    "by or raised to a power later";
+      break;
+    case CheckKind::UlpDeparture:
+      result.hint = "open the pixel in glint debug and compare the line's value with --precision fp64";
+      break;
   }
   return result;
+}
+
+bool is_statement_measure(const CheckFinding& finding) {
+  return finding.kind == check_kind_name(CheckKind::Amplification) ||
+         finding.kind == check_kind_name(CheckKind::UlpDeparture);
 }
 
 void merge_duplicates(std::vector<CheckFinding>& findings) {
@@ -216,6 +233,37 @@ std::string findings_count_text(size_t errors, size_t warnings, size_t notes) {
   return text.empty() ? "no findings" : text;
 }
 
+namespace {
+
+// The precision report's table of statements: amplification by line, then
+// the lines where fp32 first departs from fp64.
+void format_statements(std::ostream& out, const CheckExtras& extras) {
+  bool amplification = false, departure = false;
+  for (const CheckFinding& row : extras.statements) {
+    const bool amplifies = row.kind == check_kind_name(CheckKind::Amplification);
+    if (amplifies && !amplification)
+      out << "amplification by line (the relative condition number of its most sensitive op, from the fp64 "
+             "shadow):\n";
+    if (!amplifies && !departure)
+      out << "where fp32 first departs from fp64 by more than " << extras.ulps_threshold
+          << " ulps (per invocation, the first line):\n";
+    amplification = amplification || amplifies;
+    departure = departure || !amplifies;
+    const long digits = std::lround(std::log10(std::max(1.0, row.measure)));
+    const std::string measure =
+        amplifies ? "amplifies input error by " + (digits >= 7 ? std::string("more than 10^7") : "~10^" + std::to_string(digits))
+                  : std::to_string(row.count) + " invocations, up to " + std::to_string(std::llround(row.measure)) +
+                        " ulps";
+    out << "  " << row.file << ":" << row.line << "  " << measure;
+    if (!row.expression.empty()) out << "  in `" << row.expression << "`";
+    out << (row.scenario.empty() ? "" : "  [" + row.scenario + "]") << "\n";
+    if (!row.example.empty()) out << "      " << row.example << "\n";
+    if (!row.command.empty()) out << "      " << row.command << "\n";
+  }
+}
+
+}  // namespace
+
 std::string format_text(const std::vector<CheckFinding>& findings, const CheckExtras& extras,
                         const TextOptions& options) {
   std::ostringstream out;
@@ -241,6 +289,7 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
       out << (name.empty() ? "" : "  ") << text;
     }
   }
+  format_statements(out, extras);
   for (const std::string& note : extras.notes) out << "note: " << note << "\n";
   size_t errors = 0, warnings = 0, notes = 0;
   for (const CheckFinding& finding : findings) (finding.error ? errors : finding.note ? notes : warnings)++;
@@ -248,40 +297,58 @@ std::string format_text(const std::vector<CheckFinding>& findings, const CheckEx
   return painted(out.str(), options.colour);
 }
 
+namespace {
+
+nlohmann::json finding_json(const CheckFinding& finding) {
+  nlohmann::json item;
+  item["kind"] = finding.kind;
+  item["severity"] = severity_name(finding);
+  item["file"] = finding.file;
+  item["line"] = finding.line;
+  item["column"] = finding.column;
+  item["stage"] = finding.has_stage ? nlohmann::json(stage_name(finding.stage)) : nlohmann::json(nullptr);
+  item["count"] = finding.count;
+  item["example"] = finding.example;
+  item["message"] = finding.message;
+  if (!finding.expression.empty()) item["expression"] = finding.expression;
+  item["hint"] = finding.hint;
+  if (!finding.scenario.empty()) item["case"] = finding.scenario;
+  if (!finding.scenario.empty() || !finding.more_scenarios.empty()) {
+    nlohmann::json cases = finding.scenario.empty() ? nlohmann::json::array() : nlohmann::json::array({finding.scenario});
+    for (const std::string& name : finding.more_scenarios) cases.push_back(name);
+    item["cases"] = cases;
+  }
+  if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {
+    item["pixel"] = {{"x", finding.invocation.pixel.x}, {"y", finding.invocation.pixel.y}};
+    item["triangle"] = finding.invocation.triangle;
+    item["mesh"] = finding.invocation.mesh;
+  } else if (finding.invocation.known) {
+    item["vertex"] = finding.invocation.vertex;
+    item["mesh"] = finding.invocation.mesh;
+  }
+  if (!finding.command.empty()) item["command"] = finding.command;
+  return item;
+}
+
+}  // namespace
+
 nlohmann::json format_json(const std::vector<CheckFinding>& findings, const CheckExtras& extras) {
   nlohmann::json list = nlohmann::json::array();
-  for (const CheckFinding& finding : findings) {
-    nlohmann::json item;
-    item["kind"] = finding.kind;
-    item["severity"] = severity_name(finding);
-    item["file"] = finding.file;
-    item["line"] = finding.line;
-    item["column"] = finding.column;
-    item["stage"] = finding.has_stage ? nlohmann::json(stage_name(finding.stage)) : nlohmann::json(nullptr);
-    item["count"] = finding.count;
-    item["example"] = finding.example;
-    item["message"] = finding.message;
-    if (!finding.expression.empty()) item["expression"] = finding.expression;
-    item["hint"] = finding.hint;
-    if (!finding.scenario.empty()) item["case"] = finding.scenario;
-    if (!finding.scenario.empty() || !finding.more_scenarios.empty()) {
-      nlohmann::json cases = finding.scenario.empty() ? nlohmann::json::array() : nlohmann::json::array({finding.scenario});
-      for (const std::string& name : finding.more_scenarios) cases.push_back(name);
-      item["cases"] = cases;
-    }
-    if (finding.invocation.known && finding.invocation.stage == Stage::Fragment) {
-      item["pixel"] = {{"x", finding.invocation.pixel.x}, {"y", finding.invocation.pixel.y}};
-      item["triangle"] = finding.invocation.triangle;
-      item["mesh"] = finding.invocation.mesh;
-    } else if (finding.invocation.known) {
-      item["vertex"] = finding.invocation.vertex;
-      item["mesh"] = finding.invocation.mesh;
-    }
-    if (!finding.command.empty()) item["command"] = finding.command;
-    list.push_back(item);
-  }
+  for (const CheckFinding& finding : findings) list.push_back(finding_json(finding));
   nlohmann::json root;
   root["findings"] = list;
+  if (!extras.statements.empty()) {
+    // The table's rows: the condition number, or the ulps, as `measure`.
+    nlohmann::json rows = nlohmann::json::array();
+    for (const CheckFinding& row : extras.statements) {
+      nlohmann::json item = finding_json(row);
+      item.erase("severity");
+      item["measure"] = row.measure;
+      rows.push_back(item);
+    }
+    root["statements"] = rows;
+    root["ulps_threshold"] = extras.ulps_threshold;
+  }
   if (!extras.precision.is_null()) root["precision"] = extras.precision;
   if (!extras.explain_json.is_null()) root["explain"] = extras.explain_json;
   if (!extras.notes.empty()) root["notes"] = extras.notes;

@@ -42,7 +42,13 @@ struct CheckFinding {
     uint32_t vertex = 0;    // vertex
   } invocation;
   std::string command;  // `glint debug …` that opens the example; empty when none can
+  // Amplification: the line's largest relative condition number; fp32-departure: its worst ulps.
+  double measure = 0.0;
 };
+
+// Whether a finding belongs to the precision report's table of statements
+// (amplification, fp32-departure) rather than the list of findings.
+bool is_statement_measure(const CheckFinding& finding);
 
 CheckFinding from_static(const StaticFinding& finding);
 // `program` is the one the checker watched: it names the file.
@@ -63,6 +69,11 @@ void merge_duplicates(std::vector<CheckFinding>& findings);
 // The extra sections a run may add to the report.
 struct CheckExtras {
   nlohmann::json precision = nullptr;  // --precision-report rows
+  // --precision-report: per line, from the fp64 shadow of the scene and of
+  // each stress case, how much it amplifies input error and where fp32
+  // first departs from fp64; ordered by kind, file and line.
+  std::vector<CheckFinding> statements;
+  uint32_t ulps_threshold = 16;
   std::vector<std::string> explain;    // --explain lines
   nlohmann::json explain_json = nullptr;
   std::vector<std::string> notes;      // what the run could not do (shown in text, "notes" in JSON)

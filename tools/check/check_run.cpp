@@ -70,6 +70,7 @@ DynamicCheckOptions checker_options(const Program& program, const DynamicRunOpti
   DynamicCheckOptions options;
   options.shadow_fp64 = run.shadow_fp64;
   options.level_threshold = run.level_threshold;
+  options.ulps_threshold = run.ulps_threshold;
   if (program.stage == Stage::Fragment) {
     const uint32_t color = program.builtins.frag_color != kNoRegister ? program.builtins.frag_color
                                                                       : program.builtins.frag_data;

@@ -14,6 +14,7 @@ struct DynamicRunOptions {
   bool shadow_fp64 = false;      // also measure fp32 against fp64 (stress cases)
   double level_threshold = 2.0;  // departure to report, in 8-bit levels
   std::string scenario;          // stress case name, "" for the scene as given
+  uint32_t ulps_threshold = 16;  // shadow mode: fp32-vs-fp64 departure that names a line first to depart
 };
 
 struct DynamicRunResult {

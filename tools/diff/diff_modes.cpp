@@ -29,7 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tools/diff/diff_modes_plot.h"
+#include "tools/scene/error_plot.h"
 #include "tools/scene/output_file.h"
 #include "tools/scene/reference_input.h"
 #include "runtime/compare.h"
@@ -323,7 +323,7 @@ int run_diff_modes(SceneOptions& scene, const std::string& driver, int frames, b
     }
     int width = 0, height = 0;
     std::vector<uint8_t> image =
-        draw_modes_plot(points, "glint diff --modes: " + (scene.input.empty() ? std::string("lecture scene") : scene.input),
+        draw_error_plot(points, "glint diff --modes: " + (scene.input.empty() ? std::string("lecture scene") : scene.input),
                         "median frame time (ms)", "mean error vs fp64 (8-bit levels, log)", width, height);
     write_png_replacing(options.plot, width, height, image);
   }

@@ -1,5 +1,5 @@
-// The chart of glint diff --modes: error (log scale) against frame time,
-// one labelled marker per row, drawn into an RGBA image (tools/scene/canvas.h).
+// The chart of error (log scale) against run time, one labelled marker per
+// row, drawn into an RGBA image (tools/scene/canvas.h).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/diff/diff_modes_plot.h"
+#include "tools/scene/error_plot.h"
 #include "tools/scene/canvas.h"
 
 namespace glint {
@@ -37,12 +37,13 @@ double tick_step(double span) {
 
 }  // namespace
 
-std::vector<uint8_t> draw_modes_plot(const std::vector<PlotPoint>& points, const std::string& title,
+std::vector<uint8_t> draw_error_plot(const std::vector<PlotPoint>& points, const std::string& title,
                                      const std::string& x_label, const std::string& y_label, int& width, int& height) {
+  // Many points (a report of every stress case) get the height their labels need.
   width = kWidth;
-  height = kHeight;
-  Canvas canvas(kWidth, kHeight, kWhite);
-  const int plot_left = kLeft, plot_right = kWidth - kRight, plot_top = kTop, plot_bottom = kHeight - kBottom;
+  height = std::max(kHeight, kTop + kBottom + 14 * static_cast<int>(points.size()));
+  Canvas canvas(width, height, kWhite);
+  const int plot_left = kLeft, plot_right = kWidth - kRight, plot_top = kTop, plot_bottom = height - kBottom;
 
   // Errors of zero (the fp64 reference against itself) sit on the floor of the log axis.
   constexpr double kErrorFloor = 1e-6;
@@ -86,7 +87,7 @@ std::vector<uint8_t> draw_modes_plot(const std::vector<PlotPoint>& points, const
   canvas.fill(plot_left, plot_bottom, plot_right, plot_bottom, kBlack);
   canvas.text(plot_left, 10, title, kBlack);
   canvas.text(plot_left, plot_top - 14, y_label, kBlack);
-  canvas.text((plot_left + plot_right - Canvas::text_width(x_label)) / 2, kHeight - 22, x_label, kBlack);
+  canvas.text((plot_left + plot_right - Canvas::text_width(x_label)) / 2, height - 22, x_label, kBlack);
 
   const auto color_of = [](size_t i) { return kMarkerColors[i % (sizeof kMarkerColors / sizeof kMarkerColors[0])]; };
   for (size_t i = 0; i < points.size(); ++i) {

@@ -1,4 +1,5 @@
-// Drawing the chart of glint diff --modes as an RGBA image.
+// The chart of error against run time that glint diff --modes and glint
+// check --precision-report --precision-plot draw, as an RGBA image.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,7 @@ struct PlotPoint {
 
 // A chart of error (log y) against frame time (x), one labelled marker per
 // point, as 8-bit RGBA rows top first; sets width and height.
-std::vector<uint8_t> draw_modes_plot(const std::vector<PlotPoint>& points, const std::string& title,
+std::vector<uint8_t> draw_error_plot(const std::vector<PlotPoint>& points, const std::string& title,
                                      const std::string& x_label, const std::string& y_label, int& width, int& height);
 
 }  // namespace glint
