@@ -601,17 +601,19 @@ void DynamicChecker::shadow_after(uint32_t pc, const Instruction& instruction, L
     const double a = sa ? sa[lane] : 0.0, b = sb ? sb[lane] : 0.0, c = sc ? sc[lane] : 0.0;
     const double reference = kernels::float_op_at_run_time(instruction.op, a, b, c);
     out[lane] = reference;
-    if (((real_lanes_ >> lane) & 1u) != 0) measure_statement(pc, instruction, lane, a, b, c, reference, result[lane].f);
+    if (options_.measure_statements && ((real_lanes_ >> lane) & 1u) != 0)
+      measure_statement(pc, instruction, lane, a, b, c, reference, result[lane].f);
     Amplifier& amplifier = amplifiers_[lane];
     if (amplifier.pc != kNoRegister || ((real_lanes_ >> lane) & 1u) == 0) continue;
+    // An op that turns fp32's roundoff into a visible error: the output error
+    // is large and far beyond what its inputs carried in.
+    const double output_error = relative_error(result[lane].f, reference);
+    if (!(output_error > 1e-3)) continue;
     double input_error = 0.0;
     if (sa) input_error = std::max(input_error, relative_error(source_values_[0][lane], a));
     if (sb) input_error = std::max(input_error, relative_error(source_values_[1][lane], b));
     if (sc) input_error = std::max(input_error, relative_error(source_values_[2][lane], c));
-    const double output_error = relative_error(result[lane].f, reference);
-    // An op that turns fp32's roundoff into a visible error: the output error
-    // is large and far beyond what its inputs carried in.
-    if (output_error > 1e-3 && output_error > 100.0 * std::max(input_error, kFloatEpsilon)) {
+    if (output_error > 100.0 * std::max(input_error, kFloatEpsilon)) {
       amplifier.pc = pc;
       amplifier.condition = std::max(condition_number(instruction.op, a, b, c, reference),
                                      output_error / std::max(input_error, kFloatEpsilon));

@@ -83,6 +83,9 @@ struct DynamicCheckOptions {
   // In shadow mode: the ulps by which an fp32 result may depart from fp64
   // (rounded to fp32) before its line is named the first to depart.
   uint32_t ulps_threshold = 16;
+  // In shadow mode: also measure each statement (Amplification,
+  // UlpDeparture), for the precision report; it costs a look at every lane of every float op.
+  bool measure_statements = false;
 };
 
 class DynamicChecker : public ExecutionObserver {

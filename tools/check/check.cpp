@@ -1,9 +1,12 @@
 #include "tools/check/check.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <map>
 #include <tuple>
 
+#include "runtime/pipeline/worker_pool.h"
 #include "tools/check/check_extras.h"
 #include "tools/check/check_run.h"
 #include "tools/scene/stress_cases.h"
@@ -34,22 +37,46 @@ RenderOptions stress_options(const RenderOptions& scene_options, const std::stri
 void run_stress(const LoadedScene& loaded, const RenderOptions& scene_options, const CheckOptions& check,
                 std::vector<CheckFinding>& findings, CheckExtras& extras) {
   const RenderOptions options = stress_options(scene_options, check.stress_size);
-  for (StressCase& stress : make_stress_cases(loaded.scene, *loaded.camera, loaded.programs, extras.notes)) {
-    DynamicRunOptions run;
-    run.shadow_fp64 = true;
-    run.level_threshold = check.threshold;
-    run.ulps_threshold = check.ulps;
-    run.scenario = stress.name;
-    DynamicRunResult result = run_dynamic_checks(stress.scene, stress.camera, stress.programs, options, run);
-    for (CheckFinding& finding : result.findings) {
-      finding.example = finding.example.empty() ? stress.description : finding.example + " [" + stress.description + "]";
-      findings.push_back(finding);
+  std::vector<StressCase> cases = make_stress_cases(loaded.scene, *loaded.camera, loaded.programs, extras.notes);
+  // The cases are independent scenes: they are drawn side by side, one per
+  // core, and gathered in their own order, so the report is the same. The
+  // precision report times each mode, so its cases are drawn one at a time.
+  struct CaseResult {
+    std::vector<CheckFinding> findings;
+    nlohmann::json precision = nlohmann::json::array();
+  };
+  std::vector<CaseResult> results(cases.size());
+  std::atomic<size_t> next{0};
+  auto draw_cases = [&](size_t) {
+    for (size_t index = next++; index < cases.size(); index = next++) {
+      const StressCase& stress = cases[index];
+      DynamicRunOptions run;
+      run.shadow_fp64 = true;
+      run.level_threshold = check.threshold;
+      run.ulps_threshold = check.ulps;
+      run.measure_statements = check.precision;
+      run.scenario = stress.name;
+      DynamicRunResult result = run_dynamic_checks(stress.scene, stress.camera, stress.programs, options, run);
+      for (CheckFinding& finding : result.findings) {
+        finding.example =
+            finding.example.empty() ? stress.description : finding.example + " [" + stress.description + "]";
+        results[index].findings.push_back(std::move(finding));
+      }
+      if (!check.precision) continue;
+      for (nlohmann::json& row :
+           precision_report(stress.scene, stress.camera, stress.programs, options, check.threshold)) {
+        row["case"] = stress.name;
+        results[index].precision.push_back(row);
+      }
     }
-    if (!check.precision) continue;
-    for (nlohmann::json& row : precision_report(stress.scene, stress.camera, stress.programs, options, check.threshold)) {
-      row["case"] = stress.name;
-      extras.precision.push_back(row);
-    }
+  };
+  const size_t workers =
+      check.precision ? 1 : std::min<size_t>(cases.size(), std::max(1u, std::thread::hardware_concurrency()));
+  WorkerPool pool(static_cast<int>(std::max<size_t>(workers, 1)));
+  pool.run(std::max<size_t>(workers, 1), draw_cases);
+  for (CaseResult& result : results) {
+    for (CheckFinding& finding : result.findings) findings.push_back(std::move(finding));
+    for (nlohmann::json& row : result.precision) extras.precision.push_back(row);
   }
 }
 
@@ -142,6 +169,7 @@ CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, cons
       DynamicRunOptions shadow = run;
       shadow.shadow_fp64 = true;
       shadow.ulps_threshold = check.ulps;
+      shadow.measure_statements = true;
       for (CheckFinding& finding : run_dynamic_checks(loaded.scene, *loaded.camera, loaded.programs, options, shadow).findings)
         if (is_statement_measure(finding)) findings.push_back(std::move(finding));
     }

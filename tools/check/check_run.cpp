@@ -71,6 +71,7 @@ DynamicCheckOptions checker_options(const Program& program, const DynamicRunOpti
   options.shadow_fp64 = run.shadow_fp64;
   options.level_threshold = run.level_threshold;
   options.ulps_threshold = run.ulps_threshold;
+  options.measure_statements = run.measure_statements;
   if (program.stage == Stage::Fragment) {
     const uint32_t color = program.builtins.frag_color != kNoRegister ? program.builtins.frag_color
                                                                       : program.builtins.frag_data;

@@ -15,6 +15,7 @@ struct DynamicRunOptions {
   double level_threshold = 2.0;  // departure to report, in 8-bit levels
   std::string scenario;          // stress case name, "" for the scene as given
   uint32_t ulps_threshold = 16;  // shadow mode: fp32-vs-fp64 departure that names a line first to depart
+  bool measure_statements = false;  // shadow mode: each line's amplification and first departure
 };
 
 struct DynamicRunResult {
