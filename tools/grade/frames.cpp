@@ -5,6 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
 
 #include <unistd.h>
 
@@ -18,11 +22,39 @@ namespace {
 
 const char kFrameMagic[8] = {'G', 'L', 'G', 'R', 'F', 'R', 'M', '1'};
 
+// The scene of `spec`, built once per process: building and merging the
+// knot costs more than a 160x160 draw, and every check of every task draws
+// the same few scenes again. Keyed by everything that builds it; a process
+// grades one submission, so nothing of another student's is ever in it.
+const Scene& built_scene(const SceneSpec& spec) {
+  static std::mutex mutex;
+  static std::vector<std::pair<SceneSpec, std::unique_ptr<Scene>>> built;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& [key, scene] : built)
+    if (key.name == spec.name && key.frame == spec.frame && key.lecture == spec.lecture) return *scene;
+  auto scene = std::make_unique<Scene>(lecture_scene(spec.frame, "", ""));
+  vary_lecture_scene(*scene, spec.lecture, "scene " + spec.name);
+  built.emplace_back(spec, std::move(scene));
+  return *built.back().second;
+}
+
+// A copy of the built scene whose materials (its own, not the cache's)
+// carry the pair's shaders and the fitted uniforms; the geometry is shared.
 Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatUniforms& uniforms) {
-  Scene scene = lecture_scene(spec.frame, sources.vertex.text, sources.fragment.text);
-  vary_lecture_scene(scene, spec.lecture, "scene " + spec.name);
+  Scene scene = built_scene(spec);
+  std::map<const Material*, std::shared_ptr<Material>> copies;
   for (auto& material : scene.materials) {
-    for (const auto& [name, value] : uniforms) material->uniforms[name] = {{"type", "f"}, {"value", value}};
+    auto copy = std::make_shared<Material>(*material);
+    copy->vertex_shader = sources.vertex.text;
+    copy->fragment_shader = sources.fragment.text;
+    for (const auto& [name, value] : uniforms) copy->uniforms[name] = {{"type", "f"}, {"value", value}};
+    copies[material.get()] = copy;
+    material = copy;
+  }
+  for (Mesh& mesh : scene.meshes) {
+    auto found = copies.find(mesh.material.get());
+    if (found == copies.end()) throw std::logic_error("a mesh's material is not among the scene's");
+    mesh.material = found->second;
   }
   return scene;
 }
