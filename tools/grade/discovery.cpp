@@ -10,6 +10,7 @@
 #include <set>
 
 #include "tools/grade/fingerprint.h"
+#include "tools/scene/lowercase.h"
 
 namespace glint::grade {
 
@@ -19,11 +20,6 @@ namespace fs = std::filesystem;
 
 constexpr uintmax_t kMaxFileBytes = 4u * 1024u * 1024u;
 constexpr size_t kMaxFiles = 2000;
-
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 // BOM stripped, CRLF and lone CR turned into LF, as the frontend does for pages.
 std::string normalized_text(const std::string& bytes) {
@@ -47,7 +43,7 @@ uint32_t line_at(const std::string& text, size_t byte) {
 
 // The stage a shader's text is written for, from what only one stage may write.
 bool guess_stage(const std::string& text, const std::string& hint, Stage& stage) {
-  std::string name = lower(hint);
+  std::string name = ascii_lowercase(hint);
   auto ends_with = [&](const char* suffix) {
     const size_t length = std::strlen(suffix);
     return name.size() >= length && name.compare(name.size() - length, length, suffix) == 0;
@@ -77,7 +73,7 @@ std::string attribute_value(const std::string& tag, const char* name) {
 void add_script_blocks(const std::string& text, const std::string& file, Submission& submission);
 
 void add_page_blocks(const std::string& text, const std::string& file, Submission& submission) {
-  const std::string folded = lower(text);
+  const std::string folded = ascii_lowercase(text);
   size_t at = 0;
   while ((at = folded.find("<script", at)) != std::string::npos) {
     size_t tag_end = folded.find('>', at);
@@ -85,7 +81,7 @@ void add_page_blocks(const std::string& text, const std::string& file, Submissio
     std::string tag = text.substr(at, tag_end - at);
     size_t close = folded.find("</script", tag_end);
     if (close == std::string::npos) close = text.size();
-    std::string type = lower(attribute_value(tag, "type"));
+    std::string type = ascii_lowercase(attribute_value(tag, "type"));
     std::string id = attribute_value(tag, "id");
     std::string body = text.substr(tag_end + 1, close - tag_end - 1);
     const bool javascript = type.empty() || type.find("javascript") != std::string::npos || type == "module";
@@ -102,7 +98,7 @@ void add_page_blocks(const std::string& text, const std::string& file, Submissio
         block.source.first_line = line_at(text, tag_end + 1);
         block.source.first_column = static_cast<uint32_t>(tag_end + 1 - (text.rfind('\n', tag_end) + 1)) + 1;
         // glint's page loader reads .html and .htm, by the script's id.
-        block.openable = !id.empty() && !lower(file).ends_with(".xhtml");
+        block.openable = !id.empty() && !ascii_lowercase(file).ends_with(".xhtml");
         submission.blocks.push_back(std::move(block));
       }
     }
@@ -151,7 +147,7 @@ const std::set<std::string> kScripts = {".js", ".mjs"};
 const std::set<std::string> kShaders = {".vert", ".frag", ".glsl", ".vs", ".fs", ".vsh", ".fsh", ".shader"};
 
 bool is_read_by_discovery(const fs::path& path) {
-  const std::string extension = lower(path.extension().string());
+  const std::string extension = ascii_lowercase(path.extension().string());
   return kPages.count(extension) || kScripts.count(extension) || kShaders.count(extension);
 }
 
@@ -162,7 +158,7 @@ void add_file(const fs::path& path, const std::string& shown, Submission& submis
     submission.notes.push_back(shown + ": cannot read (" + error.message() + ")");
     return;
   }
-  const std::string extension = lower(path.extension().string());
+  const std::string extension = ascii_lowercase(path.extension().string());
   const std::set<std::string>& pages = kPages;
   const std::set<std::string>& scripts = kScripts;
   if (!is_read_by_discovery(path)) return;
@@ -272,7 +268,7 @@ void list_block_functions(ShaderBlock& block) {
 }  // namespace
 
 bool tolerant_match(const std::string& pattern, const std::string& text) {
-  const std::string folded_pattern = lower(pattern), folded_text = lower(text);
+  const std::string folded_pattern = ascii_lowercase(pattern), folded_text = ascii_lowercase(text);
   if (glob_match(folded_pattern, 0, folded_text, 0)) return true;
   // One literal word between stars may carry a typo.
   std::string word;
@@ -375,7 +371,7 @@ std::vector<Candidate> task_candidates(const Submission& submission, const Task&
       const std::string& vertex_id = vertex.source.id;
       const std::string& fragment_id = fragment.source.id;
       for (const auto& [want_vertex, want_fragment] : rules.id_pairs)
-        if (lower(want_vertex) == lower(vertex_id) && lower(want_fragment) == lower(fragment_id)) {
+        if (ascii_lowercase(want_vertex) == ascii_lowercase(vertex_id) && ascii_lowercase(want_fragment) == ascii_lowercase(fragment_id)) {
           candidate.score += 40;
           candidate.evidence = true;
         }

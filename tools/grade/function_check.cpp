@@ -9,6 +9,7 @@
 #include "interp/dynamic_checks.h"
 #include "interp/executor.h"
 #include "tools/grade/discovery.h"
+#include "tools/scene/lowercase.h"
 
 namespace glint::grade {
 
@@ -19,11 +20,6 @@ int component_count(const std::string& type) {
   if (type == "vec2") return 2;
   if (type == "vec3") return 3;
   return 4;
-}
-
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
 }
 
 MaterialOptions grading_options() {
@@ -64,7 +60,7 @@ std::set<std::string> reached_from_main(const FunctionListing& listing, std::map
 }  // namespace
 
 char role_by_name(const std::string& name) {
-  const std::string folded = lower(name);
+  const std::string folded = ascii_lowercase(name);
   if (folded == "c" || folded.find("col") != std::string::npos || folded == "albedo" || folded == "k") return 'C';
   if (folded == "l" || folded.find("light") != std::string::npos || folded == "ldir") return 'L';
   if (folded == "n" || folded.find("norm") != std::string::npos || folded == "nor") return 'N';
@@ -149,7 +145,7 @@ void set_point_inputs(Executor& executor, const Program& program, int lane, cons
   const glm::dvec3 position = -2.0 * point.V;
   for (const Variable& uniform : program.uniforms) {
     if (uniform.first_register == kNoRegister) continue;
-    const std::string name = lower(uniform.name);
+    const std::string name = ascii_lowercase(uniform.name);
     const uint32_t count = uniform.type.register_count();
     if (uniform.type.is_matrix()) {
       const int size = uniform.type.vector_size;
@@ -448,7 +444,7 @@ std::vector<FunctionSample> function_samples(const Check& check) {
     const double scalar = point.label.empty() ? point.C.x : (i % 3 == 0 ? 1.0 : i % 3 == 1 ? 0.0 : 0.5);
     for (const Argument& argument : check.arguments) {
       const int components = component_count(argument.type);
-      const std::string name = lower(argument.name);
+      const std::string name = ascii_lowercase(argument.name);
       glm::dvec3 value = point.N;
       if (argument.kind == "color") value = point.C;
       if (name == "l" || name.find("light") != std::string::npos) value = point.L;

@@ -5,14 +5,11 @@
 #include <cstdio>
 #include <numeric>
 
+#include "tools/scene/lowercase.h"
+
 namespace glint::grade {
 
 namespace {
-
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 std::string number(double value, const char* format = "%.3g") {
   char text[32];
@@ -30,7 +27,7 @@ const char* model_title(const std::string& model) {
 
 // The model a function's name promises, when the task accepts it.
 std::string named_model(const std::string& name, const Task& task) {
-  const std::string folded = lower(name);
+  const std::string folded = ascii_lowercase(name);
   std::string model;
   if (folded.find("blinn") != std::string::npos) model = "blinn_phong";
   else if (folded.find("cook") != std::string::npos || folded.find("torrance") != std::string::npos) model = "cook_torrance";

@@ -10,6 +10,7 @@
 #include "runtime/threejs/scene_loader.h"
 #include "tools/scene/lecture_options.h"
 #include "tools/scene/terminal.h"
+#include "tools/scene/lowercase.h"
 
 namespace glint {
 
@@ -56,16 +57,11 @@ bool ends_with(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
-
 }  // namespace
 
 bool is_page(const std::string& spec) {
   std::string path = spec.substr(0, spec.find('#'));
-  std::string name = lower(path);
+  std::string name = ascii_lowercase(path);
   return ends_with(name, ".html") || ends_with(name, ".htm");
 }
 
@@ -104,7 +100,7 @@ std::string file_part(const std::string& spec) { return spec.substr(0, spec.find
 // A shader file given where the scene goes ("glint render my.frag") would
 // be read as three.js JSON; say which option takes it instead.
 void refuse_shader_as_scene(const std::string& input) {
-  const std::string name = lower(input);
+  const std::string name = ascii_lowercase(input);
   const bool vertex = ends_with(name, ".vert") || ends_with(name, ".vs");
   const bool fragment = ends_with(name, ".frag") || ends_with(name, ".fs");
   if (!vertex && !fragment) return;
@@ -148,7 +144,7 @@ void correct_swapped_page_ids(SceneOptions& options, const ShaderPair& pair) {
 // --vertex and --fragment given each other's shader: two files whose names
 // say so, or two script ids of one page whose types say so.
 bool overrides_swapped(const SceneOptions& options) {
-  const std::string vertex = lower(options.vertex_override), fragment = lower(options.fragment_override);
+  const std::string vertex = ascii_lowercase(options.vertex_override), fragment = ascii_lowercase(options.fragment_override);
   if (ends_with(vertex, ".frag") && ends_with(fragment, ".vert")) return true;
   if (!is_page(options.vertex_override) || file_part(options.vertex_override) != file_part(options.fragment_override))
     return false;

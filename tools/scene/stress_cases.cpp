@@ -10,15 +10,11 @@
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/uniforms.h"
 #include "tools/scene/scene_input.h"
+#include "tools/scene/lowercase.h"
 
 namespace glint {
 
 namespace {
-
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 // The student's own uniforms of a mesh's programs, first stage that declares each.
 std::vector<const Variable*> student_uniforms(const MeshPrograms& programs) {
@@ -36,12 +32,12 @@ std::vector<const Variable*> student_uniforms(const MeshPrograms& programs) {
 }
 
 bool is_light_uniform(const Variable& uniform) {
-  return lower(uniform.name).find("light") != std::string::npos && uniform.type.base == Type::Base::Float &&
+  return ascii_lowercase(uniform.name).find("light") != std::string::npos && uniform.type.base == Type::Base::Float &&
          !uniform.type.is_matrix() && !uniform.type.is_array() && uniform.type.vector_size >= 3;
 }
 
 bool is_shininess_uniform(const Variable& uniform) {
-  const std::string name = lower(uniform.name);
+  const std::string name = ascii_lowercase(uniform.name);
   const bool scalar = uniform.type.base == Type::Base::Float && uniform.type.vector_size == 1 &&
                       !uniform.type.is_matrix() && !uniform.type.is_array();
   return scalar && (name.find("shin") != std::string::npos || name.find("exponent") != std::string::npos ||

@@ -4,14 +4,11 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "tools/scene/lowercase.h"
+
 namespace glint::view {
 
 namespace {
-
-std::string lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 std::string trimmed(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t");
@@ -44,7 +41,7 @@ bool is_bracketed_ipv6(const std::string& text) {
 
 // Splits "name:port" or "[v6]:port"; false when the port is not a number.
 bool split_host(const std::string& header, std::string& name) {
-  const std::string host = lower(trimmed(header));
+  const std::string host = ascii_lowercase(trimmed(header));
   size_t colon = std::string::npos;
   if (!host.empty() && host.front() == '[') {
     const size_t close = host.find(']');
@@ -102,7 +99,7 @@ std::string cookie_value(const std::string& cookie_header, const std::string& na
 
 std::string bearer_token(const std::string& authorization_header) {
   const std::string value = trimmed(authorization_header);
-  if (value.size() < 7 || lower(value.substr(0, 7)) != "bearer ") return "";
+  if (value.size() < 7 || ascii_lowercase(value.substr(0, 7)) != "bearer ") return "";
   return trimmed(value.substr(7));
 }
 
@@ -115,12 +112,12 @@ bool allowed_host(const std::string& host_header, bool any_address, const std::s
   if (!split_host(host_header, name)) return false;
   if (name == "localhost" || name == "127.0.0.1" || name == "[::1]") return true;
   if (!any_address) return false;
-  return is_ipv4(name) || is_bracketed_ipv6(name) || name == lower(bound_host);
+  return is_ipv4(name) || is_bracketed_ipv6(name) || name == ascii_lowercase(bound_host);
 }
 
 bool allowed_origin(const std::string& origin_header, bool any_address, const std::string& bound_host) {
   if (origin_header.empty()) return true;
-  const std::string origin = lower(trimmed(origin_header));
+  const std::string origin = ascii_lowercase(trimmed(origin_header));
   const std::string scheme = "http://";
   if (origin.compare(0, scheme.size(), scheme) != 0) return false;
   const std::string host = origin.substr(scheme.size());
@@ -129,7 +126,7 @@ bool allowed_origin(const std::string& origin_header, bool any_address, const st
 }
 
 bool is_loopback(const std::string& host) {
-  const std::string name = lower(host);
+  const std::string name = ascii_lowercase(host);
   return name == "localhost" || name == "::1" || name.compare(0, 4, "127.") == 0;
 }
 
