@@ -29,6 +29,108 @@ std::vector<uint8_t> registers_written_before_read(const Program& program, bool 
   return marked;
 }
 
+namespace {
+
+// The must-analysis of always_defined_where_written over one Program.
+class DefinitelyDefined {
+ public:
+  DefinitelyDefined(const Program& program, uint32_t first, uint32_t count)
+      : program_(program), first_(first), count_(count), match_(program.code.size(), kNoRegister) {
+    // Each IfBegin's Else (or EndIf), each Else's EndIf, each LoopBegin's LoopEnd.
+    std::vector<uint32_t> open;
+    for (uint32_t pc = 0; pc < program.code.size(); ++pc) {
+      const Op op = program.code[pc].op;
+      if (op == Op::IfBegin || op == Op::LoopBegin) open.push_back(pc);
+      if ((op == Op::Else || op == Op::EndIf || op == Op::LoopEnd) && !open.empty()) {
+        match_[open.back()] = pc;
+        open.pop_back();
+        if (op == Op::Else) open.push_back(pc);
+      }
+    }
+  }
+
+  bool run() {
+    std::vector<uint8_t> state = registers_written_before_read(program_, false);
+    for (uint8_t& bit : state) bit = bit ? 0 : 1;
+    walk(0, static_cast<uint32_t>(program_.code.size()), state);
+    return verdict_;
+  }
+
+ private:
+  using State = std::vector<uint8_t>;  // per register: 1 when assigned on every path
+  static void meet(State& into, const State& other) {
+    for (size_t reg = 0; reg < into.size(); ++reg) into[reg] = into[reg] && other[reg];
+  }
+  bool defined(const State& state, uint32_t reg) const { return reg >= state.size() || state[reg]; }
+
+  // Runs [begin, end) from `state`, leaving in it the state at `end`.
+  void walk(uint32_t begin, uint32_t end, State& state) {
+    for (uint32_t pc = begin; pc < end && pc < program_.code.size(); ++pc) {
+      const Instruction& instruction = program_.code[pc];
+      const uint32_t match = match_[pc];
+      if (instruction.op == Op::IfBegin && match != kNoRegister) {
+        State taken = state;
+        walk(pc + 1, match, taken);
+        if (program_.code[match].op == Op::Else && match_[match] != kNoRegister) {
+          walk(match + 1, match_[match], state);
+          pc = match_[match];
+        } else {
+          pc = match;
+        }
+        meet(state, taken);
+        continue;
+      }
+      if (instruction.op == Op::LoopBegin && match != kNoRegister) {
+        // The body may run any number of times, none included.
+        for (int pass = 0; pass < 64; ++pass) {
+          State body = state;
+          walk(pc + 1, match, body);
+          State joined = state;
+          meet(joined, body);
+          if (joined == state) break;
+          state = std::move(joined);
+        }
+        pc = match;
+        continue;
+      }
+      step(instruction, state);
+    }
+  }
+
+  void step(const Instruction& instruction, State& state) {
+    const OpWrites writes = op_writes(instruction.op);
+    if (writes == OpWrites::None) return;
+    bool sources = true;
+    const uint32_t operands[4] = {instruction.a, instruction.b, instruction.c, instruction.d};
+    const int count = op_source_count(instruction.op);
+    for (int s = 0; s < count; ++s) sources = sources && defined(state, operands[s]);
+    if (instruction.op == Op::LoadIndexed)
+      for (uint32_t e = 0; e < instruction.c; ++e)
+        sources = sources && defined(state, instruction.a + e * static_cast<uint32_t>(instruction.imm));
+    const WrittenRegisters written = registers_written(instruction);
+    written.for_each([&](uint32_t reg) {
+      if (reg >= first_ && reg < first_ + count_ && !sources) verdict_ = false;
+      if (reg >= state.size()) return;
+      // Of an indexed store's elements, which one a lane writes is not known here.
+      if (written.one_per_lane)
+        state[reg] = state[reg] && sources;
+      else
+        state[reg] = sources;
+    });
+  }
+
+  const Program& program_;
+  uint32_t first_, count_;
+  std::vector<uint32_t> match_;
+  bool verdict_ = true;
+};
+
+}  // namespace
+
+bool always_defined_where_written(const Program& program, uint32_t first, uint32_t count) {
+  return DefinitelyDefined(program, first, count).run();
+}
+
 DefinedValues::DefinedValues(const Program& program)
     : program_(program),
       starts_undefined_(registers_written_before_read(program, false)),

@@ -21,6 +21,13 @@ namespace glint {
 // file-scope variables (main's first statements write every one of them).
 std::vector<uint8_t> registers_written_before_read(const Program& program, bool globals);
 
+// Whether, on every path, each write of registers [first, first + count)
+// stores a value computed only from assigned variables: a forward
+// must-analysis over the structured code (an if joins both branches, a
+// loop runs to a fixpoint from "never entered"). True means a run needs no
+// DefinedValues to know that; false only that it cannot be ruled out.
+bool always_defined_where_written(const Program& program, uint32_t first, uint32_t count);
+
 class DefinedValues {
  public:
   explicit DefinedValues(const Program& program);

@@ -106,3 +106,48 @@ TEST(DefinedValues, OutputsAndLocalsStartUndefinedGlobalsOnlyForTheDebugger) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace glint;
+using glint::testing_support::ProgramBuilder;
+
+// The static must-analysis: a store of a value assigned on every path needs
+// no run-time watch; one assigned only inside an if, or a loop that may not
+// run, does.
+TEST(AlwaysDefinedWhereWritten, FollowsBranchesAndLoopsThatMayNotRun) {
+  const auto program = [](int shape) {
+    ProgramBuilder builder;
+    const uint32_t v = builder.varying("v", 1);
+    const uint32_t zero = builder.float_constant(0.0f);
+    const uint32_t x = builder.float_reg(), out = builder.float_reg(), lit = builder.bool_reg();
+    builder.program.locals = {local("x", 1, x)};
+    builder.emit(Op::FloatGreater, lit, v, zero);
+    if (shape == 0) builder.emit(Op::Move, x, v);  // assigned before the branch
+    if (shape == 1 || shape == 2) {
+      builder.if_begin(lit);
+      builder.emit(Op::Move, x, v);
+      if (shape == 2) {
+        builder.else_branch();
+        builder.emit(Op::Move, x, zero);  // assigned on both paths
+      }
+      builder.end_if();
+    }
+    if (shape == 3) {
+      builder.loop_begin();
+      builder.emit(Op::BreakIfFalse, kNoRegister, lit);
+      builder.emit(Op::Move, x, v);  // only if the loop runs
+      builder.loop_end();
+    }
+    builder.emit(Op::FloatAdd, out, x, v);
+    return builder.program;
+  };
+  for (int shape = 0; shape < 4; ++shape) {
+    const Program built = program(shape);
+    const uint32_t out = built.code.back().dst;
+    const bool expected = shape == 0 || shape == 2;
+    EXPECT_EQ(always_defined_where_written(built, out, 1), expected) << "shape " << shape;
+  }
+}
+
+}  // namespace

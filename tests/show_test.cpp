@@ -175,6 +175,9 @@ TEST_F(Show, ValueNotAssignedOnItsPathIsLightGreyNotALeftover) {
   }
   EXPECT_GT(facing, 1000u);
   EXPECT_GT(away, 100u);
+  // Only a value some path may leave unassigned is watched for it; dd is assigned on every path.
+  EXPECT_TRUE(make_show_probe(*loaded.materials.front(), ShowRequest{"diffuse", 0}).may_read_unassigned);
+  EXPECT_FALSE(make_show_probe(*loaded.materials.front(), ShowRequest{"dd", 0}).may_read_unassigned);
   EXPECT_EQ(show_statistics(diffuse).not_assigned, away);
   EXPECT_EQ(show_statistics(diffuse).fragments, facing);
   const RgbaImage image = encode_show_frame(diffuse, ShowRange{0, 1}, Colormap::Gray);

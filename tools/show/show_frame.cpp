@@ -21,7 +21,7 @@ class ShowObserver : public RenderObserver {
   ShowObserver(ShowFrame& frame, const ShowProbe& probe, ShowWatch watch)
       : frame_(frame), probe_(probe), program_(probe.programs.fragment), watch_(watch) {
     if (watch_.undefined_behaviour) checker_ = std::make_unique<DynamicChecker>(program_, DynamicCheckOptions{});
-    if (watch_.definedness && probe_.value_register != kNoRegister)
+    if (watch_.definedness && probe_.value_register != kNoRegister && probe_.may_read_unassigned)
       defined_ = std::make_unique<DefinedValues>(program_);
   }
 

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "frontend/probe_rewrite.h"
+#include "interp/defined_values.h"
 #include "frontend/source_tokens.h"
 
 namespace glint {
@@ -212,6 +213,7 @@ ShowProbe compile_probe(const CompiledMaterial& material, const EditedText& text
     throw ShowExpressionError(where + ": the probe's value is not kept by the compiled shader");
   probe.value_register = value->first_register;
   probe.executions_register = executions->first_register;
+  probe.may_read_unassigned = !always_defined_where_written(probe.programs.fragment, probe.value_register, 4);
   return probe;
 }
 

@@ -45,6 +45,9 @@ struct ShowProbe {
   CompiledPair programs;
   uint32_t value_register = kNoRegister;       // glint_probe_value, 4 floats
   uint32_t executions_register = kNoRegister;  // glint_probe_executions, an int
+  // Whether some path may store a value computed from a variable it never
+  // assigned (interp/defined_values.h); only then is the run watched for it.
+  bool may_read_unassigned = false;
 };
 
 // Builds and compiles the probe for `material`. Throws ShowExpressionError
