@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 
@@ -147,6 +150,15 @@ TEST(CheckPrecisionReport, EachLineGetsItsAmplificationAndTheFirstDepartureItsVa
   EXPECT_EQ(lenient["ulps_threshold"], 100000);
   for (const nlohmann::json& row : lenient["statements"])
     if (row["kind"] == "fp32-departure") EXPECT_GT(row["measure"].get<double>(), 100000.0);
+  // The plot never replaces what the student gave.
+  const std::string copy = testing::TempDir() + "glint_precision_page.html";
+  std::filesystem::copy_file(unguarded, copy, std::filesystem::copy_options::overwrite_existing);
+  const auto onto_input =
+      run_command(glint_command("check --size 32x32 " + copy + " --precision-plot " + copy) + " 2>&1");
+  EXPECT_EQ(onto_input.exit_code, 2) << onto_input.output;
+  std::ifstream kept(copy);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}).substr(0, 15), "<!DOCTYPE html>");
+  std::remove(copy.c_str());
   const auto without = run_command(glint_command("check --json --size 64x64 " + unguarded) + " 2>/dev/null");
   EXPECT_EQ(without.output.find("\"statements\""), std::string::npos) << "only --precision-report measures them";
 }

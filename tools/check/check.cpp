@@ -147,6 +147,8 @@ void write_precision_plot(const nlohmann::json& rows, const std::string& path) {
 }  // namespace
 
 CheckResult run_check(const LoadedScene& loaded, const SceneOptions& scene, const CheckOptions& check) {
+  // Refused before anything is drawn: the plot never replaces an input.
+  if (!check.precision_plot.empty()) check_output_path(check.precision_plot, loaded.inputs);
   CheckResult result;
   std::vector<CheckFinding>& findings = result.findings;
   findings = static_findings(loaded);
