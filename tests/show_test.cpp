@@ -263,6 +263,15 @@ TEST_F(Show, VertexStageValueIsInterpolatedAsAVarying) {
     ++compared;
   }
   EXPECT_GT(compared, 3000u);
+  EXPECT_TRUE(vertex.notes.empty()) << "normalMatrix * normal is assigned on every path";
+  // A vertex value some path leaves unassigned: glint says it cannot vouch for it.
+  SceneOptions tinted = scene;
+  tinted.vertex_override = kData + "tint.vert";
+  const LoadedScene tinted_scene = load_scene_input(tinted);
+  ASSERT_TRUE(tinted_scene.ok());
+  const ShowFrame tint = draw_show_frame(tinted_scene, tinted, ShowRequest{"tint", 13, Stage::Vertex});
+  ASSERT_EQ(tint.notes.size(), 1u);
+  EXPECT_NE(tint.notes[0].find("never assigned"), std::string::npos) << tint.notes[0];
   // A vertex-stage expression over a fragment-only name is the expression's error, at the vertex line.
   try {
     draw_show_frame(loaded, scene, ShowRequest{"gl_FragCoord", 9, Stage::Vertex});

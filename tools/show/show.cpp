@@ -24,6 +24,7 @@ ShowResult run_show(const LoadedScene& loaded, const SceneOptions& scene, const 
     panel.title = expression;
     panel.type = frame.type.glsl;
     panel.statistics = show_statistics(frame);
+    panel.notes = frame.notes;
     panel.range = range_given ? given : frame_range(panel.statistics);
     RgbaImage image = encode_show_frame(frame, panel.range, colormap);
     if (!options.no_legend) image = with_legend(image, show_legend(frame, panel.range, colormap));
@@ -68,6 +69,7 @@ std::string show_summary(const ShowResult& result) {
       text += ", " + std::to_string(s.not_assigned) + " read a variable not assigned on their path (light grey)";
     if (s.discarded > 0) text += ", " + std::to_string(s.discarded) + " discarded (orange)";
     text += "\n";
+    for (const std::string& note : panel.notes) text += "  note: " + note + "\n";
   }
   return text;
 }
@@ -86,7 +88,8 @@ nlohmann::json show_json(const ShowResult& result) {
                             {"not_reached", s.not_reached},
                             {"not_assigned", s.not_assigned},
                             {"discarded", s.discarded},
-                            {"range", {panel.range.low, panel.range.high}}};
+                            {"range", {panel.range.low, panel.range.high}},
+                            {"notes", panel.notes}};
     // With no finite value there is no min, max or mean to give.
     entry["min"] = s.finite > 0 ? nlohmann::json(s.min) : nlohmann::json(nullptr);
     entry["max"] = s.finite > 0 ? nlohmann::json(s.max) : nlohmann::json(nullptr);

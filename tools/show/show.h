@@ -28,6 +28,7 @@ struct ShowPanel {
   std::string type;   // the GLSL type shown, or the map's unit
   ShowRange range;
   ShowStatistics statistics;
+  std::vector<std::string> notes;  // what the panel cannot vouch for
 };
 
 struct ShowResult {

@@ -151,6 +151,10 @@ ShowRenderer::ShowRenderer(const LoadedScene& loaded, RenderOptions options, con
                                 probe.type.glsl + " in another; show it for one mesh's shader at a time");
     frame_.type = probe.type;
     typed = true;
+    if (probe.vertex_may_read_unassigned && frame_.notes.empty())
+      frame_.notes.push_back("on some path the vertex shader may compute '" + what +
+                             "' from a variable it never assigned; glint does not follow that per vertex, so a "
+                             "fragment of such a vertex may show another vertex's leftover");
     probes_->programs[mesh] = MeshPrograms{&probe.programs.vertex, &probe.programs.fragment};
     probes_->mesh_probes[mesh] = &probe;
   }

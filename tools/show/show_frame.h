@@ -51,6 +51,8 @@ struct ShowFrame {
   std::vector<ShowSample> samples;  // per pixel, image rows (row 0 the top)
   std::vector<uint32_t> fragments;  // fragments shaded per pixel (helpers not counted)
   const ShowSample& at(int x, int y) const { return samples[static_cast<size_t>(y) * width + x]; }
+  // What the frame cannot vouch for, in a sentence each.
+  std::vector<std::string> notes;
 };
 
 // What --json prints: the statistics of the shown value over the fragments

@@ -214,6 +214,13 @@ ShowProbe compile_probe(const CompiledMaterial& material, const EditedText& text
   probe.value_register = value->first_register;
   probe.executions_register = executions->first_register;
   probe.may_read_unassigned = !always_defined_where_written(probe.programs.fragment, probe.value_register, 4);
+  // A vertex-stage value arrives as a varying: what matters is whether the vertex shader assigned it.
+  if (vertex_text != nullptr) {
+    const Variable* shown = probe.programs.vertex.find_varying(kVertexValue);
+    probe.vertex_may_read_unassigned =
+        shown == nullptr || shown->first_register == kNoRegister ||
+        !always_defined_where_written(probe.programs.vertex, shown->first_register, 4);
+  }
   return probe;
 }
 

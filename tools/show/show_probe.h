@@ -48,6 +48,10 @@ struct ShowProbe {
   // Whether some path may store a value computed from a variable it never
   // assigned (interp/defined_values.h); only then is the run watched for it.
   bool may_read_unassigned = false;
+  // --stage vertex: whether some path of the vertex shader may hand on a
+  // value computed from a variable it never assigned. glint does not follow
+  // that per vertex, so the frame says it may show leftovers.
+  bool vertex_may_read_unassigned = false;
 };
 
 // Builds and compiles the probe for `material`. Throws ShowExpressionError
