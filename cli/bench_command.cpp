@@ -41,6 +41,10 @@ void register_bench_command(CLI::App& app, CommandRegistry& registry) {
       "bench",
       "measure the interpreter's frame time against Mesa's llvmpipe and softpipe (same size and threads), with\n"
       "  parse, one-pixel trace and memory costs. With no scene: the lecture scene with the lecture's Phong shading");
+  std::string columns = "What each measurement times (the JSON field in brackets):\n";
+  for (const BenchColumn& column : bench_columns())
+    columns += "  " + std::string(column.label) + " (" + column.field + "): " + column.times + ".\n";
+  bench_app->footer(columns);
   add_scene_options(*bench_app, command->bench.scene);
   // Several scenes, where render takes one.
   if (CLI::Option* single = bench_app->get_option_no_throw("scene")) bench_app->remove_option(single);

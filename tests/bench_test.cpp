@@ -9,6 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "glint_process.h"
+#include "runtime/reference/reference_driver.h"
+#include "tools/bench/report.h"
+#include "tools/scene/reference_input.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 namespace {
@@ -78,6 +82,60 @@ TEST(Bench, TablePrintsTheRatios) {
   EXPECT_NE(outcome.output.find("interpreter / llvmpipe"), std::string::npos) << outcome.output;
   EXPECT_NE(outcome.output.find("interpreter / softpipe"), std::string::npos) << outcome.output;
   EXPECT_NE(outcome.output.find("parse + lowering"), std::string::npos) << outcome.output;
+}
+
+// The bench's llvmpipe frame must draw what the reference draw does, or its
+// time would be of another picture.
+TEST(Bench, ApplicationFramesDrawTheReferencePicture) {
+  SceneOptions options;
+  options.input = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";
+  options.size = "64x48";
+  const LoadedScene loaded = load_scene_input(options);
+  ASSERT_TRUE(loaded.ok());
+  std::vector<std::string> warnings;
+  ReferenceInput input = make_reference_input(loaded, options.width, options.height, true, warnings);
+  input.scene.capture_vertex_outputs = false;
+  std::unique_ptr<ReferenceDriver> driver = make_reference_driver("llvmpipe", ReferenceDriverOptions{2});
+  const ReferenceFrame reference = driver->draw(input.scene);
+  const ApplicationFrames timed = driver->time_application_frames(input.scene, 3);
+  ASSERT_EQ(timed.frame_ms.size(), 3u);
+  for (double frame_ms : timed.frame_ms) EXPECT_GT(frame_ms, 0.0);
+  ASSERT_EQ(timed.frame.width, 64);
+  ASSERT_EQ(timed.frame.height, 48);
+  ASSERT_EQ(timed.frame.color.size(), reference.frame.color.size());
+  size_t differing = 0, lit = 0;
+  for (size_t i = 0; i < reference.frame.color.size(); ++i) {
+    if (timed.frame.color[i] != reference.frame.color[i]) ++differing;
+    if (i % 4 != 3 && reference.frame.color[i] > 0.0f) ++lit;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(lit, 100u) << "the knot is drawn and lit";
+}
+
+TEST(Bench, OutputSaysWhatEachColumnTimes) {
+  const nlohmann::json result = bench_json("--size 16x16 --frames 1 --threads 1");
+  ASSERT_TRUE(result.contains("columns"));
+  const nlohmann::json& scene = result["scenes"][0];
+  for (const auto& [field, value] : scene.items()) {
+    if (field == "scene" || field == "width" || field == "height" || field == "threads" || field == "frames" ||
+        field == "triangles")
+      continue;
+    EXPECT_TRUE(result["columns"].contains(field)) << field << " is not described";
+  }
+  const std::string llvmpipe = result["columns"]["llvmpipe_ms"].get<std::string>();
+  EXPECT_NE(llvmpipe.find("glFinish"), std::string::npos) << llvmpipe;
+  EXPECT_NE(llvmpipe.find("read-back after"), std::string::npos) << llvmpipe;
+
+  const testing_support::Outcome table =
+      run_command(glint_command("bench --size 16x16 --frames 1 --threads 1 2>/dev/null"));
+  const testing_support::Outcome help = run_command(glint_command("bench --help"));
+  EXPECT_EQ(help.exit_code, 0);
+  for (const BenchColumn& column : bench_columns()) {
+    EXPECT_NE(table.output.find(std::string(column.label) + ": " + column.times), std::string::npos)
+        << column.field << " in the table:\n" << table.output;
+    EXPECT_NE(help.output.find(std::string("(") + column.field + "): " + column.times), std::string::npos)
+        << column.field << " in --help:\n" << help.output;
+  }
 }
 
 TEST(Bench, BadInputIsAUsageError) {

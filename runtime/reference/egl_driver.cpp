@@ -239,6 +239,11 @@ class EglDriver : public ReferenceDriver {
     context_.bind(scene.width, scene.height);
     return draw_reference_scene(context_.gl(), scene);
   }
+  ApplicationFrames time_application_frames(const ReferenceScene& scene, int frames) override {
+    validate_reference_scene(scene);
+    context_.bind(scene.width, scene.height);
+    return glint::time_application_frames(context_.gl(), scene, frames);
+  }
 
  private:
   EglContext context_;

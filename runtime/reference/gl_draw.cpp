@@ -532,7 +532,11 @@ void apply_material_state(const GlFunctions& gl, const Mesh& mesh) {
   gl.ColorMask(color_write, color_write, color_write, color_write);
 }
 
-void draw_frame(const GlFunctions& gl, const ReferenceScene& scene, const std::vector<PreparedMesh>& prepared) {
+// With `mark_covered`, the stencil test marks every pixel a fragment
+// reached; an application's frame (time_application_frames) leaves it off,
+// as three.js r92 does.
+void draw_frame(const GlFunctions& gl, const ReferenceScene& scene, const std::vector<PreparedMesh>& prepared,
+                bool mark_covered = true) {
   gl.Viewport(0, 0, scene.width, scene.height);
   // Clears obey the write masks, so open them all first.
   gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -543,10 +547,14 @@ void draw_frame(const GlFunctions& gl, const ReferenceScene& scene, const std::v
   gl.ClearDepth(1.0);
   gl.ClearStencil(0);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  // Stencil 1 marks every pixel a fragment reached past all tests.
-  gl.Enable(GL_STENCIL_TEST);
-  gl.StencilFunc(GL_ALWAYS, 1, 0xff);
-  gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  if (mark_covered) {
+    // Stencil 1 marks every pixel a fragment reached past all tests.
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xff);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  } else {
+    gl.Disable(GL_STENCIL_TEST);
+  }
   for (const PreparedMesh& mesh : prepared) {
     const Mesh& scene_mesh = *mesh.source->mesh;
     const Geometry& geometry = *scene_mesh.geometry;
@@ -650,19 +658,18 @@ std::string versioned_source(const std::string& source) {
   return "#version 100\n" + source;
 }
 
-ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene& scene) {
+namespace {
+
+// Validates, drops GL errors left by earlier calls and sets the state WebGL
+// keeps; returns GL_RENDERER.
+std::string begin_reference_draw(const GlFunctions& gl, const ReferenceScene& scene,
+                                 std::vector<std::string>& warnings) {
   validate_reference_scene(scene);
-  // Drop errors left by earlier calls (bounded: without a context GL may
-  // report one forever).
+  // Bounded: without a context GL may report an error forever.
   for (int pending = 0; pending < 32 && gl.GetError() != GL_NO_ERROR; ++pending) {
   }
   const GLubyte* renderer = gl.GetString(GL_RENDERER);
   if (renderer == nullptr) throw ReferenceError("no GL context is current for the reference driver");
-  ReferenceFrame result;
-  result.renderer = reinterpret_cast<const char*>(renderer);
-  result.vertex_outputs.resize(scene.meshes.size());
-  std::vector<std::string> warnings;
-
   // WebGL has no dithering in practice and always draws points as sprites
   // with the shader's gl_PointSize; a compatibility context needs asking.
   gl.Disable(GL_DITHER);
@@ -675,13 +682,29 @@ ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene&
   gl.GetIntegerv(GL_POINT_SPRITE_COORD_ORIGIN, &sprite_origin);
   if (sprite_origin != GL_UPPER_LEFT)
     warnings.push_back("reference driver: gl_PointCoord's origin is not the upper left; point sprites differ");
+  return reinterpret_cast<const char*>(renderer);
+}
 
-  GlObjects objects(gl);
+std::vector<PreparedMesh> prepare_meshes(const GlFunctions& gl, GlObjects& objects, const ReferenceScene& scene,
+                                         std::vector<std::string>& warnings) {
   std::vector<PreparedMesh> prepared;
   for (size_t index = 0; index < scene.meshes.size(); ++index)
     // three.js leaves a frustum-culled object out before any GL call.
     if (scene.meshes[index].mesh->visible && !culled_by_frustum(*scene.meshes[index].mesh, *scene.camera))
       prepared.push_back(prepare_mesh(gl, objects, scene, index, warnings));
+  return prepared;
+}
+
+}  // namespace
+
+ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene& scene) {
+  std::vector<std::string> warnings;
+  ReferenceFrame result;
+  result.renderer = begin_reference_draw(gl, scene, warnings);
+  result.vertex_outputs.resize(scene.meshes.size());
+
+  GlObjects objects(gl);
+  std::vector<PreparedMesh> prepared = prepare_meshes(gl, objects, scene, warnings);
   for (PreparedMesh& mesh : prepared) {
     if (!mesh.captures) continue;
     capture_vertex_outputs(gl, objects, mesh, warnings);
@@ -696,6 +719,28 @@ ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene&
 
   result.frame = read_framebuffer(gl, scene.width, scene.height);
   gl.Disable(GL_STENCIL_TEST);
+  result.warnings = without_repeats(warnings);
+  return result;
+}
+
+ApplicationFrames time_application_frames(const GlFunctions& gl, const ReferenceScene& scene, int frames) {
+  if (frames < 1) throw ReferenceError("time_application_frames needs at least one frame");
+  std::vector<std::string> warnings;
+  ApplicationFrames result;
+  result.renderer = begin_reference_draw(gl, scene, warnings);
+  GlObjects objects(gl);
+  ReferenceScene drawn = scene;
+  drawn.capture_vertex_outputs = false;
+  const std::vector<PreparedMesh> prepared = prepare_meshes(gl, objects, drawn, warnings);
+  // llvmpipe compiles its shader variants at the first draw call, as a
+  // browser's driver does once per page, not per frame.
+  draw_frame(gl, drawn, prepared, false);
+  for (int frame = 0; frame < frames; ++frame) {
+    const auto started = std::chrono::steady_clock::now();
+    draw_frame(gl, drawn, prepared, false);
+    result.frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+  }
+  result.frame = read_framebuffer(gl, scene.width, scene.height);
   result.warnings = without_repeats(warnings);
   return result;
 }

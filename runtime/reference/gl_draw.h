@@ -25,6 +25,12 @@ std::string versioned_source(const std::string& source);
 // Validates first. Throws ReferenceError.
 ReferenceFrame draw_reference_scene(const GlFunctions& gl, const ReferenceScene& scene);
 
+// Draws as an application does: compiles, links and uploads once, draws one
+// untimed frame, then times `frames` frames of clear, draw calls and
+// glFinish, with no capture, no stencil marking and no read-back inside.
+// Reads the last frame back after the timing. Throws ReferenceError.
+ApplicationFrames time_application_frames(const GlFunctions& gl, const ReferenceScene& scene, int frames);
+
 // RGBA float pixels read back from GL, whose rows run bottom-up, in image
 // order (rows top-down).
 std::vector<float> float_rows_top_down(const float* bottom_up, int width, int height);

@@ -109,15 +109,25 @@ class OsmesaDriver : public ReferenceDriver {
   std::string version() const override { return version_; }
 
   ReferenceFrame draw(const ReferenceScene& scene) override {
-    validate_reference_scene(scene);
-    if ((max_width_ > 0 && scene.width > max_width_) || (max_height_ > 0 && scene.height > max_height_))
-      throw ReferenceError("frame size " + std::to_string(scene.width) + "x" + std::to_string(scene.height) +
-                           " exceeds OSMesa's " + std::to_string(max_width_) + "x" + std::to_string(max_height_));
+    check_size(scene);
     make_current(scene.width, scene.height);
     return draw_reference_scene(gl_, scene);
   }
 
+  ApplicationFrames time_application_frames(const ReferenceScene& scene, int frames) override {
+    check_size(scene);
+    make_current(scene.width, scene.height);
+    return glint::time_application_frames(gl_, scene, frames);
+  }
+
  private:
+  void check_size(const ReferenceScene& scene) const {
+    validate_reference_scene(scene);
+    if ((max_width_ > 0 && scene.width > max_width_) || (max_height_ > 0 && scene.height > max_height_))
+      throw ReferenceError("frame size " + std::to_string(scene.width) + "x" + std::to_string(scene.height) +
+                           " exceeds OSMesa's " + std::to_string(max_width_) + "x" + std::to_string(max_height_));
+  }
+
   // OSMesa draws into memory we own; making it current again resizes it.
   void make_current(int width, int height) {
     pixels_.assign(static_cast<size_t>(width) * height * 4, 0);

@@ -60,6 +60,16 @@ struct ReferenceFrame {
   double draw_ms = 0;    // clear, draw calls and glFinish; not compile, link or upload
 };
 
+// Frames timed as an application draws them (ReferenceDriver::time_application_frames).
+struct ApplicationFrames {
+  std::vector<double> frame_ms;  // each timed frame: clear, draw calls and glFinish
+  // The last frame, read back after the timing. covered is all 0: an
+  // application's frame has no stencil marking.
+  Framebuffer frame;
+  std::vector<std::string> warnings;
+  std::string renderer;
+};
+
 // A shader GL will not compile or link, bad input (null pointers, indices past
 // the vertex count, short attribute arrays), or a GL error while drawing.
 // what() is one line; info_log() holds GL's whole log when there is one.
@@ -86,6 +96,10 @@ class ReferenceDriver {
   // time per driver, and the driver's context is made current on the
   // calling thread.
   virtual ReferenceFrame draw(const ReferenceScene& scene) = 0;
+  // What an application's frame costs this driver: the shaders compiled,
+  // linked and the buffers uploaded once, one untimed frame, then `frames`
+  // timed frames of clear, draw calls and glFinish only. Throws ReferenceError.
+  virtual ApplicationFrames time_application_frames(const ReferenceScene& scene, int frames) = 0;
 };
 
 struct ReferenceDriverOptions {

@@ -80,15 +80,8 @@ double time_reference_driver(const LoadedScene& loaded, const std::string& drive
   driver_options.threads = threads;
   std::unique_ptr<ReferenceDriver> reference = make_reference_driver(driver, driver_options);
   std::vector<std::string> warnings;
-  ReferenceInput input = make_reference_input(loaded, width, height, true, warnings);
-  input.scene.capture_vertex_outputs = false;
-  input.scene.warm_up = true;
-  std::vector<double> samples;
-  for (int frame = 0; frame < frames; ++frame) {
-    samples.push_back(reference->draw(input.scene).draw_ms);
-    input.scene.warm_up = false;  // the shaders are compiled now
-  }
-  return median(samples);
+  const ReferenceInput input = make_reference_input(loaded, width, height, true, warnings);
+  return median(reference->time_application_frames(input.scene, frames).frame_ms);
 }
 
 ImagePixel pixel_to_trace(const Framebuffer& frame) {

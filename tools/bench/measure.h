@@ -29,8 +29,10 @@ struct InterpreterTiming {
 // Draws one untimed frame, then `frames` timed ones.
 InterpreterTiming time_interpreter(const LoadedScene& loaded, const RenderOptions& options, int frames);
 
-// Median draw time of `frames` frames through an OSMesa driver, after one
-// untimed frame that compiles its shaders. Only one driver name and thread
+// Median frame time of `frames` frames through an OSMesa driver, timed as an
+// application draws (ReferenceDriver::time_application_frames): clear, draw
+// calls and glFinish, after the shaders are compiled, linked and the buffers
+// uploaded and one untimed frame is drawn. Only one driver name and thread
 // count may be used per process. Throws ReferenceError or std::runtime_error.
 double time_reference_driver(const LoadedScene& loaded, const std::string& driver, int width, int height,
                              int threads, int frames);

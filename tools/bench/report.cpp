@@ -35,6 +35,33 @@ nlohmann::json optional_json(const std::optional<double>& value) {
 
 }  // namespace
 
+const std::vector<BenchColumn>& bench_columns() {
+  static const std::vector<BenchColumn> columns = {
+      {"interp_ms", "interpreter frame",
+       "glint's Renderer drawing the loaded scene into its framebuffer (clear, vertex and fragment shading, "
+       "rasterization, depth test and blending), median of the timed frames after one untimed frame; loading, "
+       "compiling and thread start are outside"},
+      {"llvmpipe_ms", "llvmpipe frame",
+       "Mesa llvmpipe through OSMesa timed as an application draws: clear, the draw calls and glFinish only; "
+       "shader compile and link, buffer and uniform upload and one untimed frame come before, read-back after, "
+       "none of it timed; median of the timed frames"},
+      {"softpipe_ms", "softpipe frame", "Mesa softpipe, timed as the llvmpipe frame is"},
+      {"parse_ms", "parse + lowering", "glslang's parse and the lowering to glint's IR, of every material"},
+      {"load_ms", "whole scene load",
+       "reading the input, building the scene and compiling, as glint render does before drawing"},
+      {"trace_ms", "trace one pixel",
+       "glint trace --pixel in process: the frame drawn with a pixel probe, then the visible fragment replayed "
+       "under a trace recorder"},
+      {"trace_process_ms", "whole glint trace process", "a whole glint trace --pixel process, start to exit"},
+      {"show_ms", "--show frame", "a glint render --show gl_FragColor frame, the probe read back per fragment"},
+      {"peak_rss_mb", "peak memory", "the bench process's peak resident memory, in MB"},
+      {"ratio", "interpreter / llvmpipe",
+       "the interpreter frame's time over the driver's frame time (the scaling tables' ratio too); under 1 "
+       "means glint draws faster"},
+  };
+  return columns;
+}
+
 std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling) {
   std::string out;
   for (const SceneBenchmark& bench : scenes) {
@@ -55,6 +82,11 @@ std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const 
            padded(bench.show_ms ? ratio(*bench.show_ms, bench.interp_ms) : "-", 8) + "\n";
     out += "  peak memory         " + padded(fixed(bench.peak_rss_mb), 9) + " MB\n";
   }
+  if (!scenes.empty()) {
+    out += "\nwhat each row times:\n";
+    for (const BenchColumn& column : bench_columns())
+      out += "  " + std::string(column.label) + ": " + column.times + ".\n";
+  }
   for (const ScalingSeries& series : scaling) {
     out += "\nscaling by " + series.varied + ": " + series.scene + "\n";
     out += "  " + padded(series.varied == "resolution" ? "size" : "segments", 10, false) + padded("triangles", 10) +
@@ -73,6 +105,8 @@ std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const 
 
 std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling) {
   nlohmann::json root;
+  root["columns"] = nlohmann::json::object();
+  for (const BenchColumn& column : bench_columns()) root["columns"][column.field] = column.times;
   root["scenes"] = nlohmann::json::array();
   for (const SceneBenchmark& bench : scenes) {
     root["scenes"].push_back({{"scene", bench.scene},

@@ -36,9 +36,20 @@ struct ScalingSeries {
   std::vector<ScalingPoint> points;
 };
 
+// What each measurement times, one entry per JSON field ("interp_ms", …),
+// in the order the table prints them. The table's legend, the JSON's
+// "columns" and `glint bench --help` all print these.
+struct BenchColumn {
+  const char* field;
+  const char* label;  // the table's row
+  const char* times;  // one sentence
+};
+const std::vector<BenchColumn>& bench_columns();
+
 std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling);
-// {"scenes": [{"scene", "width", "height", "threads", "interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms",
-// "trace_ms", "show_ms", "peak_rss_mb", …}], "scaling": […]}; a driver that could not run gives null.
+// {"columns": {field: what it times}, "scenes": [{"scene", "width", "height", "threads", "interp_ms",
+// "llvmpipe_ms", "softpipe_ms", "parse_ms", "trace_ms", "show_ms", "peak_rss_mb", …}], "scaling": […]};
+// a driver that could not run gives null.
 std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const std::vector<ScalingSeries>& scaling);
 
 }  // namespace glint
