@@ -24,6 +24,7 @@
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tools/check/draw_findings.h"
+#include "tools/scene/scene_input.h"
 #include "tests/program_builder.h"
 #include "tests/test_support.h"
 
@@ -695,6 +696,41 @@ TEST(RenderGlsl, MoreThreadsThanRowsGiveTheSingleThreadFrame) {
   const RenderResult many = render(scene, scene.cameras.at(0), programs, threaded);
   EXPECT_EQ(many.frame.color, one.frame.color);
   EXPECT_EQ(many.frame.covered, one.frame.covered);
+}
+
+// Points and lines are set up in chunks and rasterized stripe by stripe on
+// every thread, as triangles are: any thread count, and a second frame of
+// the same renderer, must give the one-thread frame bit for bit.
+TEST(RenderThreads, PointsAndLinesGiveTheSingleThreadFrame) {
+  for (const char* name : {"points_sizes", "points_material", "lines_angles", "lines_perspective"}) {
+    SceneOptions scene_options;
+    scene_options.input = std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/" + name + ".json";
+    scene_options.size = "317x211";  // odd, so the last stripe ends on a half quad
+    scene_options.quiet = true;
+    const LoadedScene loaded = load_scene_input(scene_options);
+    ASSERT_TRUE(loaded.ok()) << name;
+    const RenderOptions single = loaded.render_options(scene_options);
+    const RenderResult one = render(loaded.scene, *loaded.camera, loaded.programs, single);
+    ASSERT_FALSE(one.error.failed()) << name << ": " << one.error.message;
+    ASSERT_GT(covered_count(one.frame), 200) << name;
+    for (int threads : {2, 3, 8}) {
+      RenderOptions threaded = single;
+      threaded.threads = threads;
+      Renderer renderer(threaded);
+      for (int frame = 0; frame < 2; ++frame) {
+        const RenderResult& many = renderer.draw(loaded.scene, *loaded.camera, loaded.programs);
+        ASSERT_FALSE(many.error.failed()) << name << ": " << many.error.message;
+        EXPECT_EQ(many.frame.color, one.frame.color) << name << ", " << threads << " threads, frame " << frame;
+        EXPECT_EQ(many.frame.depth, one.frame.depth) << name << ", " << threads << " threads, frame " << frame;
+        EXPECT_EQ(many.frame.covered, one.frame.covered) << name << ", " << threads << " threads, frame " << frame;
+        EXPECT_EQ(many.statistics.fragments_shaded, one.statistics.fragments_shaded) << name;
+        EXPECT_EQ(many.statistics.triangles_in, one.statistics.triangles_in) << name;
+        EXPECT_EQ(many.statistics.triangles_clipped, one.statistics.triangles_clipped) << name;
+        EXPECT_EQ(many.statistics.fragments_depth_failed, one.statistics.fragments_depth_failed) << name;
+        EXPECT_EQ(many.warnings, one.warnings) << name;
+      }
+    }
+  }
 }
 
 // --- what the drawing commands say about a draw ----------------------------

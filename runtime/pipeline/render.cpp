@@ -88,17 +88,19 @@ struct alignas(64) BandStatistics {
   RenderStatistics counted;
 };
 
-// The triangles of one chunk, set up in submission order, kept between
-// frames so that their plane storage is reused. Aligned, as BandStatistics,
-// since neighbouring chunks are set up at once.
+// The triangles (SetupTriangle) or points and lines (SetupPrimitive) of
+// one chunk, set up in submission order, kept between frames so that their
+// plane storage is reused. Aligned, as BandStatistics, since neighbouring
+// chunks are set up at once.
+template <typename Primitive>
 struct alignas(64) SetupList {
-  std::vector<SetupTriangle> triangles;
-  std::vector<uint32_t> sources;  // the geometry's triangle number of each
+  std::vector<Primitive> primitives;
+  std::vector<uint32_t> sources;  // the geometry's triangle (or point, or line) number of each
   size_t count = 0;
-  // For each stripe, the triangles that reach into it, so that a stripe
-  // visits only its own and not every triangle's bounds.
+  // For each stripe, the primitives that reach into it, so that a stripe
+  // visits only its own and not every primitive's bounds.
   std::vector<std::vector<uint32_t>> stripe_bins;
-  RenderStatistics counted;  // triangles in, clipped and culled
+  RenderStatistics counted;  // primitives in, clipped and culled
 
   void clear(size_t stripe_count) {
     count = 0;
@@ -106,34 +108,73 @@ struct alignas(64) SetupList {
     stripe_bins.resize(stripe_count);
     for (std::vector<uint32_t>& bin : stripe_bins) bin.clear();
   }
+  // The storage for the next primitive, reused from an earlier frame when there is one.
+  Primitive& next() {
+    if (count == primitives.size()) {
+      primitives.emplace_back();
+      sources.push_back(0);
+    }
+    return primitives[count];
+  }
+  // Keeps the primitive next() gave, binned into the stripes its rows reach.
+  void keep(uint32_t source) {
+    const Primitive& kept = primitives[count];
+    for (int stripe = kept.first_row / kStripeRows; stripe <= kept.last_row / kStripeRows; ++stripe) {
+      stripe_bins[static_cast<size_t>(stripe)].push_back(static_cast<uint32_t>(count));
+    }
+    sources[count++] = source;
+  }
 };
+using TriangleList = SetupList<SetupTriangle>;
+using PointOrLineList = SetupList<SetupPrimitive>;
+
+// Chunks of `primitive_count` primitives, each set up by whichever worker
+// is free into its own list; the lists in chunk order are the submission
+// order. `set_up(first, end, worker, list)` sets up one chunk.
+template <typename Primitive, typename SetUp>
+void set_up_in_chunks(size_t primitive_count, WorkerPool& pool, std::vector<SetupList<Primitive>>& lists,
+                      const SetUp& set_up) {
+  const size_t chunks = std::clamp<size_t>(primitive_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
+  lists.resize(chunks);  // the same every frame for one geometry
+  std::atomic<size_t> next_chunk{0};
+  auto setup_task = [&](size_t worker) {
+    for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {
+      set_up(primitive_count * chunk / chunks, primitive_count * (chunk + 1) / chunks, worker, lists[chunk]);
+    }
+  };
+  pool.run(std::min(chunks, pool.size()), setup_task);
+}
+
+// The shaded corners of one primitive, vertex_id(k) being the geometry's
+// vertex of corner k; false when one of them was not shaded.
+template <typename VertexId>
+bool shaded_corners(const ShadedVertices& shaded, uint32_t count, const VertexId& vertex_id, ClipVertex* corners) {
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t slot = shaded.slot_of(vertex_id(k));
+    if (slot == kNotShaded) return false;
+    corners[k].position = shaded.positions[slot];
+    corners[k].varyings = shaded.varyings_of(slot);
+  }
+  return true;
+}
 
 // Clips and sets up the geometry's triangles [first, end) into `list`.
 void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
-                      size_t end, int width, int height, size_t stripe_count, Clipper& clipper, SetupList& list) {
+                      size_t end, int width, int height, size_t stripe_count, Clipper& clipper, TriangleList& list) {
   list.clear(stripe_count);
   const Geometry& geometry = *mesh.geometry;
   // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
   const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
   const Viewport viewport{width, height};
   const TriangleSetup setup(width, height, layout.components);
-  size_t drawn = 0;
   RenderStatistics counted;
   const bool indexed = !geometry.index.empty();
   for (size_t t = first; t < end; ++t) {
     ClipVertex corners[3];
-    bool valid = true;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t vertex_id = indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
-      const uint32_t slot = shaded.slot_of(vertex_id);
-      if (slot == kNotShaded) {
-        valid = false;
-        break;
-      }
-      corners[k].position = shaded.positions[slot];
-      corners[k].varyings = shaded.varyings_of(slot);
-    }
-    if (!valid) continue;
+    const auto vertex_id = [&](uint32_t k) {
+      return indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
+    };
+    if (!shaded_corners(shaded, 3, vertex_id, corners)) continue;
     ++counted.triangles_in;
 
     ClipVertex polygon[kMaxClipVertices];
@@ -156,22 +197,62 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
       const WindowVertex& a = unclipped ? window[0] : window[k - 1];
       const WindowVertex& b = unclipped ? window[1] : window[k];
       const WindowVertex& c = unclipped ? window[2] : window[0];
-      if (drawn == list.triangles.size()) {
-        list.triangles.emplace_back();
-        list.sources.push_back(0);
-      }
-      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.triangles[drawn]);
+      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.next());
       if (set_up == SetupOutcome::Culled) culled = true;
-      if (set_up != SetupOutcome::Drawn) continue;
-      const SetupTriangle& set = list.triangles[drawn];
-      for (int stripe = set.first_row / kStripeRows; stripe <= set.last_row / kStripeRows; ++stripe) {
-        list.stripe_bins[static_cast<size_t>(stripe)].push_back(static_cast<uint32_t>(drawn));
-      }
-      list.sources[drawn++] = static_cast<uint32_t>(t);
+      if (set_up == SetupOutcome::Drawn) list.keep(static_cast<uint32_t>(t));
     }
     if (culled) ++counted.triangles_culled;
   }
-  list.count = drawn;
+  list.counted = counted;
+}
+
+// What set_up_points_or_lines needs of the draw besides the chunk.
+struct PointOrLineDraw {
+  const ShadedVertices* shaded = nullptr;
+  const std::vector<uint32_t>* vertices = nullptr;  // primitive_vertices()
+  uint32_t per_primitive = 1;                       // 1: points, 2: lines
+  uint32_t varying_components = 0;
+  bool reads_point_size = false;          // gl_PointSize follows the varyings
+  uint32_t point_coord_offset = kNoRegister;
+  int width = 0, height = 0;
+};
+
+// Clips and sets up the points or lines [first, end) into `list`.
+void set_up_points_or_lines(const PointOrLineDraw& draw, size_t first, size_t end, size_t stripe_count,
+                            Clipper& clipper, PointOrLineList& list) {
+  list.clear(stripe_count);
+  const ShadedVertices& shaded = *draw.shaded;
+  const Viewport viewport{draw.width, draw.height};
+  RenderStatistics counted;
+  for (size_t primitive_number = first; primitive_number < end; ++primitive_number) {
+    ClipVertex ends[2];
+    const auto vertex_id = [&](uint32_t k) { return (*draw.vertices)[primitive_number * draw.per_primitive + k]; };
+    if (!shaded_corners(shaded, draw.per_primitive, vertex_id, ends)) continue;
+    ++counted.triangles_in;
+
+    bool drawn = false;
+    if (draw.per_primitive == 1) {
+      if (clip_outcode(ends[0].position) != 0) continue;
+      WindowVertex window = viewport.to_window(ends[0].position, true);
+      window.varyings = ends[0].varyings;
+      // A shader that never writes gl_PointSize gets GL's default size 1.
+      const float size = draw.reads_point_size ? ends[0].varyings[draw.varying_components] : 1.0f;
+      drawn = setup_point(window, size, draw.width, draw.height, draw.varying_components, draw.point_coord_offset,
+                          list.next());
+    } else {
+      ClipVertex clipped[2];
+      const ClipOutcome outcome = clipper.clip_line(ends, clipped);
+      if (outcome == ClipOutcome::Outside) continue;
+      if (outcome == ClipOutcome::Clipped) ++counted.triangles_clipped;
+      WindowVertex window[2];
+      for (int k = 0; k < 2; ++k) {
+        window[k] = viewport.to_window(clipped[k].position, !clipped[k].generated);
+        window[k].varyings = clipped[k].varyings;
+      }
+      drawn = setup_line(window[0], window[1], draw.width, draw.height, draw.varying_components, list.next());
+    }
+    if (drawn) list.keep(static_cast<uint32_t>(primitive_number));
+  }
   list.counted = counted;
 }
 
@@ -191,29 +272,61 @@ void clear_stripe(Framebuffer& frame, const PixelRegion& stripe, const glm::vec3
             uint8_t{0});
 }
 
-// Rasterizes every set-up triangle into the stripes a band takes, a stripe
+const SetupTriangle& planes_of(const SetupTriangle& triangle) { return triangle; }
+const SetupTriangle& planes_of(const SetupPrimitive& primitive) { return primitive.attributes; }
+uint64_t rasterize(const SetupTriangle& triangle, int height, const PixelRegion& region, QuadSink& sink) {
+  return rasterize_triangle(triangle, height, region, sink);
+}
+uint64_t rasterize(const SetupPrimitive& primitive, int height, const PixelRegion& region, QuadSink& sink) {
+  return rasterize_primitive(primitive, height, region, sink);
+}
+
+// Rasterizes every set-up primitive into the stripes a band takes, a stripe
 // at a time, so that the stripe's depth and colour stay in cache; the
 // frame's first draw clears each stripe just before (`clear`, null
 // otherwise), as llvmpipe clears a tile. Bands take the next stripe nobody
 // has taken, so they stay busy until the last one. Each pixel is in one
 // stripe and sees the triangles in submission order, so the result does not
 // depend on which band took which stripe.
-ExecutionError rasterize_band(const std::vector<SetupList>& lists, const std::vector<PixelRegion>& stripes,
+template <typename Primitive>
+ExecutionError rasterize_band(const std::vector<SetupList<Primitive>>& lists, const std::vector<PixelRegion>& stripes,
                               std::atomic<size_t>& next_stripe, Framebuffer& frame, const glm::vec3* clear,
                               FragmentStage& fragments) {
   const int height = frame.height;
   for (size_t taken = next_stripe++; taken < stripes.size(); taken = next_stripe++) {
     const PixelRegion& stripe = stripes[taken];
     if (clear != nullptr) clear_stripe(frame, stripe, *clear);
-    for (const SetupList& list : lists) {
+    for (const SetupList<Primitive>& list : lists) {
       for (uint32_t i : list.stripe_bins[taken]) {
         if (fragments.error().failed()) break;
-        fragments.begin_triangle(list.triangles[i], list.sources[i], /*outlives_batch=*/true);
-        rasterize_triangle(list.triangles[i], height, stripe, fragments);
+        fragments.begin_triangle(planes_of(list.primitives[i]), list.sources[i], /*outlives_batch=*/true);
+        rasterize(list.primitives[i], height, stripe, fragments);
       }
     }
   }
   return fragments.flush();
+}
+
+// Counts what setup counted, then has each band (one per fragment stage)
+// rasterize every list into the stripes it takes. Returns the first band's
+// error.
+template <typename Primitive>
+ExecutionError rasterize_in_bands(WorkerPool& pool, const std::vector<SetupList<Primitive>>& lists,
+                                  const std::vector<PixelRegion>& stripes, const glm::vec3* clear,
+                                  const std::vector<std::unique_ptr<FragmentStage>>& stages,
+                                  std::vector<BandStatistics>& statistics, std::vector<ExecutionError>& errors,
+                                  RenderResult& result) {
+  for (const SetupList<Primitive>& list : lists) add_statistics(result.statistics, list.counted);
+  std::atomic<size_t> next_stripe{0};
+  auto band_task = [&](size_t band) {
+    errors[band] = rasterize_band(lists, stripes, next_stripe, result.frame, clear, *stages[band]);
+  };
+  pool.run(stages.size(), band_task);
+  for (const BandStatistics& part : statistics) add_statistics(result.statistics, part.counted);
+  for (const ExecutionError& band_error : errors) {
+    if (band_error.failed()) return band_error;
+  }
+  return {};
 }
 
 // The vertex numbers of the primitives a mesh draws, as GL assembles them
@@ -266,10 +379,16 @@ struct Renderer::MeshDraw {
   ShadedVertices shaded;
   std::unique_ptr<OutputMerge> merge;
   std::vector<Clipper> clippers;             // one per worker
-  std::vector<SetupList> setup_lists;        // one per chunk of triangles
+  std::vector<TriangleList> setup_lists;     // one per chunk of triangles
   std::vector<BandStatistics> statistics;    // one per band
   std::vector<std::unique_ptr<FragmentStage>> fragment_stages;
   std::vector<ExecutionError> errors;
+  // Points and lines: one list per chunk, and the bands' fragment stages,
+  // whose layout adds gl_PointCoord for points.
+  std::vector<PointOrLineList> point_or_line_lists;
+  VaryingLayout point_or_line_layout;
+  bool staged_points = false;  // which of the two the stages below are for
+  std::vector<std::unique_ptr<FragmentStage>> point_or_line_stages;
 };
 
 Renderer::Renderer(const RenderOptions& options) : options_(options) {
@@ -380,32 +499,15 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   // into the stripes it takes.
   const Geometry& geometry = *mesh.geometry;
   const size_t triangle_count = (geometry.index.empty() ? geometry.vertex_count : geometry.index.size()) / 3;
-  // Chunks of triangles, taken by whichever worker is free, each set up
-  // into its own list; the lists in chunk order are the submission order.
-  const size_t chunks = std::clamp<size_t>(triangle_count / kTrianglesPerChunk, 1, kMaxSetupChunks);
-  draw.setup_lists.resize(chunks);  // the same every frame for one geometry
-  std::atomic<size_t> next_chunk{0};
-  auto setup_task = [&](size_t worker) {
-    for (size_t chunk = next_chunk++; chunk < chunks; chunk = next_chunk++) {
-      set_up_triangles(mesh, draw.shaded, draw.layout, triangle_count * chunk / chunks,
-                       triangle_count * (chunk + 1) / chunks, options_.width, options_.height, stripes_.size(),
-                       draw.clippers[worker], draw.setup_lists[chunk]);
-    }
-  };
-  pool_->run(std::min(chunks, pool_->size()), setup_task);
-  for (const SetupList& list : draw.setup_lists) add_statistics(result_.statistics, list.counted);
-  std::atomic<size_t> next_stripe{0};
-  auto band_task = [&](size_t band) {
-    draw.errors[band] = rasterize_band(draw.setup_lists, stripes_, next_stripe, result_.frame,
-                                       clear_pending_ ? &background_ : nullptr, *draw.fragment_stages[band]);
-  };
-  pool_->run(bands_, band_task);
+  set_up_in_chunks(triangle_count, *pool_, draw.setup_lists, [&](size_t first, size_t end, size_t worker, TriangleList& list) {
+    set_up_triangles(mesh, draw.shaded, draw.layout, first, end, options_.width, options_.height, stripes_.size(),
+                     draw.clippers[worker], list);
+  });
+  const ExecutionError band_error =
+      rasterize_in_bands(*pool_, draw.setup_lists, stripes_, clear_pending_ ? &background_ : nullptr,
+                         draw.fragment_stages, draw.statistics, draw.errors, result_);
   clear_pending_ = false;
-  for (const BandStatistics& part : draw.statistics) add_statistics(result_.statistics, part.counted);
-  for (const ExecutionError& band_error : draw.errors) {
-    if (band_error.failed()) return band_error;
-  }
-  return {};
+  return band_error;
 }
 
 // Points and lines share the vertex stage, fragment stage and output merge
@@ -450,66 +552,49 @@ ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_inde
     fragment_layout.links.push_back(coord);
   }
 
-  ShadedVertices shaded;
-  ExecutionError error =
-      run_vertex_stage(vertex, geometry, draw.vertex_uniforms, vertex_layout, vertex_execution, shaded, warnings);
-  result.statistics.vertices_shaded += shaded.positions.size();
+  ExecutionError error = draw.vertex_stage->run(geometry, draw.vertex_uniforms, vertex_layout, vertex_execution,
+                                                draw.shaded, warnings);
+  result.statistics.vertices_shaded += draw.shaded.positions.size();
   if (error.failed()) return error;
 
-  OutputMerge merge(result.frame, merge_state(material));
-  FragmentStage fragments(fragment, fragment_layout, draw.fragment_uniforms, fragment_execution, merge, result.statistics,
-                          width, height);
-  fragments.set_probe(options_.probe);
-  const PixelRegion whole{0, width - 1, 0, height - 1};
-  const Viewport viewport{width, height};
-  Clipper clipper(layout.components);
-  SetupPrimitive primitive;
-
-  uint32_t per_primitive = 1;
-  const std::vector<uint32_t> vertices = primitive_vertices(geometry, mesh.primitive, per_primitive);
-  for (size_t first = 0; first + per_primitive <= vertices.size() && !fragments.error().failed();
-       first += per_primitive) {
-    ClipVertex ends[2];
-    bool valid = true;
-    for (uint32_t k = 0; k < per_primitive; ++k) {
-      const uint32_t id = vertices[first + k];
-      const uint32_t slot = shaded.slot_of(id);
-      if (slot == kNotShaded) {
-        valid = false;
-        break;
-      }
-      ends[k].position = shaded.positions[slot];
-      ends[k].varyings = shaded.varyings_of(slot);
+  draw.merge->set_state(merge_state(material));
+  if (draw.point_or_line_stages.empty() || draw.staged_points != points) {
+    draw.point_or_line_layout = fragment_layout;
+    draw.staged_points = points;
+    draw.point_or_line_stages.clear();
+    for (size_t band = 0; band < bands_; ++band) {
+      draw.point_or_line_stages.push_back(std::make_unique<FragmentStage>(
+          fragment, draw.point_or_line_layout, std::vector<UniformAssignment>{}, options_.execution, *draw.merge,
+          draw.statistics[band].counted, width, height));
     }
-    if (!valid) continue;
-    ++result.statistics.triangles_in;
-    const uint32_t primitive_number = static_cast<uint32_t>(first / per_primitive);
-
-    bool drawn = false;
-    if (points) {
-      if (clip_outcode(ends[0].position) != 0) continue;
-      WindowVertex window = viewport.to_window(ends[0].position, true);
-      window.varyings = ends[0].varyings;
-      // A shader that never writes gl_PointSize gets GL's default size 1.
-      const float size = reads_point_size ? ends[0].varyings[layout.components] : 1.0f;
-      drawn = setup_point(window, size, width, height, layout.components, point_coord_offset, primitive);
-    } else {
-      ClipVertex clipped[2];
-      const ClipOutcome outcome = clipper.clip_line(ends, clipped);
-      if (outcome == ClipOutcome::Outside) continue;
-      if (outcome == ClipOutcome::Clipped) ++result.statistics.triangles_clipped;
-      WindowVertex window[2];
-      for (int k = 0; k < 2; ++k) {
-        window[k] = viewport.to_window(clipped[k].position, !clipped[k].generated);
-        window[k].varyings = clipped[k].varyings;
-      }
-      drawn = setup_line(window[0], window[1], width, height, layout.components, primitive);
-    }
-    if (!drawn) continue;
-    fragments.begin_triangle(primitive.attributes, primitive_number);
-    rasterize_primitive(primitive, height, whole, fragments);
   }
-  return fragments.flush();
+  for (size_t band = 0; band < bands_; ++band) {
+    FragmentStage& stage = *draw.point_or_line_stages[band];
+    stage.begin_draw(draw.fragment_uniforms, fragment_execution);
+    stage.set_probe(options_.probe);
+    draw.statistics[band].counted = RenderStatistics{};
+  }
+
+  // Set up in chunks on the workers, then rasterized stripe by stripe by
+  // the bands, as triangles are (draw_triangles).
+  PointOrLineDraw setup;
+  const std::vector<uint32_t> vertices = primitive_vertices(geometry, mesh.primitive, setup.per_primitive);
+  setup.shaded = &draw.shaded;
+  setup.vertices = &vertices;
+  setup.varying_components = layout.components;
+  setup.reads_point_size = reads_point_size;
+  setup.point_coord_offset = point_coord_offset;
+  setup.width = width;
+  setup.height = height;
+  set_up_in_chunks(vertices.size() / setup.per_primitive, *pool_, draw.point_or_line_lists,
+                   [&](size_t first, size_t end, size_t worker, PointOrLineList& list) {
+                     set_up_points_or_lines(setup, first, end, stripes_.size(), draw.clippers[worker], list);
+                   });
+  const ExecutionError band_error =
+      rasterize_in_bands(*pool_, draw.point_or_line_lists, stripes_, clear_pending_ ? &background_ : nullptr,
+                         draw.point_or_line_stages, draw.statistics, draw.errors, result);
+  clear_pending_ = false;
+  return band_error;
 }
 
 const RenderResult& Renderer::draw(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs) {
@@ -548,8 +633,6 @@ const RenderResult& Renderer::draw(const Scene& scene, const Camera& camera, con
                                  "or call the attribute 'position')");
     }
     if (options_.probe != nullptr) options_.probe->begin_mesh(i);
-    // Points and lines draw into a cleared frame; triangles clear it stripe by stripe.
-    if (mesh.primitive != PrimitiveKind::Triangles) clear_frame();
     const ExecutionError error = mesh.primitive != PrimitiveKind::Triangles
                                      ? draw_points_or_lines(mesh, i, camera, *mesh_programs)
                                      : draw_triangles(mesh, i, camera, *mesh_programs);
