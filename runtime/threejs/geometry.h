@@ -7,6 +7,7 @@
 // three.js stores them in a Float32Array, so results match the browser's bits.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -93,16 +94,19 @@ PolyhedronParameters tetrahedron_parameters(double radius, double detail);
 
 // r92's legacy Geometry: shared vertices and faces that carry their own
 // vertex normals and uvs.
+// The corners' normals and uvs are held in place, not each in a vector of
+// its own: a finely tessellated knot has a million faces.
 struct LegacyFace {
   uint32_t a = 0, b = 0, c = 0;
   glm::dvec3 normal{0.0};          // face.normal (computeFaceNormals)
-  std::vector<glm::dvec3> vertex_normals;  // 3, or empty
+  std::array<glm::dvec3, 3> vertex_normals{};  // meaningful when has_vertex_normals
+  bool has_vertex_normals = false;
   int material_index = 0;
 };
 struct LegacyGeometry {
   std::vector<glm::dvec3> vertices;
   std::vector<LegacyFace> faces;
-  std::vector<std::vector<glm::dvec2>> face_vertex_uvs;  // faceVertexUvs[0]: 3 per face, or empty
+  std::vector<std::array<glm::dvec2, 3>> face_vertex_uvs;  // faceVertexUvs[0]: one per face, or empty
 };
 
 // Geometry.fromBufferGeometry.

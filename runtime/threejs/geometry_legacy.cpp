@@ -2,8 +2,7 @@
 // (what every legacy constructor such as TorusKnotGeometry runs), and what
 // the renderer draws for such a Geometry (DirectGeometry, setFromObject).
 #include <cmath>
-#include <map>
-#include <tuple>
+#include <vector>
 
 #include "runtime/threejs/geometry.h"
 
@@ -16,6 +15,54 @@ int64_t javascript_round(double value) {
   const double lower = std::floor(value);
   return static_cast<int64_t>(value - lower >= 0.5 ? lower + 1 : lower);
 }
+
+// mergeVertices' key: the coordinates rounded to 4 decimals.
+struct RoundedPosition {
+  int64_t x = 0, y = 0, z = 0;
+  bool operator==(const RoundedPosition&) const = default;
+};
+// splitmix64's finalizer, which spreads every input bit over the low bits
+// the table indexes by.
+uint64_t mix(uint64_t value) {
+  value += 0x9E3779B97F4A7C15ull;
+  value = (value ^ (value >> 30)) * 0xBF58476D1CE4E5B9ull;
+  value = (value ^ (value >> 27)) * 0x94D049BB133111EBull;
+  return value ^ (value >> 31);
+}
+
+uint64_t hash_of(const RoundedPosition& key) {
+  return mix(mix(mix(static_cast<uint64_t>(key.x)) ^ static_cast<uint64_t>(key.y)) ^ static_cast<uint64_t>(key.z));
+}
+
+// The first vertex of each key, in one open-addressed table sized once, so
+// that merging allocates per geometry and not per vertex.
+class FirstOfEachKey {
+ public:
+  explicit FirstOfEachKey(size_t most_keys) {
+    size_t size = 16;
+    while (size < most_keys * 2) size *= 2;
+    slots_.assign(size, kEmpty);
+    keys_.reserve(most_keys);
+  }
+  // The number of `key` among the keys seen, adding it when new.
+  uint32_t number_of(const RoundedPosition& key) {
+    const size_t mask = slots_.size() - 1;
+    for (size_t slot = static_cast<size_t>(hash_of(key)) & mask;; slot = (slot + 1) & mask) {
+      if (slots_[slot] == kEmpty) {
+        slots_[slot] = static_cast<uint32_t>(keys_.size());
+        keys_.push_back(key);
+        return slots_[slot];
+      }
+      if (keys_[slots_[slot]] == key) return slots_[slot];
+    }
+  }
+  size_t count() const { return keys_.size(); }
+
+ private:
+  static constexpr uint32_t kEmpty = UINT32_MAX;
+  std::vector<uint32_t> slots_;
+  std::vector<RoundedPosition> keys_;
+};
 
 VertexAttribute make_attribute(const std::string& name, int item_size, size_t count) {
   VertexAttribute attribute;
@@ -51,10 +98,18 @@ LegacyGeometry legacy_from_buffers(const GeneratedBuffers& buffers) {
     face.b = b;
     face.c = c;
     face.material_index = material_index;
-    if (has_normals) face.vertex_normals = {normal_at(a), normal_at(b), normal_at(c)};
-    geometry.faces.push_back(std::move(face));
+    if (has_normals) {
+      face.vertex_normals = {normal_at(a), normal_at(b), normal_at(c)};
+      face.has_vertex_normals = true;
+    }
+    geometry.faces.push_back(face);
     if (has_uvs) geometry.face_vertex_uvs.push_back({uv_at(a), uv_at(b), uv_at(c)});
   };
+  size_t face_count = 0;
+  for (const GeneratedBuffers::Group& group : buffers.groups) face_count += group.count / 3;
+  if (buffers.groups.empty()) face_count = (!buffers.index.empty() ? buffers.index.size() : count) / 3;
+  geometry.faces.reserve(face_count);
+  if (has_uvs) geometry.face_vertex_uvs.reserve(face_count);
 
   const bool indexed = !buffers.index.empty();
   if (!buffers.groups.empty()) {
@@ -88,37 +143,32 @@ LegacyGeometry legacy_from_buffers(const GeneratedBuffers& buffers) {
 size_t merge_vertices(LegacyGeometry& geometry) {
   // Vertices whose coordinates agree to 4 decimals become one; the first keeps its position.
   constexpr double precision = 1e4;
-  std::map<std::tuple<int64_t, int64_t, int64_t>, uint32_t> first_with_key;
+  FirstOfEachKey unique_keys(geometry.vertices.size());
   std::vector<glm::dvec3> unique;
+  unique.reserve(geometry.vertices.size());
   std::vector<uint32_t> changes(geometry.vertices.size());
   for (uint32_t i = 0; i < geometry.vertices.size(); ++i) {
     const glm::dvec3& v = geometry.vertices[i];
-    const auto key = std::make_tuple(javascript_round(v.x * precision), javascript_round(v.y * precision),
-                                     javascript_round(v.z * precision));
-    auto found = first_with_key.find(key);
-    if (found == first_with_key.end()) {
-      first_with_key.emplace(key, i);
-      unique.push_back(v);
-      changes[i] = static_cast<uint32_t>(unique.size() - 1);
-    } else {
-      changes[i] = changes[found->second];
-    }
+    const RoundedPosition key{javascript_round(v.x * precision), javascript_round(v.y * precision),
+                              javascript_round(v.z * precision)};
+    changes[i] = unique_keys.number_of(key);
+    if (changes[i] == unique.size()) unique.push_back(v);
   }
 
   // A face left with two equal corners is dropped, and its uvs with it.
-  std::vector<LegacyFace> kept_faces;
-  std::vector<std::vector<glm::dvec2>> kept_uvs;
+  // Kept faces move down in place, in order.
+  size_t kept = 0, kept_uvs = 0;
   for (size_t i = 0; i < geometry.faces.size(); ++i) {
-    LegacyFace& face = geometry.faces[i];
+    LegacyFace face = geometry.faces[i];
     face.a = changes[face.a];
     face.b = changes[face.b];
     face.c = changes[face.c];
     if (face.a == face.b || face.b == face.c || face.c == face.a) continue;
-    kept_faces.push_back(std::move(face));
-    if (i < geometry.face_vertex_uvs.size()) kept_uvs.push_back(std::move(geometry.face_vertex_uvs[i]));
+    geometry.faces[kept++] = face;
+    if (i < geometry.face_vertex_uvs.size()) geometry.face_vertex_uvs[kept_uvs++] = geometry.face_vertex_uvs[i];
   }
-  geometry.faces = std::move(kept_faces);
-  geometry.face_vertex_uvs = std::move(kept_uvs);
+  geometry.faces.resize(kept);
+  geometry.face_vertex_uvs.resize(kept_uvs);
 
   const size_t removed = geometry.vertices.size() - unique.size();
   geometry.vertices = std::move(unique);
@@ -139,7 +189,7 @@ Geometry legacy_triangle_geometry(const LegacyGeometry& geometry) {
     push(positions, geometry.vertices[face.b]);
     push(positions, geometry.vertices[face.c]);
     for (int corner = 0; corner < 3; ++corner) {
-      push(normals, face.vertex_normals.size() == 3 ? face.vertex_normals[corner] : face.normal);
+      push(normals, face.has_vertex_normals ? face.vertex_normals[corner] : face.normal);
       // No face has vertex colours, so every vertex takes face.color, which is white.
       push(colors, glm::dvec3(1.0));
     }
