@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "runtime/observer.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
+#include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tests/test_support.h"
 
@@ -190,6 +193,60 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
   // What is left is per-draw bookkeeping: uniform values, options, a few dozen small blocks.
   EXPECT_LT(later, 4096u) << later_calls << " allocations";
   EXPECT_GT(covered_count(renderer.draw(scene, scene.cameras.at(0), programs).frame), 10000);
+}
+
+// A one-off frame's buffers are asked to be huge pages before their first
+// touch: each 4 KiB page's first touch is a fault, ~1300 for a 500×500 frame.
+TEST(Renderer, FramebufferIsAdvisedHugePages) {
+  RenderOptions options;
+  options.width = 500;
+  options.height = 500;
+  Renderer renderer(options);
+  const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
+  const Framebuffer& frame = renderer.draw(scene, scene.cameras.at(0), {}).frame;
+  ASSERT_EQ(frame.color.size(), 500u * 500u * 4u);
+  // /proc/self/smaps: each mapping's range line, then its fields; VmFlags
+  // holds "hg" for memory advised MADV_HUGEPAGE.
+  const auto advised = [](const void* address) {
+    std::FILE* smaps = std::fopen("/proc/self/smaps", "r");
+    if (smaps == nullptr) return std::string("no /proc/self/smaps");
+    const uintptr_t at = reinterpret_cast<uintptr_t>(address);
+    char line[512];
+    bool inside = false;
+    std::string flags = "no mapping holds it";
+    while (std::fgets(line, sizeof line, smaps) != nullptr) {
+      unsigned long first = 0, end = 0;
+      if (std::sscanf(line, "%lx-%lx ", &first, &end) == 2 && std::strchr(line, ':') != nullptr &&
+          std::strncmp(line, "VmFlags", 7) != 0) {
+        inside = first <= at && at < end;
+      } else if (inside && std::strncmp(line, "VmFlags:", 8) == 0) {
+        flags = line;
+      }
+    }
+    std::fclose(smaps);
+    return flags;
+  };
+  for (const void* buffer : {static_cast<const void*>(frame.color.data()), static_cast<const void*>(frame.depth.data())}) {
+    const std::string flags = advised(buffer);
+    EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
+  }
+}
+
+// Building the lecture's knot (r92's fromBufferGeometry and mergeVertices)
+// allocates per buffer, not per face or per vertex: a finely tessellated
+// knot has a hundred thousand faces.
+TEST(SceneLoad, MergingAKnotAllocatesPerBufferNotPerFace) {
+  const GeneratedBuffers buffers = torus_knot_buffers({1, 0.3, 400, 80, absent(), absent()}, "test knot");
+  counted_allocations = 0;
+  counting = true;
+  LegacyGeometry legacy = legacy_from_buffers(buffers);
+  const size_t removed = merge_vertices(legacy);
+  const Geometry drawn = legacy_triangle_geometry(legacy);
+  counting = false;
+  EXPECT_EQ(legacy.faces.size(), 400u * 80u * 2u);
+  EXPECT_EQ(removed, 401u * 81u - 400u * 80u) << "the seams merge";
+  EXPECT_EQ(drawn.vertex_count, 400u * 80u * 2u * 3u);
+  EXPECT_LT(counted_allocations.load(), 64u);
 }
 
 }  // namespace

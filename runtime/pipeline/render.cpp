@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <sys/mman.h>
+
 #include "runtime/pipeline/clipper.h"
 #include "runtime/pipeline/fragment_stage.h"
 #include "runtime/pipeline/output_merge.h"
@@ -44,6 +46,31 @@ void check_size(const RenderOptions& options) {
     bad("image of " + std::to_string(options.width) + "x" + std::to_string(options.height) + " has more than " +
         std::to_string(kMaxFramebufferPixels) + " pixels");
   }
+}
+
+// Gives `buffer` room for `count` elements, asking the kernel for
+// transparent huge pages before any is touched: a one-off frame's buffers
+// are touched once, and each 4 KiB page's first touch is a fault that costs
+// more than filling it (about 7 µs here, ~11 ms for a 500×500 frame). The
+// kernel aligns an anonymous mapping to 2 MiB only when its length is a
+// multiple of that, so the capacity is rounded up to where glibc's mapping
+// (the buffer and at most 32 bytes of chunk header) ends on a 2 MiB boundary. Only
+// a hint: where the kernel or allocator declines, the pages stay small.
+template <typename T>
+void reserve_untouched(std::vector<T>& buffer, size_t count) {
+  constexpr size_t kHugePage = size_t{2} << 20, kChunkHeader = 32, kPage = 4096;
+  const size_t bytes = count * sizeof(T);
+  buffer.clear();
+  buffer.shrink_to_fit();
+  if (bytes < kHugePage / 8) {  // a small frame gains nothing
+    buffer.reserve(count);
+    return;
+  }
+  const size_t mapped = (bytes + kChunkHeader + kHugePage - 1) / kHugePage * kHugePage;
+  buffer.reserve((mapped - kChunkHeader) / sizeof(T));
+  const uintptr_t first = reinterpret_cast<uintptr_t>(buffer.data()) & ~uintptr_t{kPage - 1};
+  const uintptr_t end = reinterpret_cast<uintptr_t>(buffer.data() + buffer.capacity());
+  madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE);
 }
 
 std::string mesh_label(const Mesh& mesh, size_t index) {
@@ -413,6 +440,9 @@ void Renderer::size_frame() {
   if (frame.color.size() == pixels * 4) return;
   frame.width = options_.width;
   frame.height = options_.height;
+  reserve_untouched(frame.color, pixels * 4);
+  reserve_untouched(frame.depth, pixels);
+  reserve_untouched(frame.covered, pixels);
   frame.color.resize(pixels * 4);
   frame.depth.resize(pixels);
   frame.covered.resize(pixels);
