@@ -118,7 +118,8 @@ void append_bound_values(std::vector<Scalar>& registers, const std::vector<Bound
   }
 }
 
-std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds, const uint8_t* assigned) {
+std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds, const uint8_t* assigned,
+                         Digits digits) {
   const auto at = [&](uint32_t offset) { return assigned != nullptr ? assigned + offset : nullptr; };
   if (type.is_array()) {
     const Type element = element_of(type);
@@ -126,7 +127,7 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
     std::string text = "{";
     for (uint32_t i = 0; i < type.array_size; ++i) {
       if (i > 0) text += ", ";
-      text += format_value(element, values + i * size, kinds + i * size, at(i * size));
+      text += format_value(element, values + i * size, kinds + i * size, at(i * size), digits);
     }
     return text + "}";
   }
@@ -136,7 +137,7 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
     for (size_t i = 0; i < type.fields.size(); ++i) {
       if (i > 0) text += ", ";
       text += type.fields[i].name + " = " +
-              format_value(type.fields[i].type, values + offset, kinds + offset, at(offset));
+              format_value(type.fields[i].type, values + offset, kinds + offset, at(offset), digits);
       offset += type.fields[i].type.register_count();
     }
     return text + "}";
@@ -149,7 +150,7 @@ std::string format_value(const Type& type, const Scalar* values, const ScalarKin
   if (assigned != nullptr && std::find(assigned, assigned + count, 0) != assigned + count) {
     leaf.assigned.assign(assigned, assigned + count);
   }
-  return value_text(leaf);
+  return value_text(leaf, digits);
 }
 
 const CompiledExpression& Evaluator::compiled(const std::string& expression, Stage stage, const Scope& scope) {

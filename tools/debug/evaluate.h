@@ -12,6 +12,7 @@
 #include "frontend/frontend.h"
 #include "interp/executor.h"
 #include "tools/invocation/unread_inputs.h"
+#include "tools/trace/trace_format.h"
 
 namespace glint {
 
@@ -56,7 +57,7 @@ void append_bound_values(std::vector<Scalar>& registers, const std::vector<Bound
 // arrays {1, 2, 3}. Where `assigned` (one flag per register, or null for
 // all) is 0 the register holds no value of the invocation's own yet.
 std::string format_value(const Type& type, const Scalar* values, const ScalarKind* kinds,
-                         const uint8_t* assigned = nullptr);
+                         const uint8_t* assigned = nullptr, Digits digits = Digits::Six);
 
 struct Evaluation {
   std::string error;  // the compiler's message; nothing else is set then
@@ -69,9 +70,9 @@ struct Evaluation {
   std::vector<uint8_t> assigned;
   int marked_lane = -1;
   bool ok() const { return error.empty(); }
-  std::string text(size_t lane) const {
+  std::string text(size_t lane, Digits digits = Digits::Six) const {
     const bool marked = static_cast<int>(lane) == marked_lane && !assigned.empty();
-    return format_value(type, lanes[lane].data(), kinds.data(), marked ? assigned.data() : nullptr);
+    return format_value(type, lanes[lane].data(), kinds.data(), marked ? assigned.data() : nullptr, digits);
   }
 };
 

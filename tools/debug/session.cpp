@@ -127,6 +127,7 @@ Session::Stop Session::move_forward(const std::function<bool()>& arrived) {
   std::map<int, WatchValue> values = watch_values();
   while (forward()) {
     if (watchpoint_hit(invocation.position - 1, false, values)) return Stop::Watchpoint;
+    if (stop_on_nan_ && nan_stop(invocation.position - 1)) return Stop::Exception;
     if (invocation.at_end()) return Stop::End;
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
       stop_at_breakpoint(hit);
@@ -280,7 +281,7 @@ void Session::finish() {
   out_ << "Run till exit from #0  " << frame_text(call) << " at " << file_of(invocation.position) << ":"
        << line_at(invocation.position) << "\n";
   const Stop stop = move_forward([&] { return !chain_contains(program(), call_at(invocation.position), call); });
-  if (stop == Stop::Breakpoint || stop == Stop::Watchpoint) return;
+  if (stop == Stop::Breakpoint || stop == Stop::Watchpoint || stop == Stop::Exception) return;
   Evaluation value;
   const bool returned = returned_value(call, invocation.position, value);
   // gdb's order: the place, the value, then the displays.
@@ -330,38 +331,46 @@ void Session::reverse_finish() {
   print_stop(true, nullptr);
 }
 
+bool Session::nan_stop(size_t step) {
+  Invocation& invocation = current();
+  const Program& shader = program();
+  const TraceStep& done = invocation.recording.trace.steps[step];
+  for (const TraceWrite& write : done.writes) {
+    const bool is_float = write.reg < shader.register_kinds.size() &&
+                          shader.register_kinds[write.reg] == ScalarKind::Float;
+    if (!is_float || std::isfinite(write.after.f)) continue;
+    std::string name;
+    Type type;
+    uint32_t first = write.reg;
+    std::string what;
+    if (name_register(shader, write.reg, write.pc, name, type, first)) {
+      what = name + " = " + value_text(variable_value(shader, name, type, first, invocation.registers));
+    } else {
+      Type scalar;
+      scalar.base = Type::Base::Float;
+      what = "a temporary = " + value_text(variable_value(shader, "", scalar, write.reg, invocation.registers));
+    }
+    const std::string file = done.where.file < shader.files.size() ? shader.files[done.where.file] : "?";
+    const std::string written = std::string(std::isnan(write.after.f) ? "NaN" : "Inf") + " written at " + file + ":" +
+                                std::to_string(done.where.line) + ": " + what;
+    out_ << "\n" << written << "\n";
+    out_ << done.where.line << "\t" << source_line(file, done.where.line) << "\n";
+    if (invocation.at_end()) {
+      print_end();
+    } else {
+      print_stop(true, nullptr);
+    }
+    last_stop_ = StopReport{StopReport::Reason::NanOrInf, 0, written};
+    return true;
+  }
+  return false;
+}
+
 void Session::continue_to_nan() {
   if (!require_running() || refuse_at_end()) return;
   Invocation& invocation = current();
-  const Program& shader = program();
   while (forward()) {
-    const TraceStep& done = invocation.recording.trace.steps[invocation.position - 1];
-    for (const TraceWrite& write : done.writes) {
-      const bool is_float = write.reg < shader.register_kinds.size() &&
-                            shader.register_kinds[write.reg] == ScalarKind::Float;
-      if (!is_float || std::isfinite(write.after.f)) continue;
-      std::string name;
-      Type type;
-      uint32_t first = write.reg;
-      std::string what;
-      if (name_register(shader, write.reg, write.pc, name, type, first)) {
-        what = name + " = " + value_text(variable_value(shader, name, type, first, invocation.registers));
-      } else {
-        Type scalar;
-        scalar.base = Type::Base::Float;
-        what = "a temporary = " + value_text(variable_value(shader, "", scalar, write.reg, invocation.registers));
-      }
-      const std::string file = done.where.file < shader.files.size() ? shader.files[done.where.file] : "?";
-      out_ << "\n" << (std::isnan(write.after.f) ? "NaN" : "Inf") << " written at " << file << ":"
-           << done.where.line << ": " << what << "\n";
-      out_ << done.where.line << "\t" << source_line(file, done.where.line) << "\n";
-      if (invocation.at_end()) {
-        print_end();
-      } else {
-        print_stop(true, nullptr);
-      }
-      return;
-    }
+    if (nan_stop(invocation.position - 1)) return;
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
       stop_at_breakpoint(hit);
       return;

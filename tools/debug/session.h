@@ -16,6 +16,7 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/debug/evaluate.h"
@@ -28,6 +29,17 @@
 
 namespace glint {
 
+// When a breakpoint stops, by its count of hits (its condition held):
+// DAP's hitCondition, as "N" or ">= N", "> N", "== N" and "% N".
+struct HitCondition {
+  enum class Test : uint8_t { Always, AtLeast, Greater, Equal, Multiple };
+  Test test = Test::Always;
+  int count = 0;
+  bool holds(int hits) const;
+  // False, with the condition untouched, when `text` is none of those forms.
+  static bool parse(const std::string& text, HitCondition& condition);
+};
+
 // A breakpoint (break, tbreak) or a watchpoint (watch); they share numbers, as in gdb.
 struct Breakpoint {
   enum class Kind : uint8_t { Line, Watch };
@@ -38,6 +50,10 @@ struct Breakpoint {
   uint32_t line = 0;
   std::string condition;  // GLSL; empty for none
   int hits = 0;
+  HitCondition hit_condition;
+  // A log point's message: instead of stopping it logs this, with each
+  // {EXPRESSION} replaced by its value.
+  std::string log_message;
   // A watchpoint's expression is read in the scope it was set in, so it
   // names the same variables wherever execution goes.
   std::string expression;
@@ -84,6 +100,33 @@ struct Invocation {
   bool backward();
 };
 
+// Why execution stopped last, for a face that reads it as data (the DAP server).
+struct StopReport {
+  enum class Reason : uint8_t { Step, Breakpoint, Watchpoint, NanOrInf, Finished, BudgetStop };
+  Reason reason = Reason::Step;
+  int breakpoint = 0;  // Breakpoint and Watchpoint: its number
+  std::string text;    // NanOrInf: what was written; Finished: the result; BudgetStop: why it stopped
+};
+
+// One frame of the call stack, as backtrace prints it.
+struct StackFrame {
+  std::string function;  // "main", "PhongReflection"
+  std::string text;      // "PhongReflection (C=(1, 1, 1), …)"
+  std::string file;
+  uint32_t line = 0;
+};
+
+// A variable as `info locals`, `info varyings` and `info uniforms` list it.
+struct ShownVariable {
+  enum class Role : uint8_t { Local, Parameter, Varying, BuiltIn, Uniform };
+  Role role = Role::Local;
+  std::string name;
+  Type type;
+  std::string text;
+  bool held = true;      // the program holds it; false: an input it does not read (unread_inputs.h)
+  bool student = true;   // declared by the student, not the three.js prelude
+};
+
 class Session {
  public:
   // What the debugger starts on: a fragment (pixel X,Y and layer) or a vertex.
@@ -114,7 +157,10 @@ class Session {
   void continue_to_nan();
 
   // ---- breakpoints, watchpoints and displays ----
-  void add_breakpoint(const std::string& where, const std::string& condition, bool temporary);
+  // Returns the new breakpoint's number, or 0 when it was refused (the reason printed).
+  int add_breakpoint(const std::string& where, const std::string& condition, bool temporary,
+                     const HitCondition& hit_condition = {}, const std::string& log_message = "");
+  const Breakpoint* find_breakpoint(int number) const;
   void add_watchpoint(const std::string& expression);
   void delete_breakpoints(const std::string& numbers);
   void info_breakpoints(bool watchpoints_only);
@@ -127,7 +173,8 @@ class Session {
   // `print EXPR`; `print NAME = EXPR` (and +=, -=, *=, /=) sets the variable first.
   void print(const std::string& expression);
   // `set var NAME = EXPR`: the value from the current step on; the invocation is recorded again.
-  void set_variable(const std::string& assignment);
+  // False, with the reason printed, when it was refused.
+  bool set_variable(const std::string& assignment);
   void quad(const std::string& expression);
   void info_locals(bool parameters);
   void info_varyings();
@@ -136,13 +183,33 @@ class Session {
   void list(const std::string& argument, bool continuing);
   void info_program();
 
+  // ---- the same views as data, for the DAP server ----
+  const StopReport& last_stop() const { return last_stop_; }
+  bool running() const { return current_->running; }
+  bool finished() const { return current_->at_end(); }
+  const Recording& recording() const { return current_->recording; }
+  // The lane of the quad being debugged (0 for a vertex).
+  int debugged_lane() { return evaluation_lane(); }
+  // Innermost first; empty when the shader is not being run or has finished.
+  std::vector<StackFrame> frames();
+  std::vector<ShownVariable> locals(bool parameters, Digits digits);
+  // The varyings, then the built-in inputs, as `info varyings` lists them.
+  std::vector<ShownVariable> varyings(Digits digits);
+  std::vector<ShownVariable> uniforms(Digits digits);
+  // `whole_quad` evaluates the neighbours' own values too.
+  Evaluation value_of(const std::string& expression, bool whole_quad = false) { return evaluate(expression, whole_quad); }
+  // Stops forwards movement after a statement that writes NaN or Inf, as continue_to_nan does.
+  void set_stop_on_nan(bool stop) { stop_on_nan_ = stop; }
+  // What log points logged since the last call.
+  std::vector<std::string> take_log_messages() { return std::exchange(logged_, {}); }
+
   // ---- switching invocations ----
   void switch_to_vertex(int corner);
   void switch_to_fragment();
   void move_to_pixel(const std::string& spelled);
 
  private:
-  enum class Stop : uint8_t { Arrived, Breakpoint, Watchpoint, End };
+  enum class Stop : uint8_t { Arrived, Breakpoint, Watchpoint, Exception, End };
 
   Invocation& current() { return *current_; }
   const Program& program() { return *current_->recording.program; }
@@ -167,6 +234,10 @@ class Session {
   // change. `values` holds each watchpoint's value before the step.
   bool watchpoint_hit(size_t step, bool reverse, std::map<int, WatchValue>& values);
   WatchValue watch_value(const Breakpoint& watchpoint);
+  // Whether step `step` wrote NaN or Inf; if so prints it and the stop.
+  bool nan_stop(size_t step);
+  // A log point's message with each {EXPRESSION} replaced by its value.
+  std::string log_text(const std::string& message);
   std::map<int, WatchValue> watch_values();
   // The line a breakpoint, until or advance names: the first with code at or after it.
   bool find_line(const std::string& where, std::string& file, uint32_t& line, const Program*& shader,
@@ -217,9 +288,9 @@ class Session {
   std::string first_assignment_text(uint32_t first, uint32_t count);
   std::string first_write_text(const std::function<bool(uint32_t)>& wanted);
   // A variable of the shader's own as it stands: "<not yet assigned>" before the invocation writes it.
-  std::string own_value_text(const std::string& name, const Type& type, uint32_t first);
+  std::string own_value_text(const std::string& name, const Type& type, uint32_t first, Digits digits = Digits::Six);
   // An input the shader does not read, with how glint had its value (or why it has none).
-  std::string unread_text(const UnreadInput& input);
+  std::string unread_text(const UnreadInput& input, Digits digits = Digits::Six);
   std::vector<std::vector<Scalar>> quad_registers();
   // What inline call `call` returned, read where its last return before step `before` left it.
   bool returned_value(uint32_t call, size_t before, Evaluation& value);
@@ -248,6 +319,9 @@ class Session {
   std::map<const Program*, ShaderFacts> facts_;
   uint32_t list_next_ = 0;     // the line `list` continues from
   std::string list_file_;
+  StopReport last_stop_;
+  bool stop_on_nan_ = false;
+  std::vector<std::string> logged_;
 };
 
 }  // namespace glint

@@ -37,13 +37,13 @@ bool Session::evaluate_whole(const std::string& expression, Evaluation& value) {
   return true;
 }
 
-void Session::set_variable(const std::string& text) {
+bool Session::set_variable(const std::string& text) {
   AssignmentText assignment;
   if (!split_assignment(text, assignment) || assignment.target.empty()) {
     out_ << "set var needs NAME = EXPR, e.g. set var ka = 0.5\n";
-    return;
+    return false;
   }
-  assign(assignment);
+  return assign(assignment);
 }
 
 namespace {

@@ -111,11 +111,51 @@ bool Session::find_line(const std::string& where, std::string& file, uint32_t& l
   return true;
 }
 
-void Session::add_breakpoint(const std::string& where, const std::string& condition, bool temporary) {
+bool HitCondition::holds(int hits) const {
+  switch (test) {
+    case Test::Always: return true;
+    case Test::AtLeast: return hits >= count;
+    case Test::Greater: return hits > count;
+    case Test::Equal: return hits == count;
+    case Test::Multiple: return count > 0 && hits % count == 0;
+  }
+  return true;
+}
+
+bool HitCondition::parse(const std::string& text, HitCondition& condition) {
+  std::string rest = trimmed(text);
+  if (rest.empty()) {
+    condition = HitCondition{};
+    return true;
+  }
+  Test test = Test::AtLeast;
+  for (const auto& [spelled, meant] : {std::pair<const char*, Test>{">=", Test::AtLeast}, {"==", Test::Equal},
+                                       {">", Test::Greater}, {"=", Test::Equal}, {"%", Test::Multiple}}) {
+    if (rest.rfind(spelled, 0) == 0) {
+      test = meant;
+      rest = trimmed(rest.substr(std::string(spelled).size()));
+      break;
+    }
+  }
+  if (rest.empty() || rest.size() > 9 || rest.find_first_not_of("0123456789") != std::string::npos) return false;
+  condition.test = test;
+  condition.count = std::stoi(rest);
+  return true;
+}
+
+const Breakpoint* Session::find_breakpoint(int number) const {
+  for (const Breakpoint& breakpoint : breakpoints_) {
+    if (breakpoint.number == number) return &breakpoint;
+  }
+  return nullptr;
+}
+
+int Session::add_breakpoint(const std::string& where, const std::string& condition, bool temporary,
+                            const HitCondition& hit_condition, const std::string& log_message) {
   Breakpoint breakpoint;
   const Program* shader = nullptr;
   uint32_t pc = 0, call = 0;
-  if (!find_line(where, breakpoint.file, breakpoint.line, shader, pc, call)) return;
+  if (!find_line(where, breakpoint.file, breakpoint.line, shader, pc, call)) return 0;
   if (!condition.empty()) {
     // A condition naming printed values or the shader's functions is read only where it is tested.
     const ShaderFacts& known = facts();
@@ -131,15 +171,18 @@ void Session::add_breakpoint(const std::string& where, const std::string& condit
     const std::string error = checkable ? evaluator_.check(text, shader->stage, scope) : "";
     if (!error.empty()) {
       out_ << error << "\n";
-      return;
+      return 0;
     }
   }
   breakpoint.number = next_breakpoint_++;
   breakpoint.temporary = temporary;
   breakpoint.condition = condition;
+  breakpoint.hit_condition = hit_condition;
+  breakpoint.log_message = log_message;
   breakpoints_.push_back(breakpoint);
   out_ << (temporary ? "Temporary breakpoint " : "Breakpoint ") << breakpoint.number << " at " << breakpoint.file
        << ":" << breakpoint.line << ".\n";
+  return breakpoint.number;
 }
 
 void Session::add_watchpoint(const std::string& expression) {
@@ -242,13 +285,37 @@ Breakpoint* Session::breakpoint_hit(size_t position) {
       }
     }
     ++breakpoint.hits;
+    if (!breakpoint.hit_condition.holds(breakpoint.hits)) continue;
+    if (!breakpoint.log_message.empty()) {
+      logged_.push_back(log_text(breakpoint.log_message));
+      continue;
+    }
     return &breakpoint;
   }
   return nullptr;
 }
 
+std::string Session::log_text(const std::string& message) {
+  std::string text;
+  size_t at = 0;
+  while (at < message.size()) {
+    const size_t open = message.find('{', at);
+    const size_t close = open == std::string::npos ? std::string::npos : message.find('}', open);
+    if (close == std::string::npos) {
+      text += message.substr(at);
+      break;
+    }
+    text += message.substr(at, open - at);
+    const Evaluation value = evaluate(message.substr(open + 1, close - open - 1));
+    text += value.ok() ? value.text(static_cast<size_t>(evaluation_lane()), Digits::Exact) : "<" + value.error + ">";
+    at = close + 1;
+  }
+  return text;
+}
+
 void Session::stop_at_breakpoint(Breakpoint* breakpoint) {
   print_stop(true, breakpoint);
+  last_stop_ = StopReport{StopReport::Reason::Breakpoint, breakpoint->number, ""};
   if (!breakpoint->temporary) return;
   const int number = breakpoint->number;
   breakpoints_.erase(std::remove_if(breakpoints_.begin(), breakpoints_.end(),
@@ -305,6 +372,7 @@ bool Session::watchpoint_hit(size_t step, bool reverse, std::map<int, WatchValue
     const WatchValue now = watch_value(watchpoint);
     if (now == old_value->second) continue;
     ++watchpoint.hits;
+    last_stop_ = StopReport{StopReport::Reason::Watchpoint, watchpoint.number, watchpoint.expression + " = " + now.text};
     out_ << "\nWatchpoint " << watchpoint.number << ": " << watchpoint.expression << "\n\nOld value = "
          << old_value->second.text << "\nNew value = " << now.text << "\n";
     old_value->second = now;
@@ -317,7 +385,9 @@ bool Session::watchpoint_hit(size_t step, bool reverse, std::map<int, WatchValue
     const std::string file = changed.where.file < program().files.size() ? program().files[changed.where.file] : "?";
     out_ << "Changed by line " << changed.where.line << ": " << trimmed(source_line(file, changed.where.line)) << "\n";
   }
+  const StopReport changed = last_stop_;
   print_stop(true, nullptr);
+  last_stop_ = changed;
   return true;
 }
 

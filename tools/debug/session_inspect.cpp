@@ -67,6 +67,7 @@ void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool wit
     print_end();
     return;
   }
+  last_stop_ = StopReport{};
   const TraceStep& step = invocation.recording.trace.steps[invocation.position];
   const std::string file = file_of(invocation.position);
   if (breakpoint != nullptr) {
@@ -80,8 +81,9 @@ void Session::print_stop(bool frame_line, const Breakpoint* breakpoint, bool wit
 }
 
 void Session::print_finished() {
-  out_ << "[" << stage_name(program().stage) << " shader finished: " << result_text(current(), current().registers)
-       << "]\n";
+  const std::string result = result_text(current(), current().registers);
+  last_stop_ = StopReport{StopReport::Reason::Finished, 0, result};
+  out_ << "[" << stage_name(program().stage) << " shader finished: " << result << "]\n";
 }
 
 std::string Session::budget_stop_text() {
@@ -109,6 +111,7 @@ void Session::print_end() {
   }
   const TraceStep& step = invocation.recording.stop.step;
   const std::string file = file_of(invocation.position);
+  last_stop_ = StopReport{StopReport::Reason::BudgetStop, 0, budget_stop_text()};
   out_ << "\n" << budget_stop_text() << "\n";
   out_ << frame_text(step.where.call) << " at " << file << ":" << step.where.line << "\n";
   out_ << step.where.line << "\t" << source_line(file, step.where.line) << "\n";
@@ -144,7 +147,7 @@ std::vector<std::vector<Scalar>> Session::quad_registers() {
   return lanes;
 }
 
-std::string Session::own_value_text(const std::string& name, const Type& type, uint32_t first) {
+std::string Session::own_value_text(const std::string& name, const Type& type, uint32_t first, Digits digits) {
   const Invocation& invocation = *current_;
   const Program& shader = program();
   const uint32_t count = std::max<uint32_t>(1, type.register_count());
@@ -155,17 +158,18 @@ std::string Session::own_value_text(const std::string& name, const Type& type, u
     std::vector<uint8_t> assigned(count);
     for (uint32_t k = 0; k < count; ++k) assigned[k] = invocation.assignments.assigned(first + k) ? 1 : 0;
     return format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first,
-                        assigned.data());
+                        assigned.data(), digits);
   }
   NamedValue value = variable_value(shader, name, type, first, invocation.registers);
   invocation.assignments.mark(value, first);
-  return value_text(value);
+  return value_text(value, digits);
 }
 
-std::string Session::unread_text(const UnreadInput& input) {
+std::string Session::unread_text(const UnreadInput& input, Digits digits) {
   if (!input.known()) return "<no value: " + input.note + ">";
   const int lane = std::min<int>(evaluation_lane(), static_cast<int>(input.lanes.size()) - 1);
-  const std::string text = format_value(input.type, input.lanes[static_cast<size_t>(lane)].data(), input.kinds.data());
+  const std::string text =
+      format_value(input.type, input.lanes[static_cast<size_t>(lane)].data(), input.kinds.data(), nullptr, digits);
   return input.note.empty() ? text : text + "  (" + input.note + ")";
 }
 
@@ -258,35 +262,48 @@ void Session::quad(const std::string& expression) {
   }
 }
 
-void Session::info_locals(bool parameters) {
+std::vector<ShownVariable> Session::locals(bool parameters, Digits digits) {
   Invocation& invocation = current();
   const Program& shader = program();
   const uint32_t call = call_at(invocation.position);
-  bool any = false;
-  std::vector<std::string> shown;
+  std::vector<ShownVariable> shown;
   for (const LocalVariable& local : shader.locals) {
     if (local.call != call || local.is_parameter != parameters || local.variable.first_register == kNoRegister) continue;
-    if (std::find(shown.begin(), shown.end(), local.variable.name) != shown.end()) continue;
-    shown.push_back(local.variable.name);
-    const uint32_t first = local.variable.first_register;
-    out_ << local.variable.name << " = " << own_value_text(local.variable.name, local.variable.type, first) << "\n";
-    any = true;
+    const std::string& name = local.variable.name;
+    if (std::any_of(shown.begin(), shown.end(), [&](const ShownVariable& other) { return other.name == name; })) {
+      continue;
+    }
+    ShownVariable variable;
+    variable.role = parameters ? ShownVariable::Role::Parameter : ShownVariable::Role::Local;
+    variable.name = name;
+    variable.type = local.variable.type;
+    variable.text = own_value_text(name, local.variable.type, local.variable.first_register, digits);
+    shown.push_back(variable);
   }
-  if (!any) out_ << (parameters ? "No arguments.\n" : "No locals.\n");
+  return shown;
 }
 
-void Session::info_varyings() {
+void Session::info_locals(bool parameters) {
+  const std::vector<ShownVariable> shown = locals(parameters, Digits::Six);
+  for (const ShownVariable& variable : shown) out_ << variable.name << " = " << variable.text << "\n";
+  if (shown.empty()) out_ << (parameters ? "No arguments.\n" : "No locals.\n");
+}
+
+std::vector<ShownVariable> Session::varyings(Digits digits) {
   Invocation& invocation = current();
   const Program& shader = program();
-  const auto show = [&](const std::string& name, const Type& type, uint32_t first) {
-    out_ << name << " = "
-         << format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first) << "\n";
+  std::vector<ShownVariable> shown;
+  const auto held = [&](ShownVariable::Role role, const std::string& name, const Type& type, uint32_t first) {
+    ShownVariable variable;
+    variable.role = role;
+    variable.name = name;
+    variable.type = type;
+    variable.text = format_value(type, invocation.registers.data() + first, shader.register_kinds.data() + first,
+                                 nullptr, digits);
+    shown.push_back(variable);
   };
-  bool any = false;
   for (const Variable& varying : shader.varyings) {
-    if (varying.first_register == kNoRegister) continue;
-    show(varying.name, varying.type, varying.first_register);
-    any = true;
+    if (varying.first_register != kNoRegister) held(ShownVariable::Role::Varying, varying.name, varying.type, varying.first_register);
   }
   if (shader.stage == Stage::Fragment) {
     Type vec4;
@@ -294,62 +311,111 @@ void Session::info_varyings() {
     vec4.vector_size = 4;
     Type boolean;
     boolean.base = Type::Base::Bool;
-    if (shader.builtins.frag_coord != kNoRegister) show("gl_FragCoord", vec4, shader.builtins.frag_coord);
-    if (shader.builtins.front_facing != kNoRegister) show("gl_FrontFacing", boolean, shader.builtins.front_facing);
+    if (shader.builtins.frag_coord != kNoRegister) {
+      held(ShownVariable::Role::BuiltIn, "gl_FragCoord", vec4, shader.builtins.frag_coord);
+    }
+    if (shader.builtins.front_facing != kNoRegister) {
+      held(ShownVariable::Role::BuiltIn, "gl_FrontFacing", boolean, shader.builtins.front_facing);
+    }
   }
   for (const UnreadInput& input : invocation.recording.unread) {
     if (input.role != UnreadInput::Role::Varying && input.role != UnreadInput::Role::BuiltIn) continue;
-    out_ << input.name << " = " << unread_text(input) << "\n";
-    any = true;
+    ShownVariable variable;
+    variable.role = input.role == UnreadInput::Role::Varying ? ShownVariable::Role::Varying : ShownVariable::Role::BuiltIn;
+    variable.name = input.name;
+    variable.type = input.type;
+    variable.text = unread_text(input, digits);
+    variable.held = false;
+    shown.push_back(variable);
+  }
+  return shown;
+}
+
+void Session::info_varyings() {
+  bool any = false;
+  for (const ShownVariable& variable : varyings(Digits::Six)) {
+    out_ << variable.name << " = " << variable.text << "\n";
+    // The built-ins the program holds come with a fragment's varyings, but are none of them.
+    any = any || variable.role == ShownVariable::Role::Varying || !variable.held;
   }
   if (!any) out_ << "No varyings.\n";
 }
 
-void Session::info_uniforms() {
+std::vector<ShownVariable> Session::uniforms(Digits digits) {
   Invocation& invocation = current();
   const Program& shader = program();
+  std::vector<ShownVariable> shown;
   for (const Variable& uniform : shader.uniforms) {
     if (uniform.first_register == kNoRegister) continue;
     const uint32_t first = uniform.first_register;
-    out_ << uniform.name << " = "
-         << format_value(uniform.type, invocation.registers.data() + first, shader.register_kinds.data() + first)
-         << "\n";
+    ShownVariable variable;
+    variable.role = ShownVariable::Role::Uniform;
+    variable.name = uniform.name;
+    variable.type = uniform.type;
+    variable.text = format_value(uniform.type, invocation.registers.data() + first,
+                                 shader.register_kinds.data() + first, nullptr, digits);
+    variable.student = !uniform.from_prelude;
+    shown.push_back(variable);
   }
   // Uniforms the shader does not read still have the values three.js sets; print shows them too.
-  std::string unread;
   for (const UnreadInput& input : invocation.recording.unread) {
     if (input.role != UnreadInput::Role::Uniform) continue;
-    const bool student = std::any_of(shader.uniforms.begin(), shader.uniforms.end(), [&](const Variable& uniform) {
+    ShownVariable variable;
+    variable.role = ShownVariable::Role::Uniform;
+    variable.name = input.name;
+    variable.type = input.type;
+    variable.text = unread_text(input, digits);
+    variable.held = false;
+    variable.student = std::any_of(shader.uniforms.begin(), shader.uniforms.end(), [&](const Variable& uniform) {
       return uniform.name == input.name && !uniform.from_prelude;
     });
-    if (student) {
-      out_ << input.name << " = " << unread_text(input) << "  (declared, not read by the shader)\n";
+    shown.push_back(variable);
+  }
+  return shown;
+}
+
+void Session::info_uniforms() {
+  std::string unread;
+  for (const ShownVariable& variable : uniforms(Digits::Six)) {
+    if (variable.held) {
+      out_ << variable.name << " = " << variable.text << "\n";
+    } else if (variable.student) {
+      out_ << variable.name << " = " << variable.text << "  (declared, not read by the shader)\n";
     } else {
-      unread += (unread.empty() ? "" : ", ") + input.name;
+      unread += (unread.empty() ? "" : ", ") + variable.name;
     }
   }
   if (!unread.empty()) out_ << "(three.js also sets, unread by the shader: " << unread << ")\n";
 }
 
-void Session::backtrace() {
-  if (!require_running()) return;
+std::vector<StackFrame> Session::frames() {
   Invocation& invocation = current();
   const TraceStep* step = invocation.step_at(invocation.position);
-  if (step == nullptr) {
-    out_ << "No stack: the shader has finished.\n";
-    return;
-  }
+  if (!invocation.running || step == nullptr) return {};
   const Program& shader = program();
   const SourceLocation& where = step->where;
   const std::string file = file_of(invocation.position);
   std::vector<uint32_t> chain = call_chain(shader, where.call);
+  std::vector<StackFrame> stack;
   uint32_t line = where.line;
-  int frame = 0;
   for (size_t i = chain.size(); i > 0; --i) {
-    out_ << "#" << frame++ << "  " << frame_text(chain[i - 1]) << " at " << file << ":" << line << "\n";
+    stack.push_back(StackFrame{shader.calls[chain[i - 1]].display_name, frame_text(chain[i - 1]), file, line});
     line = shader.calls[chain[i - 1]].call_site.line;
   }
-  out_ << "#" << frame << "  main () at " << file << ":" << line << "\n";
+  stack.push_back(StackFrame{"main", "main ()", file, line});
+  return stack;
+}
+
+void Session::backtrace() {
+  if (!require_running()) return;
+  const std::vector<StackFrame> stack = frames();
+  if (stack.empty()) {
+    out_ << "No stack: the shader has finished.\n";
+    return;
+  }
+  for (size_t frame = 0; frame < stack.size(); ++frame) {
+    out_ << "#" << frame << "  " << stack[frame].text << " at " << stack[frame].file << ":" << stack[frame].line << "\n";
+  }
 }
 
 void Session::list(const std::string& argument, bool continuing) {

@@ -51,6 +51,7 @@
 #include "runtime/json_number.h"
 #include "tools/trace/trace_format.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -63,14 +64,6 @@ namespace glint {
 namespace {
 
 using nlohmann::json;
-
-std::string number_text(Scalar scalar, ScalarKind kind) {
-  if (kind == ScalarKind::Bool) return scalar.i != 0 ? "true" : "false";
-  if (kind == ScalarKind::Int) return std::to_string(scalar.i);
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", static_cast<double>(scalar.f));
-  return text;
-}
 
 // Non-finite floats as runtime/json_number.h spells them; null is a value
 // the invocation has not assigned.
@@ -335,11 +328,24 @@ std::string report_text(const TraceReport& report) {
 
 }  // namespace
 
-std::string value_text(const NamedValue& value) {
+std::string number_text(Scalar scalar, ScalarKind kind, Digits digits) {
+  if (kind == ScalarKind::Bool) return scalar.i != 0 ? "true" : "false";
+  if (kind == ScalarKind::Int) return std::to_string(scalar.i);
+  char text[32];
+  if (digits == Digits::Exact && std::isfinite(scalar.f)) {
+    // std::to_chars without a precision writes the shortest text that reads back as the same float.
+    const std::to_chars_result written = std::to_chars(text, text + sizeof text, scalar.f);
+    return std::string(text, written.ptr);
+  }
+  std::snprintf(text, sizeof text, "%.6g", static_cast<double>(scalar.f));
+  return text;
+}
+
+std::string value_text(const NamedValue& value, Digits digits) {
   size_t rows, columns;
   shape(value, rows, columns);
   if (nothing_assigned(value)) return "<not yet assigned>";
-  if (value.values.size() == 1) return number_text(value.values[0], value.kinds[0]);
+  if (value.values.size() == 1) return number_text(value.values[0], value.kinds[0], digits);
   std::string text = columns > 1 ? "[" : "";
   for (size_t column = 0; column < columns; ++column) {
     if (column > 0) text += ", ";
@@ -347,7 +353,7 @@ std::string value_text(const NamedValue& value) {
     for (size_t row = 0; row < rows; ++row) {
       const size_t k = column * rows + row;
       if (row > 0) text += ", ";
-      text += component_assigned(value, k) ? number_text(value.values[k], value.kinds[k]) : "<unassigned>";
+      text += component_assigned(value, k) ? number_text(value.values[k], value.kinds[k], digits) : "<unassigned>";
     }
     text += ")";
   }
