@@ -48,5 +48,6 @@ void register_check_command(CLI::App& app, CommandRegistry& registry);
 void register_grade_command(CLI::App& app, CommandRegistry& registry);
 void register_bench_command(CLI::App& app, CommandRegistry& registry);
 void register_view_command(CLI::App& app, CommandRegistry& registry);
+void register_dap_command(CLI::App& app, CommandRegistry& registry);
 
 }  // namespace glint

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   glint::register_grade_command(app, registry);
   glint::register_bench_command(app, registry);
   glint::register_view_command(app, registry);
+  glint::register_dap_command(app, registry);
   if (const int answered = answer_without_parsing(app, argc, argv); answered >= 0) return answered;
   try {
     app.parse(argc, argv);

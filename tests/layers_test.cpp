@@ -47,7 +47,7 @@ const std::map<std::string, std::set<std::string>>& allowed() {
     // The tools, lowest first: each may include those before it.
     const std::vector<std::vector<std::string>> tool_ranks = {
         {"tools/scene"}, {"tools/invocation", "tools/conform"}, {"tools/trace", "tools/show"},
-        {"tools/debug", "tools/diff", "tools/check", "tools/grade", "tools/bench"}, {"tools/view"}};
+        {"tools/debug", "tools/diff", "tools/check", "tools/grade", "tools/bench"}, {"tools/view", "tools/dap"}};
     std::set<std::string> lower = below_tools;
     for (const std::vector<std::string>& rank : tool_ranks) {
       for (const std::string& tool : rank) r[tool] = lower;

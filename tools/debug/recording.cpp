@@ -273,4 +273,22 @@ bool replay_with_edits(Recording& recording, std::vector<RegisterEdit> edits) {
   return run_recording(recording, std::move(edits));
 }
 
+ImagePixel quad_lane_pixel(const Recording& recording, int lane) {
+  ImagePixel pixel;
+  pixel.x = recording.quad_x + (lane & 1);
+  pixel.y = image_row(recording.quad_y + (lane >> 1), recording.image_height);
+  return pixel;
+}
+
+bool quad_lane_covered(const Recording& recording, int lane) { return ((recording.coverage >> lane) & 1) != 0; }
+
+const TraceStep* quad_lane_step(const Recording& recording, int lane, size_t position) {
+  if (lane == recording.lane) return position < recording.trace.steps.size() ? &recording.trace.steps[position] : nullptr;
+  if (position >= recording.quad_cursors.size()) return nullptr;
+  const TraceCursor& cursor = recording.quad_cursors[position][static_cast<size_t>(lane)];
+  const std::vector<TraceStep>& steps = recording.quad[static_cast<size_t>(lane)].steps;
+  if (cursor.steps == 0 || cursor.steps > steps.size()) return nullptr;
+  return &steps[cursor.steps - 1];
+}
+
 }  // namespace glint

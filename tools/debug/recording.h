@@ -109,6 +109,14 @@ Recording record_vertex(const LoadedScene& loaded, const SceneOptions& scene, si
 // the recording untouched, when a position was not reached.
 bool replay_with_edits(Recording& recording, std::vector<RegisterEdit> edits);
 
+// Where lane `lane` of a fragment's quad sits in the image.
+ImagePixel quad_lane_pixel(const Recording& recording, int lane);
+// Whether lane `lane` is inside the triangle; the others are helper lanes.
+bool quad_lane_covered(const Recording& recording, int lane);
+// The statement lane `lane`'s own trace stands in as step `position` of the
+// debugged lane begins; null before its first.
+const TraceStep* quad_lane_step(const Recording& recording, int lane, size_t position);
+
 // Lane `lane`'s registers at `cursor` of its trace.
 std::vector<Scalar> registers_at(const Trace& trace, const TraceCursor& cursor);
 

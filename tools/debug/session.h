@@ -187,6 +187,7 @@ class Session {
   const StopReport& last_stop() const { return last_stop_; }
   bool running() const { return current_->running; }
   bool finished() const { return current_->at_end(); }
+  size_t position() const { return current_->position; }
   const Recording& recording() const { return current_->recording; }
   // The lane of the quad being debugged (0 for a vertex).
   int debugged_lane() { return evaluation_lane(); }

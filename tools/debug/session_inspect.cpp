@@ -246,11 +246,8 @@ void Session::quad(const std::string& expression) {
     return;
   }
   for (int lane = 0; lane < kQuadLanes; ++lane) {
-    const int x = recording.quad_x + (lane & 1);
-    const int y = image_row(recording.quad_y + (lane >> 1), recording.image_height);
-    const bool helper = ((recording.coverage >> lane) & 1) == 0;
-    out_ << (lane == recording.lane ? "* " : "  ") << "lane " << lane << " pixel (" << x << ", " << y << ")"
-         << (helper ? " helper" : "") << ": " << value.text(static_cast<size_t>(lane)) << "\n";
+    out_ << (lane == recording.lane ? "* " : "  ") << "lane " << lane << " pixel "
+         << pixel_text(quad_lane_pixel(recording, lane)) << (quad_lane_covered(recording, lane) ? "" : " helper") << ": " << value.text(static_cast<size_t>(lane)) << "\n";
   }
   const bool is_float = value.type.base == Type::Base::Float && !value.type.is_array();
   if (!is_float) return;
