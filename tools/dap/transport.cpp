@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstring>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -16,11 +17,25 @@ namespace glint {
 
 namespace {
 
+// A client may hand over non-blocking pipes (node does): wait until `fd` is ready rather than fail.
+bool wait_for(int fd, short events) {
+  pollfd wanted{fd, events, 0};
+  while (true) {
+    const int ready = ::poll(&wanted, 1, -1);
+    if (ready > 0) return true;
+    if (ready < 0 && errno != EINTR) return false;
+  }
+}
+
 bool write_all(int output, const std::string& bytes) {
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t written = ::write(output, bytes.data() + done, bytes.size() - done);
     if (written < 0 && errno == EINTR) continue;
+    if (written < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      if (!wait_for(output, POLLOUT)) return false;
+      continue;
+    }
     if (written <= 0) return false;
     done += static_cast<size_t>(written);
   }
@@ -43,6 +58,10 @@ int serve_debug_adapter(int input, int output) {
   while (!adapter.ended() && !broken) {
     const ssize_t count = ::read(input, buffer, sizeof buffer);
     if (count < 0 && errno == EINTR) continue;
+    if (count < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      if (!wait_for(input, POLLIN)) return 2;
+      continue;
+    }
     if (count < 0) return 2;
     if (count == 0) return 0;  // the client closed its end: the session is over
     reader.add(buffer, static_cast<size_t>(count));
