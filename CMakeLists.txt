@@ -133,6 +133,11 @@ if(GLINT_WITH_OSMESA)
   # Alone, so that its latencies are the page's and not the other tests'.
   set_tests_properties(view_browser PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+# glint dap driven by @vscode/debugadapter-testsupport, VS Code's own DAP client; scripts/setup-browser.sh
+# installs it from tests/dap/package-lock.json.
+add_test(NAME dap_client COMMAND node ${CMAKE_SOURCE_DIR}/tests/dap/dap_session.mjs
+         ${CMAKE_BINARY_DIR}/glint ${CMAKE_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(dap_client PROPERTIES TIMEOUT 300)
 # The debugger's test drives glint under a pseudo-terminal (forkpty).
 if(TARGET debug_test)
   target_link_libraries(debug_test PRIVATE util)
