@@ -3,6 +3,7 @@
 // node test in tests/dap/ drives the glint program with VS Code's client).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -406,6 +407,32 @@ TEST(DapSession, TheNanExceptionStopsWhereNanIsWritten) {
   Client plain;
   plain.start({{"program", page}, {"pixel", {40, 12}}, {"size", "120x120"}});
   EXPECT_EQ(plain.last_stop()["reason"], "finished");
+}
+
+TEST(DapSession, AnUndefinedBehaviourFilterStopsWhereItHappens) {
+  const std::string page = kSource + "/tests/data/render/nan_specular.html";
+  Client client;
+  client.request("initialize");
+  const json capabilities = client.request("initialize")["body"];
+  std::vector<std::string> filters;
+  for (const json& filter : capabilities["exceptionBreakpointFilters"]) filters.push_back(filter["filter"]);
+  EXPECT_NE(std::find(filters.begin(), filters.end(), "pow-domain"), filters.end());
+  EXPECT_NE(std::find(filters.begin(), filters.end(), "divide-by-zero"), filters.end());
+  client.start({{"program", page}, {"pixel", {40, 12}}, {"size", "120x120"}}, "", json::array(),
+               json::array({"pow-domain"}));
+  const json stop = client.last_stop();
+  EXPECT_EQ(stop["reason"], "exception");
+  EXPECT_NE(stop["description"].get<std::string>().find("pow(x, y)"), std::string::npos) << stop.dump();
+  EXPECT_NE(stop["text"].get<std::string>().find("(pow-domain) at " + page + ":38"), std::string::npos)
+      << stop.dump();
+  EXPECT_EQ(client.line(), 39) << "stopped after the statement that did it";
+  // A kind the shader never does lets it run to its end.
+  Client other;
+  other.start({{"program", page}, {"pixel", {40, 12}}, {"size", "120x120"}}, "", json::array(),
+              json::array({"divide-by-zero", "sqrt-domain"}));
+  EXPECT_EQ(other.last_stop()["reason"], "finished");
+  const json unknown = other.request("setExceptionBreakpoints", {{"filters", {"everything"}}});
+  EXPECT_FALSE(unknown["body"]["breakpoints"][0]["verified"]);
 }
 
 TEST(DapSession, AShaderThatNeverEndsStopsAtTheBudget) {

@@ -20,6 +20,35 @@ const json& arguments_of(const json& request) {
   return *found;
 }
 
+// The exception filters beyond "nan": one per undefined behaviour glint check detects (GLSL ES 1.00 §8
+// domains, §5.9 division, §4.1.9 indexing, reads of locals never written), named as glint check names them.
+struct UndefinedFilter {
+  CheckKind kind;
+  const char* label;
+};
+constexpr UndefinedFilter kUndefinedFilters[] = {
+    {CheckKind::PowDomain, "pow(x, y) with x < 0, or x = 0 and y <= 0"},
+    {CheckKind::LogDomain, "log or log2 of x <= 0"},
+    {CheckKind::SqrtDomain, "sqrt of x < 0"},
+    {CheckKind::InverseSqrtDomain, "inversesqrt of x <= 0"},
+    {CheckKind::AsinAcosDomain, "asin or acos outside [-1, 1]"},
+    {CheckKind::AtanZero, "atan(0, 0)"},
+    {CheckKind::DivideByZero, "division by zero"},
+    {CheckKind::ModZero, "mod(x, 0)"},
+    {CheckKind::NormalizeZero, "normalize of a zero vector"},
+    {CheckKind::ClampBounds, "clamp with min > max"},
+    {CheckKind::SmoothstepEdges, "smoothstep with edge0 >= edge1"},
+    {CheckKind::IndexOutOfRange, "an index out of range"},
+    {CheckKind::ReadBeforeWrite, "a read of a variable not yet written"},
+};
+
+const char* undefined_label(CheckKind kind) {
+  for (const UndefinedFilter& filter : kUndefinedFilters) {
+    if (filter.kind == kind) return filter.label;
+  }
+  return check_kind_name(kind);
+}
+
 int thread_id_of(const json& arguments) {
   const auto found = arguments.find("threadId");
   if (found == arguments.end()) return 0;
@@ -164,6 +193,12 @@ json DebugAdapter::initialize(const json& arguments) {
                      {"label", "NaN or Inf produced"},
                      {"description", "Stop after a statement that writes NaN or Inf"},
                      {"default", false}});
+  for (const UndefinedFilter& filter : kUndefinedFilters) {
+    filters.push_back({{"filter", check_kind_name(filter.kind)},
+                       {"label", std::string("Undefined: ") + filter.label},
+                       {"description", "Stop after a statement that does what GLSL leaves undefined"},
+                       {"default", false}});
+  }
   return {{"supportsConfigurationDoneRequest", true},
           {"supportsConditionalBreakpoints", true},
           {"supportsHitConditionalBreakpoints", true},
@@ -174,6 +209,33 @@ json DebugAdapter::initialize(const json& arguments) {
           {"supportsLoadedSourcesRequest", true},
           {"supportsTerminateRequest", true},
           {"exceptionBreakpointFilters", filters}};
+}
+
+json DebugAdapter::set_exception_breakpoints(const json& arguments) {
+  const json filters = arguments.value("filters", json::array());
+  if (!filters.is_array()) throw RequestError("'filters' must be an array of filter names");
+  bool nan = false;
+  std::vector<CheckKind> undefined;
+  json result = json::array();
+  for (const json& filter : filters) {
+    if (!filter.is_string()) throw RequestError("'filters' must be an array of filter names");
+    const std::string name = filter.get<std::string>();
+    bool known = name == "nan";
+    nan = nan || known;
+    for (const UndefinedFilter& candidate : kUndefinedFilters) {
+      if (name != check_kind_name(candidate.kind)) continue;
+      undefined.push_back(candidate.kind);
+      known = true;
+    }
+    json answer = {{"verified", known}};
+    if (!known) answer["message"] = "no exception filter '" + name + "'; initialize lists them";
+    result.push_back(answer);
+  }
+  if (session_) {
+    session_->set_stop_on_nan(nan);
+    session_->set_stop_on_checks(undefined);
+  }
+  return {{"breakpoints", result}};
 }
 
 Session& DebugAdapter::session() {
@@ -318,6 +380,12 @@ void DebugAdapter::report_stop(bool entry) {
     case StopReport::Reason::NanOrInf:
       body["reason"] = "exception";
       body["description"] = "NaN or Inf produced";
+      body["text"] = stop.text;
+      output("console", stop.text);
+      break;
+    case StopReport::Reason::Undefined:
+      body["reason"] = "exception";
+      body["description"] = std::string("Undefined: ") + undefined_label(stop.check);
       body["text"] = stop.text;
       output("console", stop.text);
       break;

@@ -223,23 +223,6 @@ json DebugAdapter::set_breakpoints(const json& arguments) {
   return {{"breakpoints", result}};
 }
 
-json DebugAdapter::set_exception_breakpoints(const json& arguments) {
-  const json filters = arguments.value("filters", json::array());
-  if (!filters.is_array()) throw RequestError("'filters' must be an array of filter names");
-  bool nan = false;
-  json result = json::array();
-  for (const json& filter : filters) {
-    if (!filter.is_string()) throw RequestError("'filters' must be an array of filter names");
-    const bool known = filter == "nan";
-    nan = nan || known;
-    json answer = {{"verified", known}};
-    if (!known) answer["message"] = "no exception filter '" + filter.get<std::string>() + "'; there is \"nan\"";
-    result.push_back(answer);
-  }
-  if (session_) session_->set_stop_on_nan(nan);
-  return {{"breakpoints", result}};
-}
-
 json DebugAdapter::loaded_sources() {
   json list = json::array();
   const std::vector<const ShaderSource*>& sources = session().recording().sources;

@@ -20,10 +20,13 @@ class RecordingObserver : public ExecutionObserver {
                     std::vector<RegisterEdit>& edits, FloatModel model)
       : executor_(executor), program_(executor.program()), debugged_(debugged), edits_(edits), model_(model) {
     for (int lane : lanes) recorders_.push_back(std::make_unique<TraceRecorder>(executor, lane));
+    // glint check's checks, on the debugged lane alone, so that each of its steps knows what it did.
+    checker_.begin_batch(executor, LaneMask{1} << debugged_trace().lane, [](int) { return LaneName{}; });
   }
   void before_instruction(uint32_t pc, LaneMask active) override {
     apply_edits(pc, active);
     for (auto& recorder : recorders_) recorder->before_instruction(pc, active);
+    checker_.before_instruction(pc, active);
   }
   void after_instruction(uint32_t pc, LaneMask active) override {
     // Only a Statement (or the lane's first instruction) begins a step.
@@ -32,7 +35,26 @@ class RecordingObserver : public ExecutionObserver {
     if (may_begin) before = cursors();
     const size_t steps = debugged_trace().steps.size();
     for (auto& recorder : recorders_) recorder->after_instruction(pc, active);
-    if (debugged_trace().steps.size() != steps) step_cursors_.push_back(before);
+    checker_.after_instruction(pc, active);
+    if (debugged_trace().steps.size() != steps) {
+      step_cursors_.push_back(before);
+      if (steps > 0) collect_checks(steps - 1);
+    }
+  }
+  // What the step at `position`, now done, failed: the findings whose count rose since the last step.
+  void collect_checks(size_t position) {
+    // Each step is a batch of its own to the checker, so a finding's count is the steps that hit it.
+    checker_.end_batch(0);
+    for (const DynamicFinding& finding : checker_.findings()) {
+      uint64_t& seen = counts_[{finding.pc, static_cast<int>(finding.kind)}];
+      if (finding.count > seen) checks_.push_back(StepCheck{position, finding.kind, finding.message});
+      seen = finding.count;
+    }
+  }
+  // The checks of every step; call once the run has ended.
+  std::vector<StepCheck> checks() {
+    if (!debugged_trace().steps.empty()) collect_checks(debugged_trace().steps.size() - 1);
+    return checks_;
   }
   std::array<TraceCursor, kQuadLanes> cursors() const {
     std::array<TraceCursor, kQuadLanes> result{};
@@ -84,6 +106,9 @@ class RecordingObserver : public ExecutionObserver {
   FloatModel model_;
   std::vector<std::unique_ptr<TraceRecorder>> recorders_;
   std::vector<std::array<TraceCursor, kQuadLanes>> step_cursors_;
+  DynamicChecker checker_{program_, DynamicCheckOptions{}};
+  std::map<std::pair<uint32_t, int>, uint64_t> counts_;
+  std::vector<StepCheck> checks_;
 };
 
 // The recorder saw the edited registers change without a write, so the
@@ -149,6 +174,7 @@ bool run_recording(Recording& recording, std::vector<RegisterEdit> edits) {
     }
   }
   settle_edits(trace, edits);
+  recording.checks = observer.checks();
   recording.trace = std::move(trace);
   recording.edits = std::move(edits);
   if (fragment) {

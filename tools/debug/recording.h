@@ -15,6 +15,7 @@
 #include "tools/invocation/invocation.h"
 #include "tools/invocation/unread_inputs.h"
 #include "tools/scene/scene_input.h"
+#include "interp/dynamic_checks.h"
 #include "interp/trace.h"
 
 namespace glint {
@@ -51,6 +52,14 @@ struct BudgetStop {
   TraceStep step;            // the statement it stopped in; its writes are not applied
 };
 
+// A check glint check makes (interp/dynamic_checks.h) that a step of the
+// debugged lane failed: undefined behaviour, as the statement ran.
+struct StepCheck {
+  size_t position = 0;  // the step
+  CheckKind kind = CheckKind::NanOrInf;
+  std::string message;  // what happened, as glint check says it
+};
+
 struct Recording {
   Stage stage = Stage::Fragment;
   const LoadedScene* loaded = nullptr;
@@ -69,6 +78,7 @@ struct Recording {
   Trace trace;
   BudgetStop stop;
   std::vector<RegisterEdit> edits;  // in position order
+  std::vector<StepCheck> checks;    // in position order
 
   // Fragment only: each other lane of the quad (the debugged lane's is
   // `trace`), and for each step of `trace` (and its end, one more entry)

@@ -128,6 +128,7 @@ Session::Stop Session::move_forward(const std::function<bool()>& arrived) {
   while (forward()) {
     if (watchpoint_hit(invocation.position - 1, false, values)) return Stop::Watchpoint;
     if (stop_on_nan_ && nan_stop(invocation.position - 1)) return Stop::Exception;
+    if (!stop_checks_.empty() && check_stop(invocation.position - 1)) return Stop::Exception;
     if (invocation.at_end()) return Stop::End;
     if (Breakpoint* hit = breakpoint_hit(invocation.position)) {
       stop_at_breakpoint(hit);
@@ -353,14 +354,33 @@ bool Session::nan_stop(size_t step) {
     const std::string file = done.where.file < shader.files.size() ? shader.files[done.where.file] : "?";
     const std::string written = std::string(std::isnan(write.after.f) ? "NaN" : "Inf") + " written at " + file + ":" +
                                 std::to_string(done.where.line) + ": " + what;
-    out_ << "\n" << written << "\n";
-    out_ << done.where.line << "\t" << source_line(file, done.where.line) << "\n";
-    if (invocation.at_end()) {
-      print_end();
-    } else {
-      print_stop(true, nullptr);
-    }
+    print_stop_after(written, file, done.where.line);
     last_stop_ = StopReport{StopReport::Reason::NanOrInf, 0, written};
+    return true;
+  }
+  return false;
+}
+
+void Session::print_stop_after(const std::string& what, const std::string& file, uint32_t line) {
+  out_ << "\n" << what << "\n" << line << "\t" << source_line(file, line) << "\n";
+  if (current().at_end()) {
+    print_end();
+  } else {
+    print_stop(true, nullptr);
+  }
+}
+
+bool Session::check_stop(size_t step) {
+  Invocation& invocation = current();
+  for (const StepCheck& check : invocation.recording.checks) {
+    if (check.position != step) continue;
+    if (std::find(stop_checks_.begin(), stop_checks_.end(), check.kind) == stop_checks_.end()) continue;
+    const TraceStep& done = invocation.recording.trace.steps[step];
+    const std::string file = file_of(step);
+    const std::string text = check.message + " (" + check_kind_name(check.kind) + ") at " + file + ":" +
+                             std::to_string(done.where.line);
+    print_stop_after(text, file, done.where.line);
+    last_stop_ = StopReport{StopReport::Reason::Undefined, 0, text, check.kind};
     return true;
   }
   return false;

@@ -102,10 +102,11 @@ struct Invocation {
 
 // Why execution stopped last, for a face that reads it as data (the DAP server).
 struct StopReport {
-  enum class Reason : uint8_t { Step, Breakpoint, Watchpoint, NanOrInf, Finished, BudgetStop };
+  enum class Reason : uint8_t { Step, Breakpoint, Watchpoint, NanOrInf, Undefined, Finished, BudgetStop };
   Reason reason = Reason::Step;
   int breakpoint = 0;  // Breakpoint and Watchpoint: its number
-  std::string text;    // NanOrInf: what was written; Finished: the result; BudgetStop: why it stopped
+  std::string text;    // NanOrInf: what was written; Undefined: what happened; Finished: the result; BudgetStop: why
+  CheckKind check = CheckKind::NanOrInf;  // Undefined: which undefined behaviour
 };
 
 // One frame of the call stack, as backtrace prints it.
@@ -201,6 +202,8 @@ class Session {
   Evaluation value_of(const std::string& expression, bool whole_quad = false) { return evaluate(expression, whole_quad); }
   // Stops forwards movement after a statement that writes NaN or Inf, as continue_to_nan does.
   void set_stop_on_nan(bool stop) { stop_on_nan_ = stop; }
+  // Stops forwards movement after a statement that does what GLSL leaves undefined, of these kinds.
+  void set_stop_on_checks(std::vector<CheckKind> kinds) { stop_checks_ = std::move(kinds); }
   // What log points logged since the last call.
   std::vector<std::string> take_log_messages() { return std::exchange(logged_, {}); }
 
@@ -237,6 +240,10 @@ class Session {
   WatchValue watch_value(const Breakpoint& watchpoint);
   // Whether step `step` wrote NaN or Inf; if so prints it and the stop.
   bool nan_stop(size_t step);
+  // Whether step `step` failed one of stop_checks_; if so prints it and the stop.
+  bool check_stop(size_t step);
+  // Prints what a statement did (NaN written, undefined behaviour), its line, and the stop after it.
+  void print_stop_after(const std::string& what, const std::string& file, uint32_t line);
   // A log point's message with each {EXPRESSION} replaced by its value.
   std::string log_text(const std::string& message);
   std::map<int, WatchValue> watch_values();
@@ -322,6 +329,7 @@ class Session {
   std::string list_file_;
   StopReport last_stop_;
   bool stop_on_nan_ = false;
+  std::vector<CheckKind> stop_checks_;
   std::vector<std::string> logged_;
 };
 
