@@ -8,6 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <arpa/inet.h>
+#include <future>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <thread>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -501,6 +506,33 @@ TEST(DapTransport, ServesUntilDisconnectAndEndsAtEndOfInput) {
   const glint::testing_support::Outcome ended =
       glint::testing_support::run_command(glint::testing_support::glint_command("dap < /dev/null"));
   EXPECT_EQ(ended.exit_code, 0);
+}
+
+TEST(DapTransport, ListensOnLoopbackForOneConnection) {
+  std::promise<int> listening;
+  std::future<int> port = listening.get_future();
+  int code = -1;
+  std::thread server([&] { code = glint::serve_debug_adapter_on_port(0, [&](int chosen) { listening.set_value(chosen); }); });
+  const int chosen = port.get();
+  EXPECT_GT(chosen, 0);
+  const int connection = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(chosen));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(connection, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string wire = glint::frame_message(R"({"seq":1,"type":"request","command":"initialize"})") +
+                           glint::frame_message(R"({"seq":2,"type":"request","command":"disconnect"})");
+  ASSERT_EQ(write(connection, wire.data(), wire.size()), static_cast<ssize_t>(wire.size()));
+  std::string answered;
+  char buffer[4096];
+  ssize_t count;
+  while ((count = read(connection, buffer, sizeof buffer)) > 0) answered.append(buffer, static_cast<size_t>(count));
+  close(connection);
+  server.join();
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(answered.find("\"supportsStepBack\":true"), std::string::npos);
+  EXPECT_NE(answered.find("\"command\":\"disconnect\""), std::string::npos);
 }
 
 }  // namespace
