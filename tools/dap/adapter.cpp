@@ -318,7 +318,6 @@ json DebugAdapter::stack_trace(const json& arguments) {
 
 void DebugAdapter::configuration_done() {
   Session& debugged = session();
-  configured_ = true;
   if (debugged.recording().stop.stopped) {
     // A recording the budget cut opens where it stopped.
     report_stop(false);

@@ -90,7 +90,6 @@ class DebugAdapter {
   Sink sink_;
   int sequence_ = 1;
   bool ended_ = false;
-  bool configured_ = false;
   bool stop_on_entry_ = false;
   SceneOptions scene_;
   std::unique_ptr<LoadedScene> loaded_;
