@@ -16,8 +16,9 @@ struct DapCommand {
 
   int run() {
     if (port < 0) return serve_debug_adapter(STDIN_FILENO, STDOUT_FILENO);
-    return serve_debug_adapter_on_port(port, [](int listening) {
-      std::cout << "glint dap listening on 127.0.0.1:" << listening << std::endl;
+    return serve_debug_adapter_on_port(port, [](int listening, const std::string& token) {
+      std::cout << "glint dap listening on 127.0.0.1:" << listening << "; give the launch configuration \"token\": \""
+                << token << "\"" << std::endl;
     });
   }
 };
@@ -32,7 +33,8 @@ void register_dap_command(CLI::App& app, CommandRegistry& registry) {
       "  editors: launch with \"program\" (PAGE.html#v,f, SCENE.json, or a .frag with \"vertex\") and \"pixel\": [x, y]\n"
       "  or \"vertexIndex\"; breakpoints, stepping both ways, scopes, evaluate, setVariable, NaN exceptions.");
   dap_app->add_option("--port", command->port,
-                      "listen on 127.0.0.1:PORT instead (0: a free port), print it, and serve one connection")
+                      "listen on 127.0.0.1:PORT instead (0: a free port), print it with the token a launch must give, and "
+                      "serve one connection")
       ->check(CLI::Range(0, 65535));
   registry.add(dap_app, [command] { return command->run(); });
 }

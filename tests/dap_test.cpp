@@ -10,6 +10,7 @@
 #include <map>
 #include <arpa/inet.h>
 #include <future>
+#include <functional>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <thread>
@@ -508,31 +509,85 @@ TEST(DapTransport, ServesUntilDisconnectAndEndsAtEndOfInput) {
   EXPECT_EQ(ended.exit_code, 0);
 }
 
-TEST(DapTransport, ListensOnLoopbackForOneConnection) {
-  std::promise<int> listening;
-  std::future<int> port = listening.get_future();
+// What a client on the port gets back for `wire`, and the server's exit code.
+struct PortSession {
+  std::string answered;
   int code = -1;
-  std::thread server([&] { code = glint::serve_debug_adapter_on_port(0, [&](int chosen) { listening.set_value(chosen); }); });
-  const int chosen = port.get();
+  std::string token;
+};
+
+PortSession over_the_port(const std::function<std::string(const std::string& token)>& wire_for) {
+  std::promise<std::pair<int, std::string>> listening;
+  std::future<std::pair<int, std::string>> port = listening.get_future();
+  PortSession session;
+  std::thread server([&] {
+    session.code = glint::serve_debug_adapter_on_port(
+        0, [&](int chosen, const std::string& token) { listening.set_value({chosen, token}); });
+  });
+  const auto [chosen, token] = port.get();
+  session.token = token;
   EXPECT_GT(chosen, 0);
   const int connection = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<uint16_t>(chosen));
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(connect(connection, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  const std::string wire = glint::frame_message(R"({"seq":1,"type":"request","command":"initialize"})") +
-                           glint::frame_message(R"({"seq":2,"type":"request","command":"disconnect"})");
-  ASSERT_EQ(write(connection, wire.data(), wire.size()), static_cast<ssize_t>(wire.size()));
-  std::string answered;
+  EXPECT_EQ(connect(connection, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string wire = wire_for(token);
+  EXPECT_EQ(write(connection, wire.data(), wire.size()), static_cast<ssize_t>(wire.size()));
   char buffer[4096];
   ssize_t count;
-  while ((count = read(connection, buffer, sizeof buffer)) > 0) answered.append(buffer, static_cast<size_t>(count));
+  while ((count = read(connection, buffer, sizeof buffer)) > 0) session.answered.append(buffer, static_cast<size_t>(count));
   close(connection);
   server.join();
-  EXPECT_EQ(code, 0);
-  EXPECT_NE(answered.find("\"supportsStepBack\":true"), std::string::npos);
-  EXPECT_NE(answered.find("\"command\":\"disconnect\""), std::string::npos);
+  return session;
+}
+
+TEST(DapTransport, ListensOnLoopbackForOneConnection) {
+  const PortSession session = over_the_port([](const std::string&) {
+    return glint::frame_message(R"({"seq":1,"type":"request","command":"initialize"})") +
+           glint::frame_message(R"({"seq":2,"type":"request","command":"disconnect"})");
+  });
+  EXPECT_EQ(session.code, 0);
+  EXPECT_NE(session.answered.find("\"supportsStepBack\":true"), std::string::npos);
+  EXPECT_NE(session.answered.find("\"command\":\"disconnect\""), std::string::npos);
+}
+
+// Anyone on this machine can reach a port: a launch without the printed
+// token, or with another, opens nothing; with it the session starts.
+TEST(DapTransport, APortServesOnlyALaunchThatGivesItsToken) {
+  const std::string page = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";
+  const auto launch = [&](int seq, const std::string& token) {
+    nlohmann::json arguments = {{"program", page}, {"pixel", {200, 200}}};
+    if (!token.empty()) arguments["token"] = token;
+    return glint::frame_message(
+        nlohmann::json{{"seq", seq}, {"type", "request"}, {"command", "launch"}, {"arguments", arguments}}.dump());
+  };
+  const PortSession session = over_the_port([&](const std::string& token) {
+    return glint::frame_message(R"({"seq":1,"type":"request","command":"initialize"})") + launch(2, "") +
+           launch(3, std::string(token.size(), '0')) +
+           glint::frame_message(R"({"seq":4,"type":"request","command":"threads"})") + launch(5, token) +
+           glint::frame_message(R"({"seq":6,"type":"request","command":"threads"})") +
+           glint::frame_message(R"({"seq":7,"type":"request","command":"disconnect"})");
+  });
+  EXPECT_EQ(session.code, 0);
+  EXPECT_EQ(session.token.size(), 32u);
+  std::map<int, bool> success;
+  for (size_t at = session.answered.find("\r\n\r\n"); at != std::string::npos;
+       at = session.answered.find("\r\n\r\n", at + 4)) {
+    const size_t next = session.answered.find("Content-Length", at);
+    const nlohmann::json message = nlohmann::json::parse(
+        session.answered.substr(at + 4, next == std::string::npos ? std::string::npos : next - at - 4), nullptr, false);
+    if (message.is_object() && message.value("type", "") == "response")
+      success[message["request_seq"].get<int>()] = message["success"].get<bool>();
+  }
+  EXPECT_TRUE(success[1]) << "initialize is served before the token";
+  EXPECT_FALSE(success[2]) << "a launch without the token";
+  EXPECT_FALSE(success[3]) << "a launch with another token";
+  EXPECT_FALSE(success[4]) << "nothing else before it";
+  EXPECT_TRUE(success[5]) << session.answered.substr(0, 2000);
+  EXPECT_TRUE(success[6]);
+  EXPECT_NE(session.answered.find("give the launch request the token"), std::string::npos);
 }
 
 }  // namespace

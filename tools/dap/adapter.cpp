@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "tools/invocation/invocation.h"
+#include "tools/scene/access_token.h"
 
 namespace glint {
 
@@ -58,7 +59,8 @@ int thread_id_of(const json& arguments) {
 
 }  // namespace
 
-DebugAdapter::DebugAdapter(Sink sink) : sink_(std::move(sink)) {}
+DebugAdapter::DebugAdapter(Sink sink, std::string required_token)
+    : sink_(std::move(sink)), required_token_(std::move(required_token)) {}
 DebugAdapter::~DebugAdapter() = default;
 
 void DebugAdapter::receive(const std::string& text) {
@@ -117,6 +119,17 @@ void DebugAdapter::output(const std::string& category, const std::string& text, 
 
 void DebugAdapter::answer(const json& request) {
   const std::string command = request["command"].get<std::string>();
+  if (!required_token_.empty() && !admitted_ && command != "initialize" && command != "disconnect") {
+    const json* arguments = request.contains("arguments") && request["arguments"].is_object() ? &request["arguments"] : nullptr;
+    const bool given = arguments != nullptr && arguments->contains("token") && (*arguments)["token"].is_string();
+    if (command != "launch" || !given || !same_token((*arguments)["token"].get<std::string>(), required_token_)) {
+      respond(request, false, json::object(),
+              "this glint dap serves a port that anyone on this machine can reach: give the launch request the "
+              "token glint dap printed, as \"token\" in the launch configuration");
+      return;
+    }
+    admitted_ = true;
+  }
   try {
     const json& arguments = arguments_of(request);
     static const std::vector<std::string> movements = {"next",     "stepIn",          "stepOut", "continue",

@@ -28,7 +28,9 @@ class RequestError : public std::runtime_error {
 class DebugAdapter {
  public:
   using Sink = std::function<void(const nlohmann::json& message)>;
-  explicit DebugAdapter(Sink sink);
+  // With a `required_token` (a port anyone on this machine may reach), only
+  // initialize and disconnect are served until a launch gives that token.
+  explicit DebugAdapter(Sink sink, std::string required_token = "");
   ~DebugAdapter();
 
   // One message's JSON text, as the wire carried it.
@@ -88,6 +90,8 @@ class DebugAdapter {
   std::vector<ShownVariable> built_ins(Digits digits);
 
   Sink sink_;
+  std::string required_token_;
+  bool admitted_ = false;
   int sequence_ = 1;
   bool ended_ = false;
   bool stop_on_entry_ = false;

@@ -12,6 +12,7 @@
 #include "tools/dap/adapter.h"
 #include "tools/dap/protocol.h"
 #include "tools/scene/scene_input.h"
+#include "tools/scene/access_token.h"
 
 namespace glint {
 
@@ -44,7 +45,7 @@ bool write_all(int output, const std::string& bytes) {
 
 }  // namespace
 
-int serve_debug_adapter(int input, int output) {
+int serve_debug_adapter(int input, int output, const std::string& required_token) {
   // A client that goes away must end the session, not kill it mid-write.
   std::signal(SIGPIPE, SIG_IGN);
   bool broken = false;
@@ -52,7 +53,7 @@ int serve_debug_adapter(int input, int output) {
     // Text that is not UTF-8 (a shader's comment in Latin-1) is sent with replacement characters, never refused.
     const std::string body = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     broken = broken || !write_all(output, frame_message(body));
-  });
+  }, required_token);
   MessageReader reader;
   char buffer[65536];
   while (!adapter.ended() && !broken) {
@@ -77,7 +78,7 @@ int serve_debug_adapter(int input, int output) {
   return 0;
 }
 
-int serve_debug_adapter_on_port(int port, const std::function<void(int port)>& listening) {
+int serve_debug_adapter_on_port(int port, const std::function<void(int port, const std::string& token)>& listening) {
   if (port < 0 || port > 65535) throw UsageError("--port must be 0 to 65535 (0: any free port)");
   const int listener = ::socket(AF_INET, SOCK_STREAM, 0);
   if (listener < 0) throw UsageError(std::string("cannot open a socket: ") + std::strerror(errno));
@@ -94,7 +95,8 @@ int serve_debug_adapter_on_port(int port, const std::function<void(int port)>& l
   }
   socklen_t length = sizeof address;
   ::getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
-  listening(ntohs(address.sin_port));
+  const std::string token = random_token();
+  listening(ntohs(address.sin_port), token);
   int connection = -1;
   while (connection < 0) {
     sockaddr_in peer{};
@@ -112,7 +114,7 @@ int serve_debug_adapter_on_port(int port, const std::function<void(int port)>& l
     }
   }
   ::close(listener);
-  const int code = serve_debug_adapter(connection, connection);
+  const int code = serve_debug_adapter(connection, connection, token);
   ::close(connection);
   return code;
 }

@@ -6,17 +6,15 @@
 
 #include <string>
 
+#include "tools/scene/access_token.h"
+
 namespace glint::view {
 
 // The cookie that carries the token after the first load.
 inline constexpr const char* kTokenCookie = "glint_view_token";
 
-// 32 hexadecimal digits from the system's random source. Throws
-// std::runtime_error when there is none.
-std::string random_token();
-
-// Compares in time that does not depend on where the texts differ.
-bool same_token(const std::string& given, const std::string& token);
+using glint::random_token;
+using glint::same_token;
 
 // The value of cookie `name` in a Cookie header ("a=1; b=2"), or "".
 std::string cookie_value(const std::string& cookie_header, const std::string& name);
