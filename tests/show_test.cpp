@@ -374,17 +374,17 @@ TEST_F(ShowMap, UbColoursFiniteUndefinedBehaviourByCauseAndLine) {
   for (size_t pixel = 0; pixel < dd.samples.size(); ++pixel) {
     if (dd.samples[pixel].state != ShowState::Value) continue;
     const float value = dd.samples[pixel].value[0];
-    const DynamicChecker::LaneHit& hit = frame.samples[pixel].first_hit;
+    const ShowSample& hit = frame.samples[pixel];
     EXPECT_EQ(frame.samples[pixel].non_finite, NonFinite::None);
     if (value > 0.25f) {
       ASSERT_TRUE(hit.hit) << "pixel " << pixel;
-      EXPECT_EQ(hit.kind, CheckKind::ClampBounds);
-      EXPECT_EQ(hit.where.line, 11u);
+      EXPECT_EQ(hit.hit_kind, CheckKind::ClampBounds);
+      EXPECT_EQ(hit.hit_line, 11u);
       ++clamped;
     } else if (value < -0.5f) {
       ASSERT_TRUE(hit.hit) << "pixel " << pixel;
-      EXPECT_EQ(hit.kind, CheckKind::IndexOutOfRange);
-      EXPECT_EQ(hit.where.line, 18u);
+      EXPECT_EQ(hit.hit_kind, CheckKind::IndexOutOfRange);
+      EXPECT_EQ(hit.hit_line, 18u);
       ++indexed;
     } else {
       EXPECT_FALSE(hit.hit) << "pixel " << pixel << " dd " << value;

@@ -81,7 +81,12 @@ class ShowObserver : public RenderObserver {
       sample.steps = steps_[lane];
       sample.non_finite = non_finite_[lane];
       sample.non_finite_op = non_finite_op_[lane];
-      sample.first_hit = checker_ ? checker_->first_hit(lane) : DynamicChecker::LaneHit{};
+      if (checker_) {
+        const DynamicChecker::LaneHit& hit = checker_->first_hit(lane);
+        sample.hit = hit.hit;
+        sample.hit_kind = hit.kind;
+        sample.hit_line = hit.where.line;
+      }
       if (probe_.value_register == kNoRegister) {
         sample.state = ShowState::Value;
         continue;

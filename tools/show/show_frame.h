@@ -30,17 +30,21 @@ enum class ShowState : uint8_t {
 // The first non-finite float a fragment's shader produced, for --map ub.
 enum class NonFinite : uint8_t { None, Nan, PositiveInfinity, NegativeInfinity };
 
+// Laid out in 40 bytes: a frame holds one per pixel and clears them all for every draw.
 struct ShowSample {
-  ShowState state = ShowState::Background;
   float value[4] = {0, 0, 0, 0};
-  uint32_t executions = 0;                 // times the fragment ran the statement
   uint64_t steps = 0;                      // ShowWatch::steps: instructions the fragment's lane executed
-  NonFinite non_finite = NonFinite::None;  // ShowWatch::non_finite
-  Op non_finite_op = Op::Nop;              // the op that produced it
+  uint32_t executions = 0;                 // times the fragment ran the statement
   // ShowWatch::undefined_behaviour: the first undefined behaviour or
   // non-finite value the checker saw, in execution order, and its line.
-  DynamicChecker::LaneHit first_hit;
+  uint32_t hit_line = 0;
+  ShowState state = ShowState::Background;
+  NonFinite non_finite = NonFinite::None;  // ShowWatch::undefined_behaviour
+  Op non_finite_op = Op::Nop;              // the op that produced it
+  bool hit = false;
+  CheckKind hit_kind = CheckKind::NanOrInf;
 };
+static_assert(sizeof(ShowSample) <= 40, "a frame of samples is cleared for every draw");
 
 // The whole frame's samples. Where several fragments land on one pixel the
 // last one shaded that was not discarded is kept: with an early depth test

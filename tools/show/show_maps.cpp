@@ -92,9 +92,8 @@ const char* non_finite_name(NonFinite value) {
 // the legend names it: "clamp-bounds at line 12", or "sqrt nan at line 9"
 // (the op that produced the first non-finite value); empty for neither.
 std::string ub_cause(const ShowSample& sample) {
-  const DynamicChecker::LaneHit& hit = sample.first_hit;
-  const std::string line = hit.hit && hit.where.line > 0 ? " at line " + std::to_string(hit.where.line) : "";
-  if (hit.hit && hit.kind != CheckKind::NanOrInf) return check_kind_name(hit.kind) + line;
+  const std::string line = sample.hit && sample.hit_line > 0 ? " at line " + std::to_string(sample.hit_line) : "";
+  if (sample.hit && sample.hit_kind != CheckKind::NanOrInf) return check_kind_name(sample.hit_kind) + line;
   if (sample.non_finite == NonFinite::None) return "";
   return std::string(op_mnemonic(sample.non_finite_op)) + " " + non_finite_name(sample.non_finite) + line;
 }
