@@ -107,6 +107,11 @@ class Executor {
   // every lane. The Program must outlive the Executor.
   explicit Executor(const Program& program);
 
+  // Which copy of the run loop this CPU runs: "avx2" (AVX2, FMA and BMI2)
+  // or "baseline" (SSE2, or forced with GLINT_KERNELS=baseline). Both give
+  // the same bits.
+  static const char* kernel_set();
+
   const Program& program() const { return program_; }
 
   // The kBatchLanes values of a register. Inputs (attributes, varyings,
@@ -165,6 +170,13 @@ class Executor {
   void check_program();
   template <bool kObserve, FloatModel kModel>
   ExecutionError run_code(const ExecutionOptions& options, ExecutionObserver* observer);
+  // The same loop with every kernel it calls compiled into it for AVX2 and
+  // BMI2, run when the CPU has them (interp/executor_run.cpp says when).
+  template <bool kObserve, FloatModel kModel>
+  ExecutionError run_code_avx2(const ExecutionOptions& options, ExecutionObserver* observer);
+  // run_code or run_code_avx2, whichever this CPU runs.
+  template <bool kObserve, FloatModel kModel>
+  ExecutionError run_code_on_this_cpu(const ExecutionOptions& options, ExecutionObserver* observer);
   void set_active(LaneMask active);
   template <class Storage>
   static LaneMask lanes_where_true(const Storage* values);

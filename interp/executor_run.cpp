@@ -8,6 +8,7 @@
 // a construct ends, "entry & ~suspended_" are exactly the lanes that go on.
 // When no lane is active the run jumps straight to the next point where some
 // could rejoin (an else, an endif, a continue point, a loop's end, a call's end).
+#include <cstdlib>
 #include <string>
 #include <type_traits>
 
@@ -40,18 +41,39 @@ ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& opt
     case FloatModel::Fp32: break;
     case FloatModel::MediumpAsFp16:
       round_half_inputs();
-      return observed ? run_code<true, FloatModel::MediumpAsFp16>(options, observer)
-                      : run_code<false, FloatModel::MediumpAsFp16>(options, nullptr);
+      return observed ? run_code_on_this_cpu<true, FloatModel::MediumpAsFp16>(options, observer)
+                      : run_code_on_this_cpu<false, FloatModel::MediumpAsFp16>(options, nullptr);
     case FloatModel::Fp64: {
       widen_registers();
-      ExecutionError error = observed ? run_code<true, FloatModel::Fp64>(options, observer)
-                                      : run_code<false, FloatModel::Fp64>(options, nullptr);
+      ExecutionError error = observed ? run_code_on_this_cpu<true, FloatModel::Fp64>(options, observer)
+                                      : run_code_on_this_cpu<false, FloatModel::Fp64>(options, nullptr);
       narrow_registers();
       return error;
     }
   }
-  return observed ? run_code<true, FloatModel::Fp32>(options, observer)
-                  : run_code<false, FloatModel::Fp32>(options, nullptr);
+  return observed ? run_code_on_this_cpu<true, FloatModel::Fp32>(options, observer)
+                  : run_code_on_this_cpu<false, FloatModel::Fp32>(options, nullptr);
+}
+
+// Whether to run the AVX2 copy of the loop: when the CPU has AVX2, FMA and
+// BMI2, unless GLINT_KERNELS=baseline forces the baseline (SSE2) one, as a
+// CPU without them runs it. Both give the same bits: -ffp-contract=off
+// keeps every multiply and add apart, and the lane loops only map.
+static bool runs_avx2_kernels() {
+  static const bool avx2 = [] {
+    const char* forced = std::getenv("GLINT_KERNELS");
+    if (forced != nullptr && std::string(forced) == "baseline") return false;
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+  }();
+  return avx2;
+}
+
+const char* Executor::kernel_set() { return runs_avx2_kernels() ? "avx2" : "baseline"; }
+
+template <bool kObserve, FloatModel kModel>
+ExecutionError Executor::run_code_on_this_cpu(const ExecutionOptions& options, ExecutionObserver* observer) {
+  return runs_avx2_kernels() ? run_code_avx2<kObserve, kModel>(options, observer)
+                             : run_code<kObserve, kModel>(options, observer);
 }
 
 namespace {
@@ -115,7 +137,7 @@ void Executor::set_active(LaneMask active) {
 }
 
 template <class Storage>
-LaneMask Executor::lanes_where_true(const Storage* values) {
+__attribute__((always_inline)) inline LaneMask Executor::lanes_where_true(const Storage* values) {
   uint32_t low = 0, high = 0;
   for (int lane = 0; lane < 32; ++lane) {
     low |= values[lane].i != 0 ? kHalfLaneBits.bits[lane] : 0u;
@@ -173,8 +195,18 @@ ExecutionError Executor::budget_error(uint32_t pc, uint64_t budget) const {
   return error;
 }
 
+// Flattening puts every kernel the loop calls into the AVX2 copy, compiled
+// for it; what stays a call (the observer, libm) is the baseline code, so no
+// AVX2 instruction ever reaches a CPU that lacks it.
 template <bool kObserve, FloatModel kModel>
-ExecutionError Executor::run_code(const ExecutionOptions& options, ExecutionObserver* observer) {
+__attribute__((target("avx2,fma,bmi,bmi2"), flatten)) ExecutionError
+Executor::run_code_avx2(const ExecutionOptions& options, ExecutionObserver* observer) {
+  return run_code<kObserve, kModel>(options, observer);
+}
+
+template <bool kObserve, FloatModel kModel>
+__attribute__((always_inline)) inline ExecutionError Executor::run_code(const ExecutionOptions& options,
+                                                                        ExecutionObserver* observer) {
   constexpr bool kWide = kModel == FloatModel::Fp64;
   using Storage = std::conditional_t<kWide, WideScalar, Scalar>;
   const Instruction* const code = program_.code.data();

@@ -27,7 +27,7 @@ constexpr Real kFirstWholeOnly = sizeof(Real) == 4 ? Real(8388608.0) : Real(4503
 // of a plain "c ? a : b" and then refuses to vectorize the loop; a bitwise
 // blend leaves nothing to sink.
 template <class Real>
-inline Real pick(bool condition, Real if_true, Real if_false) {
+[[gnu::always_inline]] inline Real pick(bool condition, Real if_true, Real if_false) {
   using Bits = BitsOf<Real>;
   Bits mask = Bits{0} - static_cast<Bits>(condition);
   return std::bit_cast<Real>((std::bit_cast<Bits>(if_true) & mask) | (std::bit_cast<Bits>(if_false) & ~mask));
@@ -39,7 +39,7 @@ inline Real pick(bool condition, Real if_true, Real if_false) {
 // values, infinities and NaN pass through unchanged; copysign keeps the sign
 // of zero results (floor(-0.0) = -0.0, ceil(-0.5) = -0.0).
 template <class Real>
-inline Real floor_real(Real x) {
+[[gnu::always_inline]] inline Real floor_real(Real x) {
   Real shift = std::copysign(kFirstWholeOnly<Real>, x);
   Real rounded = (x + shift) - shift;
   Real floored = pick(rounded > x, rounded - Real(1), rounded);
@@ -47,15 +47,15 @@ inline Real floor_real(Real x) {
 }
 
 template <class Real>
-inline Real ceil_real(Real x) {
+[[gnu::always_inline]] inline Real ceil_real(Real x) {
   Real shift = std::copysign(kFirstWholeOnly<Real>, x);
   Real rounded = (x + shift) - shift;
   Real ceiled = pick(rounded < x, rounded + Real(1), rounded);
   return pick(std::fabs(x) < kFirstWholeOnly<Real>, std::copysign(ceiled, x), x);
 }
 
-inline float floor_float(float x) { return floor_real(x); }
-inline float ceil_float(float x) { return ceil_real(x); }
+[[gnu::always_inline]] inline float floor_float(float x) { return floor_real(x); }
+[[gnu::always_inline]] inline float ceil_float(float x) { return ceil_real(x); }
 
 // The float models compute as llvmpipe does, which runs shaders with the
 // FPU's denormals-are-zero and flush-to-zero modes on: every arithmetic op
@@ -67,7 +67,7 @@ inline float ceil_float(float x) { return ceil_real(x); }
 // and so is the value min and max choose. Double (the Fp64 reference)
 // keeps IEEE denormals.
 template <class Real>
-inline Real denormal_as_zero(Real x) {
+[[gnu::always_inline]] inline Real denormal_as_zero(Real x) {
   if constexpr (sizeof(Real) == 4) {
     // Integer ops, so that a lane loop calling this still vectorizes.
     const uint32_t bits = std::bit_cast<uint32_t>(x);
@@ -80,11 +80,11 @@ inline Real denormal_as_zero(Real x) {
 
 // GLSL ES 1.00 §8.3: fract(x) = x - floor(x); can round to 1.0 for tiny negative x, as on GPUs.
 template <class Real>
-inline Real fract_real(Real x) { return x - floor_real(x); }
+[[gnu::always_inline]] inline Real fract_real(Real x) { return x - floor_real(x); }
 
 // GLSL ES 1.00 §8.3: mod(x, y) = x - y * floor(x / y); mod(x, 0) is NaN, as in llvmpipe.
 template <class Real>
-inline Real mod_real(Real x, Real y) { return x - y * floor_real(x / y); }
+[[gnu::always_inline]] inline Real mod_real(Real x, Real y) { return x - y * floor_real(x / y); }
 
 // GLSL ES 1.00 §8.3 defines min and max by comparison and leaves NaN open.
 // llvmpipe (gallivm's lp_build_min/max with "return the other operand on
@@ -96,27 +96,29 @@ inline Real mod_real(Real x, Real y) { return x - y * floor_real(x / y); }
 // chosen value is flushed here); the NaN fix-up after it is a plain
 // select, which keeps x's bits.
 template <class Real>
-inline Real min_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x < y, x, y))); }
+[[gnu::always_inline]] inline Real min_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x < y, x, y))); }
 template <class Real>
-inline Real max_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x > y, x, y))); }
+[[gnu::always_inline]] inline Real max_real(Real x, Real y) { return pick(y != y, x, denormal_as_zero(pick(x > y, x, y))); }
 // §8.3: min(max(x, minVal), maxVal), which is how Mesa lowers it.
 template <class Real>
-inline Real clamp_real(Real x, Real low, Real high) { return min_real(max_real(x, low), high); }
+[[gnu::always_inline]] inline Real clamp_real(Real x, Real low, Real high) {
+  return min_real(max_real(x, low), high);
+}
 
 // §8.3: 1 for x > 0, -1 for x < 0, else 0. llvmpipe gives +0 for NaN and
 // for -0 (neither compares greater or less than zero).
 template <class Real>
-inline Real sign_real(Real x) { return pick(x > Real(0), Real(1), pick(x < Real(0), Real(-1), Real(0))); }
+[[gnu::always_inline]] inline Real sign_real(Real x) { return pick(x > Real(0), Real(1), pick(x < Real(0), Real(-1), Real(0))); }
 
 // §8.3: 0 for x < edge, else 1. Mesa spells it x >= edge, so a NaN edge or x gives 0.
 template <class Real>
-inline Real step_real(Real edge, Real x) { return pick(x >= edge, Real(1), Real(0)); }
+[[gnu::always_inline]] inline Real step_real(Real edge, Real x) { return pick(x >= edge, Real(1), Real(0)); }
 
 // §8.3: undefined for edge0 >= edge1; then this formula gives what llvmpipe
 // gives. Mesa multiplies t * (t * (3 - 2t)), in that order; a NaN t (from
 // 0/0 or NaN operands) is clamped to 0 by min and max as above.
 template <class Real>
-inline Real smoothstep_real(Real edge0, Real edge1, Real x) {
+[[gnu::always_inline]] inline Real smoothstep_real(Real edge0, Real edge1, Real x) {
   Real t = clamp_real((x - edge0) / (edge1 - edge0), Real(0), Real(1));
   return t * (t * (Real(3) - Real(2) * t));
 }
@@ -124,19 +126,19 @@ inline Real smoothstep_real(Real edge0, Real edge1, Real x) {
 // §8.3: x * (1 - a) + y * a. Mesa lowers it as x + a * (y - x), which
 // differs at infinities: mix(0, Inf, Inf) is Inf, mix(-Inf, Inf, Inf) NaN.
 template <class Real>
-inline Real mix_real(Real x, Real y, Real a) { return x + a * (y - x); }
+[[gnu::always_inline]] inline Real mix_real(Real x, Real y, Real a) { return x + a * (y - x); }
 
 template <class Real>
-inline Real radians_real(Real degrees) { return degrees * Real(0.017453292519943295); }
+[[gnu::always_inline]] inline Real radians_real(Real degrees) { return degrees * Real(0.017453292519943295); }
 template <class Real>
-inline Real degrees_real(Real radians) { return radians * Real(57.29577951308232); }
+[[gnu::always_inline]] inline Real degrees_real(Real radians) { return radians * Real(57.29577951308232); }
 
 template <class Real>
-inline Real inverse_sqrt_real(Real x) { return Real(1) / std::sqrt(x); }
+[[gnu::always_inline]] inline Real inverse_sqrt_real(Real x) { return Real(1) / std::sqrt(x); }
 
 // §8.1: Mesa defines tan as sin / cos.
 template <class Real>
-inline Real tan_real(Real x) {
+[[gnu::always_inline]] inline Real tan_real(Real x) {
   x = denormal_as_zero(x);
   return std::sin(x) / std::cos(x);
 }
@@ -151,21 +153,21 @@ inline Real tan_real(Real x) {
 // with y = 0. Split from the libm call so that the executor can apply it to
 // a whole batch of powf results in one vectorized pass.
 template <class Real>
-inline Real pow_special_cases(Real x, Real y, Real power) {
+[[gnu::always_inline]] inline Real pow_special_cases(Real x, Real y, Real power) {
   constexpr Real kInfinity = std::numeric_limits<Real>::infinity();
   const bool exponent_is_nan = (x < Real(0)) | (y != y) | ((x == Real(1)) & (std::fabs(y) == kInfinity)) |
                                ((x == kInfinity) & (y == Real(0)));
   return pick((x == Real(0)) | (x != x), Real(0), pick(exponent_is_nan, std::numeric_limits<Real>::quiet_NaN(), power));
 }
 template <class Real>
-inline Real pow_real(Real x, Real y) { return pow_special_cases(x, y, std::pow(x, y)); }
+[[gnu::always_inline]] inline Real pow_real(Real x, Real y) { return pow_special_cases(x, y, std::pow(x, y)); }
 
 // §8.1 asin and acos as Mesa defines them (a polynomial about 1e-4 from the
 // true value): sign(x) * (pi/2 - sqrt(1 - |x|) * (pi/2 + |x| * (pi/4 - 1 +
 // |x| * (p0 + |x| * p1)))). sign() is the one above, so asin(-0) = +0 and
 // asin(NaN) = NaN.
 template <class Real>
-inline Real arc_sine_polynomial(Real x, Real p0, Real p1) {
+[[gnu::always_inline]] inline Real arc_sine_polynomial(Real x, Real p0, Real p1) {
   constexpr Real kHalfPi = Real(1.57079632679489661923);
   constexpr Real kQuarterPiMinusOne = Real(0.785398163397448309616) - Real(1);
   const Real magnitude = std::fabs(x);
@@ -173,9 +175,9 @@ inline Real arc_sine_polynomial(Real x, Real p0, Real p1) {
   return sign_real(x) * (kHalfPi - std::sqrt(Real(1) - magnitude) * series);
 }
 template <class Real>
-inline Real asin_real(Real x) { return arc_sine_polynomial(x, Real(0.086566724), Real(-0.03102955)); }
+[[gnu::always_inline]] inline Real asin_real(Real x) { return arc_sine_polynomial(x, Real(0.086566724), Real(-0.03102955)); }
 template <class Real>
-inline Real acos_real(Real x) {
+[[gnu::always_inline]] inline Real acos_real(Real x) {
   return Real(1.57079632679489661923) - arc_sine_polynomial(x, Real(0.08132463), Real(-0.02363318));
 }
 
@@ -184,7 +186,7 @@ inline Real acos_real(Real x) {
 // undone, and the sign of sign(x) applied. With min and max returning the
 // operand that is not NaN, atan(NaN) = 0; atan(-0) = +0.
 template <class Real>
-inline Real atan_real(Real y_over_x) {
+[[gnu::always_inline]] inline Real atan_real(Real y_over_x) {
   const Real magnitude = std::fabs(y_over_x);
   const Real x = min_real(magnitude, Real(1)) / max_real(magnitude, Real(1));
   const Real x2 = x * x;
@@ -206,7 +208,7 @@ inline Real atan_real(Real y_over_x) {
 // min(y, 1 / t) < 0. Huge denominators are scaled by 1/4 so that 1/t keeps
 // its precision.
 template <class Real>
-inline Real atan2_real(Real y, Real x) {
+[[gnu::always_inline]] inline Real atan2_real(Real y, Real x) {
   constexpr Real kHalfPi = Real(1.57079632679489661923);
   const bool flip = Real(0) >= x;
   const Real s = pick(flip, std::fabs(x), y);
@@ -224,18 +226,18 @@ inline Real atan2_real(Real y, Real x) {
 // x86's cvttps2dq, which gives INT32_MIN (the "integer indefinite") for
 // all of them; so does glint.
 template <class Real>
-inline int32_t real_to_int(Real x) {
+[[gnu::always_inline]] inline int32_t real_to_int(Real x) {
   const bool in_range = x >= Real(-2147483648.0) && x < Real(2147483648.0);
   const int32_t truncated = static_cast<int32_t>(pick(in_range, x, Real(0)));
   return in_range ? truncated : std::numeric_limits<int32_t>::min();
 }
-inline int32_t float_to_int(float x) { return real_to_int(x); }
+[[gnu::always_inline]] inline int32_t float_to_int(float x) { return real_to_int(x); }
 
 // Rounds a float to the nearest IEEE binary16 value (ties to even) and back:
 // what a GPU storing a mediump result in a half register keeps. Magnitudes
 // from 65520 up overflow to infinity; results below 2^-14 become half
 // subnormals (multiples of 2^-24), not zero; infinities and NaN pass through.
-inline float round_to_half(float x) {
+[[gnu::always_inline]] inline float round_to_half(float x) {
   const uint32_t bits = std::bit_cast<uint32_t>(x);
   const uint32_t sign = bits & 0x80000000u;
   const uint32_t magnitude = bits & 0x7fffffffu;
@@ -255,20 +257,20 @@ inline float round_to_half(float x) {
 
 // Integer arithmetic wraps, as it does on every GPU; done in uint32_t because
 // signed overflow is undefined in C++.
-inline int32_t int_add(int32_t a, int32_t b) {
+[[gnu::always_inline]] inline int32_t int_add(int32_t a, int32_t b) {
   return static_cast<int32_t>(static_cast<uint32_t>(a) + static_cast<uint32_t>(b));
 }
-inline int32_t int_subtract(int32_t a, int32_t b) {
+[[gnu::always_inline]] inline int32_t int_subtract(int32_t a, int32_t b) {
   return static_cast<int32_t>(static_cast<uint32_t>(a) - static_cast<uint32_t>(b));
 }
-inline int32_t int_multiply(int32_t a, int32_t b) {
+[[gnu::always_inline]] inline int32_t int_multiply(int32_t a, int32_t b) {
   return static_cast<int32_t>(static_cast<uint32_t>(a) * static_cast<uint32_t>(b));
 }
-inline int32_t int_negate(int32_t a) { return static_cast<int32_t>(0u - static_cast<uint32_t>(a)); }
+[[gnu::always_inline]] inline int32_t int_negate(int32_t a) { return static_cast<int32_t>(0u - static_cast<uint32_t>(a)); }
 
 // x / 0 gives 0 and INT32_MIN / -1 gives INT32_MIN instead of trapping: the
 // divisor is replaced by 1 in both cases, then the zero case is masked.
-inline int32_t int_divide(int32_t a, int32_t b) {
+[[gnu::always_inline]] inline int32_t int_divide(int32_t a, int32_t b) {
   bool overflows = a == std::numeric_limits<int32_t>::min() && b == -1;
   int32_t safe_divisor = (b == 0 || overflows) ? 1 : b;
   int32_t quotient = a / safe_divisor;

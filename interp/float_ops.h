@@ -16,13 +16,13 @@
 namespace glint::kernels {
 
 template <Op>
-inline constexpr bool kNoFloatKernelFor = false;
+[[gnu::always_inline]] inline constexpr bool kNoFloatKernelFor = false;
 
 // Float op kOp on operands a, b, c in ops.def's order; operands the op does
 // not read are ignored. The result is a Real, or for a comparison an int32_t
 // 0 or 1 (a Bool register). std:: overloads pick float or double.
 template <Op kOp, class Real>
-inline auto float_op(Real a, Real b, Real c) {
+[[gnu::always_inline]] inline auto float_op(Real a, Real b, Real c) {
   using I = int32_t;
   if constexpr (kOp == Op::FloatNegate) return -a;
   else if constexpr (kOp == Op::FloatAdd) return a + b;

@@ -135,7 +135,8 @@ inline void map3(const LaneContext<Storage>& context, const Instruction& instruc
 // Writes a batch computed into a scratch buffer (for ops whose lanes read
 // other lanes or other registers, so dst cannot be written in place).
 template <class Storage, class Bits>
-inline void store_computed(const LaneContext<Storage>& context, uint32_t dst_reg, const Bits* result) {
+[[gnu::always_inline]] inline void store_computed(const LaneContext<Storage>& context, uint32_t dst_reg,
+                                                  const Bits* result) {
   Storage* dst = context.lanes(dst_reg);
   if (context.all_active) {
     for (int lane = 0; lane < kBatchLanes; ++lane) dst[lane].u = result[lane];

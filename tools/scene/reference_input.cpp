@@ -67,7 +67,8 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
 }
 
 std::string library_versions() {
-  const std::string glslang = "glslang " + glslang_version() + "\n";
+  const std::string glslang = std::string("interpreter kernels: ") + Executor::kernel_set() + "\nglslang " +
+                              glslang_version() + "\n";
   const std::vector<std::string> names = reference_driver_names();
   if (std::find(names.begin(), names.end(), "llvmpipe") == names.end())
     return glslang + "Mesa: not asked (glint was built without OSMesa)";
