@@ -141,13 +141,16 @@ void DefinedValues::begin_batch(const Executor& executor) {
   for (size_t reg = 0; reg < defined_.size(); ++reg) defined_[reg] = starts_undefined_[reg] ? 0 : ~LaneMask{0};
 }
 
+int32_t lane_index(const Program& program, const Executor& executor, uint32_t reg, int lane) {
+  const Scalar value = executor.lanes(reg)[lane];
+  return program.register_kinds[reg] == ScalarKind::Float ? static_cast<int32_t>(value.f) : value.i;
+}
+
 LaneMask DefinedValues::element_defined(const Instruction& instruction, uint32_t base, LaneMask active) const {
   LaneMask result = 0;
-  const bool float_index = program_.register_kinds[instruction.b] == ScalarKind::Float;
-  const Scalar* index = executor_->lanes(instruction.b);
   for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
     const int lane = std::countr_zero(lanes);
-    const int32_t value = float_index ? static_cast<int32_t>(index[lane].f) : index[lane].i;
+    const int32_t value = lane_index(program_, *executor_, instruction.b, lane);
     const uint32_t element = base + clamped_element(value, instruction.c) * static_cast<uint32_t>(instruction.imm);
     result |= defined(element) & (LaneMask{1} << lane);
   }
@@ -183,11 +186,9 @@ void DefinedValues::before_instruction(uint32_t pc, LaneMask active) {
     return;
   }
   // An indexed store writes, in each lane, the element its index names.
-  const bool float_index = program_.register_kinds[instruction.b] == ScalarKind::Float;
-  const Scalar* index = executor_->lanes(instruction.b);
   for (LaneMask lanes = active; lanes != 0; lanes &= lanes - 1) {
     const int lane = std::countr_zero(lanes);
-    const int32_t value = float_index ? static_cast<int32_t>(index[lane].f) : index[lane].i;
+    const int32_t value = lane_index(program_, *executor_, instruction.b, lane);
     const LaneMask bit = LaneMask{1} << lane;
     set(registers_written(instruction, value).first, bit, sources);
   }

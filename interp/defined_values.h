@@ -21,6 +21,10 @@ namespace glint {
 // file-scope variables (main's first statements write every one of them).
 std::vector<uint8_t> registers_written_before_read(const Program& program, bool globals);
 
+// The index register `reg` holds in lane `lane` of the executor's batch, as
+// an indexed op reads it: a float index is truncated toward zero.
+int32_t lane_index(const Program& program, const Executor& executor, uint32_t reg, int lane);
+
 // Whether, on every path, each write of registers [first, first + count)
 // stores a value computed only from assigned variables: a forward
 // must-analysis over the structured code (an if joins both branches, a

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "interp/defined_values.h"
 #include "interp/float_ops.h"
 #include "interp/op_writes.h"
 
@@ -310,8 +311,7 @@ void DynamicChecker::report(CheckKind kind, uint32_t pc, LaneMask lanes, const s
 }
 
 int32_t DynamicChecker::index_value(uint32_t reg, int lane) const {
-  const Scalar value = executor_->lanes(reg)[lane];
-  return program_.register_kinds[reg] == ScalarKind::Float ? static_cast<int32_t>(value.f) : value.i;
+  return lane_index(program_, *executor_, reg, lane);
 }
 
 uint32_t DynamicChecker::loaded_register(const Instruction& instruction, int lane) const {
