@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace glint::grade {
 
@@ -15,17 +16,59 @@ bool is_cook_torrance(SpecularTerm term) {
          term == SpecularTerm::CookTorranceFresnelMinusOne || term == SpecularTerm::CookTorranceFresnelLinear;
 }
 
+// What a point's specular term is made of that no coefficient changes: the
+// cosine a Phong-like term raises to n, or Cook-Torrance's cosines. The fits
+// evaluate each point hundreds of times, for every shininess or roughness.
+struct SpecularInputs {
+  double NL = 0;
+  double cosine = 0;                 // what a Phong-like term raises to n
+  bool half_vector_undefined = false;  // L + V is 0: H, and any term of it, is undefined
+  bool cook_torrance_zero = false;     // a cosine of Cook-Torrance's is not positive
+  double NV = 0, NH = 0, VH = 0;
+};
+
+SpecularInputs specular_inputs(const ReflectionVariant& variant, const ShadingPoint& point) {
+  SpecularInputs inputs;
+  const double NL = glm::dot(point.N, point.L);
+  inputs.NL = NL;
+  const glm::dvec3 R = 2.0 * NL * point.N - point.L;
+  const glm::dvec3 sum = point.L + point.V;
+  const double sum_length = glm::length(sum);
+  switch (variant.specular) {
+    case SpecularTerm::None: break;
+    case SpecularTerm::RdotV: inputs.cosine = glm::dot(R, point.V); break;
+    case SpecularTerm::RdotL: inputs.cosine = glm::dot(R, point.L); break;
+    case SpecularTerm::NdotR: inputs.cosine = glm::dot(point.N, R); break;
+    case SpecularTerm::NdotUnnormalizedH: inputs.cosine = glm::dot(point.N, sum); break;
+    case SpecularTerm::NdotH:
+    case SpecularTerm::HdotV:
+      inputs.half_vector_undefined = sum_length < 1e-9;
+      if (!inputs.half_vector_undefined)
+        inputs.cosine = variant.specular == SpecularTerm::NdotH ? glm::dot(point.N, sum) / sum_length
+                                                                 : glm::dot(point.V, sum) / sum_length;
+      break;
+    default: {
+      // Cook-Torrance: undefined where H is, 0 where the reference's guard cuts it.
+      inputs.half_vector_undefined = sum_length < 1e-9;
+      if (inputs.half_vector_undefined) break;
+      const glm::dvec3 H = sum / sum_length;
+      inputs.NV = glm::dot(point.N, point.V);
+      inputs.NH = glm::dot(point.N, H);
+      inputs.VH = glm::dot(point.V, H);
+      inputs.cook_torrance_zero = NL <= 0 || inputs.NV <= 0 || inputs.NH <= 0 || inputs.VH <= 0;
+      break;
+    }
+  }
+  return inputs;
+}
+
 // Cook-Torrance's specular term without the Fresnel factor: Beckmann D
 // (roughness m) times the masking term G over 4 (N·L)(N·V); 0 where any of
 // the cosines is not positive, as the reference guards it.
-double cook_torrance_base(const ShadingPoint& point, double m, double& VH) {
-  const glm::dvec3 sum = point.L + point.V;
-  const double length = glm::length(sum);
-  if (length < 1e-9) return kNaN;
-  const glm::dvec3 H = sum / length;
-  const double NL = glm::dot(point.N, point.L), NV = glm::dot(point.N, point.V), NH = glm::dot(point.N, H);
-  VH = glm::dot(point.V, H);
-  if (NL <= 0 || NV <= 0 || NH <= 0 || VH <= 0) return 0.0;
+double cook_torrance_base(const SpecularInputs& inputs, double m) {
+  if (inputs.half_vector_undefined) return kNaN;
+  if (inputs.cook_torrance_zero) return 0.0;
+  const double NL = inputs.NL, NV = inputs.NV, NH = inputs.NH, VH = inputs.VH;
   const double NH2 = NH * NH;
   const double D = std::exp((NH2 - 1.0) / (m * m * NH2)) / (4.0 * m * m * NH2 * NH2);
   const double G = std::min(1.0, std::min(2.0 * NH * NV / VH, 2.0 * NH * NL / VH));
@@ -47,50 +90,61 @@ double fresnel(SpecularTerm term, double eta, double c) {
   return a * a / first * (1.0 + (c * b - 1.0) * (c * b - 1.0) / (lower * lower));
 }
 
+// Schlick's Fresnel tail (1 - V·H)^5, or the full Fresnel term at refractive
+// index eta: what Cook-Torrance's base is multiplied by. Neither depends on the roughness.
+double fresnel_factor(const ReflectionVariant& variant, const SpecularInputs& inputs, double eta) {
+  if (variant.specular == SpecularTerm::CookTorranceSchlick) return std::pow(1.0 - inputs.VH, 5.0);
+  return fresnel(variant.specular, eta, inputs.VH);
+}
+
+// Cook-Torrance's specular factor from its base and its Fresnel factor; for
+// Schlick's the two parts, f0 X + (1 - f0) Y, come back in x and y.
+void cook_torrance_parts(const ReflectionVariant& variant, const SpecularInputs& inputs, double base, double factor,
+                         double& x, double& y) {
+  x = 0;
+  y = 0;
+  if (std::isnan(base) || base == 0.0) {
+    x = base;
+    return;
+  }
+  if (variant.specular == SpecularTerm::CookTorranceSchlick) {
+    x = base * (1.0 - factor);  // times f0
+    y = base * factor;          // the rest, times 1
+    return;
+  }
+  x = base * factor;
+  if (variant.zeroed && inputs.NL <= 0) x = y = 0;
+}
+
 // The specular factor (before ks) with shininess or roughness `n`; for
 // Schlick's Cook-Torrance the two parts, f0 X + (1 - f0) Y, come back in x and y.
-void specular_parts(const ReflectionVariant& variant, const ShadingPoint& point, double n, double f0, double& x,
+void specular_parts(const ReflectionVariant& variant, const SpecularInputs& inputs, double n, double f0, double& x,
                     double& y) {
   x = 0;
   y = 0;
-  const double NL = glm::dot(point.N, point.L);
-  const glm::dvec3 R = 2.0 * NL * point.N - point.L;
-  const glm::dvec3 sum = point.L + point.V;
-  const double sum_length = glm::length(sum);
-  auto power = [&](double cosine) { return std::pow(std::max(cosine, 0.0), n); };
   switch (variant.specular) {
     case SpecularTerm::None: return;
-    case SpecularTerm::RdotV: x = power(glm::dot(R, point.V)); break;
-    case SpecularTerm::RdotL: x = power(glm::dot(R, point.L)); break;
-    case SpecularTerm::NdotR: x = power(glm::dot(point.N, R)); break;
-    case SpecularTerm::NdotUnnormalizedH: x = power(glm::dot(point.N, sum)); break;
+    case SpecularTerm::RdotV:
+    case SpecularTerm::RdotL:
+    case SpecularTerm::NdotR:
+    case SpecularTerm::NdotUnnormalizedH:
     case SpecularTerm::NdotH:
     case SpecularTerm::HdotV:
-      if (sum_length < 1e-9) {
+      if (inputs.half_vector_undefined) {
         x = kNaN;
         return;
       }
-      x = power(variant.specular == SpecularTerm::NdotH ? glm::dot(point.N, sum) / sum_length
-                                                         : glm::dot(point.V, sum) / sum_length);
+      x = std::pow(std::max(inputs.cosine, 0.0), n);
       break;
     default: {
-      double VH = 0;
-      const double base = cook_torrance_base(point, n, VH);
-      if (std::isnan(base) || base == 0.0) {
-        x = base;
-        return;
-      }
-      if (variant.specular == SpecularTerm::CookTorranceSchlick) {
-        const double tail = std::pow(1.0 - VH, 5.0);
-        x = base * (1.0 - tail);  // times f0
-        y = base * tail;          // the rest, times 1
-        return;
-      }
-      x = base * fresnel(variant.specular, f0, VH);
-      break;
+      const double base = cook_torrance_base(inputs, n);
+      // The factor is not needed where the base alone decides.
+      const double factor = std::isnan(base) || base == 0.0 ? 0.0 : fresnel_factor(variant, inputs, f0);
+      cook_torrance_parts(variant, inputs, base, factor, x, y);
+      return;
     }
   }
-  if (variant.zeroed && NL <= 0) x = y = 0;
+  if (variant.zeroed && inputs.NL <= 0) x = y = 0;
 }
 
 double diffuse_part(const ReflectionVariant& variant, const ShadingPoint& point) {
@@ -132,28 +186,57 @@ Measured measure(const ReflectionVariant& variant, const Coefficients& coefficie
   return measured;
 }
 
+// A usable point as the fits read it: its specular inputs, its diffuse
+// factor, and each channel's colour and output, weighted so that residuals
+// above 1 are relative, as the errors are measured, and a mistake's huge
+// values do not drown the rest.
+struct FitPoint {
+  SpecularInputs specular;
+  double diffuse = 0;
+  double colors[3] = {0, 0, 0}, targets[3] = {0, 0, 0};
+};
+
+std::vector<FitPoint> fit_points(const ReflectionVariant& variant, const std::vector<ShadingPoint>& points,
+                                 const std::vector<glm::dvec3>& outputs, const std::vector<bool>& usable) {
+  std::vector<FitPoint> prepared;
+  for (size_t p = 0; p < points.size(); ++p) {
+    if (!usable[p]) continue;
+    FitPoint point;
+    point.specular = specular_inputs(variant, points[p]);
+    point.diffuse = diffuse_part(variant, points[p]);
+    for (int c = 0; c < 3; ++c) {
+      const double weight = 1.0 / std::max(1.0, std::abs(outputs[p][c]));
+      point.colors[c] = points[p].C[c] * weight;
+      point.targets[c] = outputs[p][c] * weight;
+    }
+    prepared.push_back(point);
+  }
+  return prepared;
+}
+
+struct SpecularPart {
+  double x = 0, y = 0;
+};
+
 // The linear coefficients of `variant` for fixed n and f0 (f0 fitted too for
-// Schlick's Cook-Torrance), and the sum of squared residuals.
-Coefficients solve_linear(const ReflectionVariant& variant, double n, double f0, const std::vector<ShadingPoint>& points,
-                          const std::vector<glm::dvec3>& outputs, const std::vector<bool>& usable, double& residual) {
+// Schlick's Cook-Torrance) given each point's specular parts at them, and
+// the sum of squared residuals.
+Coefficients solve_with_parts(const ReflectionVariant& variant, double n, double f0, const std::vector<FitPoint>& points,
+                              const SpecularPart* parts, double& residual) {
   const bool schlick = variant.specular == SpecularTerm::CookTorranceSchlick;
   const bool has_specular = variant.specular != SpecularTerm::None;
   const bool has_diffuse = variant.diffuse != DiffuseTerm::None;
   const size_t unknowns = schlick ? 4 : has_specular ? 3 : 2;
   LeastSquares system(unknowns);
   for (size_t p = 0; p < points.size(); ++p) {
-    if (!usable[p]) continue;
-    double x = 0, y = 0;
-    specular_parts(variant, points[p], n, f0, x, y);
+    const FitPoint& point = points[p];
+    const double x = parts[p].x, y = parts[p].y;
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
-    const double d = diffuse_part(variant, points[p]);
     for (int c = 0; c < 3; ++c) {
-      // Relative residuals above 1, as the errors are measured, so a mistake's huge values do not drown the rest.
-      const double weight = 1.0 / std::max(1.0, std::abs(outputs[p][c]));
-      const double color = points[p].C[c] * weight;
-      const double row[4] = {color, has_diffuse ? color * d : 0.0, has_specular ? color * x : 0.0,
+      const double color = point.colors[c];
+      const double row[4] = {color, has_diffuse ? color * point.diffuse : 0.0, has_specular ? color * x : 0.0,
                              schlick ? color * y : 0.0};
-      system.add(row, outputs[p][c] * weight);
+      system.add(row, point.targets[c]);
     }
   }
   const std::vector<double> solution = system.solve_nonnegative(residual);
@@ -172,12 +255,20 @@ Coefficients solve_linear(const ReflectionVariant& variant, double n, double f0,
   return coefficients;
 }
 
+Coefficients solve_linear(const ReflectionVariant& variant, double n, double f0, const std::vector<FitPoint>& points,
+                          double& residual) {
+  std::vector<SpecularPart> parts(points.size());
+  for (size_t p = 0; p < points.size(); ++p) specular_parts(variant, points[p].specular, n, f0, parts[p].x, parts[p].y);
+  return solve_with_parts(variant, n, f0, points, parts.data(), residual);
+}
+
 VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPoint>& points,
                    const std::vector<glm::dvec3>& outputs, const std::vector<bool>& usable, double tolerance) {
+  const std::vector<FitPoint> prepared = fit_points(variant, points, outputs, usable);
   double residual = 0;
   Coefficients best;
   if (variant.specular == SpecularTerm::None) {
-    best = solve_linear(variant, 0, 0, points, outputs, usable, residual);
+    best = solve_linear(variant, 0, 0, prepared, residual);
   } else if (!is_cook_torrance(variant.specular)) {
     // Shininess: every whole number to 200, then coarser, then refined.
     std::vector<double> grid;
@@ -185,7 +276,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     for (int n = 210; n <= 1000; n += 10) grid.push_back(n);
     double best_residual = std::numeric_limits<double>::infinity(), best_n = 1;
     for (double n : grid) {
-      solve_linear(variant, n, 0, points, outputs, usable, residual);
+      solve_linear(variant, n, 0, prepared, residual);
       if (residual < best_residual) {
         best_residual = residual;
         best_n = n;
@@ -193,11 +284,11 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     }
     auto at = [&](double n) {
       double r = 0;
-      solve_linear(variant, n, 0, points, outputs, usable, r);
+      solve_linear(variant, n, 0, prepared, r);
       return r;
     };
     const double refined = golden_section_minimum(at, std::max(best_n - 1.0, 0.05), best_n + (best_n >= 200 ? 10.0 : 1.0), 40);
-    best = solve_linear(variant, at(refined) < best_residual ? refined : best_n, 0, points, outputs, usable, residual);
+    best = solve_linear(variant, at(refined) < best_residual ? refined : best_n, 0, prepared, residual);
   } else {
     // Roughness m (and the refractive index of the full Fresnel term) on a grid, then refined.
     const bool schlick = variant.specular == SpecularTerm::CookTorranceSchlick;
@@ -206,18 +297,31 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     else
       for (double eta = 1.05; eta < 60; eta *= 1.12) indices.push_back(eta);
     double best_residual = std::numeric_limits<double>::infinity(), best_m = 0.3, best_eta = indices.front();
-    for (double eta : indices)
-      for (double m = 0.02; m <= 1.0001; m += 0.02) {
-        solve_linear(variant, m, eta, points, outputs, usable, residual);
+    // On the grid the base depends only on m and the Fresnel factor only on
+    // eta, so each is computed once per point and value, not per pair.
+    std::vector<double> roughnesses;
+    for (double m = 0.02; m <= 1.0001; m += 0.02) roughnesses.push_back(m);
+    const size_t count = prepared.size();
+    std::vector<double> bases(roughnesses.size() * count), factors(count);
+    for (size_t r = 0; r < roughnesses.size(); ++r)
+      for (size_t p = 0; p < count; ++p) bases[r * count + p] = cook_torrance_base(prepared[p].specular, roughnesses[r]);
+    std::vector<SpecularPart> parts(count);
+    for (double eta : indices) {
+      for (size_t p = 0; p < count; ++p) factors[p] = fresnel_factor(variant, prepared[p].specular, eta);
+      for (size_t r = 0; r < roughnesses.size(); ++r) {
+        for (size_t p = 0; p < count; ++p)
+          cook_torrance_parts(variant, prepared[p].specular, bases[r * count + p], factors[p], parts[p].x, parts[p].y);
+        solve_with_parts(variant, roughnesses[r], eta, prepared, parts.data(), residual);
         if (residual < best_residual) {
           best_residual = residual;
-          best_m = m;
+          best_m = roughnesses[r];
           best_eta = eta;
         }
       }
+    }
     auto at_m = [&](double m) {
       double r = 0;
-      solve_linear(variant, m, best_eta, points, outputs, usable, r);
+      solve_linear(variant, m, best_eta, prepared, r);
       return r;
     };
     best_m = golden_section_minimum(at_m, std::max(best_m - 0.02, 0.005), best_m + 0.02, 40);
@@ -225,7 +329,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
       // m and the refractive index depend on each other: refine each in turn, in shrinking brackets.
       auto at_eta = [&](double eta) {
         double r = 0;
-        solve_linear(variant, best_m, eta, points, outputs, usable, r);
+        solve_linear(variant, best_m, eta, prepared, r);
         return r;
       };
       double m_bracket = 0.02, eta_ratio = 1.12;
@@ -236,7 +340,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
         eta_ratio = 1.0 + (eta_ratio - 1.0) * 0.6;
       }
     }
-    best = solve_linear(variant, best_m, best_eta, points, outputs, usable, residual);
+    best = solve_linear(variant, best_m, best_eta, prepared, residual);
   }
   VariantFit fit;
   fit.variant = variant;
@@ -268,54 +372,59 @@ ReflectionVariant variant(const char* model, bool accepted, DiffuseTerm diffuse,
 
 }  // namespace
 
-LeastSquares::LeastSquares(size_t unknowns) : unknowns_(unknowns), gram_(unknowns * unknowns, 0.0), right_(unknowns, 0.0) {}
+LeastSquares::LeastSquares(size_t unknowns) : unknowns_(unknowns) {
+  if (unknowns > kMaxUnknowns) throw std::invalid_argument("least squares over more than 4 unknowns");
+}
 
 void LeastSquares::add(const double* row, double target) {
   for (size_t i = 0; i < unknowns_; ++i) {
     right_[i] += row[i] * target;
-    for (size_t j = 0; j < unknowns_; ++j) gram_[i * unknowns_ + j] += row[i] * row[j];
+    for (size_t j = i; j < unknowns_; ++j) gram_[i * kMaxUnknowns + j] += row[i] * row[j];
   }
   target_squares_ += target * target;
 }
 
 std::vector<double> LeastSquares::solve_nonnegative(double& residual) const {
+  double gram[kMaxUnknowns][kMaxUnknowns];
+  for (size_t i = 0; i < unknowns_; ++i)
+    for (size_t j = 0; j < unknowns_; ++j) gram[i][j] = gram_[std::min(i, j) * kMaxUnknowns + std::max(i, j)];
   // Few unknowns: the best solution of every subset of them, the others held at 0.
   std::vector<double> best(unknowns_, 0.0);
   residual = target_squares_;
   for (unsigned subset = 1; subset < (1u << unknowns_); ++subset) {
-    std::vector<size_t> used;
+    size_t used[kMaxUnknowns];
+    size_t k = 0;
     for (size_t u = 0; u < unknowns_; ++u)
-      if (subset & (1u << u)) used.push_back(u);
-    const size_t k = used.size();
-    std::vector<double> matrix(k * k), solution(k);
+      if (subset & (1u << u)) used[k++] = u;
+    double matrix[kMaxUnknowns][kMaxUnknowns], solution[kMaxUnknowns];
     for (size_t i = 0; i < k; ++i) {
       solution[i] = right_[used[i]];
-      for (size_t j = 0; j < k; ++j) matrix[i * k + j] = gram_[used[i] * unknowns_ + used[j]];
+      for (size_t j = 0; j < k; ++j) matrix[i][j] = gram[used[i]][used[j]];
     }
     // Gauss-Jordan with partial pivoting; a singular subset is skipped.
     bool singular = false;
     for (size_t column = 0; column < k && !singular; ++column) {
       size_t pivot = column;
       for (size_t row = column + 1; row < k; ++row)
-        if (std::abs(matrix[row * k + column]) > std::abs(matrix[pivot * k + column])) pivot = row;
-      if (std::abs(matrix[pivot * k + column]) < 1e-14 * (1.0 + std::abs(gram_[used[column] * unknowns_ + used[column]]))) {
+        if (std::abs(matrix[row][column]) > std::abs(matrix[pivot][column])) pivot = row;
+      if (std::abs(matrix[pivot][column]) < 1e-14 * (1.0 + std::abs(gram[used[column]][used[column]]))) {
         singular = true;
         break;
       }
-      for (size_t j = 0; j < k; ++j) std::swap(matrix[column * k + j], matrix[pivot * k + j]);
+      for (size_t j = 0; j < k; ++j) std::swap(matrix[column][j], matrix[pivot][j]);
       std::swap(solution[column], solution[pivot]);
       for (size_t row = 0; row < k; ++row) {
         if (row == column) continue;
-        const double factor = matrix[row * k + column] / matrix[column * k + column];
-        for (size_t j = 0; j < k; ++j) matrix[row * k + j] -= factor * matrix[column * k + j];
+        const double factor = matrix[row][column] / matrix[column][column];
+        for (size_t j = 0; j < k; ++j) matrix[row][j] -= factor * matrix[column][j];
         solution[row] -= factor * solution[column];
       }
     }
     if (singular) continue;
-    std::vector<double> full(unknowns_, 0.0);
+    double full[kMaxUnknowns] = {};
     bool feasible = true;
     for (size_t i = 0; i < k; ++i) {
-      full[used[i]] = solution[i] / matrix[i * k + i];
+      full[used[i]] = solution[i] / matrix[i][i];
       feasible = feasible && full[used[i]] >= 0.0;
     }
     if (!feasible) continue;
@@ -323,11 +432,11 @@ std::vector<double> LeastSquares::solve_nonnegative(double& residual) const {
     double value = target_squares_;
     for (size_t i = 0; i < unknowns_; ++i) {
       value -= 2.0 * full[i] * right_[i];
-      for (size_t j = 0; j < unknowns_; ++j) value += full[i] * gram_[i * unknowns_ + j] * full[j];
+      for (size_t j = 0; j < unknowns_; ++j) value += full[i] * gram[i][j] * full[j];
     }
     if (value < residual) {
       residual = value;
-      best = full;
+      best.assign(full, full + unknowns_);
     }
   }
   residual = std::max(residual, 0.0);
@@ -373,7 +482,7 @@ bool half_vector_defined(const ShadingPoint& point) { return glm::length(point.L
 
 glm::dvec3 evaluate(const ReflectionVariant& variant, const Coefficients& coefficients, const ShadingPoint& point) {
   double x = 0, y = 0;
-  specular_parts(variant, point, coefficients.n, coefficients.f0, x, y);
+  specular_parts(variant, specular_inputs(variant, point), coefficients.n, coefficients.f0, x, y);
   double specular = x;
   if (variant.specular == SpecularTerm::CookTorranceSchlick) specular = coefficients.f0 * x + y;
   const double value = coefficients.ka + coefficients.kd * diffuse_part(variant, point) + coefficients.ks * specular;

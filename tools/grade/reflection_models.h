@@ -54,6 +54,8 @@ struct Coefficients {
 // as its normal equations so that many rows cost no memory.
 class LeastSquares {
  public:
+  static constexpr size_t kMaxUnknowns = 4;
+  // Throws std::invalid_argument for more than kMaxUnknowns unknowns.
   explicit LeastSquares(size_t unknowns);
   void add(const double* row, double target);
   // The solution with every unknown >= 0, and its sum of squared residuals.
@@ -61,7 +63,9 @@ class LeastSquares {
 
  private:
   size_t unknowns_;
-  std::vector<double> gram_, right_;
+  // The upper triangle of AᵀA (the fits add rows by the hundred thousand), and Aᵀt.
+  double gram_[kMaxUnknowns * kMaxUnknowns] = {};
+  double right_[kMaxUnknowns] = {};
   double target_squares_ = 0;
 };
 
