@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,48 @@ TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
     const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
     expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
                       render(scene, scene.cameras.at(0), programs, options), "after take_result");
+  }
+}
+
+// A renderer keeps the stages of the last few program pairs of each mesh.
+// A pair compiled where a freed pair was (the same addresses) is another
+// program, and must get its own stages, not the freed pair's.
+TEST(Renderer, AProgramAtAFreedProgramsAddressGetsItsOwnStages) {
+  RenderOptions options;
+  options.width = 97;
+  options.height = 89;
+  Renderer renderer(options);
+  const Scene scene = lecture_scene(30, kLitVertex, kLitFragment);
+  std::optional<CompiledPair> slot;
+  slot.emplace(compile(kLitVertex, kLitFragment, /*raw=*/false));
+  const Program* const first_fragment = &slot->fragment;
+  std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&slot->vertex, &slot->fragment});
+  const RenderResult lit = render(scene, scene.cameras.at(0), programs, options);
+  expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs), lit, "the first pair");
+  slot.reset();
+  slot.emplace(compile(kLitVertex, kCoordinateFragment, /*raw=*/false));
+  ASSERT_EQ(&slot->fragment, first_fragment) << "the second pair must sit where the first was";
+  const RenderResult coordinates = render(scene, scene.cameras.at(0), programs, options);
+  ASSERT_NE(coordinates.frame.color, lit.frame.color);
+  expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs), coordinates, "the pair at the same address");
+}
+
+// glint grade draws a student's pair and the accepted answers' in turn with
+// one renderer: each pair's frame is its own, however they alternate.
+TEST(Renderer, PairsDrawnInTurnEachGiveTheirOwnFrame) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  const CompiledPair coordinates = compile(kLitVertex, kCoordinateFragment, /*raw=*/false);
+  RenderOptions options;
+  options.width = 83;
+  options.height = 77;
+  Renderer renderer(options);
+  const Scene near = lecture_scene(0, kLitVertex, kLitFragment), turned = lecture_scene(90, kLitVertex, kLitFragment);
+  for (int draw = 0; draw < 12; ++draw) {
+    const CompiledPair& pair = draw % 3 == 1 ? coordinates : lit;
+    const Scene& scene = draw % 2 ? turned : near;
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&pair.vertex, &pair.fragment});
+    expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
+                      render(scene, scene.cameras.at(0), programs, options), "draw " + std::to_string(draw));
   }
 }
 

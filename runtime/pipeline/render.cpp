@@ -399,6 +399,8 @@ std::vector<uint32_t> primitive_vertices(const Geometry& geometry, PrimitiveKind
 struct Renderer::MeshDraw {
   const Program* vertex = nullptr;
   const Program* fragment = nullptr;
+  uint64_t vertex_serial = 0, fragment_serial = 0;
+  uint64_t last_used = 0;  // the draw that used it last, for eviction
   VaryingLayout layout;
   std::vector<std::string> link_warnings;  // repeated every frame, as a one-off render reports them
   std::vector<UniformAssignment> vertex_uniforms, fragment_uniforms;
@@ -434,6 +436,8 @@ RenderResult Renderer::take_result() {
   return taken;
 }
 
+void Renderer::set_observers(RenderObserverFactory observers) { options_.observers = std::move(observers); }
+
 void Renderer::size_frame() {
   Framebuffer& frame = result_.frame;
   const size_t pixels = static_cast<size_t>(options_.width) * static_cast<size_t>(options_.height);
@@ -461,11 +465,34 @@ void Renderer::clear_frame() {
 
 Renderer::MeshDraw& Renderer::mesh_draw(size_t mesh, const MeshPrograms& programs) {
   if (meshes_.size() <= mesh) meshes_.resize(mesh + 1);
-  std::unique_ptr<MeshDraw>& draw = meshes_[mesh];
-  if (draw && draw->vertex == programs.vertex && draw->fragment == programs.fragment) return *draw;
-  draw = std::make_unique<MeshDraw>();
+  std::vector<std::unique_ptr<MeshDraw>>& draws = meshes_[mesh];
+  ++draws_begun_;
+  // The programs' serials, not only their addresses: a program compiled
+  // where a freed one was must not get the freed one's stages.
+  for (std::unique_ptr<MeshDraw>& draw : draws) {
+    if (draw->vertex == programs.vertex && draw->fragment == programs.fragment &&
+        draw->vertex_serial == programs.vertex->serial.value() &&
+        draw->fragment_serial == programs.fragment->serial.value()) {
+      draw->last_used = draws_begun_;
+      return *draw;
+    }
+  }
+  // A mesh drawn with a few pairs in turn (glint grade draws a student's
+  // and the accepted answers') keeps each pair's stages; beyond that, the
+  // pair used longest ago gives way.
+  constexpr size_t kPairsKept = 8;
+  if (draws.size() >= kPairsKept) {
+    draws.erase(std::min_element(draws.begin(), draws.end(), [](const auto& a, const auto& b) {
+      return a->last_used < b->last_used;
+    }));
+  }
+  draws.push_back(std::make_unique<MeshDraw>());
+  std::unique_ptr<MeshDraw>& draw = draws.back();
+  draw->last_used = draws_begun_;
   draw->vertex = programs.vertex;
   draw->fragment = programs.fragment;
+  draw->vertex_serial = programs.vertex->serial.value();
+  draw->fragment_serial = programs.fragment->serial.value();
   draw->layout = link_varyings(*programs.vertex, *programs.fragment, draw->link_warnings);
   draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get());
   draw->merge = std::make_unique<OutputMerge>(result_.frame, MergeState{});

@@ -62,6 +62,8 @@ class Renderer {
   const RenderResult& draw(const Scene& scene, const Camera& camera, const std::vector<MeshPrograms>& programs);
   // The last draw's result, moved out; the next draw allocates again.
   RenderResult take_result();
+  // The observers of the draws from now on (glint grade probes some draws of one renderer).
+  void set_observers(RenderObserverFactory observers);
 
  private:
   struct MeshDraw;
@@ -81,7 +83,8 @@ class Renderer {
   std::unique_ptr<WorkerPool> pool_;
   std::vector<PixelRegion> stripes_;  // the framebuffer's stripes, top to bottom
   size_t bands_ = 1;                  // threads rasterizing at once, each with its own fragment stage
-  std::vector<std::unique_ptr<MeshDraw>> meshes_;
+  std::vector<std::vector<std::unique_ptr<MeshDraw>>> meshes_;  // per mesh, the program pairs drawn lately
+  uint64_t draws_begun_ = 0;
   RenderResult result_;
   glm::vec3 background_{0.0f};
   bool clear_pending_ = false;  // this frame is not cleared yet
