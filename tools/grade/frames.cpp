@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -59,6 +60,41 @@ Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatU
   return scene;
 }
 
+// The renderer of this process's grading draws, kept from draw to draw: a
+// submission's checks draw some seventy small frames, and a fresh renderer's
+// buffers, executors and vertex numbering cost more than a 160x160 draw.
+// It keeps each pair's stages by program serial, and every draw clears the
+// whole frame, so nothing of one draw reaches the next.
+ExecutionError draw_with_kept_renderer(const Scene& scene, const std::vector<MeshPrograms>& programs,
+                                       const RenderOptions& options, Framebuffer& frame) {
+  static std::mutex mutex;
+  static std::unique_ptr<Renderer> renderer;
+  static RenderOptions kept;
+  std::lock_guard<std::mutex> lock(mutex);
+  const bool same = renderer && kept.width == options.width && kept.height == options.height &&
+                    kept.threads == options.threads && kept.probe == nullptr && options.probe == nullptr &&
+                    kept.execution.step_budget == options.execution.step_budget &&
+                    kept.execution.derivatives == options.execution.derivatives &&
+                    kept.execution.float_model == options.execution.float_model;
+  if (!same) {
+    renderer.reset();
+    renderer = std::make_unique<Renderer>(options);
+    kept = options;
+  }
+  renderer->set_observers(options.observers);
+  try {
+    const RenderResult& result = renderer->draw(scene, scene.cameras.front(), programs);
+    // The observers are the caller's, and end with its draw.
+    renderer->set_observers({});
+    frame = result.frame;
+    return result.error;
+  } catch (...) {
+    // A draw cut short (out of memory) leaves nothing for the next one.
+    renderer.reset();
+    throw;
+  }
+}
+
 std::string stopped_message(const ExecutionError& error) {
   return error.file + ":" + std::to_string(error.where.line) + ": " + stage_name(error.stage) +
          " shader stopped: " + error.message;
@@ -83,13 +119,14 @@ DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources
     options.height = limits.height;
     options.execution.step_budget = limits.step_budget;
     options.observers = observers;
-    RenderResult result = render(scene, scene.cameras.front(), mesh_programs, options);
-    drawn.frame = std::move(result.frame);
-    if (result.error.failed()) {
-      drawn.failure = stopped_message(result.error);
+    const ExecutionError error = draw_with_kept_renderer(scene, mesh_programs, options, drawn.frame);
+    if (error.failed()) {
+      drawn.failure = stopped_message(error);
       return drawn;
     }
     drawn.ok = true;
+  } catch (const std::bad_alloc&) {
+    throw;  // the grader reports the memory limit, not a broken scene
   } catch (const std::exception& error) {
     drawn.failure = std::string("cannot draw scene '") + spec.name + "': " + error.what();
   }
