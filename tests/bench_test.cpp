@@ -49,14 +49,19 @@ TEST(Bench, JsonHasEveryFieldWithSaneValues) {
   EXPECT_EQ(scene["height"], 30);
   EXPECT_EQ(scene["threads"], 2);
   for (const char* field :
-       {"interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms", "load_ms", "trace_ms", "show_ms", "peak_rss_mb"}) {
+       {"interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms", "load_ms", "trace_ms", "show_ms", "peak_rss_mb",
+        "render_process_ms", "llvmpipe_process_ms"}) {
     expect_positive_number(scene, field);
   }
+  // A whole process loads the scene too, so it takes longer than the load alone.
+  EXPECT_GT(scene["render_process_ms"].get<double>(), scene["load_ms"].get<double>());
+  EXPECT_GT(scene["llvmpipe_process_ms"].get<double>(), scene["load_ms"].get<double>());
   // The load reads the page, builds the scene and compiles, so it holds the parse.
   EXPECT_GE(scene["load_ms"].get<double>(), scene["parse_ms"].get<double>());
   // A frame, a parse or a trace taking a minute would mean a broken clock or unit.
   for (const char* field :
-       {"interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms", "load_ms", "trace_ms", "show_ms"}) {
+       {"interp_ms", "llvmpipe_ms", "softpipe_ms", "parse_ms", "load_ms", "trace_ms", "show_ms", "render_process_ms",
+        "llvmpipe_process_ms"}) {
     EXPECT_LT(scene[field].get<double>(), 60000.0) << field;
   }
   EXPECT_GT(scene["peak_rss_mb"].get<double>(), 1.0);

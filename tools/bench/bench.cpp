@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -121,6 +122,28 @@ std::optional<double> time_driver(const BenchOptions& bench, const SceneOptions&
   return std::nullopt;
 }
 
+// Whole glint render processes of the frame to a PNG, by the interpreter and
+// by llvmpipe in turn, so that a machine growing busier tilts neither. The
+// PNGs go to a folder of the bench's own, removed afterwards.
+void add_render_processes(const SceneOptions& options, SceneBenchmark& bench) {
+  std::error_code error;
+  char pattern[] = "/tmp/glint-bench-XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) return;
+  const std::filesystem::path folder = pattern;
+  std::vector<double> interpreter, llvmpipe;
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    for (const std::string driver : {"interp", "llvmpipe"}) {
+      std::vector<std::string> arguments = child_arguments(options, "render");
+      arguments.insert(arguments.end(), {"--driver", driver, "-q", "-o", (folder / (driver + ".png")).string()});
+      const ChildOutcome outcome = run_child(arguments, true, false);
+      if (outcome.exit_code == 0) (driver == "interp" ? interpreter : llvmpipe).push_back(outcome.wall_ms);
+    }
+  }
+  std::filesystem::remove_all(folder, error);
+  if (interpreter.size() == 3) bench.render_process_ms = median(interpreter);
+  if (llvmpipe.size() == 3) bench.llvmpipe_process_ms = median(llvmpipe);
+}
+
 SceneBenchmark bench_scene(const BenchOptions& run, SceneOptions& options, std::vector<std::string>& warnings) {
   SceneBenchmark bench;
   bench.scene = scene_label(options);
@@ -166,6 +189,7 @@ SceneBenchmark bench_scene(const BenchOptions& run, SceneOptions& options, std::
     processes.push_back(outcome.wall_ms);
   }
   if (processes.size() == 3) bench.trace_process_ms = median(processes);
+  add_render_processes(options, bench);
   return bench;
 }
 

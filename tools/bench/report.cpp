@@ -53,6 +53,13 @@ const std::vector<BenchColumn>& bench_columns() {
        "glint trace --pixel in process: the frame drawn with a pixel probe, then the visible fragment replayed "
        "under a trace recorder"},
       {"trace_process_ms", "whole glint trace process", "a whole glint trace --pixel process, start to exit"},
+      {"render_process_ms", "whole render process",
+       "a whole glint render process of the frame to a PNG, start to exit: reading the input, building the scene, "
+       "compiling, thread start, one frame and the PNG; median of three"},
+      {"llvmpipe_process_ms", "llvmpipe's whole process",
+       "the same glint render process with --driver llvmpipe: the same reading, building and PNG, with OSMesa's "
+       "context, GL compile and link, llvmpipe's shader JIT, the frame and its read-back in place of the "
+       "interpreter; median of three, run in turn with the interpreter's"},
       {"show_ms", "--show frame", "a glint render --show gl_FragColor frame, the probe read back per fragment"},
       {"peak_rss_mb", "peak memory", "the bench process's peak resident memory, in MB"},
       {"ratio", "interpreter / llvmpipe",
@@ -78,6 +85,9 @@ std::string format_bench_table(const std::vector<SceneBenchmark>& scenes, const 
            padded(fixed(bench.load_ms), 15) + " ms\n";
     out += "  trace one pixel     " + padded(fixed(bench.trace_ms), 9) + " ms   whole glint trace process " +
            padded(optional_ms(bench.trace_process_ms), 6) + " ms\n";
+    out += "  whole render process" + padded(optional_ms(bench.render_process_ms), 9) +
+           " ms   llvmpipe's whole process " + padded(optional_ms(bench.llvmpipe_process_ms), 6) + " ms   ratio " +
+           (bench.render_process_ms ? ratio(*bench.render_process_ms, bench.llvmpipe_process_ms) : "-") + "\n";
     out += "  --show frame        " + padded(optional_ms(bench.show_ms), 9) + " ms   --show / plain frame " +
            padded(bench.show_ms ? ratio(*bench.show_ms, bench.interp_ms) : "-", 8) + "\n";
     out += "  peak memory         " + padded(fixed(bench.peak_rss_mb), 9) + " MB\n";
@@ -122,6 +132,8 @@ std::string format_bench_json(const std::vector<SceneBenchmark>& scenes, const s
                               {"load_ms", bench.load_ms},
                               {"trace_ms", bench.trace_ms},
                               {"trace_process_ms", optional_json(bench.trace_process_ms)},
+                              {"render_process_ms", optional_json(bench.render_process_ms)},
+                              {"llvmpipe_process_ms", optional_json(bench.llvmpipe_process_ms)},
                               {"show_ms", optional_json(bench.show_ms)},
                               {"peak_rss_mb", bench.peak_rss_mb}});
   }

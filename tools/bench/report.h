@@ -18,6 +18,9 @@ struct SceneBenchmark {
   double trace_ms = 0;
   std::optional<double> show_ms;  // a --show gl_FragColor frame; empty when the shaders write gl_FragData
   std::optional<double> trace_process_ms;  // a whole `glint trace --pixel` process
+  // Whole `glint render` processes of the same frame to PNG, drawn by the
+  // interpreter and by llvmpipe; empty when one failed.
+  std::optional<double> render_process_ms, llvmpipe_process_ms;
   double peak_rss_mb = 0;
 };
 
