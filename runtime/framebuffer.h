@@ -3,10 +3,21 @@
 // comparisons; it includes nothing of glint's.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace glint {
+
+// GL ES 2.0 §2.1.2: a float colour becomes UNORM8 as round(clamp(c, 0, 1) *
+// 255), ties to even; NaN clamps to 0. Adding and taking away 2^23 rounds a
+// float in [0, 2^23) to the nearest whole number as nearbyint does, without
+// a call per channel (-ffp-contract=off keeps the product rounded first).
+inline uint8_t unorm8(float value) {
+  const float clamped = value >= 0.0f ? (value <= 1.0f ? value : 1.0f) : 0.0f;
+  const float scaled = clamped * 255.0f;
+  return static_cast<uint8_t>((scaled + 8388608.0f) - 8388608.0f);
+}
 
 // What a frame holds after drawing. Row 0 is the image's TOP row (as in a
 // PNG); gl_FragCoord's y = 0 is the bottom row, as in GL.

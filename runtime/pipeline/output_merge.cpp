@@ -10,7 +10,7 @@ namespace {
 
 // The destination as the 8-bit colour buffer holds it, since llvmpipe
 // blends against the stored UNORM8 value, not the unrounded one.
-float stored_unorm8(float value) { return std::nearbyint(OutputMerge::clamp_unit(value) * 255.0f) / 255.0f; }
+float stored_unorm8(float value) { return static_cast<float>(unorm8(value)) / 255.0f; }
 
 }  // namespace
 

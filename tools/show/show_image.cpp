@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/framebuffer.h"
 #include "tools/scene/scene_input.h"
 
 namespace glint {
@@ -24,12 +25,6 @@ Color interpolate(const Color (&points)[kCount], double t) {
   const auto mix = [&](uint8_t a, uint8_t b) { return static_cast<uint8_t>(std::lround(a + (b - a) * f)); };
   return Color{mix(points[below].r, points[below + 1].r), mix(points[below].g, points[below + 1].g),
                mix(points[below].b, points[below + 1].b)};
-}
-
-// GL ES 2.0 §2.1.2's float to UNORM8, as a driver writes gl_FragColor.
-uint8_t unorm8(double value) {
-  const float clamped = std::clamp(static_cast<float>(value), 0.0f, 1.0f);
-  return static_cast<uint8_t>(std::nearbyint(clamped * 255.0f));
 }
 
 // (v - low) / (high - low) in float, as the shader-side formula computes it.
@@ -65,7 +60,7 @@ Color colormap_color(Colormap colormap, double t) {
     case Colormap::Gray:
       break;
   }
-  const uint8_t level = unorm8(t);
+  const uint8_t level = unorm8(static_cast<float>(t));
   return Color{level, level, level};
 }
 
