@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace glint::grade {
 
@@ -194,6 +195,7 @@ struct FitPoint {
   SpecularInputs specular;
   double diffuse = 0;
   double colors[3] = {0, 0, 0}, targets[3] = {0, 0, 0};
+  double color_squares = 0, color_targets = 0, target_squares = 0;  // Σ over the channels
 };
 
 std::vector<FitPoint> fit_points(const ReflectionVariant& variant, const std::vector<ShadingPoint>& points,
@@ -208,6 +210,9 @@ std::vector<FitPoint> fit_points(const ReflectionVariant& variant, const std::ve
       const double weight = 1.0 / std::max(1.0, std::abs(outputs[p][c]));
       point.colors[c] = points[p].C[c] * weight;
       point.targets[c] = outputs[p][c] * weight;
+      point.color_squares += point.colors[c] * point.colors[c];
+      point.color_targets += point.colors[c] * point.targets[c];
+      point.target_squares += point.targets[c] * point.targets[c];
     }
     prepared.push_back(point);
   }
@@ -228,17 +233,21 @@ Coefficients solve_with_parts(const ReflectionVariant& variant, double n, double
   const bool has_diffuse = variant.diffuse != DiffuseTerm::None;
   const size_t unknowns = schlick ? 4 : has_specular ? 3 : 2;
   LeastSquares system(unknowns);
-  for (size_t p = 0; p < points.size(); ++p) {
-    const FitPoint& point = points[p];
-    const double x = parts[p].x, y = parts[p].y;
-    if (!std::isfinite(x) || !std::isfinite(y)) continue;
-    for (int c = 0; c < 3; ++c) {
-      const double color = point.colors[c];
-      const double row[4] = {color, has_diffuse ? color * point.diffuse : 0.0, has_specular ? color * x : 0.0,
-                             schlick ? color * y : 0.0};
-      system.add(row, point.targets[c]);
+  // The three channels of a point share its features, so they enter the
+  // normal equations as one weighted row: a fit adds hundreds of thousands.
+  auto add_rows = [&](auto unknowns_constant) {
+    constexpr size_t kUnknowns = decltype(unknowns_constant)::value;
+    for (size_t p = 0; p < points.size(); ++p) {
+      const FitPoint& point = points[p];
+      const double x = parts[p].x, y = parts[p].y;
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      const double features[4] = {1.0, has_diffuse ? point.diffuse : 0.0, has_specular ? x : 0.0, schlick ? y : 0.0};
+      system.add_channels<kUnknowns>(features, point.color_squares, point.color_targets, point.target_squares);
     }
-  }
+  };
+  if (unknowns == 4) add_rows(std::integral_constant<size_t, 4>{});
+  else if (unknowns == 3) add_rows(std::integral_constant<size_t, 3>{});
+  else add_rows(std::integral_constant<size_t, 2>{});
   const std::vector<double> solution = system.solve_nonnegative(residual);
   Coefficients coefficients;
   coefficients.ka = solution[0];

@@ -58,6 +58,19 @@ class LeastSquares {
   // Throws std::invalid_argument for more than kMaxUnknowns unknowns.
   explicit LeastSquares(size_t unknowns);
   void add(const double* row, double target);
+  // The rows colour_c · features for the channels c at once, with targets
+  // t_c: `weight` is Σ colour_c², `weighted_target` Σ colour_c t_c and
+  // `target_squares` Σ t_c², so that AᵀA gains weight · features featuresᵀ.
+  template <size_t kUnknowns>
+  void add_channels(const double* features, double weight, double weighted_target, double target_squares) {
+    static_assert(kUnknowns <= kMaxUnknowns);
+    for (size_t i = 0; i < kUnknowns; ++i) {
+      right_[i] += features[i] * weighted_target;
+      const double weighted = weight * features[i];
+      for (size_t j = i; j < kUnknowns; ++j) gram_[i * kMaxUnknowns + j] += weighted * features[j];
+    }
+    target_squares_ += target_squares;
+  }
   // The solution with every unknown >= 0, and its sum of squared residuals.
   std::vector<double> solve_nonnegative(double& residual) const;
 
