@@ -253,6 +253,21 @@ nlohmann::json graded_with_limits(const std::string& name, const std::string& li
 
 }  // namespace
 
+// A child backs its heap with huge pages, and tunables the user set still win.
+TEST(Limits, ChildrenAskForHugePagesAndKeepTheUsersTunables) {
+  const char* const plain[] = {"HOME=/home/teacher", "LANG=C", nullptr};
+  const std::vector<std::string> added = glint::grade::child_environment(plain);
+  const std::string ours =
+      "glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:glibc.malloc.mmap_threshold=33554432";
+  EXPECT_EQ(added, (std::vector<std::string>{"HOME=/home/teacher", "LANG=C", "GLIBC_TUNABLES=" + ours}));
+  const char* const tuned[] = {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0:glibc.malloc.arena_max=2", "LANG=C", nullptr};
+  const std::vector<std::string> kept = glint::grade::child_environment(tuned);
+  // glibc reads the list left to right, so the user's hugetlb=0, after ours, is the one that holds.
+  EXPECT_EQ(kept, (std::vector<std::string>{
+                      "GLIBC_TUNABLES=" + ours + ":glibc.malloc.hugetlb=0:glibc.malloc.arena_max=2",
+                      "LANG=C"}));
+}
+
 TEST(Limits, MemoryIsCappedInTheChildAndReportedPerCheck) {
   // A 1024 x 1024 frame needs more than 64 MiB of address space; the function check does not.
   const std::string dim = kFixtures + "/limits/dim";

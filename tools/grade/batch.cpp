@@ -126,6 +126,30 @@ struct Running {
 // the budget the child keeps acts first and this only stops a runaway.
 uint64_t file_size_cap(const Limits& limits) { return 2 * limits.output_kilobytes * 1024 + 64 * 1024; }
 
+}  // namespace
+
+std::vector<std::string> child_environment(const char* const* parent) {
+  // Huge pages, and a heap that is neither given back nor bypassed for
+  // frames (mmap'd chunks would be zeroed afresh, 2 MiB at a time, each draw).
+  constexpr const char* kHugePages =
+      "glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:glibc.malloc.mmap_threshold=33554432";
+  std::vector<std::string> environment;
+  bool tuned = false;
+  for (const char* const* variable = parent; *variable != nullptr; ++variable) {
+    std::string entry = *variable;
+    if (entry.rfind("GLIBC_TUNABLES=", 0) == 0) {
+      // The user's own tunables stay, and win where they name the same one.
+      entry = std::string("GLIBC_TUNABLES=") + kHugePages + ":" + entry.substr(15);
+      tuned = true;
+    }
+    environment.push_back(std::move(entry));
+  }
+  if (!tuned) environment.push_back(std::string("GLIBC_TUNABLES=") + kHugePages);
+  return environment;
+}
+
+namespace {
+
 pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t start_index,
                   const std::string& progress_file, const std::string& cache_folder) {
   std::vector<std::string> arguments = {"glint", "grade", assignment.path};
@@ -136,6 +160,10 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
   argv.push_back(nullptr);
+  std::vector<std::string> environment = child_environment(environ);
+  std::vector<char*> envp;
+  for (std::string& variable : environment) envp.push_back(variable.data());
+  envp.push_back(nullptr);
   const uint64_t memory = assignment.limits.memory_megabytes * 1024ull * 1024ull;
   const uint64_t file_size = file_size_cap(assignment.limits);
   const pid_t pid = ::fork();
@@ -153,7 +181,7 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
       ::dup2(null, 0);
       ::dup2(null, 1);
     }
-    ::execv("/proc/self/exe", argv.data());
+    ::execve("/proc/self/exe", argv.data(), envp.data());
     ::_exit(127);
   }
   return pid;

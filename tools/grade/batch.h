@@ -57,6 +57,15 @@ bool read_finished(const std::string& folder, SubmissionResult& result, std::str
 void write_class_files(const Assignment& assignment, const std::string& out,
                        const std::vector<SubmissionResult>& results, const RunRecord& record);
 
+// A grading child's environment: the parent's, with glibc's malloc told to
+// back the heap with transparent huge pages (glibc.malloc.hugetlb=1) and to
+// keep it (trim and mmap thresholds of 1 GiB and 32 MiB), ahead of any
+// GLIBC_TUNABLES the user set, which win. A child's frames and captures grow
+// its heap by tens of megabytes, and each 4 KiB page's first touch is a
+// fault: on a virtual machine some 13,000 of them took a third of a child's
+// time, and about 1,200 are left. Only a hint: without THP the pages stay small.
+std::vector<std::string> child_environment(const char* const* parent);
+
 // The hidden child mode: grades one submission from check `first_index` on,
 // appending one JSON record a line to `progress_file`. Returns the exit code.
 int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
