@@ -2,7 +2,6 @@
 // so that they cannot drift from the enum.
 #include "interp/program.h"
 
-#include <atomic>
 #include <string>
 
 namespace glint {
@@ -84,11 +83,6 @@ std::string Type::glsl_name() const {
   }
   if (is_array()) name += "[" + std::to_string(array_size) + "]";
   return name;
-}
-
-uint64_t ProgramSerial::next() {
-  static std::atomic<uint64_t> last{0};
-  return ++last;
 }
 
 const Variable* Program::find_uniform(const std::string& name) const { return find_by_name(uniforms, name); }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "interp/serial.h"
+
 namespace glint {
 
 enum class Op : uint16_t {
@@ -172,25 +174,6 @@ struct LocalVariable {
   bool is_parameter = false;
 };
 
-// A number no other Program of this process has had. A copy, a move or an
-// assignment draws a new one, so a cache keyed by it (the Renderer keeps
-// each mesh's stages per program) never takes one program for another that
-// later sits at the same address.
-class ProgramSerial {
- public:
-  ProgramSerial() : value_(next()) {}
-  ProgramSerial(const ProgramSerial&) : value_(next()) {}
-  ProgramSerial& operator=(const ProgramSerial&) {
-    value_ = next();
-    return *this;
-  }
-  uint64_t value() const { return value_; }
-
- private:
-  static uint64_t next();
-  uint64_t value_;
-};
-
 struct Program {
   Stage stage = Stage::Vertex;
   std::vector<Instruction> code;
@@ -207,8 +190,9 @@ struct Program {
   std::vector<std::string> files;          // student file names, for locations
   std::vector<SourceLocation> locations;   // indexed by Instruction::location; [0] is "unknown"
   std::vector<InlineCall> calls;           // [0] is main itself
-  // Which program this is; a Program is not changed once it has been run.
-  ProgramSerial serial;
+  // Which program this is (the Renderer keeps each mesh's stages by it); a
+  // Program is not changed once it has been run.
+  Serial serial;
 
   uint32_t register_count() const { return static_cast<uint32_t>(register_kinds.size()); }
   const Variable* find_uniform(const std::string& name) const;

@@ -17,6 +17,8 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "interp/serial.h"
+
 namespace glint {
 
 // One vertex attribute, as a flat float array of item_size components.
@@ -44,6 +46,10 @@ struct Geometry {
   // leaves it or the file gives it: what frustum culling tests. Unset for
   // geometry built by hand, which is never culled.
   std::optional<BoundingSphere> bounding_sphere;
+
+  // Which geometry this is (the vertex stage keeps its numbering of equal
+  // vertices by it); a Geometry is not changed once it has been drawn.
+  Serial serial;
 
   const VertexAttribute* find(const std::string& name) const;
 };

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -121,6 +122,41 @@ TEST(Renderer, AProgramAtAFreedProgramsAddressGetsItsOwnStages) {
   const RenderResult coordinates = render(scene, scene.cameras.at(0), programs, options);
   ASSERT_NE(coordinates.frame.color, lit.frame.color);
   expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs), coordinates, "the pair at the same address");
+}
+
+// A geometry built where a freed one was, even over the same attribute
+// storage, is another geometry: the vertex stage must number its vertices
+// afresh, not reuse the freed one's merging of equal vertices.
+TEST(Renderer, AGeometryAtAFreedGeometrysAddressIsNumberedAfresh) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  RenderOptions options;
+  options.width = 97;
+  options.height = 89;
+  Renderer renderer(options);
+  Scene scene = lecture_scene(30, kLitVertex, kLitFragment);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  ASSERT_TRUE(scene.meshes[0].geometry->index.empty()) << "the knot's vertices are merged only when not indexed";
+  std::optional<Geometry> slot(*scene.meshes[0].geometry);
+  // The mesh refers to the slot's geometry without owning it.
+  scene.meshes[0].geometry = std::shared_ptr<const Geometry>(std::shared_ptr<void>(), &*slot);
+  const std::vector<MeshPrograms> programs(1, MeshPrograms{&lit.vertex, &lit.fragment});
+  expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs),
+                    render(scene, scene.cameras.at(0), programs, options), "the first geometry");
+  // The same storage, moved, with every vertex given a normal of its own, so
+  // that vertices the first geometry shared are now different.
+  Geometry next = std::move(*slot);
+  std::vector<float>& normals = const_cast<std::vector<float>&>(next.find("normal")->data);
+  const float* const storage = normals.data();
+  for (size_t v = 0; v < normals.size() / 3; ++v) {
+    normals[v * 3] = std::sin(0.37f * static_cast<float>(v));
+    normals[v * 3 + 1] = std::cos(0.23f * static_cast<float>(v));
+    normals[v * 3 + 2] = 0.5f;
+  }
+  slot.reset();
+  slot.emplace(std::move(next));
+  ASSERT_EQ(slot->find("normal")->data.data(), storage) << "the second geometry must sit on the first one's storage";
+  const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
+  expect_same_frame(renderer.draw(scene, scene.cameras.at(0), programs), fresh, "the geometry at the same address");
 }
 
 // glint grade draws a student's pair and the accepted answers' in turn with

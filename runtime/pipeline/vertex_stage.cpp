@@ -219,15 +219,17 @@ void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uin
 
 void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
   // The numbering in vertices_ and numbered_slots_ holds while the
-  // geometry, its attribute storage and the bindings stay the same, which
-  // they do from frame to frame.
-  bool same = numbered_geometry_ == &geometry && numbered_count_ == geometry.vertex_count &&
-              numbered_bindings_.size() == bindings_.size();
+  // geometry (by its serial too: another may be built where it was, even on
+  // its storage), its attribute storage and the bindings stay the same,
+  // which they do from frame to frame.
+  bool same = numbered_geometry_ == &geometry && numbered_serial_ == geometry.serial.value() &&
+              numbered_count_ == geometry.vertex_count && numbered_bindings_.size() == bindings_.size();
   for (size_t b = 0; same && b < bindings_.size(); ++b) {
     same = same_binding(bindings_[b], numbered_bindings_[b]) && storage_of(bindings_[b]) == numbered_storage_[b];
   }
   if (!same) {
     numbered_geometry_ = &geometry;
+    numbered_serial_ = geometry.serial.value();
     numbered_count_ = geometry.vertex_count;
     numbered_bindings_ = bindings_;
     numbered_storage_.clear();

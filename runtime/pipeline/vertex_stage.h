@@ -104,6 +104,7 @@ class VertexStage {
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
   const Geometry* numbered_geometry_ = nullptr;
+  uint64_t numbered_serial_ = 0;
   uint32_t numbered_count_ = 0;
   std::vector<const float*> numbered_storage_;
   std::vector<AttributeBinding> numbered_bindings_;
