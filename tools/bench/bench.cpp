@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -14,6 +13,7 @@
 #include "runtime/compare.h"
 #include "tools/bench/child_process.h"
 #include "tools/bench/measure.h"
+#include "tools/scene/scratch_folder.h"
 
 namespace glint {
 
@@ -126,20 +126,21 @@ std::optional<double> time_driver(const BenchOptions& bench, const SceneOptions&
 // by llvmpipe in turn, so that a machine growing busier tilts neither. The
 // PNGs go to a folder of the bench's own, removed afterwards.
 void add_render_processes(const SceneOptions& options, SceneBenchmark& bench) {
-  std::error_code error;
-  char pattern[] = "/tmp/glint-bench-XXXXXX";
-  if (::mkdtemp(pattern) == nullptr) return;
-  const std::filesystem::path folder = pattern;
+  std::unique_ptr<ScratchFolder> folder;
+  try {
+    folder = std::make_unique<ScratchFolder>("glint-bench");
+  } catch (const std::exception&) {
+    return;  // the two columns stay empty
+  }
   std::vector<double> interpreter, llvmpipe;
   for (int repeat = 0; repeat < 3; ++repeat) {
     for (const std::string driver : {"interp", "llvmpipe"}) {
       std::vector<std::string> arguments = child_arguments(options, "render");
-      arguments.insert(arguments.end(), {"--driver", driver, "-q", "-o", (folder / (driver + ".png")).string()});
+      arguments.insert(arguments.end(), {"--driver", driver, "-q", "-o", folder->path() + "/" + driver + ".png"});
       const ChildOutcome outcome = run_child(arguments, true, false);
       if (outcome.exit_code == 0) (driver == "interp" ? interpreter : llvmpipe).push_back(outcome.wall_ms);
     }
   }
-  std::filesystem::remove_all(folder, error);
   if (interpreter.size() == 3) bench.render_process_ms = median(interpreter);
   if (llvmpipe.size() == 3) bench.llvmpipe_process_ms = median(llvmpipe);
 }

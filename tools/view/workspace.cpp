@@ -106,15 +106,14 @@ Workspace::Workspace(const SceneOptions& base) : base_(base) {
     loaded = load_scene_input(first);
   }
   input_files_ = loaded.inputs;
-  char folder[] = "/tmp/glint-view-XXXXXX";
-  if (mkdtemp(folder) == nullptr) throw UsageError("cannot make a scratch folder in /tmp");
-  scratch_folder_ = folder;
+  try {
+    scratch_ = std::make_unique<ScratchFolder>("glint-view");
+  } catch (const std::runtime_error& error) {
+    throw UsageError(error.what());
+  }
 }
 
-Workspace::~Workspace() {
-  std::error_code ignored;
-  fs::remove_all(scratch_folder_, ignored);
-}
+Workspace::~Workspace() = default;
 
 SceneOptions Workspace::pane_options(const PaneRequest& pane) {
   SceneOptions options = base_;
@@ -156,7 +155,7 @@ SceneOptions Workspace::pane_options(const PaneRequest& pane) {
 }
 
 std::string Workspace::png_bytes(int width, int height, const std::vector<uint8_t>& rgba) {
-  const std::string path = scratch_folder_ + "/frame.png";
+  const std::string path = scratch_->path() + "/frame.png";
   write_png(path, width, height, rgba);
   return file_bytes(path);
 }

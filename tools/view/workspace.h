@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/scene/scene_input.h"
+#include "tools/scene/scratch_folder.h"
 
 namespace glint::view {
 
@@ -102,7 +103,7 @@ class Workspace {
   std::map<std::pair<std::string, std::string>, std::string> edits_;  // (file, id) -> text
   uint64_t generation_ = 0;                       // counts changes of the shader texts
   std::list<std::unique_ptr<Drawing>> drawings_;  // most recently used first
-  std::string scratch_folder_;                    // where PNG files are written to be read back
+  std::unique_ptr<ScratchFolder> scratch_;        // where PNG files are written to be read back
 };
 
 }  // namespace glint::view

@@ -208,7 +208,7 @@ void compare_with_llvmpipe(Drawing& drawn, const std::string& scratch_folder,
 
 Drawing& Workspace::compared(const PaneRequest& pane) {
   Drawing& drawn = drawing(pane);
-  compare_with_llvmpipe(drawn, scratch_folder_, [&](const Framebuffer& frame) {
+  compare_with_llvmpipe(drawn, scratch_->path(), [&](const Framebuffer& frame) {
     return png_bytes(frame.width, frame.height, frame.rgba8());
   });
   if (!drawn.compare_error.empty()) throw RequestError(503, "no comparison: " + drawn.compare_error);
