@@ -65,23 +65,25 @@ Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatU
 // buffers, executors and vertex numbering cost more than a 160x160 draw.
 // It keeps each pair's stages by program serial, and every draw clears the
 // whole frame, so nothing of one draw reaches the next.
+// A renderer is made from the limits alone, so the limits are its key.
 ExecutionError draw_with_kept_renderer(const Scene& scene, const std::vector<MeshPrograms>& programs,
-                                       const RenderOptions& options, Framebuffer& frame) {
+                                       const Limits& limits, const RenderObserverFactory& observers,
+                                       Framebuffer& frame) {
   static std::mutex mutex;
   static std::unique_ptr<Renderer> renderer;
-  static RenderOptions kept;
+  static Limits kept;
   std::lock_guard<std::mutex> lock(mutex);
-  const bool same = renderer && kept.width == options.width && kept.height == options.height &&
-                    kept.threads == options.threads && kept.probe == nullptr && options.probe == nullptr &&
-                    kept.execution.step_budget == options.execution.step_budget &&
-                    kept.execution.derivatives == options.execution.derivatives &&
-                    kept.execution.float_model == options.execution.float_model;
-  if (!same) {
+  if (!renderer || kept.width != limits.width || kept.height != limits.height ||
+      kept.step_budget != limits.step_budget) {
+    RenderOptions options;
+    options.width = limits.width;
+    options.height = limits.height;
+    options.execution.step_budget = limits.step_budget;
     renderer.reset();
     renderer = std::make_unique<Renderer>(options);
-    kept = options;
+    kept = limits;
   }
-  renderer->set_observers(options.observers);
+  renderer->set_observers(observers);
   try {
     const RenderResult& result = renderer->draw(scene, scene.cameras.front(), programs);
     // The observers are the caller's, and end with its draw.
@@ -114,12 +116,7 @@ DrawnFrame draw_programs(const CompiledPair& programs, const ShaderPair& sources
   try {
     Scene scene = build_scene(spec, sources, uniforms);
     std::vector<MeshPrograms> mesh_programs(scene.meshes.size(), MeshPrograms{&programs.vertex, &programs.fragment});
-    RenderOptions options;
-    options.width = limits.width;
-    options.height = limits.height;
-    options.execution.step_budget = limits.step_budget;
-    options.observers = observers;
-    const ExecutionError error = draw_with_kept_renderer(scene, mesh_programs, options, drawn.frame);
+    const ExecutionError error = draw_with_kept_renderer(scene, mesh_programs, limits, observers, drawn.frame);
     if (error.failed()) {
       drawn.failure = stopped_message(error);
       return drawn;
