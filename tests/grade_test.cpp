@@ -20,6 +20,7 @@
 #include "tools/grade/assignment.h"
 #include "tools/grade/function_check.h"
 #include "tools/grade/reflection_check.h"
+#include "tools/grade/scene_probes.h"
 
 namespace fs = std::filesystem;
 using namespace glint::testing_support;
@@ -269,6 +270,33 @@ TEST(FunctionSignatures, NaNIsNamedWhereItComesFrom) {
   EXPECT_TRUE(contains(verdict.text, "[pow-domain]")) << verdict.text;
   EXPECT_FALSE(contains(verdict.text, "-nan")) << verdict.text;
   EXPECT_FALSE(contains(verdict.text, "nan,")) << verdict.text;
+}
+
+TEST(CallCapture, EachInvocationKeepsItsOwnValuesAndAMissingVariableShiftsNoOther) {
+  // Keys come in the order the batches ran, not sorted; a variable the
+  // program lacks takes no room, so the one after it is read where it is.
+  glint::grade::CallCapture capture;
+  capture.names = {"N", "missing", "L"};
+  capture.sizes = {3, 0, 3};
+  capture.values.set_stride(6);
+  const uint32_t keys[] = {25599, 7, 160};
+  for (uint32_t key : keys) {
+    float* values = capture.values.add(key);
+    for (int i = 0; i < 6; ++i) values[i] = float(key) + 0.25f * float(i);
+  }
+  EXPECT_EQ(capture.values.keys(), (std::vector<uint32_t>{7, 160, 25599}));
+  EXPECT_FALSE(capture.values.contains(8));
+  EXPECT_EQ(capture.values.find(8), nullptr);
+  EXPECT_EQ(capture.values.find(1u << 20), nullptr);
+  for (uint32_t key : keys) {
+    const float* values = capture.values.find(key);
+    ASSERT_NE(values, nullptr);
+    EXPECT_EQ(capture.find(values, "missing"), nullptr);
+    EXPECT_EQ(capture.find(values, "nothing"), nullptr);
+    EXPECT_EQ(capture.find(values, "N")[0], float(key));
+    EXPECT_EQ(capture.find(values, "L")[0], float(key) + 0.75f);
+    EXPECT_EQ(capture.find(values, "L")[2], float(key) + 1.25f);
+  }
 }
 
 TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {

@@ -16,6 +16,15 @@ struct Watched {
   uint32_t components = 0;
 };
 
+// The registers of every float varying component the fragment shader reads.
+std::vector<uint32_t> fragment_inputs(const Program& program) {
+  std::vector<uint32_t> registers;
+  for (const Variable& varying : program.varyings)
+    if (varying.first_register != kNoRegister && varying.type.base == Type::Base::Float)
+      for (uint32_t c = 0; c < varying.type.register_count(); ++c) registers.push_back(varying.first_register + c);
+  return registers;
+}
+
 // Where in `program` the first call of the request's function starts its
 // body, and the registers to read there.
 bool locate_call(const Program& program, const CaptureRequest& request, uint32_t& body_pc, uint32_t& call_line,
@@ -83,11 +92,7 @@ class ProbeObserver : public RenderObserver {
     if (request != nullptr && request->stage == program.stage)
       capturing_ = locate_call(program, *request, body_pc_, result.capture.call_line, watched_);
     if (capturing_) result.capture.found = true;
-    if (sample_fragments_ && program.stage == Stage::Fragment) {
-      for (const Variable& varying : program.varyings)
-        if (varying.first_register != kNoRegister && varying.type.base == Type::Base::Float)
-          for (uint32_t c = 0; c < varying.type.register_count(); ++c) inputs_.push_back(varying.first_register + c);
-    }
+    if (sample_fragments_ && program.stage == Stage::Fragment) inputs_ = fragment_inputs(program);
   }
 
   void begin_batch(const InvocationBatch& batch) override {
@@ -104,14 +109,12 @@ class ProbeObserver : public RenderObserver {
     for (int lane = 0; lane < kBatchLanes; ++lane) {
       if (!(lanes & (LaneMask{1} << lane))) continue;
       const uint32_t key = key_of(lane);
-      if (result_.capture.values.count(key)) continue;
-      std::vector<float> values;
+      if (result_.capture.values.contains(key)) continue;
+      float* values = result_.capture.values.add(key);
       for (const Watched& watched : watched_)
         for (uint32_t c = 0; c < watched.components; ++c)
-          values.push_back(watched.first_register == kNoRegister
-                               ? std::nanf("")
-                               : batch_.executor->lanes(watched.first_register + c)[lane].f);
-      result_.capture.values[key] = std::move(values);
+          *values++ = watched.first_register == kNoRegister ? std::nanf("")
+                                                            : batch_.executor->lanes(watched.first_register + c)[lane].f;
     }
   }
 
@@ -131,9 +134,7 @@ class ProbeObserver : public RenderObserver {
       if (!(finished & (LaneMask{1} << lane))) continue;
       // Every other fragment, so the samples spread over the whole object.
       if (((batch.x[lane] + batch.y[lane]) & 1) != 0) continue;
-      std::vector<float> inputs;
-      for (uint32_t reg : inputs_) inputs.push_back(batch.executor->lanes(reg)[lane].f);
-      samples.inputs.push_back(std::move(inputs));
+      for (uint32_t reg : inputs_) samples.inputs.push_back(batch.executor->lanes(reg)[lane].f);
       samples.colors.emplace_back(batch.executor->lanes(color)[lane].f, batch.executor->lanes(color + 1)[lane].f,
                                   batch.executor->lanes(color + 2)[lane].f);
     }
@@ -160,10 +161,24 @@ class ProbeObserver : public RenderObserver {
 
 }  // namespace
 
-const float* CallCapture::find(const std::vector<float>& values, const std::string& name) const {
+float* CapturedValues::add(uint32_t key) {
+  if (key >= slot_of_.size()) slot_of_.resize(std::max<size_t>(size_t(key) + 1, slot_of_.size() * 2), -1);
+  slot_of_[key] = static_cast<int32_t>(keys_.size());
+  keys_.push_back(key);
+  data_.resize(data_.size() + stride_);
+  return data_.data() + data_.size() - stride_;
+}
+
+std::vector<uint32_t> CapturedValues::keys() const {
+  std::vector<uint32_t> sorted = keys_;
+  std::sort(sorted.begin(), sorted.end());
+  return sorted;
+}
+
+const float* CallCapture::find(const float* values, const std::string& name) const {
   uint32_t offset = 0;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return offset + sizes[i] <= values.size() ? values.data() + offset : nullptr;
+    if (names[i] == name) return sizes[i] != 0 ? values + offset : nullptr;
     offset += sizes[i];
   }
   return nullptr;
@@ -184,10 +199,14 @@ ProbedDraw probed_draw(const CompiledPair& programs, const ShaderPair& sources, 
       names.insert(names.end(), request->main_locals.begin(), request->main_locals.end());
       for (size_t i = 0; i < names.size(); ++i) {
         result.capture.names.push_back(names[i]);
-        result.capture.sizes.push_back(watched[i].components ? watched[i].components : 3);
+        result.capture.sizes.push_back(watched[i].components);
       }
+      uint32_t stride = 0;
+      for (uint32_t size : result.capture.sizes) stride += size;
+      result.capture.values.set_stride(stride);
     }
   }
+  if (sample_fragments) result.fragments.input_count = fragment_inputs(programs.fragment).size();
   std::vector<std::unique_ptr<ProbeObserver>> observers;
   RenderObserverFactory factory = [&](size_t, Stage stage, size_t) -> RenderObserver* {
     const Program& program = stage == Stage::Vertex ? programs.vertex : programs.fragment;
@@ -201,7 +220,7 @@ ProbedDraw probed_draw(const CompiledPair& programs, const ShaderPair& sources, 
 double colour_nonlinearity(const FragmentSamples& samples) {
   const size_t count = samples.colors.size();
   if (count < 20) return -1;
-  const size_t inputs = samples.inputs.front().size() + 1;  // and a constant
+  const size_t inputs = samples.input_count + 1;  // and a constant
   double worst = 0;
   bool varies = false;
   for (int channel = 0; channel < 3; ++channel) {
@@ -216,7 +235,8 @@ double colour_nonlinearity(const FragmentSamples& samples) {
     // Normal equations of the affine fit, slightly damped so repeated inputs do not make them singular.
     std::vector<double> matrix(inputs * inputs, 0.0), right(inputs, 0.0);
     for (size_t s = 0; s < count; ++s) {
-      std::vector<double> row(samples.inputs[s].begin(), samples.inputs[s].end());
+      const float* sample = samples.inputs.data() + s * samples.input_count;
+      std::vector<double> row(sample, sample + samples.input_count);
       row.push_back(1.0);
       for (size_t i = 0; i < inputs; ++i) {
         right[i] += row[i] * samples.colors[s][channel];
@@ -246,7 +266,7 @@ double colour_nonlinearity(const FragmentSamples& samples) {
     double residual = 0;
     for (size_t s = 0; s < count; ++s) {
       double value = solution[inputs - 1];
-      for (size_t i = 0; i + 1 < inputs; ++i) value += solution[i] * samples.inputs[s][i];
+      for (size_t i = 0; i + 1 < inputs; ++i) value += solution[i] * samples.inputs[s * samples.input_count + i];
       residual += (value - samples.colors[s][channel]) * (value - samples.colors[s][channel]);
     }
     worst = std::max(worst, std::sqrt(residual / double(count)) / deviation);

@@ -5,7 +5,6 @@
 // varyings was computed per vertex: Gouraud shading).
 #pragma once
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -23,23 +22,50 @@ struct CaptureRequest {
   std::vector<std::string> main_locals;  // locals of main to read at the same moment
 };
 
+// The values read at each invocation, `stride` floats apiece, in one array
+// and found by key. A map of vectors cost two allocations per fragment,
+// a tenth of a submission's grading.
+class CapturedValues {
+ public:
+  void set_stride(uint32_t stride) { stride_ = stride; }
+  uint32_t stride() const { return stride_; }
+  bool empty() const { return keys_.empty(); }
+  size_t size() const { return keys_.size(); }
+  bool contains(uint32_t key) const { return key < slot_of_.size() && slot_of_[key] >= 0; }
+  // The invocation's values; nullptr when it was not read.
+  const float* find(uint32_t key) const {
+    return contains(key) ? data_.data() + size_t(slot_of_[key]) * stride_ : nullptr;
+  }
+  // Room for a new invocation's values, which the caller fills.
+  float* add(uint32_t key);
+  // The keys read, in ascending order.
+  std::vector<uint32_t> keys() const;
+
+ private:
+  uint32_t stride_ = 0;
+  std::vector<int32_t> slot_of_;  // by key: its place in keys_, or -1
+  std::vector<uint32_t> keys_;    // in the order read
+  std::vector<float> data_;
+};
+
 struct CallCapture {
   bool found = false;    // the program calls the function
   Stage stage = Stage::Fragment;
   uint32_t call_line = 0;              // the student's line of the call (of the last variable, for main's own)
   std::vector<std::string> names;      // what was read, in order
-  std::vector<uint32_t> sizes;         // components of each
+  std::vector<uint32_t> sizes;         // components of each; 0 when the program has no such variable there
   // By invocation: the image pixel (y * width + x, top row first) of a
   // fragment, or the geometry vertex of a vertex; the first call's values.
-  std::map<uint32_t, std::vector<float>> values;
+  CapturedValues values;
   int width = 0;
   // The components of `name` in one invocation's values; nullptr when not read.
-  const float* find(const std::vector<float>& values, const std::string& name) const;
+  const float* find(const float* values, const std::string& name) const;
 };
 
 // Each fragment's varyings (every component the fragment shader reads) and colour.
 struct FragmentSamples {
-  std::vector<std::vector<float>> inputs;
+  size_t input_count = 0;     // varying components per fragment
+  std::vector<float> inputs;  // input_count per fragment, in the order of `colors`
   std::vector<glm::dvec3> colors;
 };
 

@@ -65,10 +65,10 @@ Verdict judge_vectors(const ReflectionFunction& function, const CallCapture& stu
   size_t eye_convention = 0, camera_convention = 0;
   glm::dvec3 first_view(0.0);
   bool view_varies = false, first = true;
-  for (const auto& [key, values] : student.values) {
-    auto found = reference.values.find(key);
-    if (found == reference.values.end()) continue;
-    const std::vector<float>& expected = found->second;
+  for (const uint32_t key : student.values.keys()) {
+    const float* values = student.values.find(key);
+    const float* expected = reference.values.find(key);
+    if (expected == nullptr) continue;
     const float* reference_n = reference.find(expected, "N");
     const float* reference_l = reference.find(expected, "L");
     const float* eye = reference.find(expected, "V_eye");
@@ -114,7 +114,8 @@ Verdict judge_vectors(const ReflectionFunction& function, const CallCapture& stu
     pixels.push_back(pixel);
   };
   auto values_at = [&](const CallCapture& capture, uint32_t key, const std::string& name) {
-    const float* value = capture.find(capture.values.at(key), name);
+    const float* values = capture.values.find(key);
+    const float* value = values ? capture.find(values, name) : nullptr;
     return value ? vector_at(value) : glm::dvec3(std::nan(""));
   };
   std::vector<std::string> problems, fine;
