@@ -316,7 +316,7 @@ TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {
     drawn.per_vertex = given.per_vertex;
     drawn.camera_view = true;
     drawn.coefficients = given.coefficients;
-    const glint::Framebuffer image = drawer.frame(drawn, "lecture");
+    const glint::Framebuffer image = *drawer.frame(drawn, "lecture");
     glint::grade::AcceptedAnswer fitted = drawn;
     fitted.coefficients = {};
     ASSERT_TRUE(glint::grade::fit_to_image(drawer, image, "lecture", fitted)) << given.model;
@@ -334,12 +334,40 @@ TEST(AcceptedSet, ToonBandsAreJudgedFromAnImage) {
   toon.model = "toon";
   lambert.model = "lambert";
   lambert.coefficients = {0.3, 0.7, 0, 0, 0};
-  const glint::Framebuffer& terms = drawer.terms(lambert, "lecture");
-  const glint::grade::Verdict banded = glint::grade::judge_toon_image(drawer.frame(toon, "lecture"), terms);
+  const glint::grade::AcceptedDrawer::SharedFrame terms = drawer.terms(lambert, "lecture");
+  const glint::grade::Verdict banded = glint::grade::judge_toon_image(*drawer.frame(toon, "lecture"), *terms);
   EXPECT_EQ(banded.fraction, 1.0) << banded.text;
-  const glint::grade::Verdict smooth = glint::grade::judge_toon_image(drawer.frame(lambert, "lecture"), terms);
+  const glint::grade::Verdict smooth = glint::grade::judge_toon_image(*drawer.frame(lambert, "lecture"), *terms);
   EXPECT_EQ(smooth.fraction, 0.0) << smooth.text;
   EXPECT_TRUE(contains(smooth.text, "a continuous gradient")) << smooth.text;
+}
+
+TEST(AcceptedSet, AFrameHeldOutlivesTheKeptOnesAndIsDrawnAgainTheSame) {
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  glint::grade::AcceptedDrawer drawer(assignment);
+  auto answer = [](int index) {
+    glint::grade::AcceptedAnswer phong;
+    phong.coefficients = {0.1 + 0.02 * index, 0.5, 0.8, 20, 0};
+    return phong;
+  };
+  const glint::grade::AcceptedDrawer::SharedFrame first = drawer.frame(answer(0), "lecture");
+  const std::vector<float> first_colour = first->color;
+  EXPECT_EQ(drawer.frame(answer(0), "lecture"), first);  // kept: the same frame, not drawn again
+  EXPECT_EQ(drawer.drawn_frames(), 1u);
+  EXPECT_EQ(drawer.kept_frames_found(), 1u);
+  const size_t others = glint::grade::AcceptedDrawer::kKeptFrames + 1;
+  for (size_t index = 1; index <= others; ++index) {
+    const glint::grade::AcceptedDrawer::SharedFrame other = drawer.frame(answer(int(index)), "lecture");
+    EXPECT_NE(other->color, first_colour) << index;
+  }
+  EXPECT_EQ(drawer.drawn_frames(), 1 + others);
+  // No longer kept, yet the frame held is untouched, and drawing it again gives the same colours.
+  EXPECT_EQ(first->color, first_colour);
+  const glint::grade::AcceptedDrawer::SharedFrame again = drawer.frame(answer(0), "lecture");
+  EXPECT_EQ(drawer.drawn_frames(), 2 + others);
+  EXPECT_NE(again, first);
+  EXPECT_EQ(again->color, first_colour);
+  EXPECT_EQ(again->covered, first->covered);
 }
 
 TEST(Grade, CorrectSolutionScoresFullMarks) {

@@ -85,32 +85,38 @@ FloatUniforms AcceptedDrawer::uniforms(const AcceptedAnswer& answer, bool terms)
           {"grade_fresnel", answer.full_fresnel ? 1.0f : 0.0f}};
 }
 
-const Framebuffer& AcceptedDrawer::frame(const AcceptedAnswer& answer, const std::string& scene) {
+AcceptedDrawer::SharedFrame AcceptedDrawer::kept_or_drawn(const std::string& key, const AcceptedAnswer& answer,
+                                                          const std::string& scene, bool terms) {
+  for (auto entry = kept_.begin(); entry != kept_.end(); ++entry)
+    if (entry->first == key) {
+      kept_.splice(kept_.begin(), kept_, entry);
+      ++kept_frames_found_;
+      return kept_.front().second;
+    }
+  compile();
+  DrawnFrame drawn = draw_programs(*programs_, sources_, assignment_.scenes.at(scene), assignment_.limits,
+                                   uniforms(answer, terms));
+  if (!drawn.ok) throw AssignmentError("the accepted pair cannot be drawn: " + drawn.failure);
+  ++drawn_frames_;
+  kept_.emplace_front(key, std::make_shared<const Framebuffer>(std::move(drawn.frame)));
+  if (kept_.size() > kKeptFrames) kept_.pop_back();
+  return kept_.front().second;
+}
+
+AcceptedDrawer::SharedFrame AcceptedDrawer::frame(const AcceptedAnswer& answer, const std::string& scene) {
   char key[400];
   std::snprintf(key, sizeof key, "%s|%d|%d|%d|%.9g|%.9g|%.9g|%.9g|%.9g|colour|%s", answer.model.c_str(),
                 answer.per_vertex, answer.camera_view, answer.full_fresnel, answer.coefficients.ka,
                 answer.coefficients.kd, answer.coefficients.ks, answer.coefficients.n, answer.coefficients.f0,
                 scene.c_str());
-  auto found = frames_.find(key);
-  if (found != frames_.end()) return found->second;
-  compile();
-  DrawnFrame drawn = draw_programs(*programs_, sources_, assignment_.scenes.at(scene), assignment_.limits,
-                                   uniforms(answer, false));
-  if (!drawn.ok) throw AssignmentError("the accepted pair cannot be drawn: " + drawn.failure);
-  return frames_[key] = std::move(drawn.frame);
+  return kept_or_drawn(key, answer, scene, false);
 }
 
-const Framebuffer& AcceptedDrawer::terms(const AcceptedAnswer& answer, const std::string& scene) {
+AcceptedDrawer::SharedFrame AcceptedDrawer::terms(const AcceptedAnswer& answer, const std::string& scene) {
   char key[300];
   std::snprintf(key, sizeof key, "%s|%d|%d|%.9g|terms|%s", answer.model.c_str(), answer.per_vertex,
                 answer.camera_view, answer.coefficients.n, scene.c_str());
-  auto found = frames_.find(key);
-  if (found != frames_.end()) return found->second;
-  compile();
-  DrawnFrame drawn = draw_programs(*programs_, sources_, assignment_.scenes.at(scene), assignment_.limits,
-                                   uniforms(answer, true));
-  if (!drawn.ok) throw AssignmentError("the accepted pair cannot be drawn: " + drawn.failure);
-  return frames_[key] = std::move(drawn.frame);
+  return kept_or_drawn(key, answer, scene, true);
 }
 
 ProbedDraw AcceptedDrawer::vectors(const AcceptedAnswer& answer, const std::string& scene) {
@@ -128,7 +134,8 @@ bool fit_to_image(AcceptedDrawer& drawer, const Framebuffer& student, const std:
   if (answer.model == "toon") return false;
   AcceptedAnswer base_answer = answer;
   base_answer.coefficients = Coefficients{1, 0, 0, 1, 0};
-  const Framebuffer& base = drawer.frame(base_answer, scene);
+  const AcceptedDrawer::SharedFrame base_frame = drawer.frame(base_answer, scene);
+  const Framebuffer& base = *base_frame;
   const bool cook_torrance = answer.model == "cook_torrance";
   const bool lambert = answer.model == "lambert";
   answer.full_fresnel = false;
@@ -136,7 +143,8 @@ bool fit_to_image(AcceptedDrawer& drawer, const Framebuffer& student, const std:
   auto solve = [&](double n, Coefficients& coefficients) {
     AcceptedAnswer at = answer;
     at.coefficients.n = cook_torrance || answer.per_vertex ? n : 1.0;
-    const Framebuffer& terms = drawer.terms(at, scene);
+    const AcceptedDrawer::SharedFrame terms_frame = drawer.terms(at, scene);
+    const Framebuffer& terms = *terms_frame;
     const size_t unknowns = lambert ? 2 : cook_torrance ? 4 : 3;
     LeastSquares system(unknowns);
     accumulate(system, student, base, terms, [&](double color, const float* term, double* row) {

@@ -5,7 +5,7 @@
 // of theirs gives them.
 #pragma once
 
-#include <map>
+#include <list>
 #include <memory>
 #include <string>
 
@@ -26,28 +26,40 @@ struct AcceptedAnswer {
   std::string describe() const;
 };
 
-// Draws answers of the accepted set, each once per scene.
+// Draws answers of the accepted set, keeping the last few frames drawn. A
+// submission's checks draw some fifty answers and ask again only for one of
+// the last four, so keeping them all cost a fresh 0.5 MB of memory (a page
+// fault per 4 KiB) each. A frame handed out stays valid while it is held.
 class AcceptedDrawer {
  public:
+  using SharedFrame = std::shared_ptr<const Framebuffer>;
+  static constexpr size_t kKeptFrames = 8;
+
   explicit AcceptedDrawer(const Assignment& assignment);
   AcceptedDrawer(const AcceptedDrawer&) = delete;
   AcceptedDrawer& operator=(const AcceptedDrawer&) = delete;
 
-  const Framebuffer& frame(const AcceptedAnswer& answer, const std::string& scene);
+  SharedFrame frame(const AcceptedAnswer& answer, const std::string& scene);
   // With the terms in place of the colour: (N·L, the specular factor, 0),
   // for Cook-Torrance (N·L, X - Y, Y) / 16; the specular factor is the
   // answer's n-th power (n = 1 gives the cosine itself).
-  const Framebuffer& terms(const AcceptedAnswer& answer, const std::string& scene);
+  SharedFrame terms(const AcceptedAnswer& answer, const std::string& scene);
   // The answer drawn while watching its reflection call: C, L, N and both views' V (V_eye, V_camera).
   ProbedDraw vectors(const AcceptedAnswer& answer, const std::string& scene);
+  // How many frames were drawn, and how many were found kept.
+  size_t drawn_frames() const { return drawn_frames_; }
+  size_t kept_frames_found() const { return kept_frames_found_; }
 
  private:
   void compile();
   FloatUniforms uniforms(const AcceptedAnswer& answer, bool terms) const;
+  SharedFrame kept_or_drawn(const std::string& key, const AcceptedAnswer& answer, const std::string& scene,
+                            bool terms);
   const Assignment& assignment_;
   ShaderPair sources_;
   std::unique_ptr<CompiledPair> programs_;
-  std::map<std::string, Framebuffer> frames_;
+  std::list<std::pair<std::string, SharedFrame>> kept_;  // the most recently used first
+  size_t drawn_frames_ = 0, kept_frames_found_ = 0;
 };
 
 // The coefficients of `answer`'s model, shading and view that make it

@@ -311,14 +311,15 @@ void SubmissionGrader::image_check(const Task& task, const Check& check, TaskSta
         const AcceptedAnswer answer = answer_for(task, state, model, per_vertex, camera, check.scene);
         Candidate candidate;
         candidate.answer = answer;
-        candidate.comparison = compare_frames(student, accepted_.frame(answer, check.scene), check.tolerance);
+        candidate.comparison = compare_frames(student, *accepted_.frame(answer, check.scene), check.tolerance);
         const uint64_t either = candidate.comparison.coverage.covered_either;
         candidate.within = either ? double(candidate.comparison.shading.both.within_tolerance) / double(either) : 1.0;
         Candidate& slot = named ? best : best_other;
         if (candidate.within > slot.within) slot = candidate;
       }
     }
-  const Framebuffer& reference = accepted_.frame(best.answer, check.scene);
+  const AcceptedDrawer::SharedFrame reference_frame = accepted_.frame(best.answer, check.scene);
+  const Framebuffer& reference = *reference_frame;
   std::string measured = "closest accepted answer: " + best.answer.describe() + "; " + percent(best.within) +
                          " of pixels within " + std::to_string(check.tolerance) + " levels";
   bool passed = true;
@@ -530,7 +531,8 @@ void SubmissionGrader::toon_check(const Task& task, const Check& check, TaskStat
   }
   AcceptedAnswer diffuse;
   diffuse.model = "lambert";
-  const Framebuffer& terms = accepted_.terms(diffuse, check.scene);
+  const AcceptedDrawer::SharedFrame terms_frame = accepted_.terms(diffuse, check.scene);
+  const Framebuffer& terms = *terms_frame;
   Verdict verdict;
   if (check.kind == CheckKind::FollowsDiffuse) {
     verdict = judge_follows_diffuse(drawn.frame, terms);
