@@ -107,6 +107,29 @@ TEST(SceneLecture, FrameZeroIsUnrotated) {
   EXPECT_EQ(scene.background, glm::vec3(0.0f));
 }
 
+TEST(SceneLecture, EachSceneHasItsOwnCopyOfTheKnot) {
+  // The knot is built once a process; a scene's copy is its own object with
+  // its own serial, and changing it reaches no other scene.
+  Scene first = lecture_scene(0, "", "");
+  const Scene second = lecture_scene(45, "", "");
+  ASSERT_EQ(first.geometries.size(), 1u);
+  ASSERT_EQ(second.geometries.size(), 1u);
+  const Geometry& a = *first.geometries[0];
+  const Geometry& b = *second.geometries[0];
+  EXPECT_NE(&a, &b);
+  EXPECT_NE(a.serial.value(), b.serial.value());
+  EXPECT_EQ(a.uuid, "lecture-torus-knot");
+  EXPECT_EQ(a.type, "TorusKnotGeometry");
+  EXPECT_EQ(a.vertex_count, b.vertex_count);
+  ASSERT_NE(a.find("position"), nullptr);
+  ASSERT_NE(b.find("position"), nullptr);
+  EXPECT_EQ(a.find("position")->data, b.find("position")->data);
+  EXPECT_EQ(first.meshes[0].geometry.get(), &a);
+  first.geometries[0]->attributes[0].data[0] += 1.0f;
+  EXPECT_NE(a.attributes[0].data[0], b.attributes[0].data[0]);
+  EXPECT_EQ(lecture_scene(0, "", "").geometries[0]->attributes[0].data, b.attributes[0].data);
+}
+
 TEST(SceneOwn, ComposesNestedGroups) {
   const Scene scene = load_scene_file(kOwnScene);
   // T(1,0,0) * S(2) * T(0,1,0): the mesh's origin lands at (1, 2, 0) and it is scaled by 2.

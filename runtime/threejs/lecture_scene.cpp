@@ -6,6 +6,25 @@
 
 namespace glint {
 
+namespace {
+
+// THREE.TorusKnotGeometry( 1, 0.3, 100, 20 ), p = 2, q = 3, as r92 draws it:
+// built once, since tessellating and merging it costs more than a small
+// frame. Each scene gets its own copy, with a serial of its own.
+const Geometry& lecture_knot() {
+  static const Geometry knot = [] {
+    LegacyGeometry legacy = legacy_from_buffers(torus_knot_buffers({1, 0.3, 100, 20, absent(), absent()}, "lecture knot"));
+    merge_vertices(legacy);
+    Geometry geometry = legacy_triangle_geometry(legacy);
+    geometry.uuid = "lecture-torus-knot";
+    geometry.type = "TorusKnotGeometry";
+    return geometry;
+  }();
+  return knot;
+}
+
+}  // namespace
+
 Scene lecture_scene(int frame, const std::string& vertex_shader, const std::string& fragment_shader) {
   Scene scene;
   scene.source = "the lecture scene";
@@ -15,12 +34,7 @@ Scene lecture_scene(int frame, const std::string& vertex_shader, const std::stri
   const glm::dmat4 scene_world(1.0);
   const glm::dvec4 no_rotation(0, 0, 0, 1);
 
-  // THREE.TorusKnotGeometry( 1, 0.3, 100, 20 ), p = 2, q = 3.
-  LegacyGeometry knot = legacy_from_buffers(torus_knot_buffers({1, 0.3, 100, 20, absent(), absent()}, "lecture knot"));
-  merge_vertices(knot);
-  auto geometry = std::make_shared<Geometry>(legacy_triangle_geometry(knot));
-  geometry->uuid = "lecture-torus-knot";
-  geometry->type = "TorusKnotGeometry";
+  auto geometry = std::make_shared<Geometry>(lecture_knot());
   scene.geometries.push_back(geometry);
 
   auto material = std::make_shared<Material>();
