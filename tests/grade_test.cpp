@@ -19,6 +19,7 @@
 #include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/function_check.h"
+#include "tools/grade/function_listings.h"
 #include "tools/grade/reflection_check.h"
 #include "tools/grade/scene_probes.h"
 
@@ -297,6 +298,39 @@ TEST(CallCapture, EachInvocationKeepsItsOwnValuesAndAMissingVariableShiftsNoOthe
     EXPECT_EQ(capture.find(values, "L")[0], float(key) + 0.75f);
     EXPECT_EQ(capture.find(values, "L")[2], float(key) + 1.25f);
   }
+}
+
+TEST(FunctionListings, AKeptListingIsTheOneItsOwnSourceGives) {
+  // Kept by everything the listing depends on: the same text at another
+  // line, in the other stage or with other options is listed afresh.
+  glint::ShaderSource source;
+  source.file = "task2.html";
+  source.text = "precision mediump float;\nvec3 Shade(vec3 N) { return N; }\nvoid main() { gl_FragColor = vec4(Shade(vec3(1.0)), 1.0); }\n";
+  source.first_line = 10;
+  glint::MaterialOptions options;
+  options.vertex_colors = true;
+  auto lines = [](const glint::FunctionListing& listing) {
+    std::vector<uint32_t> found;
+    for (const glint::FunctionDefinition& function : listing.functions) found.push_back(function.line);
+    return found;
+  };
+  const glint::FunctionListing direct = glint::list_functions(source, glint::Stage::Fragment, options);
+  ASSERT_EQ(lines(direct), (std::vector<uint32_t>{11, 12}));
+  EXPECT_EQ(lines(glint::grade::listed_functions(source, glint::Stage::Fragment, options)), lines(direct));
+  EXPECT_EQ(lines(glint::grade::listed_functions(source, glint::Stage::Fragment, options)), lines(direct));
+  glint::ShaderSource moved = source;
+  moved.first_line = 40;
+  EXPECT_EQ(lines(glint::grade::listed_functions(moved, glint::Stage::Fragment, options)),
+            (std::vector<uint32_t>{41, 42}));
+  glint::ShaderSource renamed = source;
+  renamed.text.replace(renamed.text.find("Shade("), 6, "Light(");
+  renamed.text.replace(renamed.text.find("Shade("), 6, "Light(");
+  const glint::FunctionListing other = glint::grade::listed_functions(renamed, glint::Stage::Fragment, options);
+  ASSERT_EQ(other.functions.size(), 2u);
+  EXPECT_EQ(other.functions[0].name, "Light");
+  // As a vertex shader gl_FragColor is no variable: the listing says the stage does not compile.
+  EXPECT_TRUE(glint::grade::listed_functions(source, glint::Stage::Fragment, options).error.empty());
+  EXPECT_FALSE(glint::grade::listed_functions(source, glint::Stage::Vertex, options).error.empty());
 }
 
 TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {

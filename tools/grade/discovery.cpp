@@ -10,6 +10,7 @@
 #include <set>
 
 #include "tools/grade/fingerprint.h"
+#include "tools/grade/function_listings.h"
 #include "tools/scene/lowercase.h"
 
 namespace glint::grade {
@@ -261,7 +262,7 @@ int missing_varyings(const std::string& vertex, const std::string& fragment) {
 void list_block_functions(ShaderBlock& block) {
   MaterialOptions options;
   options.vertex_colors = true;
-  for (const FunctionDefinition& function : list_functions(block.source, block.stage, options).functions)
+  for (const FunctionDefinition& function : listed_functions(block.source, block.stage, options).functions)
     block.functions.push_back(function.name);
 }
 

@@ -9,6 +9,7 @@
 #include "interp/dynamic_checks.h"
 #include "interp/executor.h"
 #include "tools/grade/discovery.h"
+#include "tools/grade/function_listings.h"
 #include "tools/scene/lowercase.h"
 
 namespace glint::grade {
@@ -343,7 +344,7 @@ ReflectionFunction find_reflection_function(const ShaderPair& pair, const std::v
   };
   std::vector<StageListing> stages;
   for (const auto& [stage, source] : {std::pair{Stage::Fragment, &pair.fragment}, std::pair{Stage::Vertex, &pair.vertex}}) {
-    StageListing entry{stage, source, list_functions(*source, stage, options), {}, {}};
+    StageListing entry{stage, source, listed_functions(*source, stage, options), {}, {}};
     entry.reached = reached_from_main(entry.listing, entry.call_lines);
     stages.push_back(std::move(entry));
   }
@@ -471,8 +472,8 @@ GenericRun run_function(const ShaderPair& pair, const Check& check, const std::v
   for (std::string name; std::getline(list, name, '|');)
     if (!name.empty()) names.push_back(name);
   const MaterialOptions options = grading_options();
-  const FunctionListing fragment_functions = list_functions(pair.fragment, Stage::Fragment, options);
-  const FunctionListing vertex_functions = list_functions(pair.vertex, Stage::Vertex, options);
+  const FunctionListing fragment_functions = listed_functions(pair.fragment, Stage::Fragment, options);
+  const FunctionListing vertex_functions = listed_functions(pair.vertex, Stage::Vertex, options);
   const FunctionDefinition* function = nullptr;
   bool in_fragment = true;
   for (const std::string& name : names) {

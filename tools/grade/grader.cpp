@@ -9,6 +9,7 @@
 #include "runtime/compare.h"
 #include "runtime/image.h"
 #include "tools/grade/function_check.h"
+#include "tools/grade/function_listings.h"
 #include "tools/grade/reflection_check.h"
 #include "tools/grade/scene_probes.h"
 #include "tools/invocation/invocation.h"
@@ -69,7 +70,7 @@ std::string browser_errors(const ShaderPair& pair, const CompiledPair& programs)
 
 // The first call main makes to a function the same shader defines: where its colour is computed.
 uint32_t reflection_call_line(const ShaderSource& source, Stage stage) {
-  const FunctionListing listing = list_functions(source, stage, grading_material());
+  const FunctionListing listing = listed_functions(source, stage, grading_material());
   for (const FunctionDefinition& main : listing.functions) {
     if (main.name != "main") continue;
     for (const FunctionCall& call : main.calls)

@@ -1,0 +1,48 @@
+#include "tools/grade/function_listings.h"
+
+#include <list>
+#include <mutex>
+#include <utility>
+
+namespace glint::grade {
+
+namespace {
+
+struct ListingKey {
+  ShaderSource source;
+  Stage stage = Stage::Vertex;
+  MaterialOptions options;
+
+  bool operator==(const ListingKey& other) const {
+    return stage == other.stage && options.raw == other.options.raw &&
+           options.vertex_colors == other.options.vertex_colors && source.first_line == other.source.first_line &&
+           source.first_column == other.source.first_column && source.file == other.source.file &&
+           source.id == other.source.id && source.text == other.source.text;
+  }
+};
+
+// More than one submission's shaders, few enough that looking through them costs nothing.
+constexpr size_t kKeptListings = 32;
+
+}  // namespace
+
+FunctionListing listed_functions(const ShaderSource& source, Stage stage, const MaterialOptions& options) {
+  static std::mutex mutex;
+  static std::list<std::pair<ListingKey, FunctionListing>> kept;  // the most recently used first
+  const ListingKey key{source, stage, options};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto entry = kept.begin(); entry != kept.end(); ++entry)
+      if (entry->first == key) {
+        kept.splice(kept.begin(), kept, entry);
+        return kept.front().second;
+      }
+  }
+  FunctionListing listing = list_functions(source, stage, options);
+  std::lock_guard<std::mutex> lock(mutex);
+  kept.emplace_front(key, listing);
+  if (kept.size() > kKeptListings) kept.pop_back();
+  return listing;
+}
+
+}  // namespace glint::grade
