@@ -3,6 +3,7 @@
 // malformed submissions) and on the labelled class in tests/data/grade/labelled;
 // results that belong to one submission; batch mode, time limits, the class page.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "tools/grade/function_check.h"
 #include "tools/grade/function_listings.h"
 #include "tools/grade/reflection_check.h"
+#include "tools/grade/reflection_models.h"
 #include "tools/grade/scene_probes.h"
 
 namespace fs = std::filesystem;
@@ -331,6 +333,43 @@ TEST(FunctionListings, AKeptListingIsTheOneItsOwnSourceGives) {
   // As a vertex shader gl_FragColor is no variable: the listing says the stage does not compile.
   EXPECT_TRUE(glint::grade::listed_functions(source, glint::Stage::Fragment, options).error.empty());
   EXPECT_FALSE(glint::grade::listed_functions(source, glint::Stage::Vertex, options).error.empty());
+}
+
+TEST(LeastSquares, TheFixedAndVaryingPartsSumAsAddChannelsDoes) {
+  // A search over n adds the constant and diffuse features once and the
+  // specular ones per value: the solution and residual are the same, bit for bit.
+  auto solve_both_ways = [](auto unknowns_constant) {
+    constexpr size_t kUnknowns = decltype(unknowns_constant)::value;
+    glint::grade::LeastSquares whole(kUnknowns), fixed(kUnknowns);
+    std::vector<std::array<double, 7>> rows;
+    uint64_t state = 12345;
+    auto next = [&] {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return double(state >> 11) / double(1ull << 53);
+    };
+    for (int r = 0; r < 500; ++r) {
+      const double d = next(), x = std::pow(next(), 1.0 + 60.0 * next()), y = 0.3 * x + 0.01 * next();
+      const double colour = next() + 0.3;
+      const double target = colour * (0.2 + 0.5 * d + 0.8 * x + 0.1 * y) + 0.01 * (next() - 0.5);
+      rows.push_back({1.0, d, x, y, colour * colour, colour * target, target * target});
+    }
+    for (const auto& row : rows) {
+      whole.add_channels<kUnknowns>(row.data(), row[4], row[5], row[6]);
+      fixed.add_fixed_channels<kUnknowns, 2>(row.data(), row[4], row[5], row[6]);
+    }
+    glint::grade::LeastSquares trial = fixed;
+    for (const auto& row : rows) trial.add_varying_channels<kUnknowns, 2>(row.data(), row[4], row[5]);
+    double whole_residual = -1, split_residual = -2;
+    const std::vector<double> expected = whole.solve_nonnegative(whole_residual);
+    const std::vector<double> split = trial.solve_nonnegative(split_residual);
+    EXPECT_EQ(split, expected) << kUnknowns;
+    EXPECT_EQ(split_residual, whole_residual) << kUnknowns;
+    // The fixed part alone is not the whole: the varying entries matter.
+    double fixed_residual = -3;
+    EXPECT_NE(fixed.solve_nonnegative(fixed_residual), expected) << kUnknowns;
+  };
+  solve_both_ways(std::integral_constant<size_t, 3>{});
+  solve_both_ways(std::integral_constant<size_t, 4>{});
 }
 
 TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 
@@ -223,11 +224,19 @@ struct SpecularPart {
   double x = 0, y = 0;
 };
 
+// A search's sums of the rows' constant and diffuse features, which no n
+// or f0 changes: formed at its first value, over the points whose specular
+// parts were finite there, and used while the same points are.
+struct FixedRows {
+  std::optional<LeastSquares> sums;
+  std::vector<uint8_t> included;
+};
+
 // The linear coefficients of `variant` for fixed n and f0 (f0 fitted too for
 // Schlick's Cook-Torrance) given each point's specular parts at them, and
-// the sum of squared residuals.
+// the sum of squared residuals. `fixed`, when given, is the search's.
 Coefficients solve_with_parts(const ReflectionVariant& variant, double n, double f0, const std::vector<FitPoint>& points,
-                              const SpecularPart* parts, double& residual) {
+                              const SpecularPart* parts, double& residual, FixedRows* fixed = nullptr) {
   const bool schlick = variant.specular == SpecularTerm::CookTorranceSchlick;
   const bool has_specular = variant.specular != SpecularTerm::None;
   const bool has_diffuse = variant.diffuse != DiffuseTerm::None;
@@ -237,12 +246,46 @@ Coefficients solve_with_parts(const ReflectionVariant& variant, double n, double
   // normal equations as one weighted row: a fit adds hundreds of thousands.
   auto add_rows = [&](auto unknowns_constant) {
     constexpr size_t kUnknowns = decltype(unknowns_constant)::value;
+    auto features_of = [&](const FitPoint& point, const SpecularPart& part, double* features) {
+      features[0] = 1.0;
+      features[1] = has_diffuse ? point.diffuse : 0.0;
+      features[2] = has_specular ? part.x : 0.0;
+      features[3] = schlick ? part.y : 0.0;
+    };
+    if (fixed != nullptr) {
+      if (!fixed->sums) {
+        fixed->sums.emplace(unknowns);
+        fixed->included.assign(points.size(), 0);
+        for (size_t p = 0; p < points.size(); ++p) {
+          if (!std::isfinite(parts[p].x) || !std::isfinite(parts[p].y)) continue;
+          fixed->included[p] = 1;
+          double features[4];
+          features_of(points[p], parts[p], features);
+          fixed->sums->add_fixed_channels<kUnknowns, 2>(features, points[p].color_squares, points[p].color_targets,
+                                                        points[p].target_squares);
+        }
+      }
+      LeastSquares trial = *fixed->sums;
+      bool same_points = true;
+      for (size_t p = 0; p < points.size() && same_points; ++p) {
+        const bool finite = std::isfinite(parts[p].x) && std::isfinite(parts[p].y);
+        same_points = finite == (fixed->included[p] != 0);
+        if (!finite || !same_points) continue;
+        double features[4];
+        features_of(points[p], parts[p], features);
+        trial.add_varying_channels<kUnknowns, 2>(features, points[p].color_squares, points[p].color_targets);
+      }
+      if (same_points) {
+        system = trial;
+        return;
+      }
+    }
     for (size_t p = 0; p < points.size(); ++p) {
-      const FitPoint& point = points[p];
-      const double x = parts[p].x, y = parts[p].y;
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      const double features[4] = {1.0, has_diffuse ? point.diffuse : 0.0, has_specular ? x : 0.0, schlick ? y : 0.0};
-      system.add_channels<kUnknowns>(features, point.color_squares, point.color_targets, point.target_squares);
+      if (!std::isfinite(parts[p].x) || !std::isfinite(parts[p].y)) continue;
+      double features[4];
+      features_of(points[p], parts[p], features);
+      system.add_channels<kUnknowns>(features, points[p].color_squares, points[p].color_targets,
+                                     points[p].target_squares);
     }
   };
   if (unknowns == 4) add_rows(std::integral_constant<size_t, 4>{});
@@ -265,10 +308,10 @@ Coefficients solve_with_parts(const ReflectionVariant& variant, double n, double
 }
 
 Coefficients solve_linear(const ReflectionVariant& variant, double n, double f0, const std::vector<FitPoint>& points,
-                          double& residual) {
+                          double& residual, FixedRows* fixed = nullptr) {
   std::vector<SpecularPart> parts(points.size());
   for (size_t p = 0; p < points.size(); ++p) specular_parts(variant, points[p].specular, n, f0, parts[p].x, parts[p].y);
-  return solve_with_parts(variant, n, f0, points, parts.data(), residual);
+  return solve_with_parts(variant, n, f0, points, parts.data(), residual, fixed);
 }
 
 VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPoint>& points,
@@ -284,8 +327,9 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     for (int n = 1; n <= 200; ++n) grid.push_back(n);
     for (int n = 210; n <= 1000; n += 10) grid.push_back(n);
     double best_residual = std::numeric_limits<double>::infinity(), best_n = 1;
+    FixedRows fixed;
     for (double n : grid) {
-      solve_linear(variant, n, 0, prepared, residual);
+      solve_linear(variant, n, 0, prepared, residual, &fixed);
       if (residual < best_residual) {
         best_residual = residual;
         best_n = n;
@@ -293,7 +337,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     }
     auto at = [&](double n) {
       double r = 0;
-      solve_linear(variant, n, 0, prepared, r);
+      solve_linear(variant, n, 0, prepared, r, &fixed);
       return r;
     };
     const double refined = golden_section_minimum(at, std::max(best_n - 1.0, 0.05), best_n + (best_n >= 200 ? 10.0 : 1.0), 40);
@@ -315,12 +359,13 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     for (size_t r = 0; r < roughnesses.size(); ++r)
       for (size_t p = 0; p < count; ++p) bases[r * count + p] = cook_torrance_base(prepared[p].specular, roughnesses[r]);
     std::vector<SpecularPart> parts(count);
+    FixedRows fixed;
     for (double eta : indices) {
       for (size_t p = 0; p < count; ++p) factors[p] = fresnel_factor(variant, prepared[p].specular, eta);
       for (size_t r = 0; r < roughnesses.size(); ++r) {
         for (size_t p = 0; p < count; ++p)
           cook_torrance_parts(variant, prepared[p].specular, bases[r * count + p], factors[p], parts[p].x, parts[p].y);
-        solve_with_parts(variant, roughnesses[r], eta, prepared, parts.data(), residual);
+        solve_with_parts(variant, roughnesses[r], eta, prepared, parts.data(), residual, &fixed);
         if (residual < best_residual) {
           best_residual = residual;
           best_m = roughnesses[r];
@@ -330,7 +375,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
     }
     auto at_m = [&](double m) {
       double r = 0;
-      solve_linear(variant, m, best_eta, prepared, r);
+      solve_linear(variant, m, best_eta, prepared, r, &fixed);
       return r;
     };
     best_m = golden_section_minimum(at_m, std::max(best_m - 0.02, 0.005), best_m + 0.02, 40);
@@ -338,7 +383,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
       // m and the refractive index depend on each other: refine each in turn, in shrinking brackets.
       auto at_eta = [&](double eta) {
         double r = 0;
-        solve_linear(variant, best_m, eta, prepared, r);
+        solve_linear(variant, best_m, eta, prepared, r, &fixed);
         return r;
       };
       double m_bracket = 0.02, eta_ratio = 1.12;

@@ -63,13 +63,31 @@ class LeastSquares {
   // `target_squares` Σ t_c², so that AᵀA gains weight · features featuresᵀ.
   template <size_t kUnknowns>
   void add_channels(const double* features, double weight, double weighted_target, double target_squares) {
-    static_assert(kUnknowns <= kMaxUnknowns);
-    for (size_t i = 0; i < kUnknowns; ++i) {
+    add_fixed_channels<kUnknowns, kUnknowns>(features, weight, weighted_target, target_squares);
+  }
+  // add_channels in two parts, for a search that changes only the features
+  // from kFixed on: the entries of the first kFixed features alone, added
+  // once, and the rest, added per value tried. Together they hold the same
+  // sums, formed in the same order, as add_channels gives (which is the
+  // first part with every feature fixed).
+  template <size_t kUnknowns, size_t kFixed>
+  void add_fixed_channels(const double* features, double weight, double weighted_target, double target_squares) {
+    static_assert(kFixed <= kUnknowns && kUnknowns <= kMaxUnknowns);
+    for (size_t i = 0; i < kFixed; ++i) {
       right_[i] += features[i] * weighted_target;
       const double weighted = weight * features[i];
-      for (size_t j = i; j < kUnknowns; ++j) gram_[i * kMaxUnknowns + j] += weighted * features[j];
+      for (size_t j = i; j < kFixed; ++j) gram_[i * kMaxUnknowns + j] += weighted * features[j];
     }
     target_squares_ += target_squares;
+  }
+  template <size_t kUnknowns, size_t kFixed>
+  void add_varying_channels(const double* features, double weight, double weighted_target) {
+    static_assert(kFixed <= kUnknowns && kUnknowns <= kMaxUnknowns);
+    for (size_t i = 0; i < kUnknowns; ++i) {
+      if (i >= kFixed) right_[i] += features[i] * weighted_target;
+      const double weighted = weight * features[i];
+      for (size_t j = i < kFixed ? kFixed : i; j < kUnknowns; ++j) gram_[i * kMaxUnknowns + j] += weighted * features[j];
+    }
   }
   // The solution with every unknown >= 0, and its sum of squared residuals.
   std::vector<double> solve_nonnegative(double& residual) const;
