@@ -169,6 +169,12 @@ float* CapturedValues::add(uint32_t key) {
   return data_.data() + data_.size() - stride_;
 }
 
+void CapturedValues::reserve(size_t keys) {
+  if (keys > slot_of_.size()) slot_of_.resize(keys, -1);
+  keys_.reserve(keys);
+  data_.reserve(keys * stride_);
+}
+
 std::vector<uint32_t> CapturedValues::keys() const {
   std::vector<uint32_t> sorted = keys_;
   std::sort(sorted.begin(), sorted.end());
@@ -204,6 +210,8 @@ ProbedDraw probed_draw(const CompiledPair& programs, const ShaderPair& sources, 
       uint32_t stride = 0;
       for (uint32_t size : result.capture.sizes) stride += size;
       result.capture.values.set_stride(stride);
+      // A fragment's key is its pixel, below width x height; a vertex's may pass it, and the values then grow.
+      result.capture.values.reserve(size_t(limits.width) * size_t(limits.height));
     }
   }
   if (sample_fragments) result.fragments.input_count = fragment_inputs(programs.fragment).size();

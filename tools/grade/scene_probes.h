@@ -28,6 +28,9 @@ struct CaptureRequest {
 class CapturedValues {
  public:
   void set_stride(uint32_t stride) { stride_ = stride; }
+  // Room for keys below `keys`, made at once: growing by doubling moved the
+  // values and touched fresh pages at each step.
+  void reserve(size_t keys);
   uint32_t stride() const { return stride_; }
   bool empty() const { return keys_.empty(); }
   size_t size() const { return keys_.size(); }
