@@ -443,6 +443,28 @@ TEST(AcceptedSet, AFrameHeldOutlivesTheKeptOnesAndIsDrawnAgainTheSame) {
   EXPECT_EQ(again->covered, first->covered);
 }
 
+TEST(AcceptedSet, AnAnswersVectorsAreKeptAndAreTheOnesADrawGives) {
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
+  glint::grade::AcceptedDrawer drawer(assignment), fresh(assignment);
+  glint::grade::AcceptedAnswer answer;
+  answer.coefficients = {0.3, 0.5, 0.8, 50, 0};
+  const auto first = drawer.vectors(answer, "rotated");
+  ASSERT_TRUE(first->capture.found);
+  ASSERT_FALSE(first->capture.values.empty());
+  EXPECT_EQ(drawer.vectors(answer, "rotated"), first);
+  EXPECT_NE(drawer.vectors(answer, "lecture"), first);
+  glint::grade::AcceptedAnswer per_vertex = answer;
+  per_vertex.per_vertex = true;
+  const auto vertices = drawer.vectors(per_vertex, "rotated");
+  EXPECT_EQ(vertices->capture.stage, glint::Stage::Vertex);
+  // The kept capture holds what a drawer of its own captures, value for value.
+  const auto own = fresh.vectors(answer, "rotated");
+  ASSERT_EQ(own->capture.values.keys(), first->capture.values.keys());
+  for (const uint32_t key : first->capture.values.keys())
+    for (uint32_t i = 0; i < first->capture.values.stride(); ++i)
+      ASSERT_EQ(first->capture.values.find(key)[i], own->capture.values.find(key)[i]) << key;
+}
+
 TEST(Grade, CorrectSolutionScoresFullMarks) {
   Graded graded = grade_one("correct", kFixtures + "/correct");
   const nlohmann::json& results = graded.results;

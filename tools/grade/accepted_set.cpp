@@ -103,13 +103,22 @@ AcceptedDrawer::SharedFrame AcceptedDrawer::kept_or_drawn(const std::string& key
   return kept_.front().second;
 }
 
-AcceptedDrawer::SharedFrame AcceptedDrawer::frame(const AcceptedAnswer& answer, const std::string& scene) {
+namespace {
+
+// Everything that draws an answer's colour on a scene.
+std::string answer_key(const AcceptedAnswer& answer, const std::string& scene) {
   char key[400];
   std::snprintf(key, sizeof key, "%s|%d|%d|%d|%.9g|%.9g|%.9g|%.9g|%.9g|colour|%s", answer.model.c_str(),
                 answer.per_vertex, answer.camera_view, answer.full_fresnel, answer.coefficients.ka,
                 answer.coefficients.kd, answer.coefficients.ks, answer.coefficients.n, answer.coefficients.f0,
                 scene.c_str());
-  return kept_or_drawn(key, answer, scene, false);
+  return key;
+}
+
+}  // namespace
+
+AcceptedDrawer::SharedFrame AcceptedDrawer::frame(const AcceptedAnswer& answer, const std::string& scene) {
+  return kept_or_drawn(answer_key(answer, scene), answer, scene, false);
 }
 
 AcceptedDrawer::SharedFrame AcceptedDrawer::terms(const AcceptedAnswer& answer, const std::string& scene) {
@@ -119,14 +128,21 @@ AcceptedDrawer::SharedFrame AcceptedDrawer::terms(const AcceptedAnswer& answer, 
   return kept_or_drawn(key, answer, scene, true);
 }
 
-ProbedDraw AcceptedDrawer::vectors(const AcceptedAnswer& answer, const std::string& scene) {
+std::shared_ptr<const ProbedDraw> AcceptedDrawer::vectors(const AcceptedAnswer& answer, const std::string& scene) {
+  const std::string key = answer_key(answer, scene);
+  for (const auto& [kept_key, probed] : kept_vectors_)
+    if (kept_key == key) return probed;
   compile();
   CaptureRequest request;
   request.stage = answer.per_vertex ? Stage::Vertex : Stage::Fragment;
   request.function = "AcceptedReflection";
   request.parameters = {"C", "L", "N", "V_eye", "V_camera"};
-  return probed_draw(*programs_, sources_, assignment_.scenes.at(scene), assignment_.limits, uniforms(answer, false),
-                     &request, false);
+  auto probed = std::make_shared<const ProbedDraw>(probed_draw(*programs_, sources_, assignment_.scenes.at(scene),
+                                                               assignment_.limits, uniforms(answer, false), &request,
+                                                               false));
+  kept_vectors_.emplace_front(key, probed);
+  if (kept_vectors_.size() > kKeptVectors) kept_vectors_.pop_back();
+  return probed;
 }
 
 bool fit_to_image(AcceptedDrawer& drawer, const Framebuffer& student, const std::string& scene,

@@ -44,8 +44,11 @@ class AcceptedDrawer {
   // for Cook-Torrance (N·L, X - Y, Y) / 16; the specular factor is the
   // answer's n-th power (n = 1 gives the cosine itself).
   SharedFrame terms(const AcceptedAnswer& answer, const std::string& scene);
-  // The answer drawn while watching its reflection call: C, L, N and both views' V (V_eye, V_camera).
-  ProbedDraw vectors(const AcceptedAnswer& answer, const std::string& scene);
+  // The answer drawn while watching its reflection call: C, L, N and both
+  // views' V (V_eye, V_camera). Every task's check of N, L and V asks for
+  // the same few, so the last kKeptVectors are kept.
+  static constexpr size_t kKeptVectors = 4;
+  std::shared_ptr<const ProbedDraw> vectors(const AcceptedAnswer& answer, const std::string& scene);
   // How many frames were drawn, and how many were found kept.
   size_t drawn_frames() const { return drawn_frames_; }
   size_t kept_frames_found() const { return kept_frames_found_; }
@@ -59,6 +62,7 @@ class AcceptedDrawer {
   ShaderPair sources_;
   std::unique_ptr<CompiledPair> programs_;
   std::list<std::pair<std::string, SharedFrame>> kept_;  // the most recently used first
+  std::list<std::pair<std::string, std::shared_ptr<const ProbedDraw>>> kept_vectors_;  // the newest first
   size_t drawn_frames_ = 0, kept_frames_found_ = 0;
 };
 

@@ -517,8 +517,8 @@ void SubmissionGrader::vectors_check(const Task& task, const Check& check, TaskS
   AcceptedAnswer answer;
   answer.per_vertex = request.stage == Stage::Vertex;
   answer.coefficients = Coefficients{0.3, 0.5, 0.8, 50, 0};
-  const ProbedDraw reference = accepted_.vectors(answer, check.scene);
-  const Verdict verdict = judge_vectors(watched, student.capture, reference.capture, check.scene, outcome.pixels);
+  const std::shared_ptr<const ProbedDraw> reference = accepted_.vectors(answer, check.scene);
+  const Verdict verdict = judge_vectors(watched, student.capture, reference->capture, check.scene, outcome.pixels);
   outcome.output = verdict.text;
   outcome.score = check.points * verdict.fraction;
   if (verdict.passed) outcome.status = "passed";
