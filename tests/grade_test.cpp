@@ -19,6 +19,7 @@
 #include "tests/grade_files.h"
 #include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
+#include "tools/grade/fingerprint.h"
 #include "tools/grade/function_check.h"
 #include "tools/grade/function_listings.h"
 #include "tools/grade/reflection_check.h"
@@ -370,6 +371,21 @@ TEST(LeastSquares, TheFixedAndVaryingPartsSumAsAddChannelsDoes) {
   };
   solve_both_ways(std::integral_constant<size_t, 3>{});
   solve_both_ways(std::integral_constant<size_t, 4>{});
+}
+
+TEST(Fingerprint, AFileIsReadWholeAndAProcFileToo) {
+  const std::string folder = fresh_folder("read_file_bytes");
+  const std::string path = folder + "/bytes.bin";
+  std::string written;
+  for (int i = 0; i < 300000; ++i) written += static_cast<char>((i * 7919) & 0xff);
+  std::ofstream(path, std::ios::binary) << written;
+  EXPECT_EQ(glint::grade::read_file_bytes(path), written);
+  std::ofstream(path, std::ios::binary | std::ios::trunc);
+  EXPECT_EQ(glint::grade::read_file_bytes(path), "");
+  EXPECT_EQ(glint::grade::read_file_bytes(folder + "/missing"), "");
+  // /proc files report no size, yet have bytes.
+  const std::string status = glint::grade::read_file_bytes("/proc/self/status");
+  EXPECT_NE(status.find("VmPeak:"), std::string::npos) << status.size();
 }
 
 TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {

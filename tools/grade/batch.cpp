@@ -85,19 +85,23 @@ struct Progress {
   std::map<size_t, CheckOutcome> outcomes;
   std::vector<std::string> notes;
   long last_begin = -1;
-  size_t lines = 0;
+  std::streamoff bytes_read = 0;  // through the end of the last whole line read
 };
 
-// Reads the records a child appended; a half-written last line is left for later.
+// Reads the records a child appended since the last reading, which the
+// parent does every 20 ms; a half-written last line is left for later.
 void read_progress(const std::string& path, Progress& progress) {
-  std::string text = read_file_bytes(path);
-  std::istringstream lines(text);
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream || !stream.seekg(progress.bytes_read)) return;
+  std::ostringstream appended;
+  appended << stream.rdbuf();
+  const std::string text = appended.str();
+  const size_t whole = text.rfind('\n');
+  if (whole == std::string::npos) return;
+  progress.bytes_read += static_cast<std::streamoff>(whole + 1);
+  std::istringstream lines(text.substr(0, whole + 1));
   std::string line;
-  size_t number = 0;
   while (std::getline(lines, line)) {
-    if (lines.eof() && text.back() != '\n') break;
-    if (number++ < progress.lines) continue;
-    progress.lines = number;
     try {
       nlohmann::json record = nlohmann::json::parse(line);
       if (record.contains("begin")) progress.last_begin = record["begin"].get<long>();

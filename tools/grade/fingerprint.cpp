@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <sstream>
 
 namespace glint::grade {
 
@@ -21,8 +21,22 @@ std::string hex_hash(uint64_t hash) {
 }
 
 std::string read_file_bytes(const std::string& path) {
+  // In one read of the size the file has (a character at a time took the
+  // batch parent a tenth of its time), then whatever follows: files in
+  // /proc have no size, and a file may grow while it is read.
   std::ifstream stream(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  if (!stream) return {};
+  std::streamoff size = 0;
+  if (stream.seekg(0, std::ios::end)) size = stream.tellg();
+  stream.clear();
+  stream.seekg(0);
+  std::string bytes(size > 0 ? static_cast<size_t>(size) : 0, '\0');
+  stream.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<size_t>(stream.gcount()));
+  if (!stream) return bytes;
+  std::ostringstream rest;
+  rest << stream.rdbuf();
+  return bytes + rest.str();
 }
 
 std::vector<std::pair<std::string, std::string>> assignment_fingerprints(const Assignment& assignment) {
