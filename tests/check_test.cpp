@@ -218,6 +218,23 @@ TEST(CheckTest, EveryWebGLViolationIsReported) {
 
 // --stress finds the student Cook-Torrance's instabilities at their lines,
 // and explains an amplified departure with its lost digits.
+// Points and lines are watched as triangles are: each stage's undefined
+// operation is found, with the vertex or the pixel that shows it.
+TEST(CheckTest, PointsAreCheckedInBothStages) {
+  const CheckRun run = run_check("--size 48x48 " + (kData / "points_domain.json").string());
+  EXPECT_EQ(run.exit_code, 1);
+  bool vertex_sqrt = false, fragment_pow = false;
+  for (const nlohmann::json& finding : run.findings) {
+    const std::string example = finding.value("example", "");
+    if (finding["kind"] == "sqrt-domain" && finding["stage"] == "vertex" && finding["line"] == 7)
+      vertex_sqrt = example.find("vertex ") != std::string::npos;
+    if (finding["kind"] == "pow-domain" && finding["stage"] == "fragment" && finding["line"] == 4)
+      fragment_pow = example.find("pixel (") != std::string::npos;
+  }
+  EXPECT_TRUE(vertex_sqrt) << describe(run.findings);
+  EXPECT_TRUE(fragment_pow) << describe(run.findings);
+}
+
 TEST(CheckTest, StressFindsCookTorranceInstabilities) {
   const fs::path shader = kData / "cook_torrance.frag";
   const auto outcome = run_command(glint_command("check --json --stress --stress-size 64x64 --size 32x32 --vertex " +

@@ -609,8 +609,10 @@ ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_inde
     fragment_layout.links.push_back(coord);
   }
 
+  // Observers (glint check, the grader's probes) watch points and lines as they watch triangles.
+  RenderObserver* vertex_observer = options_.observers ? options_.observers(mesh_index, Stage::Vertex, 0) : nullptr;
   ExecutionError error = draw.vertex_stage->run(geometry, draw.vertex_uniforms, vertex_layout, vertex_execution,
-                                                draw.shaded, warnings);
+                                                draw.shaded, warnings, vertex_observer, mesh_index);
   result.statistics.vertices_shaded += draw.shaded.positions.size();
   if (error.failed()) return error;
 
@@ -629,6 +631,7 @@ ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_inde
     FragmentStage& stage = *draw.point_or_line_stages[band];
     stage.begin_draw(draw.fragment_uniforms, fragment_execution);
     stage.set_probe(options_.probe);
+    if (options_.observers) stage.set_observer(options_.observers(mesh_index, Stage::Fragment, band), mesh_index);
     draw.statistics[band].counted = RenderStatistics{};
   }
 
