@@ -107,6 +107,8 @@ TEST(DebugTranscript, QuadVertexAndPixel) { check_transcript("quad_vertex_pixel"
 TEST(DebugTranscript, ContinueToNan) { check_transcript("nan"); }
 TEST(DebugTranscript, HelpAndMistakes) { check_transcript("mistakes"); }
 TEST(DebugTranscript, VertexSession) { check_transcript("vertex"); }
+// A point's fragment names its point and its one vertex.
+TEST(DebugTranscript, PointSprite) { check_transcript("point_sprite"); }
 
 // A shader stopped by the step budget opens at the stop, in the loop, with its iterations to walk back through.
 TEST(DebugTranscript, StoppedAtTheStepBudget) { check_transcript("budget"); }

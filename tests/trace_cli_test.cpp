@@ -255,6 +255,36 @@ TEST(TraceCli, VertexTraceMatchesTheVertexStageAndFragmentsNameTheirVertices) {
   EXPECT_EQ(json::parse(short_run.output)["outputs"], vertex["outputs"]);
 }
 
+// A point's or a line's fragment names its primitive and only its own
+// vertices, with no triangle weights (which would be made up).
+TEST(TraceCli, PointsAndLinesNameTheirPrimitiveAndVertices) {
+  const std::string points = std::string(GLINT_SOURCE_DIR) + "/tests/data/check/points_domain.json";
+  Outcome point_run = run_glint("trace '" + points + "' --size 48x48 --json --pixel 4,9", false);
+  ASSERT_EQ(point_run.exit_code, 0) << point_run.output;
+  const json point = json::parse(point_run.output);
+  EXPECT_EQ(point["primitive"], "point");
+  EXPECT_FALSE(point.contains("barycentric"));
+  ASSERT_EQ(point["vertices"].size(), 1u);
+  EXPECT_EQ(point["vertices"][0]["vertex"], 0);
+  const Outcome point_text = run_glint("trace '" + points + "' --size 48x48 --pixel 4,9", false);
+  EXPECT_NE(point_text.output.find("mesh 0 'sprites', point 0\n"), std::string::npos) << point_text.output;
+  EXPECT_NE(point_text.output.find("gl_PointCoord = (0.2, 0.400001)"), std::string::npos) << point_text.output;
+  EXPECT_EQ(point_text.output.find("barycentric"), std::string::npos) << point_text.output;
+  EXPECT_EQ(point_text.output.find("vertex 1 ="), std::string::npos) << point_text.output;
+
+  const std::string lines = std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/lines_angles.json";
+  Outcome line_run = run_glint("trace '" + lines + "' --size 64x64 --json --pixel 12,7", false);
+  ASSERT_EQ(line_run.exit_code, 0) << line_run.output;
+  const json line = json::parse(line_run.output);
+  EXPECT_EQ(line["primitive"], "line segment");
+  EXPECT_FALSE(line.contains("barycentric"));
+  ASSERT_EQ(line["vertices"].size(), 2u);
+  // LineSegments pair the vertices: segment k joins vertices 2k and 2k + 1.
+  const int segment = line["triangle"].get<int>();
+  EXPECT_EQ(line["vertices"][0]["vertex"], 2 * segment);
+  EXPECT_EQ(line["vertices"][1]["vertex"], 2 * segment + 1);
+}
+
 TEST(TraceCli, LayerAllListsEveryFragmentAndBadRequestsExitTwo) {
   // The knot overlaps itself at this pixel: two fragments, the later one in front.
   const std::string page = std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag";

@@ -18,6 +18,7 @@
 #include "runtime/pipeline/pixel_history.h"
 #include "runtime/pipeline/line_setup.h"
 #include "runtime/pipeline/point_setup.h"
+#include "runtime/pipeline/primitive_assembly.h"
 #include "runtime/pipeline/rasterizer.h"
 #include "runtime/pipeline/triangle_setup.h"
 #include "runtime/threejs/frustum.h"
@@ -236,7 +237,7 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
 // What set_up_points_or_lines needs of the draw besides the chunk.
 struct PointOrLineDraw {
   const ShadedVertices* shaded = nullptr;
-  const std::vector<uint32_t>* vertices = nullptr;  // primitive_vertices()
+  const std::vector<uint32_t>* vertices = nullptr;  // point_and_line_vertices()
   uint32_t per_primitive = 1;                       // 1: points, 2: lines
   uint32_t varying_components = 0;
   bool reads_point_size = false;          // gl_PointSize follows the varyings
@@ -354,42 +355,6 @@ ExecutionError rasterize_in_bands(WorkerPool& pool, const std::vector<SetupList<
     if (band_error.failed()) return band_error;
   }
   return {};
-}
-
-// The vertex numbers of the primitives a mesh draws, as GL assembles them
-// (GL ES 2.0 §2.6.1): each point, each pair, each strip step and the loop's
-// closing segment.
-std::vector<uint32_t> primitive_vertices(const Geometry& geometry, PrimitiveKind kind, uint32_t& per_primitive) {
-  const bool indexed = !geometry.index.empty();
-  const size_t count = indexed ? geometry.index.size() : geometry.vertex_count;
-  const auto vertex = [&](size_t i) { return indexed ? geometry.index[i] : static_cast<uint32_t>(i); };
-  std::vector<uint32_t> vertices;
-  per_primitive = kind == PrimitiveKind::Points ? 1 : 2;
-  switch (kind) {
-    case PrimitiveKind::Points:
-      for (size_t i = 0; i < count; ++i) vertices.push_back(vertex(i));
-      break;
-    case PrimitiveKind::Lines:
-      for (size_t i = 0; i + 1 < count; i += 2) {
-        vertices.push_back(vertex(i));
-        vertices.push_back(vertex(i + 1));
-      }
-      break;
-    case PrimitiveKind::LineStrip:
-    case PrimitiveKind::LineLoop:
-      for (size_t i = 0; i + 1 < count; ++i) {
-        vertices.push_back(vertex(i));
-        vertices.push_back(vertex(i + 1));
-      }
-      if (kind == PrimitiveKind::LineLoop && count >= 2) {
-        vertices.push_back(vertex(count - 1));
-        vertices.push_back(vertex(0));
-      }
-      break;
-    case PrimitiveKind::Triangles:
-      break;
-  }
-  return vertices;
 }
 
 }  // namespace
@@ -638,7 +603,7 @@ ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_inde
   // Set up in chunks on the workers, then rasterized stripe by stripe by
   // the bands, as triangles are (draw_triangles).
   PointOrLineDraw setup;
-  const std::vector<uint32_t> vertices = primitive_vertices(geometry, mesh.primitive, setup.per_primitive);
+  const std::vector<uint32_t> vertices = point_and_line_vertices(geometry, mesh.primitive, setup.per_primitive);
   setup.shaded = &draw.shaded;
   setup.vertices = &vertices;
   setup.varying_components = layout.components;

@@ -263,9 +263,10 @@ Recording record_fragment(const LoadedScene& loaded, const SceneOptions& scene, 
   recording.quad_x = fragment->quad.x;
   recording.quad_y = fragment->quad.y;
   recording.coverage = fragment->quad.coverage;
+  recording.primitive = mesh.primitive;
   recording.triangle = fragment->triangle;
   recording.image_height = scene.height;
-  recording.corner_vertices = triangle_vertices(*mesh.geometry, fragment->triangle);
+  recording.corner_vertices = primitive_vertices(*mesh.geometry, mesh.primitive, fragment->triangle);
   recording.unread = unread_fragment_inputs(loaded, scene, *fragment);
   recording.draw_stopped = !draw_error.empty();
   recording.draw_error = draw_error;

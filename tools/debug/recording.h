@@ -87,8 +87,9 @@ struct Recording {
   std::vector<std::array<TraceCursor, kQuadLanes>> quad_cursors;
   int quad_x = 0, quad_y = 0;  // GL window coordinates of the quad's lane 0
   uint8_t coverage = 0;        // lanes inside the triangle; the others are helpers
-  uint32_t triangle = 0;
-  std::array<uint32_t, 3> corner_vertices{};  // the triangle's vertices, for `vertex K`
+  PrimitiveKind primitive = PrimitiveKind::Triangles;
+  uint32_t triangle = 0;                 // the primitive's number in its draw
+  std::vector<uint32_t> corner_vertices;  // the primitive's vertices (3, 2 or 1), for `vertex K`
   int image_height = 0;
   // The draw itself stopped at the step budget in a fragment shader, so the
   // pixel's fragments are the rasterizer's (probe_pixel_unshaded).

@@ -483,7 +483,8 @@ void Session::announce() {
   if (fragment) {
     out_ << recording.mesh;
     if (!recording.mesh_name.empty()) out_ << " '" << recording.mesh_name << "'";
-    out_ << ", triangle " << recording.triangle << ", lane " << recording.lane << " of its quad";
+    out_ << ", " << primitive_name(recording.primitive) << " " << recording.triangle << ", lane " << recording.lane
+         << " of its quad";
   } else {
     out_ << recording.mesh_name << "'";
   }
@@ -499,8 +500,11 @@ void Session::switch_to_vertex(int corner) {
     out_ << "'vertex' needs a fragment: this session debugs a vertex already.\n";
     return;
   }
-  if (corner < 0 || corner > 2) {
-    out_ << "A triangle has vertices 0, 1 and 2.\n";
+  const size_t corners = primary_->recording.corner_vertices.size();
+  if (corner < 0 || static_cast<size_t>(corner) >= corners) {
+    out_ << (corners == 1 ? "A point has vertex 0 only.\n"
+             : corners == 2 ? "A line segment has vertices 0 and 1.\n"
+                            : "A triangle has vertices 0, 1 and 2.\n");
     return;
   }
   std::unique_ptr<Invocation>& slot = vertices_[static_cast<size_t>(corner)];
@@ -518,7 +522,8 @@ void Session::switch_to_vertex(int corner) {
     slot = std::move(invocation);
   }
   current_ = slot.get();
-  out_ << "[Switching to vertex " << corner << " of triangle " << primary_->recording.triangle << ": "
+  out_ << "[Switching to vertex " << corner << " of " << primitive_name(primary_->recording.primitive) << " "
+       << primary_->recording.triangle << ": "
        << current_->recording.description << "]\n";
   // A vertex that ran out of its budget opens where it stopped, as the session's own invocation does.
   if (current_->recording.stop.stopped && current_->position == 0) {

@@ -237,15 +237,6 @@ std::vector<const ShaderSource*> sources_of(const LoadedScene& loaded, const Pro
   return sources;
 }
 
-std::array<uint32_t, 3> triangle_vertices(const Geometry& geometry, uint32_t triangle) {
-  std::array<uint32_t, 3> corners{};
-  for (size_t k = 0; k < 3; ++k) {
-    const size_t at = static_cast<size_t>(triangle) * 3 + k;
-    corners[k] = geometry.index.empty() ? static_cast<uint32_t>(at) : geometry.index[at];
-  }
-  return corners;
-}
-
 std::vector<Scalar> lane_registers(const Executor& executor, int lane) {
   std::vector<Scalar> registers(executor.program().register_count());
   for (uint32_t reg = 0; reg < registers.size(); ++reg) registers[reg] = executor.lanes(reg)[lane];

@@ -15,6 +15,7 @@
 
 #include "interp/executor.h"
 #include "runtime/pipeline/pixel_history.h"
+#include "runtime/pipeline/primitive_assembly.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/pipeline/vertex_stage.h"
 #include "tools/scene/scene_input.h"
@@ -148,9 +149,6 @@ class VertexReplay {
 
 // The material's two shaders for `program`, for listing the student's lines.
 std::vector<const ShaderSource*> sources_of(const LoadedScene& loaded, const Program* program);
-
-// The geometry's vertices of `triangle` (its index / 3), as submitted.
-std::array<uint32_t, 3> triangle_vertices(const Geometry& geometry, uint32_t triangle);
 
 // One lane's registers as an executor left them.
 std::vector<Scalar> lane_registers(const Executor& executor, int lane);

@@ -127,12 +127,14 @@ std::vector<UnreadInput> unread_fragment_inputs(const LoadedScene& loaded, const
   if (unread_varyings.empty()) return inputs;
   const VaryingLayout all = vertex_output_layout(vertex);
   const MeshVertices vertices = shade_mesh_vertices(loaded, fragment.mesh, loaded.render_options(scene), &all);
-  const std::array<uint32_t, 3> corner_vertices =
-      triangle_vertices(*loaded.scene.meshes[fragment.mesh].geometry, fragment.triangle);
+  const Mesh& mesh = loaded.scene.meshes[fragment.mesh];
+  const std::vector<uint32_t> corner_vertices = primitive_vertices(*mesh.geometry, mesh.primitive, fragment.triangle);
   glm::vec4 corners[3];
   uint32_t slots[3];
-  bool shaded = !vertices.error.failed();
-  for (int k = 0; k < 3; ++k) {
+  // A point's varyings are its vertex's; a line segment's weights glint does not recompute, so they stay unknown.
+  const bool point = corner_vertices.size() == 1;
+  bool shaded = !vertices.error.failed() && (corner_vertices.size() == 3 || point);
+  for (size_t k = 0; shaded && k < corner_vertices.size(); ++k) {
     slots[k] = vertices.shaded.slot_of(corner_vertices[k]);
     shaded = shaded && slots[k] != kNotShaded;
     if (shaded) corners[k] = vertices.shaded.positions[slots[k]];
@@ -152,18 +154,20 @@ std::vector<UnreadInput> unread_fragment_inputs(const LoadedScene& loaded, const
     for (int lane = 0; lane < 4; ++lane) {
       const double ndc_x = (quad_lane_x(fragment.quad, lane) + 0.5) / scene.width * 2.0 - 1.0;
       const double ndc_y = (quad_lane_y(fragment.quad, lane) + 0.5) / scene.height * 2.0 - 1.0;
-      float screen[3], perspective[3];
-      barycentrics(corners, ndc_x, ndc_y, screen, perspective);
+      float screen[3], perspective[3] = {1, 0, 0};
+      if (!point) barycentrics(corners, ndc_x, ndc_y, screen, perspective);
       std::vector<Scalar> values(std::min(link->components, unread.type.register_count()));
       for (size_t c = 0; c < values.size(); ++c) {
         double sum = 0;
-        for (int k = 0; k < 3; ++k) sum += perspective[k] * vertices.shaded.varyings_of(slots[k])[link->offset + c];
+        for (size_t k = 0; k < corner_vertices.size(); ++k)
+          sum += perspective[k] * vertices.shaded.varyings_of(slots[k])[link->offset + c];
         values[c].f = static_cast<float>(sum);
       }
       values.resize(unread.type.register_count());
       unread.lanes.push_back(values);
     }
-    unread.note = "interpolated by glint for display: the fragment shader does not read it";
+    unread.note = point ? "its vertex's value, shown by glint: the fragment shader does not read it"
+                        : "interpolated by glint for display: the fragment shader does not read it";
     inputs.push_back(std::move(unread));
   }
   return inputs;

@@ -203,9 +203,11 @@ json report_json(const TraceReport& report) {
   json object{{"stage", fragment ? "fragment" : "vertex"}, {"mesh", report.mesh}, {"mesh_name", report.mesh_name}};
   if (fragment) {
     object["layer"] = report.layer;
+    object["primitive"] = primitive_name(report.primitive);
     object["triangle"] = report.triangle;
-    object["barycentric"] = json{{"screen", floats_json(report.screen_barycentric, 3)},
-                                 {"perspective", floats_json(report.perspective_barycentric, 3)}};
+    if (report.primitive == PrimitiveKind::Triangles)
+      object["barycentric"] = json{{"screen", floats_json(report.screen_barycentric, 3)},
+                                   {"perspective", floats_json(report.perspective_barycentric, 3)}};
     json corners = json::array();
     for (const CornerVertex& corner : report.corners) {
       corners.push_back(json{{"vertex", corner.vertex}, {"command", corner.command}});
@@ -243,7 +245,7 @@ json report_json(const TraceReport& report) {
 std::string history_line(const HistoryEntry& entry, size_t layer, bool visible) {
   std::string text = "  layer " + std::to_string(layer) + ": mesh " + std::to_string(entry.mesh);
   if (!entry.mesh_name.empty()) text += " '" + entry.mesh_name + "'";
-  text += ", triangle " + std::to_string(entry.triangle) + ", depth " +
+  text += std::string(", ") + primitive_name(entry.primitive) + " " + std::to_string(entry.triangle) + ", depth " +
           number_text(Scalar{entry.depth}, ScalarKind::Float);
   if (!entry.depth_passed) {
     text += ", failed the depth test";
@@ -263,10 +265,13 @@ std::string report_text(const TraceReport& report) {
   std::string text;
   std::string mesh = "mesh " + std::to_string(report.mesh) + (report.mesh_name.empty() ? "" : " '" + report.mesh_name + "'");
   if (fragment) {
-    text += "\nlayer " + std::to_string(report.layer) + ": " + mesh + ", triangle " + std::to_string(report.triangle) + "\n";
-    text += "  barycentric weights, screen:      " + floats_text(report.screen_barycentric, 3) + "\n";
-    text += "  barycentric weights, perspective: " + floats_text(report.perspective_barycentric, 3) + "\n";
-    for (int k = 0; k < 3; ++k) {
+    text += "\nlayer " + std::to_string(report.layer) + ": " + mesh + ", " + primitive_name(report.primitive) + " " +
+            std::to_string(report.triangle) + "\n";
+    if (report.primitive == PrimitiveKind::Triangles) {
+      text += "  barycentric weights, screen:      " + floats_text(report.screen_barycentric, 3) + "\n";
+      text += "  barycentric weights, perspective: " + floats_text(report.perspective_barycentric, 3) + "\n";
+    }
+    for (size_t k = 0; k < report.corners.size(); ++k) {
       text += "  vertex " + std::to_string(k) + " = vertex " + std::to_string(report.corners[k].vertex) +
               ": " + report.corners[k].command + "\n";
     }
@@ -388,6 +393,7 @@ std::string format_trace_json(const PixelSummary* pixel, const std::vector<Trace
       history.push_back(json{{"layer", i},
                              {"mesh", entry.mesh},
                              {"mesh_name", entry.mesh_name},
+                             {"primitive", primitive_name(entry.primitive)},
                              {"triangle", entry.triangle},
                              {"depth", number_json(Scalar{entry.depth}, ScalarKind::Float)},
                              {"shaded", entry.shaded},

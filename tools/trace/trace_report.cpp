@@ -30,6 +30,7 @@ HistoryEntry history_entry(const LoadedScene& loaded, const ProbedFragment& frag
   HistoryEntry entry;
   entry.mesh = fragment.mesh;
   entry.mesh_name = loaded.scene.meshes[fragment.mesh].name;
+  entry.primitive = loaded.scene.meshes[fragment.mesh].primitive;
   entry.triangle = fragment.triangle;
   entry.depth = fragment.depth;
   entry.shaded = fragment.shaded;
@@ -67,20 +68,22 @@ TraceReport fragment_report(const LoadedScene& loaded, const SceneOptions& scene
   report.mesh = fragment.mesh;
   report.mesh_name = mesh.name;
   report.layer = layer;
+  report.primitive = mesh.primitive;
   report.triangle = fragment.triangle;
   report.discarded = fragment.discarded;
 
-  const std::array<uint32_t, 3> corner_vertices = triangle_vertices(*mesh.geometry, fragment.triangle);
+  const std::vector<uint32_t> corner_vertices = primitive_vertices(*mesh.geometry, mesh.primitive, fragment.triangle);
   glm::vec4 corners[3];
-  for (int k = 0; k < 3; ++k) {
-    report.corners[k].vertex = corner_vertices[k];
-    report.corners[k].command = trace_vertex_command(scene, corner_vertices[k], fragment.mesh);
+  for (size_t k = 0; k < corner_vertices.size(); ++k) {
+    report.corners.push_back({corner_vertices[k], trace_vertex_command(scene, corner_vertices[k], fragment.mesh)});
     const uint32_t slot = vertices.shaded.slot_of(corner_vertices[k]);
     corners[k] = slot != kNotShaded ? vertices.shaded.positions[slot] : glm::vec4(0.0f);
   }
-  const double ndc_x = (quad_lane_x(fragment.quad, fragment.lane) + 0.5) / scene.width * 2.0 - 1.0;
-  const double ndc_y = (quad_lane_y(fragment.quad, fragment.lane) + 0.5) / scene.height * 2.0 - 1.0;
-  barycentrics(corners, ndc_x, ndc_y, report.screen_barycentric, report.perspective_barycentric);
+  if (corner_vertices.size() == 3) {
+    const double ndc_x = (quad_lane_x(fragment.quad, fragment.lane) + 0.5) / scene.width * 2.0 - 1.0;
+    const double ndc_y = (quad_lane_y(fragment.quad, fragment.lane) + 0.5) / scene.height * 2.0 - 1.0;
+    barycentrics(corners, ndc_x, ndc_y, report.screen_barycentric, report.perspective_barycentric);
+  }
 
   if (fragment.start_registers.empty()) {
     report.note = "not shaded: the early depth test hid its whole quad";
@@ -114,6 +117,9 @@ TraceReport fragment_report(const LoadedScene& loaded, const SceneOptions& scene
     Type boolean;
     boolean.base = Type::Base::Bool;
     report.inputs.push_back(variable_value(program, "gl_FrontFacing", boolean, builtins.front_facing, start));
+  }
+  if (builtins.point_coord != kNoRegister && mesh.primitive == PrimitiveKind::Points) {
+    report.inputs.push_back(builtin_value(program, "gl_PointCoord", builtins.point_coord, 2, start));
   }
   const std::vector<Scalar> end = lane_registers(executor, fragment.lane);
   const uint32_t color = builtins.frag_color != kNoRegister ? builtins.frag_color : builtins.frag_data;

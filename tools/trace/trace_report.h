@@ -21,13 +21,14 @@ namespace glint {
 struct HistoryEntry {
   size_t mesh = 0;
   std::string mesh_name;
-  uint32_t triangle = 0;
+  PrimitiveKind primitive = PrimitiveKind::Triangles;
+  uint32_t triangle = 0;  // the primitive's number in its draw (a point or line segment's when the mesh draws those)
   float depth = 0;
   bool shaded = false, depth_passed = false, discarded = false, written = false;
   float color[4] = {0, 0, 0, 0};
 };
 
-// A corner of the traced fragment's triangle.
+// A vertex of the traced fragment's primitive.
 struct CornerVertex {
   uint32_t vertex = 0;    // the geometry's vertex number
   std::string command;    // the command line that traces its vertex invocation
@@ -49,10 +50,12 @@ struct TraceReport {
 
   // Fragment only.
   int layer = -1;
-  uint32_t triangle = 0;
+  PrimitiveKind primitive = PrimitiveKind::Triangles;
+  uint32_t triangle = 0;  // the primitive's number, as in HistoryEntry
+  // A triangle's weights at the pixel centre; points and lines have none.
   float screen_barycentric[3] = {0, 0, 0};
   float perspective_barycentric[3] = {0, 0, 0};
-  CornerVertex corners[3];
+  std::vector<CornerVertex> corners;  // 3, 2 or 1
 
   // Vertex only.
   uint32_t vertex = 0;
