@@ -148,7 +148,7 @@ export class DebuggerPanel {
     }
     const report = this.report;
     target.textContent = `pixel (${pixel.x}, ${pixel.y}) · layer ${report.layer} of ${pixel.history.length}` +
-      ` · mesh ${report.mesh}${report.mesh_name ? ` '${report.mesh_name}'` : ''}, triangle ${report.triangle}` +
+      ` · mesh ${report.mesh}${report.mesh_name ? ` '${report.mesh_name}'` : ''}, ${report.primitive} ${report.triangle}` +
       ` · ${report.steps.length} steps` + (report.note ? ` · ${report.note}` : '');
   }
 
@@ -160,7 +160,8 @@ export class DebuggerPanel {
     pixel.history.forEach((entry) => {
       const state = !entry.depth_passed ? 'failed the depth test' : !entry.shaded ? 'not shaded'
         : entry.discarded ? 'discarded' : entry.layer === pixel.visible_layer ? 'visible' : 'covered later';
-      const chip = element('button', 'chip', `layer ${entry.layer}: mesh ${entry.mesh}, triangle ${entry.triangle}, ${state}`);
+      const chip = element('button', 'chip',
+        `layer ${entry.layer}: mesh ${entry.mesh}, ${entry.primitive} ${entry.triangle}, ${state}`);
       chip.dataset.layer = String(entry.layer);
       chip.classList.toggle('chosen', this.report !== null && entry.layer === this.report.layer);
       chip.addEventListener('click', () => this.openPixel(this.target.pane, pixel.x, pixel.y, entry.layer));
