@@ -109,6 +109,8 @@ TEST(DebugTranscript, HelpAndMistakes) { check_transcript("mistakes"); }
 TEST(DebugTranscript, VertexSession) { check_transcript("vertex"); }
 // A point's fragment names its point and its one vertex.
 TEST(DebugTranscript, PointSprite) { check_transcript("point_sprite"); }
+// A varying a point's fragment shader does not read is its one vertex's value.
+TEST(DebugTranscript, PointUnreadVarying) { check_transcript("point_unread_varying"); }
 
 // A shader stopped by the step budget opens at the stop, in the loop, with its iterations to walk back through.
 TEST(DebugTranscript, StoppedAtTheStepBudget) { check_transcript("budget"); }
