@@ -1,12 +1,19 @@
 #include "tools/grade/function_listings.h"
 
 #include <list>
+#include <string>
 #include <mutex>
 #include <utility>
 
 namespace glint::grade {
 
 namespace {
+
+// A field added to either would change the listing without changing the
+// key below; these fail first, so that it is added to the key too.
+static_assert(sizeof(MaterialOptions) == 2 * sizeof(bool), "a new material option must join ListingKey::operator==");
+static_assert(sizeof(ShaderSource) == 3 * sizeof(std::string) + 2 * sizeof(uint32_t),
+              "a new ShaderSource field must join ListingKey::operator==");
 
 struct ListingKey {
   ShaderSource source;
