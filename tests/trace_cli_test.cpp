@@ -258,24 +258,26 @@ TEST(TraceCli, VertexTraceMatchesTheVertexStageAndFragmentsNameTheirVertices) {
 // A point's or a line's fragment names its primitive and only its own
 // vertices, with no triangle weights (which would be made up).
 TEST(TraceCli, PointsAndLinesNameTheirPrimitiveAndVertices) {
-  const std::string points = std::string(GLINT_SOURCE_DIR) + "/tests/data/check/points_domain.json";
-  Outcome point_run = run_glint("trace '" + points + "' --size 48x48 --json --pixel 4,9", false);
-  ASSERT_EQ(point_run.exit_code, 0) << point_run.output;
-  const json point = json::parse(point_run.output);
+  // The fragment a scene file's trace at one pixel reports, as JSON; null when the trace fails.
+  auto fragment_at = [](const std::string& scene, const std::string& size, const std::string& pixel) {
+    const Outcome run = run_glint("trace '" + std::string(GLINT_SOURCE_DIR) + "/tests/data/" + scene + "' --size " +
+                                  size + " --json --pixel " + pixel, false);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    return run.exit_code == 0 ? json::parse(run.output) : json();
+  };
+  const json point = fragment_at("check/points_domain.json", "48x48", "4,9");
   EXPECT_EQ(point["primitive"], "point");
   EXPECT_FALSE(point.contains("barycentric"));
   ASSERT_EQ(point["vertices"].size(), 1u);
   EXPECT_EQ(point["vertices"][0]["vertex"], 0);
+  const std::string points = std::string(GLINT_SOURCE_DIR) + "/tests/data/check/points_domain.json";
   const Outcome point_text = run_glint("trace '" + points + "' --size 48x48 --pixel 4,9", false);
   EXPECT_NE(point_text.output.find("mesh 0 'sprites', point 0\n"), std::string::npos) << point_text.output;
   EXPECT_NE(point_text.output.find("gl_PointCoord = (0.2, 0.400001)"), std::string::npos) << point_text.output;
   EXPECT_EQ(point_text.output.find("barycentric"), std::string::npos) << point_text.output;
   EXPECT_EQ(point_text.output.find("vertex 1 ="), std::string::npos) << point_text.output;
 
-  const std::string lines = std::string(GLINT_SOURCE_DIR) + "/tests/data/scenes/lines_angles.json";
-  Outcome line_run = run_glint("trace '" + lines + "' --size 64x64 --json --pixel 12,7", false);
-  ASSERT_EQ(line_run.exit_code, 0) << line_run.output;
-  const json line = json::parse(line_run.output);
+  const json line = fragment_at("scenes/lines_angles.json", "64x64", "12,7");
   EXPECT_EQ(line["primitive"], "line segment");
   EXPECT_FALSE(line.contains("barycentric"));
   ASSERT_EQ(line["vertices"].size(), 2u);

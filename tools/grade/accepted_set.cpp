@@ -87,20 +87,16 @@ FloatUniforms AcceptedDrawer::uniforms(const AcceptedAnswer& answer, bool terms)
 
 AcceptedDrawer::SharedFrame AcceptedDrawer::kept_or_drawn(const std::string& key, const AcceptedAnswer& answer,
                                                           const std::string& scene, bool terms) {
-  for (auto entry = kept_.begin(); entry != kept_.end(); ++entry)
-    if (entry->first == key) {
-      kept_.splice(kept_.begin(), kept_, entry);
-      ++kept_frames_found_;
-      return kept_.front().second;
-    }
+  if (const SharedFrame* kept = kept_.find(key)) {
+    ++kept_frames_found_;
+    return *kept;
+  }
   compile();
   DrawnFrame drawn = draw_programs(*programs_, sources_, assignment_.scenes.at(scene), assignment_.limits,
                                    uniforms(answer, terms));
   if (!drawn.ok) throw AssignmentError("the accepted pair cannot be drawn: " + drawn.failure);
   ++drawn_frames_;
-  kept_.emplace_front(key, std::make_shared<const Framebuffer>(std::move(drawn.frame)));
-  if (kept_.size() > kKeptFrames) kept_.pop_back();
-  return kept_.front().second;
+  return kept_.keep(key, std::make_shared<const Framebuffer>(std::move(drawn.frame)));
 }
 
 namespace {
@@ -130,19 +126,15 @@ AcceptedDrawer::SharedFrame AcceptedDrawer::terms(const AcceptedAnswer& answer, 
 
 std::shared_ptr<const ProbedDraw> AcceptedDrawer::vectors(const AcceptedAnswer& answer, const std::string& scene) {
   const std::string key = answer_key(answer, scene);
-  for (const auto& [kept_key, probed] : kept_vectors_)
-    if (kept_key == key) return probed;
+  if (const auto* kept = kept_vectors_.find(key)) return *kept;
   compile();
   CaptureRequest request;
   request.stage = answer.per_vertex ? Stage::Vertex : Stage::Fragment;
   request.function = "AcceptedReflection";
   request.parameters = {"C", "L", "N", "V_eye", "V_camera"};
-  auto probed = std::make_shared<const ProbedDraw>(probed_draw(*programs_, sources_, assignment_.scenes.at(scene),
-                                                               assignment_.limits, uniforms(answer, false), &request,
-                                                               false));
-  kept_vectors_.emplace_front(key, probed);
-  if (kept_vectors_.size() > kKeptVectors) kept_vectors_.pop_back();
-  return probed;
+  return kept_vectors_.keep(key, std::make_shared<const ProbedDraw>(probed_draw(
+                                      *programs_, sources_, assignment_.scenes.at(scene), assignment_.limits,
+                                      uniforms(answer, false), &request, false)));
 }
 
 bool fit_to_image(AcceptedDrawer& drawer, const Framebuffer& student, const std::string& scene,

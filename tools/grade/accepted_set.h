@@ -5,12 +5,12 @@
 // of theirs gives them.
 #pragma once
 
-#include <list>
 #include <memory>
 #include <string>
 
 #include "tools/grade/assignment.h"
 #include "tools/grade/frames.h"
+#include "tools/grade/kept_list.h"
 #include "tools/grade/reflection_models.h"
 #include "tools/grade/scene_probes.h"
 
@@ -61,8 +61,8 @@ class AcceptedDrawer {
   const Assignment& assignment_;
   ShaderPair sources_;
   std::unique_ptr<CompiledPair> programs_;
-  std::list<std::pair<std::string, SharedFrame>> kept_;  // the most recently used first
-  std::list<std::pair<std::string, std::shared_ptr<const ProbedDraw>>> kept_vectors_;  // the newest first
+  KeptList<std::string, SharedFrame> kept_{kKeptFrames};
+  KeptList<std::string, std::shared_ptr<const ProbedDraw>> kept_vectors_{kKeptVectors};
   size_t drawn_frames_ = 0, kept_frames_found_ = 0;
 };
 

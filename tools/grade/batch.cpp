@@ -85,20 +85,16 @@ struct Progress {
   std::map<size_t, CheckOutcome> outcomes;
   std::vector<std::string> notes;
   long last_begin = -1;
-  std::streamoff bytes_read = 0;  // through the end of the last whole line read
+  uint64_t bytes_read = 0;  // through the end of the last whole line read
 };
 
 // Reads the records a child appended since the last reading, which the
 // parent does every 20 ms; a half-written last line is left for later.
 void read_progress(const std::string& path, Progress& progress) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream || !stream.seekg(progress.bytes_read)) return;
-  std::ostringstream appended;
-  appended << stream.rdbuf();
-  const std::string text = appended.str();
+  const std::string text = read_file_bytes(path, progress.bytes_read);
   const size_t whole = text.rfind('\n');
   if (whole == std::string::npos) return;
-  progress.bytes_read += static_cast<std::streamoff>(whole + 1);
+  progress.bytes_read += whole + 1;
   std::istringstream lines(text.substr(0, whole + 1));
   std::string line;
   while (std::getline(lines, line)) {

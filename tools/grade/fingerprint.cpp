@@ -20,7 +20,7 @@ std::string hex_hash(uint64_t hash) {
   return text;
 }
 
-std::string read_file_bytes(const std::string& path) {
+std::string read_file_bytes(const std::string& path, uint64_t offset) {
   // In one read of the size the file has (a character at a time took the
   // batch parent a tenth of its time), then whatever follows: files in
   // /proc have no size, and a file may grow while it is read.
@@ -29,8 +29,9 @@ std::string read_file_bytes(const std::string& path) {
   std::streamoff size = 0;
   if (stream.seekg(0, std::ios::end)) size = stream.tellg();
   stream.clear();
-  stream.seekg(0);
-  std::string bytes(size > 0 ? static_cast<size_t>(size) : 0, '\0');
+  const std::streamoff start = static_cast<std::streamoff>(offset);
+  if (!stream.seekg(start)) return {};
+  std::string bytes(size > start ? static_cast<size_t>(size - start) : 0, '\0');
   stream.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<size_t>(stream.gcount()));
   if (!stream) return bytes;

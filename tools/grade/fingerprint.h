@@ -17,8 +17,8 @@ constexpr uint64_t kHashSeed = 1469598103934665603ull;
 uint64_t hash_bytes(uint64_t hash, const std::string& bytes);
 std::string hex_hash(uint64_t hash);
 
-// A file's bytes; empty when it cannot be read.
-std::string read_file_bytes(const std::string& path);
+// A file's bytes from byte `offset` on; empty when it cannot be read.
+std::string read_file_bytes(const std::string& path, uint64_t offset = 0);
 
 // Each file the assignment is made of (assignment_files), named relative to
 // the assignment's folder, with the hash of its bytes: the same on every

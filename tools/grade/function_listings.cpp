@@ -1,9 +1,10 @@
 #include "tools/grade/function_listings.h"
 
-#include <list>
-#include <string>
 #include <mutex>
+#include <string>
 #include <utility>
+
+#include "tools/grade/kept_list.h"
 
 namespace glint::grade {
 
@@ -35,20 +36,15 @@ constexpr size_t kKeptListings = 32;
 
 FunctionListing listed_functions(const ShaderSource& source, Stage stage, const MaterialOptions& options) {
   static std::mutex mutex;
-  static std::list<std::pair<ListingKey, FunctionListing>> kept;  // the most recently used first
+  static KeptList<ListingKey, FunctionListing> kept(kKeptListings);
   const ListingKey key{source, stage, options};
   {
     std::lock_guard<std::mutex> lock(mutex);
-    for (auto entry = kept.begin(); entry != kept.end(); ++entry)
-      if (entry->first == key) {
-        kept.splice(kept.begin(), kept, entry);
-        return kept.front().second;
-      }
+    if (const FunctionListing* listing = kept.find(key)) return *listing;
   }
   FunctionListing listing = list_functions(source, stage, options);
   std::lock_guard<std::mutex> lock(mutex);
-  kept.emplace_front(key, listing);
-  if (kept.size() > kKeptListings) kept.pop_back();
+  kept.keep(key, listing);
   return listing;
 }
 
