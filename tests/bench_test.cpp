@@ -53,10 +53,9 @@ TEST(Bench, JsonHasEveryFieldWithSaneValues) {
         "render_process_ms", "llvmpipe_process_ms"}) {
     expect_positive_number(scene, field);
   }
-  // A whole process loads the scene too, so it takes longer than the load alone.
-  EXPECT_GT(scene["render_process_ms"].get<double>(), scene["load_ms"].get<double>());
-  EXPECT_GT(scene["llvmpipe_process_ms"].get<double>(), scene["load_ms"].get<double>());
-  // The load reads the page, builds the scene and compiles, so it holds the parse.
+  // The whole processes are not compared with this process's own load: that is
+  // one cold sample against the median of three, and on a loaded machine either
+  // may be the longer. The load is timed around the parse, so it holds it.
   EXPECT_GE(scene["load_ms"].get<double>(), scene["parse_ms"].get<double>());
   // A frame, a parse or a trace taking a minute would mean a broken clock or unit.
   for (const char* field :
