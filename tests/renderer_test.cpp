@@ -178,6 +178,44 @@ TEST(Renderer, PairsDrawnInTurnEachGiveTheirOwnFrame) {
   }
 }
 
+// glint grade draws one pair on several scenes in turn, each with its own
+// copy of the knot; the vertex stage keeps the last few numberings of
+// distinct vertices. Every draw still shades what a fresh render shades,
+// when the copies number alike and when one numbers differently, and after
+// more scenes than are kept.
+TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  RenderOptions options;
+  options.width = 71;
+  options.height = 64;
+  Renderer renderer(options);
+  std::vector<Scene> scenes;
+  for (int angle : {0, 40, 80, 120, 160, 200}) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
+  // Two copies whose normals are nudged by vertex number: most vertices the knot shared now differ.
+  for (size_t split : {1u, 4u}) {
+    Geometry copy = *scenes[split].meshes[0].geometry;
+    std::vector<float>& normals = const_cast<std::vector<float>&>(copy.find("normal")->data);
+    for (size_t v = 0; v < normals.size() / 3; ++v) normals[v * 3] += 1e-3f * static_cast<float>(v % 7 + 1);
+    scenes[split].meshes[0].geometry = std::make_shared<const Geometry>(std::move(copy));
+  }
+  const std::vector<MeshPrograms> programs(1, MeshPrograms{&lit.vertex, &lit.fragment});
+  std::vector<uint64_t> shaded_first(scenes.size(), 0);
+  // Kept ones found again (0, 1, 0 …), others evicted and numbered again.
+  const size_t order[] = {0, 1, 0, 1, 2, 3, 0, 4, 5, 1, 0, 2, 2, 3, 4, 5, 0, 1, 4, 1};
+  for (size_t draw = 0; draw < std::size(order); ++draw) {
+    const size_t which = order[draw];
+    const Scene& scene = scenes[which];
+    const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
+    const RenderResult& kept = renderer.draw(scene, scene.cameras.at(0), programs);
+    const std::string what = "draw " + std::to_string(draw) + " of scene " + std::to_string(which);
+    expect_same_frame(kept, fresh, what);
+    EXPECT_EQ(kept.statistics.vertices_shaded, fresh.statistics.vertices_shaded) << what;
+    shaded_first[which] = kept.statistics.vertices_shaded;
+  }
+  EXPECT_GT(shaded_first[1], 2 * shaded_first[0]) << "the split copy shades more vertices than the merged knot";
+  EXPECT_EQ(shaded_first[0], shaded_first[2]);
+}
+
 // Sees every batch and changes nothing.
 class SilentObserver : public RenderObserver {
  public:

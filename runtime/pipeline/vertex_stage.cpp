@@ -113,6 +113,20 @@ VaryingLayout vertex_output_layout(const Program& vertex) {
   return layout;
 }
 
+// A numbering of one geometry's distinct vertices under one set of bindings.
+// It holds while the geometry (by its serial too: another may be built where
+// it was, even on its storage), its attribute storage and the bindings stay
+// the same, which they do from frame to frame.
+struct VertexNumbering {
+  const Geometry* geometry = nullptr;
+  uint64_t serial = 0;
+  uint32_t count = 0;
+  std::vector<AttributeBinding> bindings;
+  std::vector<const float*> storage;
+  std::vector<uint32_t> vertices;  // slot -> geometry vertex
+  std::vector<uint32_t> slots;     // geometry vertex -> slot
+};
+
 VertexStage::VertexStage(const Program& vertex, WorkerPool* pool) : program_(vertex), pool_(pool) {}
 
 VertexStage::~VertexStage() = default;
@@ -193,7 +207,6 @@ const float* storage_of(const AttributeBinding& binding) {
 // non-indexed geometry shades every vertex.
 void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
                                        std::vector<std::string>& warnings) {
-  numbered_geometry_ = nullptr;  // vertices_ no longer holds the distinct numbering
   vertices_.clear();
   slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
   if (geometry.index.empty()) {
@@ -218,24 +231,26 @@ void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uin
 }
 
 void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
-  // The numbering in vertices_ and numbered_slots_ holds while the
-  // geometry (by its serial too: another may be built where it was, even on
-  // its storage), its attribute storage and the bindings stay the same,
-  // which they do from frame to frame.
-  bool same = numbered_geometry_ == &geometry && numbered_serial_ == geometry.serial.value() &&
-              numbered_count_ == geometry.vertex_count && numbered_bindings_.size() == bindings_.size();
-  for (size_t b = 0; same && b < bindings_.size(); ++b) {
-    same = same_binding(bindings_[b], numbered_bindings_[b]) && storage_of(bindings_[b]) == numbered_storage_[b];
-  }
-  if (!same) {
-    numbered_geometry_ = &geometry;
-    numbered_serial_ = geometry.serial.value();
-    numbered_count_ = geometry.vertex_count;
-    numbered_bindings_ = bindings_;
-    numbered_storage_.clear();
-    for (const AttributeBinding& binding : bindings_) numbered_storage_.push_back(storage_of(binding));
-    vertices_.clear();
-    numbered_slots_.assign(geometry.vertex_count, kNotShaded);
+  auto numbers_this = [&](const VertexNumbering& numbering) {
+    if (numbering.geometry != &geometry || numbering.serial != geometry.serial.value() ||
+        numbering.count != geometry.vertex_count || numbering.bindings.size() != bindings_.size())
+      return false;
+    for (size_t b = 0; b < bindings_.size(); ++b)
+      if (!same_binding(bindings_[b], numbering.bindings[b]) || storage_of(bindings_[b]) != numbering.storage[b])
+        return false;
+    return true;
+  };
+  auto kept = std::find_if(numberings_.begin(), numberings_.end(), numbers_this);
+  if (kept == numberings_.end()) {
+    if (numberings_.size() == kKeptNumberings) numberings_.pop_back();
+    numberings_.insert(numberings_.begin(), VertexNumbering{});
+    VertexNumbering& numbering = numberings_.front();
+    numbering.geometry = &geometry;
+    numbering.serial = geometry.serial.value();
+    numbering.count = geometry.vertex_count;
+    numbering.bindings = bindings_;
+    for (const AttributeBinding& binding : bindings_) numbering.storage.push_back(storage_of(binding));
+    numbering.slots.assign(geometry.vertex_count, kNotShaded);
     // An open-addressing table of first vertices, keyed by a hash of the
     // attribute bits and checked value by value.
     size_t capacity = 16;
@@ -251,21 +266,24 @@ void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector
         const uint32_t first = table[at];
         if (first == kNotShaded) {
           table[at] = v;
-          numbered_slots_[v] = static_cast<uint32_t>(vertices_.size());
-          vertices_.push_back(v);
+          numbering.slots[v] = static_cast<uint32_t>(numbering.vertices.size());
+          numbering.vertices.push_back(v);
           break;
         }
         const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
           return attribute_bits(binding, v) == attribute_bits(binding, first);
         });
         if (equal) {
-          numbered_slots_[v] = numbered_slots_[first];
+          numbering.slots[v] = numbering.slots[first];
           break;
         }
       }
     }
+  } else if (kept != numberings_.begin()) {
+    std::rotate(numberings_.begin(), kept, kept + 1);
   }
-  slot_of_vertex = numbered_slots_;
+  vertices_ = numberings_.front().vertices;
+  slot_of_vertex = numberings_.front().slots;
 }
 
 // Worker w shades batches w, w + workers, …; each batch writes only its own

@@ -65,6 +65,7 @@ struct ShadedVertices {
 
 class WorkerPool;  // runtime/worker_pool.h
 struct AttributeBinding;  // runtime/vertex_stage.cpp
+struct VertexNumbering;   // runtime/vertex_stage.cpp
 
 // Shades every vertex the geometry's triangles use, each once. Attributes
 // bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
@@ -89,8 +90,11 @@ class VertexStage {
              RenderObserver* observer, size_t mesh);
 
   // Both fill vertices_ (slot -> geometry vertex) and `slot_of_vertex`.
-  // Non-indexed geometry: one vertex per distinct set of attribute values,
-  // kept for the next frame while the geometry and bindings stay the same.
+  // Non-indexed geometry: one vertex per distinct set of attribute values.
+  // The last kKeptNumberings numberings are kept, each for as long as its
+  // geometry and bindings stay the same: glint grade draws one program pair
+  // on several scenes in turn, each with its own copy of the knot.
+  static constexpr size_t kKeptNumberings = 4;
   void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
   // Indexed geometry, or any geometry under an observer: every vertex used.
   void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
@@ -103,12 +107,7 @@ class VertexStage {
   std::vector<AttributeBinding> bindings_;
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
-  const Geometry* numbered_geometry_ = nullptr;
-  uint64_t numbered_serial_ = 0;
-  uint32_t numbered_count_ = 0;
-  std::vector<const float*> numbered_storage_;
-  std::vector<AttributeBinding> numbered_bindings_;
-  std::vector<uint32_t> numbered_slots_;
+  std::vector<VertexNumbering> numberings_;  // the most recently used first
 };
 
 // One run of a VertexStage with its own threads, for callers that shade once.
