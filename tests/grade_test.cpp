@@ -388,6 +388,40 @@ TEST(Fingerprint, AFileIsReadWholeAndAProcFileToo) {
   EXPECT_NE(status.find("VmPeak:"), std::string::npos) << status.size();
 }
 
+// The shininess search steps each point's power along its grid by products
+// rather than pow; the fit still lands on the shininess that drew the
+// outputs, on the grid, between its points and on its coarse tail, for a
+// highlight cut where N·L <= 0 and one that is not.
+TEST(ReflectionFit, ShininessIsFoundOnAndBetweenTheGridsPoints) {
+  std::vector<glint::grade::ShadingPoint> points;
+  for (int i = 0; i < 400; ++i) {
+    glint::grade::ShadingPoint point;
+    const double a = 0.05 + 0.0037 * i, b = 0.3 * std::sin(0.71 * i);
+    point.N = glm::normalize(glm::dvec3(std::sin(a) * std::cos(b), std::sin(b), std::cos(a)));
+    point.L = glm::normalize(glm::dvec3(0.3, 0.5 * std::cos(0.13 * i), 1.0));
+    point.V = glm::normalize(glm::dvec3(-0.2, 0.1, 1.0));
+    point.C = glm::dvec3(0.9, 0.6, 0.3);
+    points.push_back(point);
+  }
+  for (const glint::grade::ReflectionVariant& variant : glint::grade::reflection_variants()) {
+    if (variant.model != "phong" && variant.model != "blinn_phong") continue;
+    for (double n : {1.0, 7.0, 83.4, 200.0, 455.0}) {
+      const glint::grade::Coefficients given{0.1, 0.5, 0.6, n, 0};
+      std::vector<glm::dvec3> outputs;
+      for (const glint::grade::ShadingPoint& point : points) outputs.push_back(glint::grade::evaluate(variant, given, point));
+      const std::vector<glint::grade::VariantFit> fits = glint::grade::fit_variants({variant}, points, outputs, 1e-6);
+      ASSERT_EQ(fits.size(), 1u);
+      EXPECT_EQ(fits[0].wrong, 0u) << variant.description << " at n " << n;
+      // (N·R)^1 is N·L, and H·V barely changes over these points, so only
+      // R·V and N·H pin n and ks down.
+      if (variant.specular != glint::grade::SpecularTerm::RdotV && variant.specular != glint::grade::SpecularTerm::NdotH)
+        continue;
+      EXPECT_NEAR(fits[0].coefficients.n, n, 1e-3 * n) << variant.description;
+      EXPECT_NEAR(fits[0].coefficients.ks, 0.6, 1e-3) << variant.description << " at n " << n;
+    }
+  }
+}
+
 TEST(AcceptedSet, CoefficientsAreFittedToAnImage) {
   // Without a function of the student's, the coefficients come from the image: an answer
   // drawn with coefficients of its own gives them back.

@@ -340,7 +340,10 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
       solve_linear(variant, n, 0, prepared, r, &fixed);
       return r;
     };
-    const double refined = golden_section_minimum(at, std::max(best_n - 1.0, 0.05), best_n + (best_n >= 200 ? 10.0 : 1.0), 40);
+    // The bracket reaches the grid's neighbours on both sides: a step of 10
+    // above 200, so a best of 460 brackets [450, 470].
+    const double below = best_n > 200 ? 10.0 : 1.0, above = best_n >= 200 ? 10.0 : 1.0;
+    const double refined = golden_section_minimum(at, std::max(best_n - below, 0.05), best_n + above, 40);
     best = solve_linear(variant, at(refined) < best_residual ? refined : best_n, 0, prepared, residual);
   } else {
     // Roughness m (and the refractive index of the full Fresnel term) on a grid, then refined.
