@@ -322,19 +322,36 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
   if (variant.specular == SpecularTerm::None) {
     best = solve_linear(variant, 0, 0, prepared, residual);
   } else if (!is_cook_torrance(variant.specular)) {
-    // Shininess: every whole number to 200, then coarser, then refined.
-    std::vector<double> grid;
-    for (int n = 1; n <= 200; ++n) grid.push_back(n);
-    for (int n = 210; n <= 1000; n += 10) grid.push_back(n);
+    // Shininess: every whole number to 200, then every tenth to 1000, then
+    // refined. On the grid each point's power is the last one times its
+    // cosine (or cosine^10), not a pow per point and n: the products differ
+    // from pow by under 1e-13 relative, which only chooses the bracket; the
+    // refinement and the fit itself use pow.
+    const size_t count = prepared.size();
+    std::vector<double> bases(count), powers(count, 1.0), tenths(count);
+    for (size_t p = 0; p < count; ++p) {
+      bases[p] = std::max(prepared[p].specular.cosine, 0.0);
+      tenths[p] = std::pow(bases[p], 10.0);
+    }
+    std::vector<SpecularPart> parts(count);
     double best_residual = std::numeric_limits<double>::infinity(), best_n = 1;
     FixedRows fixed;
-    for (double n : grid) {
-      solve_linear(variant, n, 0, prepared, residual, &fixed);
+    for (int n = 1; n <= 1000; n += n < 200 ? 1 : 10) {
+      const std::vector<double>& step = n <= 200 ? bases : tenths;
+      for (size_t p = 0; p < count; ++p) {
+        powers[p] *= step[p];
+        const SpecularInputs& inputs = prepared[p].specular;
+        // As specular_parts gives it.
+        parts[p].x = inputs.half_vector_undefined ? kNaN : variant.zeroed && inputs.NL <= 0 ? 0.0 : powers[p];
+      }
+      solve_with_parts(variant, n, 0, prepared, parts.data(), residual, &fixed);
       if (residual < best_residual) {
         best_residual = residual;
         best_n = n;
       }
     }
+    // The grid's best, with pow, for the refinement to improve on.
+    solve_linear(variant, best_n, 0, prepared, best_residual, &fixed);
     auto at = [&](double n) {
       double r = 0;
       solve_linear(variant, n, 0, prepared, r, &fixed);
