@@ -190,7 +190,7 @@ TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   options.height = 64;
   Renderer renderer(options);
   std::vector<Scene> scenes;
-  for (int angle : {0, 40, 80, 120, 160, 200}) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
+  for (int angle = 0; angle < 400; angle += 40) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
   // Two copies whose normals are nudged by vertex number: most vertices the knot shared now differ.
   for (size_t split : {1u, 4u}) {
     Geometry copy = *scenes[split].meshes[0].geometry;
@@ -200,8 +200,9 @@ TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   }
   const std::vector<MeshPrograms> programs(1, MeshPrograms{&lit.vertex, &lit.fragment});
   std::vector<uint64_t> shaded_first(scenes.size(), 0);
-  // Kept ones found again (0, 1, 0 …), others evicted and numbered again.
-  const size_t order[] = {0, 1, 0, 1, 2, 3, 0, 4, 5, 1, 0, 2, 2, 3, 4, 5, 0, 1, 4, 1};
+  // Kept ones found again (0, 1, 0 …); ten scenes, more than are kept, so
+  // 0 and 1 are evicted and numbered again.
+  const size_t order[] = {0, 1, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 0, 1, 2, 9, 8, 0, 4, 4};
   for (size_t draw = 0; draw < std::size(order); ++draw) {
     const size_t which = order[draw];
     const Scene& scene = scenes[which];

@@ -279,6 +279,13 @@ void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector
         }
       }
     }
+    size_t entries = 0;
+    for (const VertexNumbering& kept_numbering : numberings_)
+      entries += kept_numbering.vertices.size() + kept_numbering.slots.size();
+    while (numberings_.size() > 1 && entries > kKeptEntries) {
+      entries -= numberings_.back().vertices.size() + numberings_.back().slots.size();
+      numberings_.pop_back();
+    }
   } else if (kept != numberings_.begin()) {
     std::rotate(numberings_.begin(), kept, kept + 1);
   }

@@ -93,8 +93,11 @@ class VertexStage {
   // Non-indexed geometry: one vertex per distinct set of attribute values.
   // The last kKeptNumberings numberings are kept, each for as long as its
   // geometry and bindings stay the same: glint grade draws one program pair
-  // on several scenes in turn, each with its own copy of the knot.
-  static constexpr size_t kKeptNumberings = 4;
+  // on several scenes in turn (six in the lecture's assignment), each with
+  // its own copy of the knot. Older ones give way beyond kKeptEntries
+  // vertex entries (16 MB), so big geometries keep only the newest.
+  static constexpr size_t kKeptNumberings = 8;
+  static constexpr size_t kKeptEntries = size_t{1} << 22;
   void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
   // Indexed geometry, or any geometry under an observer: every vertex used.
   void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
