@@ -181,13 +181,18 @@ std::vector<uint32_t> CapturedValues::keys() const {
   return sorted;
 }
 
-const float* CallCapture::find(const float* values, const std::string& name) const {
+uint32_t CallCapture::offset_of(const std::string& name) const {
   uint32_t offset = 0;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return sizes[i] != 0 ? values + offset : nullptr;
+    if (names[i] == name) return sizes[i] != 0 ? offset : kNotRead;
     offset += sizes[i];
   }
-  return nullptr;
+  return kNotRead;
+}
+
+const float* CallCapture::find(const float* values, const std::string& name) const {
+  const uint32_t offset = offset_of(name);
+  return offset != kNotRead ? values + offset : nullptr;
 }
 
 ProbedDraw probed_draw(const CompiledPair& programs, const ShaderPair& sources, const SceneSpec& scene,

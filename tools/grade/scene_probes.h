@@ -5,6 +5,7 @@
 // varyings was computed per vertex: Gouraud shading).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,10 @@ struct CallCapture {
   // fragment, or the geometry vertex of a vertex; the first call's values.
   CapturedValues values;
   int width = 0;
+  // Where `name`'s components start in every invocation's values; kNotRead
+  // when the program has no such variable there.
+  static constexpr uint32_t kNotRead = UINT32_MAX;
+  uint32_t offset_of(const std::string& name) const;
   // The components of `name` in one invocation's values; nullptr when not read.
   const float* find(const float* values, const std::string& name) const;
 };

@@ -65,27 +65,38 @@ Verdict judge_vectors(const ReflectionFunction& function, const CallCapture& stu
   size_t eye_convention = 0, camera_convention = 0;
   glm::dvec3 first_view(0.0);
   bool view_varies = false, first = true;
+  // Every invocation's values are laid out alike, so each name's place is
+  // looked up once, not per pixel.
+  constexpr uint32_t kNotRead = CallCapture::kNotRead;
+  auto offset_in = [](const CallCapture& capture, const std::string& name) {
+    return name.empty() ? kNotRead : capture.offset_of(name);
+  };
+  const uint32_t reference_n = reference.offset_of("N"), reference_l = reference.offset_of("L"),
+                 eye = reference.offset_of("V_eye"), camera = reference.offset_of("V_camera"),
+                 reference_c = reference.offset_of("C");
+  const bool reference_read = reference_n != kNotRead && reference_l != kNotRead && eye != kNotRead &&
+                              camera != kNotRead && reference_c != kNotRead;
+  const uint32_t student_c = offset_in(student, name_c), student_n = offset_in(student, name_n),
+                 student_l = offset_in(student, name_l), student_v = offset_in(student, name_v);
   for (const uint32_t key : student.values.keys()) {
     const float* values = student.values.find(key);
     const float* expected = reference.values.find(key);
-    if (expected == nullptr) continue;
-    const float* reference_n = reference.find(expected, "N");
-    const float* reference_l = reference.find(expected, "L");
-    const float* eye = reference.find(expected, "V_eye");
-    const float* camera = reference.find(expected, "V_camera");
-    const float* reference_c = reference.find(expected, "C");
-    if (!reference_n || !reference_l || !eye || !camera || !reference_c) continue;
-    if (const float* c = name_c.empty() ? nullptr : student.find(values, name_c))
-      colour.count(glm::length(vector_at(c) - vector_at(reference_c)) <= 0.01, key);
-    if (const float* n = name_n.empty() ? nullptr : student.find(values, name_n)) {
-      normal.count(same_direction(vector_at(n), vector_at(reference_n)), key);
+    if (expected == nullptr || !reference_read) continue;
+    if (student_c != kNotRead)
+      colour.count(glm::length(vector_at(values + student_c) - vector_at(expected + reference_c)) <= 0.01, key);
+    if (student_n != kNotRead) {
+      const float* n = values + student_n;
+      normal.count(same_direction(vector_at(n), vector_at(expected + reference_n)), key);
       normal_length.count(std::abs(glm::length(vector_at(n)) - 1.0) <= 0.005, key);
     }
-    if (const float* l = name_l.empty() ? nullptr : student.find(values, name_l))
-      light.count(same_direction(vector_at(l), vector_at(reference_l)), key);
-    if (const float* v = name_v.empty() ? nullptr : student.find(values, name_v)) {
-      const glm::dvec3 value = vector_at(v);
-      const bool is_eye = same_direction(value, vector_at(eye)), is_camera = same_direction(value, vector_at(camera));
+    if (student_l != kNotRead)
+      light.count(same_direction(vector_at(values + student_l), vector_at(expected + reference_l)), key);
+    if (student_v != kNotRead) {
+      const glm::dvec3 value = vector_at(values + student_v);
+      const float* eye_values = expected + eye;
+      const float* camera_values = expected + camera;
+      const bool is_eye = same_direction(value, vector_at(eye_values)),
+                 is_camera = same_direction(value, vector_at(camera_values));
       eye_convention += is_eye;
       camera_convention += is_camera;
       view.count(is_eye || is_camera, key);
