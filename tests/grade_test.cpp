@@ -738,6 +738,13 @@ TEST(Grade, LabelledClassGradesAsATeacherJudged) {
   EXPECT_TRUE(contains(output_of("t2_gouraud_as_phong", "Task 2", "per fragment"), "this is Gouraud shading"));
   EXPECT_TRUE(contains(output_of("t5_toon_gradient_bands", "Task 5", "quantized"), "bands that keep a gradient"));
   EXPECT_TRUE(contains(output_of("t1_lambert_own_coefficients", "Task 1", "coefficients"), "ka 0.2, kd 0.8"));
+  // The shading a task does not name is drawn only while it could beat the
+  // named shading's best; here it does, and is named.
+  EXPECT_TRUE(contains(output_of("t1_per_fragment", "Task 1", "frame 0"),
+                       "the image is closer to Lambert reflection per fragment"));
+  EXPECT_TRUE(contains(output_of("t2_gouraud_as_phong", "Task 2", "frame 0"),
+                       "the image is closer to Phong reflection per vertex, V = normalize(-p), ka 0.3, kd 0.5, ks 0.8, "
+                       "n 50 (100.0% within), which Task 2: Phong shading does not accept"));
 
   // The class page: every student, a link to each report, a histogram per task.
   const std::string index = read_text(out + "/index.html");

@@ -302,23 +302,35 @@ void SubmissionGrader::image_check(const Task& task, const Check& check, TaskSta
     double within = -1;
     FrameComparison comparison;
   };
+  // An answer of the shading the task does not name counts only when it
+  // beats the named ones' best by more than kOtherShadingMargin (below).
+  constexpr double kOtherShadingMargin = 0.003;
   Candidate best, best_other;
-  for (const std::string& model : task.models)
-    for (const bool per_vertex : {false, true}) {
-      const bool named = task.shading == "either" || (task.shading == "per_vertex") == per_vertex;
-      for (const std::string& view : task.views) {
-        const bool camera = view == "camera";
-        if ((model == "lambert" || model == "toon") && camera && task.views.size() > 1) continue;
-        const AcceptedAnswer answer = answer_for(task, state, model, per_vertex, camera, check.scene);
-        Candidate candidate;
-        candidate.answer = answer;
-        candidate.comparison = compare_frames(student, *accepted_.frame(answer, check.scene), check.tolerance);
-        const uint64_t either = candidate.comparison.coverage.covered_either;
-        candidate.within = either ? double(candidate.comparison.shading.both.within_tolerance) / double(either) : 1.0;
-        Candidate& slot = named ? best : best_other;
-        if (candidate.within > slot.within) slot = candidate;
+  // The named answers first, then the others, each in the task's order, so
+  // that each best is the one the candidates in turn give. An answer that
+  // could not change a best is neither fitted nor drawn: a named one once
+  // every pixel is within tolerance (only a larger share replaces a best),
+  // another once the named best is within the margin of every pixel.
+  for (const bool named_pass : {true, false})
+    for (const std::string& model : task.models)
+      for (const bool per_vertex : {false, true}) {
+        const bool named = task.shading == "either" || (task.shading == "per_vertex") == per_vertex;
+        if (named != named_pass) continue;
+        if (named ? best.within >= 1.0 : best.within + kOtherShadingMargin >= 1.0) continue;
+        for (const std::string& view : task.views) {
+          const bool camera = view == "camera";
+          if ((model == "lambert" || model == "toon") && camera && task.views.size() > 1) continue;
+          if (named && best.within >= 1.0) break;
+          const AcceptedAnswer answer = answer_for(task, state, model, per_vertex, camera, check.scene);
+          Candidate candidate;
+          candidate.answer = answer;
+          candidate.comparison = compare_frames(student, *accepted_.frame(answer, check.scene), check.tolerance);
+          const uint64_t either = candidate.comparison.coverage.covered_either;
+          candidate.within = either ? double(candidate.comparison.shading.both.within_tolerance) / double(either) : 1.0;
+          Candidate& slot = named ? best : best_other;
+          if (candidate.within > slot.within) slot = candidate;
+        }
       }
-    }
   const AcceptedDrawer::SharedFrame reference_frame = accepted_.frame(best.answer, check.scene);
   const Framebuffer& reference = *reference_frame;
   std::string measured = "closest accepted answer: " + best.answer.describe() + "; " + percent(best.within) +
@@ -339,7 +351,7 @@ void SubmissionGrader::image_check(const Task& task, const Check& check, TaskSta
     passed = passed && mismatch <= check.max_coverage_mismatch;
   }
   // Where the task names the shading, an image the other shading draws (and the named one does not) is not an answer.
-  if (best_other.within >= check.min_within && best_other.within > best.within + 0.003) {
+  if (best_other.within >= check.min_within && best_other.within > best.within + kOtherShadingMargin) {
     passed = false;
     measured += "; the image is closer to " + best_other.answer.describe() + " (" + percent(best_other.within) +
                 " within), which " + task.name + " does not accept";
