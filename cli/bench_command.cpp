@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "tools/scene/reference_input.h"
 #include "tools/bench/bench.h"
+#include "tools/bench/grade_bench.h"
 #include "tools/scene/terminal.h"
 
 namespace glint {
@@ -18,8 +19,15 @@ struct BenchCommand {
   bool json = false;
   std::string measure_driver;  // hidden: the child mode timing one driver
   std::string tessellation;    // hidden: the child mode's torus knot segments
+  GradeBenchOptions grade;     // with --grade, the positionals are the submissions
 
   int run() {
+    if (!grade.assignment.empty()) {
+      grade.submissions = bench.inputs;
+      const GradeBenchmark result = run_grade_bench(grade);
+      std::cout << (json ? format_grade_bench_json(result) : format_grade_bench_table(result));
+      return 0;
+    }
     if (!measure_driver.empty()) {
       std::cout << nlohmann::json{{"frame_ms", time_driver_here(bench, measure_driver, tessellation)}}.dump() << "\n";
       return 0;
@@ -59,6 +67,12 @@ void register_bench_command(CLI::App& app, CommandRegistry& registry) {
   bench_app->add_flag("--scaling", command->bench.scaling,
                       "also frame time against resolution (250..2000 square) and torus knot tessellation "
                       "(50x10..800x160)");
+  bench_app->add_option("--grade", command->grade.assignment,
+                        "time grading instead: the scenes are then submissions, graded against this assignment.toml "
+                        "(whole grade process: " + std::string(kGradeBenchTimes) + ")");
+  bench_app->add_option("--jobs", command->grade.jobs, "with --grade: glint grade's -j")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   bench_app->add_option("--measure-driver", command->measure_driver)
       ->group("")
       ->check(CLI::IsMember(reference_driver_names()));

@@ -2,9 +2,12 @@
 // carries every field with sane values. No timing is asserted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -145,6 +148,82 @@ TEST(Bench, OutputSaysWhatEachColumnTimes) {
 TEST(Bench, BadInputIsAUsageError) {
   EXPECT_EQ(run_command(glint_command("bench /nonexistent/scene.json --frames 1 2>/dev/null")).exit_code, 2);
   EXPECT_EQ(run_command(glint_command("bench --frames 0 2>/dev/null")).exit_code, 2);
+}
+
+// The names of everything under `folder`, to see that a bench wrote nothing there.
+std::vector<std::string> listing(const std::string& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) names.push_back(entry.path().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --grade times whole glint grade processes of the submissions given, into
+// output folders of its own: the submissions' folders stay as they were.
+TEST(Bench, GradeTimesWholeGradeProcesses) {
+  const std::string labelled = std::string(GLINT_SOURCE_DIR) + "/tests/data/grade/labelled";
+  const std::vector<std::string> before = listing(labelled + "/t2_phong_eye");
+  const nlohmann::json result = bench_json("--grade " + std::string(GLINT_SOURCE_DIR) +
+                                           "/samples/assignments/w06/assignment.toml " + labelled + "/t2_phong_eye " +
+                                           labelled + "/t5_toon_step --jobs 2");
+  ASSERT_TRUE(result.contains("grade")) << result.dump();
+  const nlohmann::json& grade = result["grade"];
+  EXPECT_EQ(grade["submissions"], 2);
+  EXPECT_EQ(grade["jobs"], 2);
+  ASSERT_EQ(grade["run_seconds"].size(), 3u);
+  std::vector<double> runs;
+  for (const nlohmann::json& seconds : grade["run_seconds"]) runs.push_back(seconds.get<double>());
+  for (double seconds : runs) {
+    EXPECT_GT(seconds, 0.0);
+    EXPECT_LT(seconds, 600.0) << "a broken clock or unit";
+  }
+  std::sort(runs.begin(), runs.end());
+  EXPECT_EQ(grade["median_seconds"].get<double>(), runs[1]);
+  EXPECT_NE(grade["times"].get<std::string>().find("whole glint grade"), std::string::npos);
+  EXPECT_EQ(listing(labelled + "/t2_phong_eye"), before);
+}
+
+TEST(Bench, GradeBadInputSaysWhyAndExitsWithTwo) {
+  const std::string assignment = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/assignment.toml";
+  const std::string submission = std::string(GLINT_SOURCE_DIR) + "/tests/data/grade/labelled/t2_phong_eye";
+  const testing_support::Outcome none = run_command(glint_command("bench --grade " + assignment + " 2>&1"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("--grade needs the submissions to grade"), std::string::npos) << none.output;
+  const testing_support::Outcome missing = run_command(glint_command("bench --grade /nonexistent.toml " + submission + " 2>&1"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("cannot read the assignment '/nonexistent.toml'"), std::string::npos) << missing.output;
+  // An assignment glint grade refuses: its own message, then what to run.
+  const testing_support::Outcome broken =
+      run_command(glint_command("bench --grade " + std::string(GLINT_SOURCE_DIR) + "/README.md " + submission + " 2>&1"));
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_NE(broken.output.find("glint grade exited with 2, so the class could not be timed"), std::string::npos)
+      << broken.output;
+  EXPECT_NE(broken.output.find("run it to see why: glint grade "), std::string::npos) << broken.output;
+}
+
+// scripts/mixed-class.sh writes the class `glint bench --grade` times: 30
+// students, each task from another labelled submission, and never writes
+// over a folder that exists.
+TEST(Bench, MixedClassHasThirtyStudentsOfFiveTasks) {
+  const std::string folder = std::string(GLINT_BINARY_DIR) + "/bench_test_mixed_class";
+  std::filesystem::remove_all(folder);
+  const std::string script = std::string(GLINT_SOURCE_DIR) + "/scripts/mixed-class.sh ";
+  ASSERT_EQ(run_command(script + folder + " >/dev/null 2>&1").exit_code, 0);
+  size_t students = 0;
+  std::set<std::string> pages_of_task1;
+  for (const auto& student : std::filesystem::directory_iterator(folder)) {
+    ++students;
+    for (int task = 1; task <= 5; ++task)
+      EXPECT_TRUE(std::filesystem::is_directory(student.path() / ("task" + std::to_string(task)))) << student.path();
+    for (const auto& file : std::filesystem::directory_iterator(student.path() / "task1"))
+      if (file.path().extension() == ".html") pages_of_task1.insert(file.path().filename().string());
+  }
+  EXPECT_EQ(students, 30u);
+  EXPECT_GT(pages_of_task1.size(), 1u) << "the tasks come from several labelled submissions";
+  const testing_support::Outcome again = run_command(script + folder + " 2>&1");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
+  std::filesystem::remove_all(folder);
 }
 
 TEST(Bench, ShaderErrorsExitWithOne) {
