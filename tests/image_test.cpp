@@ -45,6 +45,40 @@ TEST(Image, PngRoundTripKeepsEveryByte) {
   EXPECT_EQ(back, rgba);
 }
 
+// Every byte of a large frame with noise, flat runs and every alpha comes
+// back, whatever the filters and compression level chose per row.
+TEST(Image, LargeOddSizedFrameRoundTrips) {
+  const int width = 1013, height = 677;
+  std::vector<uint8_t> rgba(static_cast<size_t>(width) * height * 4);
+  uint32_t state = 12345;
+  for (size_t i = 0; i < rgba.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const size_t pixel = i / 4;
+    const bool flat = (pixel / width) % 3 == 0;  // every third row one colour, as the background is
+    rgba[i] = flat ? uint8_t(40) : static_cast<uint8_t>(state >> 24);
+  }
+  const std::string path = scratch_path("large.png");
+  write_png(path, width, height, rgba);
+  int read_width = 0, read_height = 0;
+  EXPECT_EQ(read_png(path, read_width, read_height), rgba);
+  EXPECT_EQ(read_width, width);
+  EXPECT_EQ(read_height, height);
+}
+
+// A disk that fills up says so, in one line, instead of leaving a short file unnoticed.
+TEST(Image, AFullDiskIsAnError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  // A small file fails when it is flushed, a large one while its rows are written.
+  for (int side : {64, 1500}) {
+    std::vector<uint8_t> rgba(static_cast<size_t>(side) * side * 4);
+    for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = static_cast<uint8_t>((i * 2654435761u) >> 13);
+    const std::string error = error_of([&] { write_png("/dev/full", side, side, rgba); });
+    EXPECT_NE(error.find("cannot write PNG '/dev/full'"), std::string::npos) << error;
+    EXPECT_NE(error.find("No space left on device"), std::string::npos) << side << ": " << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos);
+  }
+}
+
 TEST(Image, BadPathsGiveOneLineErrors) {
   const std::vector<uint8_t> rgba(4 * 4 * 4, 255);
   const std::string missing_directory = scratch_path("no/such/directory/out.png");
