@@ -62,8 +62,12 @@ bool guess_stage(const std::string& text, const std::string& hint, Stage& stage)
   return true;
 }
 
-std::string attribute_value(const std::string& tag, const char* name) {
-  std::regex pattern(std::string("\\b") + name + "\\s*=\\s*(\"([^\"]*)\"|'([^']*)'|([^\\s>]+))", std::regex::icase);
+std::regex attribute_pattern(const char* name) {
+  return std::regex(std::string("\\b") + name + "\\s*=\\s*(\"([^\"]*)\"|'([^']*)'|([^\\s>]+))", std::regex::icase);
+}
+
+// The value of the attribute `pattern` (an attribute_pattern) finds in `tag`.
+std::string attribute_value(const std::string& tag, const std::regex& pattern) {
   std::smatch match;
   if (!std::regex_search(tag, match, pattern)) return "";
   for (int group = 2; group <= 4; ++group)
@@ -82,8 +86,10 @@ void add_page_blocks(const std::string& text, const std::string& file, Submissio
     std::string tag = text.substr(at, tag_end - at);
     size_t close = folded.find("</script", tag_end);
     if (close == std::string::npos) close = text.size();
-    std::string type = ascii_lowercase(attribute_value(tag, "type"));
-    std::string id = attribute_value(tag, "id");
+    // Compiled once: building a std::regex costs more than reading a page.
+    static const std::regex type_pattern = attribute_pattern("type"), id_pattern = attribute_pattern("id");
+    std::string type = ascii_lowercase(attribute_value(tag, type_pattern));
+    std::string id = attribute_value(tag, id_pattern);
     std::string body = text.substr(tag_end + 1, close - tag_end - 1);
     const bool javascript = type.empty() || type.find("javascript") != std::string::npos || type == "module";
     // A commented-out block is no element; the page never uses it.
