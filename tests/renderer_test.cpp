@@ -34,6 +34,13 @@ CompiledPair compile(const std::string& vertex, const std::string& fragment, boo
 
 using testing_support::covered_count;
 
+RenderOptions sized(int width, int height) {
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  return options;
+}
+
 // The lecture's Phong-like shaders, for the Renderer's tests.
 const char* const kLitVertex =
     "varying vec3 normal_vector;\n"
@@ -76,9 +83,7 @@ TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
   ASSERT_TRUE(lit.ok());
   ASSERT_TRUE(coordinates.ok());
   for (int threads : {1, 2, 3}) {
-    RenderOptions options;
-    options.width = 131;
-    options.height = 119;
+    RenderOptions options = sized(131, 119);
     options.threads = threads;
     Renderer renderer(options);
     for (int frame = 0; frame < 6; ++frame) {
@@ -105,9 +110,7 @@ TEST(Renderer, FrameAfterFrameGivesWhatOneOffRendersGive) {
 // A pair compiled where a freed pair was (the same addresses) is another
 // program, and must get its own stages, not the freed pair's.
 TEST(Renderer, AProgramAtAFreedProgramsAddressGetsItsOwnStages) {
-  RenderOptions options;
-  options.width = 97;
-  options.height = 89;
+  RenderOptions options = sized(97, 89);
   Renderer renderer(options);
   const Scene scene = lecture_scene(30, kLitVertex, kLitFragment);
   std::optional<CompiledPair> slot;
@@ -129,9 +132,7 @@ TEST(Renderer, AProgramAtAFreedProgramsAddressGetsItsOwnStages) {
 // afresh, not reuse the freed one's merging of equal vertices.
 TEST(Renderer, AGeometryAtAFreedGeometrysAddressIsNumberedAfresh) {
   const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  RenderOptions options;
-  options.width = 97;
-  options.height = 89;
+  RenderOptions options = sized(97, 89);
   Renderer renderer(options);
   Scene scene = lecture_scene(30, kLitVertex, kLitFragment);
   ASSERT_EQ(scene.meshes.size(), 1u);
@@ -164,9 +165,7 @@ TEST(Renderer, AGeometryAtAFreedGeometrysAddressIsNumberedAfresh) {
 TEST(Renderer, PairsDrawnInTurnEachGiveTheirOwnFrame) {
   const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
   const CompiledPair coordinates = compile(kLitVertex, kCoordinateFragment, /*raw=*/false);
-  RenderOptions options;
-  options.width = 83;
-  options.height = 77;
+  RenderOptions options = sized(83, 77);
   Renderer renderer(options);
   const Scene near = lecture_scene(0, kLitVertex, kLitFragment), turned = lecture_scene(90, kLitVertex, kLitFragment);
   for (int draw = 0; draw < 12; ++draw) {
@@ -185,9 +184,7 @@ TEST(Renderer, PairsDrawnInTurnEachGiveTheirOwnFrame) {
 // more scenes than are kept.
 TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
-  RenderOptions options;
-  options.width = 71;
-  options.height = 64;
+  RenderOptions options = sized(71, 64);
   Renderer renderer(options);
   std::vector<Scene> scenes;
   for (int angle = 0; angle < 400; angle += 40) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
@@ -233,9 +230,7 @@ TEST(RenderGlsl, ShadingRepeatedVerticesOnceGivesTheSameFrame) {
   ASSERT_TRUE(lit.ok());
   const Scene scene = lecture_scene(5, kLitVertex, kLitFragment);
   const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-  RenderOptions options;
-  options.width = 97;
-  options.height = 89;
+  RenderOptions options = sized(97, 89);
   const RenderResult once = render(scene, scene.cameras.at(0), programs, options);
   SilentObserver observer;
   options.observers = [&](size_t, Stage, size_t) -> RenderObserver* { return &observer; };
@@ -262,9 +257,7 @@ TEST(RenderGlsl, PackedPixelsGiveTheQuadPathFrame) {
     if (variant == 2) material.side = Side::Double;
     if (variant == 3) material.color_write = false;
     const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
-    RenderOptions options;
-    options.width = 143;
-    options.height = 121;
+    RenderOptions options = sized(143, 121);
     options.threads = 2;
     const RenderResult packed = render(scene, scene.cameras.at(0), programs, options);
     ASSERT_GT(covered_count(packed.frame), 143 * 121 / 20) << "variant " << variant;
@@ -316,9 +309,7 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
 // A one-off frame's buffers are asked to be huge pages before their first
 // touch: each 4 KiB page's first touch is a fault, ~1300 for a 500×500 frame.
 TEST(Renderer, FramebufferIsAdvisedHugePages) {
-  RenderOptions options;
-  options.width = 500;
-  options.height = 500;
+  RenderOptions options = sized(500, 500);
   Renderer renderer(options);
   const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
   const Framebuffer& frame = renderer.draw(scene, scene.cameras.at(0), {}).frame;
