@@ -20,14 +20,23 @@ struct BenchCommand {
   std::string measure_driver;  // hidden: the child mode timing one driver
   std::string tessellation;    // hidden: the child mode's torus knot segments
   GradeBenchOptions grade;     // with --grade, the positionals are the submissions
+  CLI::App* app = nullptr;
 
   int run() {
     if (!grade.assignment.empty()) {
+      // The assignment fixes the sizes, scenes and limits; a frame option
+      // given with --grade would change nothing, so it is refused.
+      for (const CLI::Option* option : app->get_options())
+        if (option->count() > 0 && option->get_name() != "scenes" && option->get_name() != "--grade" &&
+            option->get_name() != "--jobs" && option->get_name() != "--json" && option->get_name() != "--quiet")
+          throw UsageError(option->get_name() + " does not apply to --grade: glint grade takes the size, scenes and "
+                           "limits from the assignment; --jobs and --json do");
       grade.submissions = bench.inputs;
       const GradeBenchmark result = run_grade_bench(grade);
       std::cout << (json ? format_grade_bench_json(result) : format_grade_bench_table(result));
       return 0;
     }
+    if (app->get_option("--jobs")->count() > 0) throw UsageError("--jobs goes with --grade");
     if (!measure_driver.empty()) {
       std::cout << nlohmann::json{{"frame_ms", time_driver_here(bench, measure_driver, tessellation)}}.dump() << "\n";
       return 0;
@@ -77,6 +86,7 @@ void register_bench_command(CLI::App& app, CommandRegistry& registry) {
       ->group("")
       ->check(CLI::IsMember(reference_driver_names()));
   bench_app->add_option("--tessellation", command->tessellation)->group("");
+  command->app = bench_app;
   registry.add(bench_app, [command] { return command->run(); });
 }
 

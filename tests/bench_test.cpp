@@ -199,6 +199,14 @@ TEST(Bench, GradeBadInputSaysWhyAndExitsWithTwo) {
   EXPECT_NE(broken.output.find("glint grade exited with 2, so the class could not be timed"), std::string::npos)
       << broken.output;
   EXPECT_NE(broken.output.find("run it to see why: glint grade "), std::string::npos) << broken.output;
+  // The assignment fixes the frame, so a frame option would change nothing.
+  const testing_support::Outcome sized =
+      run_command(glint_command("bench --grade " + assignment + " " + submission + " --size 64x64 2>&1"));
+  EXPECT_EQ(sized.exit_code, 2);
+  EXPECT_NE(sized.output.find("--size does not apply to --grade"), std::string::npos) << sized.output;
+  const testing_support::Outcome jobs = run_command(glint_command("bench --jobs 2 --frames 1 --size 8x8 2>&1"));
+  EXPECT_EQ(jobs.exit_code, 2);
+  EXPECT_NE(jobs.output.find("--jobs goes with --grade"), std::string::npos) << jobs.output;
 }
 
 // scripts/mixed-class.sh writes the class `glint bench --grade` times: 30
