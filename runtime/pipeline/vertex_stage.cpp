@@ -9,14 +9,6 @@
 
 namespace glint {
 
-// Where one attribute register of the Program reads from.
-struct AttributeBinding {
-  uint32_t reg = kNoRegister;
-  const VertexAttribute* source = nullptr;  // nullptr: constant default
-  int component = 0;                        // component within the source item
-  float constant = 0.0f;                    // value when the source lacks the component
-};
-
 namespace {
 
 // GLSL ES 1.00 §7.3 / GL ES 2.0 §2.7: components an attribute array does not
@@ -112,20 +104,6 @@ VaryingLayout vertex_output_layout(const Program& vertex) {
   }
   return layout;
 }
-
-// A numbering of one geometry's distinct vertices under one set of bindings.
-// It holds while the geometry (by its serial too: another may be built where
-// it was, even on its storage), its attribute storage and the bindings stay
-// the same, which they do from frame to frame.
-struct VertexNumbering {
-  const Geometry* geometry = nullptr;
-  uint64_t serial = 0;
-  uint32_t count = 0;
-  std::vector<AttributeBinding> bindings;
-  std::vector<const float*> storage;
-  std::vector<uint32_t> vertices;  // slot -> geometry vertex
-  std::vector<uint32_t> slots;     // geometry vertex -> slot
-};
 
 VertexStage::VertexStage(const Program& vertex, WorkerPool* pool) : program_(vertex), pool_(pool) {}
 
@@ -230,67 +208,59 @@ void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uin
   for (uint32_t slot = 0; slot < vertices_.size(); ++slot) slot_of_vertex[vertices_[slot]] = slot;
 }
 
-void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
-  auto numbers_this = [&](const VertexNumbering& numbering) {
-    if (numbering.geometry != &geometry || numbering.serial != geometry.serial.value() ||
-        numbering.count != geometry.vertex_count || numbering.bindings.size() != bindings_.size())
-      return false;
-    for (size_t b = 0; b < bindings_.size(); ++b)
-      if (!same_binding(bindings_[b], numbering.bindings[b]) || storage_of(bindings_[b]) != numbering.storage[b])
-        return false;
-    return true;
-  };
-  auto kept = std::find_if(numberings_.begin(), numberings_.end(), numbers_this);
-  if (kept == numberings_.end()) {
-    if (numberings_.size() == kKeptNumberings) numberings_.pop_back();
-    numberings_.insert(numberings_.begin(), VertexNumbering{});
-    VertexNumbering& numbering = numberings_.front();
-    numbering.geometry = &geometry;
-    numbering.serial = geometry.serial.value();
-    numbering.count = geometry.vertex_count;
-    numbering.bindings = bindings_;
-    for (const AttributeBinding& binding : bindings_) numbering.storage.push_back(storage_of(binding));
-    numbering.slots.assign(geometry.vertex_count, kNotShaded);
-    // An open-addressing table of first vertices, keyed by a hash of the
-    // attribute bits and checked value by value.
-    size_t capacity = 16;
-    while (capacity < 2 * static_cast<size_t>(geometry.vertex_count)) capacity *= 2;
-    std::vector<uint32_t> table(capacity, kNotShaded);
-    for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
-      uint64_t hash = 0x9e3779b97f4a7c15ull;
-      for (const AttributeBinding& binding : bindings_) {
-        hash = (hash ^ attribute_bits(binding, v)) * 0xff51afd7ed558ccdull;
-        hash ^= hash >> 29;
+bool VertexStage::NumberingKey::operator==(const NumberingKey& other) const {
+  if (geometry != other.geometry || serial != other.serial || vertex_count != other.vertex_count ||
+      storage != other.storage || bindings.size() != other.bindings.size())
+    return false;
+  for (size_t b = 0; b < bindings.size(); ++b)
+    if (!same_binding(bindings[b], other.bindings[b])) return false;
+  return true;
+}
+
+VertexStage::VertexNumbering VertexStage::distinct_vertices(const Geometry& geometry) const {
+  VertexNumbering numbering;
+  numbering.slots.assign(geometry.vertex_count, kNotShaded);
+  // An open-addressing table of first vertices, keyed by a hash of the
+  // attribute bits and checked value by value.
+  size_t capacity = 16;
+  while (capacity < 2 * static_cast<size_t>(geometry.vertex_count)) capacity *= 2;
+  std::vector<uint32_t> table(capacity, kNotShaded);
+  for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
+    uint64_t hash = 0x9e3779b97f4a7c15ull;
+    for (const AttributeBinding& binding : bindings_) {
+      hash = (hash ^ attribute_bits(binding, v)) * 0xff51afd7ed558ccdull;
+      hash ^= hash >> 29;
+    }
+    for (size_t at = hash & (capacity - 1);; at = (at + 1) & (capacity - 1)) {
+      const uint32_t first = table[at];
+      if (first == kNotShaded) {
+        table[at] = v;
+        numbering.slots[v] = static_cast<uint32_t>(numbering.vertices.size());
+        numbering.vertices.push_back(v);
+        break;
       }
-      for (size_t at = hash & (capacity - 1);; at = (at + 1) & (capacity - 1)) {
-        const uint32_t first = table[at];
-        if (first == kNotShaded) {
-          table[at] = v;
-          numbering.slots[v] = static_cast<uint32_t>(numbering.vertices.size());
-          numbering.vertices.push_back(v);
-          break;
-        }
-        const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
-          return attribute_bits(binding, v) == attribute_bits(binding, first);
-        });
-        if (equal) {
-          numbering.slots[v] = numbering.slots[first];
-          break;
-        }
+      const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
+        return attribute_bits(binding, v) == attribute_bits(binding, first);
+      });
+      if (equal) {
+        numbering.slots[v] = numbering.slots[first];
+        break;
       }
     }
-    size_t entries = 0;
-    for (const VertexNumbering& kept_numbering : numberings_)
-      entries += kept_numbering.vertices.size() + kept_numbering.slots.size();
-    while (numberings_.size() > 1 && entries > kKeptEntries) {
-      entries -= numberings_.back().vertices.size() + numberings_.back().slots.size();
-      numberings_.pop_back();
-    }
-  } else if (kept != numberings_.begin()) {
-    std::rotate(numberings_.begin(), kept, kept + 1);
   }
-  vertices_ = numberings_.front().vertices;
-  slot_of_vertex = numberings_.front().slots;
+  return numbering;
+}
+
+void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
+  NumberingKey key{&geometry, geometry.serial.value(), geometry.vertex_count, bindings_, {}};
+  for (const AttributeBinding& binding : bindings_) key.storage.push_back(storage_of(binding));
+  const VertexNumbering* numbering = numberings_.find(key);
+  if (numbering == nullptr) {
+    numbering = &numberings_.keep(std::move(key), distinct_vertices(geometry));
+    numberings_.trim(kKeptEntries, [](const VertexNumbering& kept) { return kept.vertices.size() + kept.slots.size(); });
+  }
+  vertices_ = numbering->vertices;
+  slot_of_vertex = numbering->slots;
 }
 
 // Worker w shades batches w, w + workers, …; each batch writes only its own

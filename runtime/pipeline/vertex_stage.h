@@ -12,6 +12,7 @@
 
 #include "interp/executor.h"
 #include "interp/program.h"
+#include "runtime/kept_list.h"
 #include "runtime/observer.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/uniforms.h"
@@ -64,8 +65,13 @@ struct ShadedVertices {
 };
 
 class WorkerPool;  // runtime/worker_pool.h
-struct AttributeBinding;  // runtime/vertex_stage.cpp
-struct VertexNumbering;   // runtime/vertex_stage.cpp
+// Where one attribute register of the Program reads from.
+struct AttributeBinding {
+  uint32_t reg = kNoRegister;
+  const VertexAttribute* source = nullptr;  // nullptr: constant default
+  int component = 0;                        // component within the source item
+  float constant = 0.0f;                    // value when the source lacks the component
+};
 
 // Shades every vertex the geometry's triangles use, each once. Attributes
 // bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
@@ -98,6 +104,23 @@ class VertexStage {
   // vertex entries (16 MB), so big geometries keep only the newest.
   static constexpr size_t kKeptNumberings = 8;
   static constexpr size_t kKeptEntries = size_t{1} << 22;
+  // What a numbering holds for: the geometry (by its serial too: another
+  // may be built where it was, even on its storage), its attribute storage
+  // and the bindings, which stay the same from frame to frame.
+  struct NumberingKey {
+    const Geometry* geometry = nullptr;
+    uint64_t serial = 0;
+    uint32_t vertex_count = 0;
+    std::vector<AttributeBinding> bindings;
+    std::vector<const float*> storage;
+    bool operator==(const NumberingKey& other) const;
+  };
+  struct VertexNumbering {
+    std::vector<uint32_t> vertices;  // slot -> geometry vertex
+    std::vector<uint32_t> slots;     // geometry vertex -> slot
+  };
+  // One vertex per distinct set of the bound attributes' bits, in vertex order.
+  VertexNumbering distinct_vertices(const Geometry& geometry) const;
   void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
   // Indexed geometry, or any geometry under an observer: every vertex used.
   void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
@@ -110,7 +133,7 @@ class VertexStage {
   std::vector<AttributeBinding> bindings_;
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
-  std::vector<VertexNumbering> numberings_;  // the most recently used first
+  KeptList<NumberingKey, VertexNumbering> numberings_{kKeptNumberings};
 };
 
 // One run of a VertexStage with its own threads, for callers that shade once.

@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "tools/grade/kept_list.h"
+#include "runtime/kept_list.h"
 
 namespace glint::grade {
 

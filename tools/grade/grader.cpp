@@ -311,16 +311,18 @@ void SubmissionGrader::image_check(const Task& task, const Check& check, TaskSta
   // could not change a best is neither fitted nor drawn: a named one once
   // every pixel is within tolerance (only a larger share replaces a best),
   // another once the named best is within the margin of every pixel.
+  auto could_change_a_best = [&](bool named) {
+    return named ? best.within < 1.0 : best.within + kOtherShadingMargin < 1.0;
+  };
   for (const bool named_pass : {true, false})
     for (const std::string& model : task.models)
       for (const bool per_vertex : {false, true}) {
         const bool named = task.shading == "either" || (task.shading == "per_vertex") == per_vertex;
         if (named != named_pass) continue;
-        if (named ? best.within >= 1.0 : best.within + kOtherShadingMargin >= 1.0) continue;
         for (const std::string& view : task.views) {
           const bool camera = view == "camera";
           if ((model == "lambert" || model == "toon") && camera && task.views.size() > 1) continue;
-          if (named && best.within >= 1.0) break;
+          if (!could_change_a_best(named)) break;
           const AcceptedAnswer answer = answer_for(task, state, model, per_vertex, camera, check.scene);
           Candidate candidate;
           candidate.answer = answer;

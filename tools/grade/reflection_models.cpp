@@ -118,6 +118,13 @@ void cook_torrance_parts(const ReflectionVariant& variant, const SpecularInputs&
   if (variant.zeroed && inputs.NL <= 0) x = y = 0;
 }
 
+// A Phong-like term's specular factor, given its cosine's power: NaN where
+// the half vector is undefined, 0 where the highlight is cut at N·L <= 0.
+double phong_like_part(const ReflectionVariant& variant, const SpecularInputs& inputs, double power) {
+  if (inputs.half_vector_undefined) return kNaN;
+  return variant.zeroed && inputs.NL <= 0 ? 0.0 : power;
+}
+
 // The specular factor (before ks) with shininess or roughness `n`; for
 // Schlick's Cook-Torrance the two parts, f0 X + (1 - f0) Y, come back in x and y.
 void specular_parts(const ReflectionVariant& variant, const SpecularInputs& inputs, double n, double f0, double& x,
@@ -132,12 +139,8 @@ void specular_parts(const ReflectionVariant& variant, const SpecularInputs& inpu
     case SpecularTerm::NdotUnnormalizedH:
     case SpecularTerm::NdotH:
     case SpecularTerm::HdotV:
-      if (inputs.half_vector_undefined) {
-        x = kNaN;
-        return;
-      }
-      x = std::pow(std::max(inputs.cosine, 0.0), n);
-      break;
+      x = phong_like_part(variant, inputs, std::pow(std::max(inputs.cosine, 0.0), n));
+      return;
     default: {
       const double base = cook_torrance_base(inputs, n);
       // The factor is not needed where the base alone decides.
@@ -146,7 +149,6 @@ void specular_parts(const ReflectionVariant& variant, const SpecularInputs& inpu
       return;
     }
   }
-  if (variant.zeroed && inputs.NL <= 0) x = y = 0;
 }
 
 double diffuse_part(const ReflectionVariant& variant, const ShadingPoint& point) {
@@ -340,9 +342,7 @@ VariantFit fit_one(const ReflectionVariant& variant, const std::vector<ShadingPo
       const std::vector<double>& step = n <= 200 ? bases : tenths;
       for (size_t p = 0; p < count; ++p) {
         powers[p] *= step[p];
-        const SpecularInputs& inputs = prepared[p].specular;
-        // As specular_parts gives it.
-        parts[p].x = inputs.half_vector_undefined ? kNaN : variant.zeroed && inputs.NL <= 0 ? 0.0 : powers[p];
+        parts[p].x = phong_like_part(variant, prepared[p].specular, powers[p]);
       }
       solve_with_parts(variant, n, 0, prepared, parts.data(), residual, &fixed);
       if (residual < best_residual) {

@@ -1,13 +1,14 @@
 // The last few results made, by key, the most recently used first: for what
-// grading asks for again soon after (an answer's frame, a shader's functions)
-// without keeping every one a submission ever made.
+// is asked for again soon after (a vertex stage's numbering of a scene's
+// geometry, a grading answer's frame, a shader's functions) without keeping
+// every one ever made.
 #pragma once
 
 #include <cstddef>
 #include <list>
 #include <utility>
 
-namespace glint::grade {
+namespace glint {
 
 template <class Key, class Value>
 class KeptList {
@@ -31,9 +32,21 @@ class KeptList {
     return entries_.front().second;
   }
 
+  // Drops the least recently used while more than one is kept and the
+  // values' total `weight(value)` exceeds `budget`.
+  template <class Weight>
+  void trim(size_t budget, Weight weight) {
+    size_t total = 0;
+    for (const auto& entry : entries_) total += weight(entry.second);
+    while (entries_.size() > 1 && total > budget) {
+      total -= weight(entries_.back().second);
+      entries_.pop_back();
+    }
+  }
+
  private:
   size_t capacity_;
   std::list<std::pair<Key, Value>> entries_;
 };
 
-}  // namespace glint::grade
+}  // namespace glint
