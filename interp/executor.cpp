@@ -23,7 +23,13 @@ struct OpenConstruct {
 
 Executor::Executor(const Program& program)
     : program_(program), registers_(static_cast<size_t>(program.register_count()) * kBatchLanes) {
-  check_program();
+  const uint32_t size = static_cast<uint32_t>(program.code.size());
+  whole_.instructions = program.code.data();
+  whole_.size = size;
+  whole_.steps.assign(size, 1);
+  whole_.original_pc.resize(size);
+  for (uint32_t pc = 0; pc < size; ++pc) whole_.original_pc[pc] = pc;
+  check_code(whole_.instructions, size, whole_.links);
   for (const Constant& constant : program_.constants) {
     Scalar value;
     value.u = constant.bits;
@@ -43,10 +49,9 @@ void Executor::broadcast(uint32_t reg, Scalar value) {
 // Everything run() relies on without checking again: operands name real
 // registers, indexed accesses stay inside the register file for any index,
 // and every begin has its end.
-void Executor::check_program() {
-  const std::vector<Instruction>& code = program_.code;
+void Executor::check_code(const Instruction* code, uint32_t size, std::vector<ControlLink>& links) {
   const uint64_t register_count = program_.register_count();
-  links_.assign(code.size(), ControlLink{});
+  links.assign(size, ControlLink{});
   std::vector<OpenConstruct> open;
   size_t deepest = 0;
   // Constants are loaded once per Executor, so no instruction may write them.
@@ -59,7 +64,7 @@ void Executor::check_program() {
     is_constant[constant.reg] = true;
   }
 
-  for (size_t pc = 0; pc < code.size(); ++pc) {
+  for (size_t pc = 0; pc < size; ++pc) {
     const Instruction& instruction = code[pc];
     const uint32_t here = static_cast<uint32_t>(pc);
     auto fail = [&](const std::string& why) {
@@ -131,26 +136,26 @@ void Executor::check_program() {
         OpenConstruct& construct = expect_top(OpenConstruct::Kind::If, "if");
         if (construct.else_pc != kNoPc) fail("a second else for the if at pc " + std::to_string(construct.begin_pc));
         construct.else_pc = here;
-        links_[construct.begin_pc].jump = here;
+        links[construct.begin_pc].jump = here;
         break;
       }
       case Op::EndIf: {
         OpenConstruct& construct = expect_top(OpenConstruct::Kind::If, "if");
-        links_[construct.else_pc != kNoPc ? construct.else_pc : construct.begin_pc].jump = here;
+        links[construct.else_pc != kNoPc ? construct.else_pc : construct.begin_pc].jump = here;
         open.pop_back();
         break;
       }
       case Op::LoopBegin: open.push_back({OpenConstruct::Kind::Loop, here, kNoPc}); break;
       case Op::LoopContinue: {
         OpenConstruct& construct = expect_top(OpenConstruct::Kind::Loop, "loop");
-        if (links_[construct.begin_pc].continue_point != kNoPc) fail("a second continue point in one loop");
-        links_[construct.begin_pc].continue_point = here;
+        if (links[construct.begin_pc].continue_point != kNoPc) fail("a second continue point in one loop");
+        links[construct.begin_pc].continue_point = here;
         break;
       }
       case Op::LoopEnd: {
         OpenConstruct& construct = expect_top(OpenConstruct::Kind::Loop, "loop");
-        links_[construct.begin_pc].jump = here;
-        links_[pc].jump = construct.begin_pc;
+        links[construct.begin_pc].jump = here;
+        links[pc].jump = construct.begin_pc;
         open.pop_back();
         break;
       }
@@ -164,7 +169,7 @@ void Executor::check_program() {
       case Op::CallBegin: open.push_back({OpenConstruct::Kind::Call, here, kNoPc}); break;
       case Op::CallEnd: {
         OpenConstruct& construct = expect_top(OpenConstruct::Kind::Call, "call");
-        links_[construct.begin_pc].jump = here;
+        links[construct.begin_pc].jump = here;
         open.pop_back();
         break;
       }
@@ -227,9 +232,9 @@ void Executor::round_half_inputs() {
   }
 }
 
-SourceLocation Executor::location_of(uint32_t pc) const {
-  if (pc >= program_.code.size()) return {};
-  uint32_t index = program_.code[pc].location;
+SourceLocation Executor::location_of(uint32_t original_pc) const {
+  if (original_pc >= program_.code.size()) return {};
+  uint32_t index = program_.code[original_pc].location;
   return index < program_.locations.size() ? program_.locations[index] : SourceLocation{};
 }
 

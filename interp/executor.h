@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "interp/copy_elision.h"
 #include "interp/program.h"
 
 namespace glint {
@@ -137,6 +138,12 @@ class Executor {
   // with unspecified values (uniform code runs unmasked over the whole batch).
   ExecutionError run(LaneMask lanes_present, const ExecutionOptions& options,
                      ExecutionObserver* observer = nullptr);
+  // run() for a caller that reads only the program's outputs (gl_Position,
+  // gl_PointSize, a vertex shader's varyings, gl_FragColor, gl_FragData)
+  // and discarded() afterwards: copies into locals may be elided
+  // (interp/copy_elision.h), so a local's register is left unspecified. The
+  // outputs, the step count and a step-budget error are run()'s.
+  ExecutionError run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options);
 
   // Lanes that executed `discard` in the last run.
   LaneMask discarded() const { return discarded_; }
@@ -167,7 +174,20 @@ class Executor {
     LaneMask continued = 0;  // Loop only: lanes waiting at LoopContinue
   };
 
-  void check_program();
+  // One code the run loop can execute: the program's own, or its elided copy.
+  struct Code {
+    const Instruction* instructions = nullptr;
+    uint32_t size = 0;
+    std::vector<ControlLink> links;
+    std::vector<uint32_t> steps;        // the original instructions each stands for
+    std::vector<uint32_t> original_pc;  // the program's pc of each
+  };
+
+  // Checks `code` and links its control structure into `links`; sizes frames_.
+  void check_code(const Instruction* code, uint32_t size, std::vector<ControlLink>& links);
+  ExecutionError start_run(LaneMask lanes_present, const ExecutionOptions& options, ExecutionObserver* observer,
+                           bool elided);
+  const Code& running_code() const { return running_elided_ ? elided_ : whole_; }
   template <bool kObserve, FloatModel kModel>
   ExecutionError run_code(const ExecutionOptions& options, ExecutionObserver* observer);
   // The same loop with every kernel it calls compiled into it for AVX2 and
@@ -190,8 +210,9 @@ class Executor {
   void texture(const Instruction& instruction, const ExecutionOptions& options);
   Frame* innermost(Frame::Kind kind, bool stop_at_call);
   uint32_t rejoin_pc(uint32_t pc) const;
-  ExecutionError budget_error(uint32_t pc, uint64_t budget) const;
-  SourceLocation location_of(uint32_t pc) const;
+  // `original_pc` is the program's pc of the instruction the budget ran out on.
+  ExecutionError budget_error(uint32_t original_pc, uint64_t budget) const;
+  SourceLocation location_of(uint32_t original_pc) const;
 
   const Program& program_;
   std::vector<Scalar> registers_;
@@ -199,7 +220,12 @@ class Executor {
   LaneMask discarded_ = 0;
   uint64_t steps_ = 0;
 
-  std::vector<ControlLink> links_;
+  Code whole_;
+  // Built on the first run_for_outputs; elided_ points into elided_copies_.code.
+  ElidedCode elided_copies_;
+  Code elided_;
+  bool elided_built_ = false;
+  bool running_elided_ = false;
   std::vector<Frame> frames_;  // sized to the deepest nesting, so run() never allocates
   size_t frame_count_ = 0;
   LaneMask present_ = 0;

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "interp/executor.h"
 #include "interp/float_environment.h"
@@ -25,6 +26,27 @@ namespace glint {
 
 ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& options,
                              ExecutionObserver* observer) {
+  return start_run(lanes_present, options, observer, false);
+}
+
+// A MediumpAsFp16 run rounds a mediump copy's result, so its copies stay.
+ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options) {
+  if (options.float_model == FloatModel::MediumpAsFp16) return start_run(lanes_present, options, nullptr, false);
+  if (!elided_built_) {
+    elided_copies_ = elide_copies(program_);
+    elided_.instructions = elided_copies_.code.data();
+    elided_.size = static_cast<uint32_t>(elided_copies_.code.size());
+    elided_.steps = std::move(elided_copies_.steps);
+    elided_.original_pc = std::move(elided_copies_.original_pc);
+    check_code(elided_.instructions, elided_.size, elided_.links);
+    elided_built_ = true;
+  }
+  return start_run(lanes_present, options, nullptr, true);
+}
+
+ExecutionError Executor::start_run(LaneMask lanes_present, const ExecutionOptions& options,
+                                   ExecutionObserver* observer, bool elided) {
+  running_elided_ = elided;
   discarded_ = 0;
   steps_ = 0;
   frame_count_ = 0;
@@ -160,13 +182,15 @@ Executor::Frame* Executor::innermost(Frame::Kind kind, bool stop_at_call) {
 // Where to go on from `pc` when no lane is active: the next point of the
 // innermost construct at which held lanes may come back.
 uint32_t Executor::rejoin_pc(uint32_t pc) const {
-  if (frame_count_ == 0) return static_cast<uint32_t>(program_.code.size());
+  const Code& code = running_code();
+  if (frame_count_ == 0) return code.size;
   const Frame& frame = frames_[frame_count_ - 1];
-  const ControlLink& link = links_[frame.begin_pc];
+  const std::vector<ControlLink>& links = code.links;
+  const ControlLink& link = links[frame.begin_pc];
   switch (frame.kind) {
     case Frame::Kind::If:
       // Before the else, its link is the Else (whose lanes may run) or the EndIf.
-      return frame.in_else ? links_[link.jump].jump : link.jump;
+      return frame.in_else ? links[link.jump].jump : link.jump;
     case Frame::Kind::Loop:
       if (frame.continued != 0 && link.continue_point != kNoPc && link.continue_point > pc) {
         return link.continue_point;
@@ -174,7 +198,7 @@ uint32_t Executor::rejoin_pc(uint32_t pc) const {
       return link.jump;
     case Frame::Kind::Call: return link.jump;
   }
-  return static_cast<uint32_t>(program_.code.size());
+  return code.size;
 }
 
 ExecutionError Executor::budget_error(uint32_t pc, uint64_t budget) const {
@@ -182,7 +206,7 @@ ExecutionError Executor::budget_error(uint32_t pc, uint64_t budget) const {
   uint32_t loop_pc = kNoPc;
   for (size_t i = frame_count_; i > 0; --i) {
     if (frames_[i - 1].kind == Frame::Kind::Loop) {
-      loop_pc = frames_[i - 1].begin_pc;
+      loop_pc = running_code().original_pc[frames_[i - 1].begin_pc];
       break;
     }
   }
@@ -209,8 +233,11 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
                                                                         ExecutionObserver* observer) {
   constexpr bool kWide = kModel == FloatModel::Fp64;
   using Storage = std::conditional_t<kWide, WideScalar, Scalar>;
-  const Instruction* const code = program_.code.data();
-  const uint32_t end = static_cast<uint32_t>(program_.code.size());
+  const Code& running = running_code();
+  const Instruction* const code = running.instructions;
+  const uint32_t end = running.size;
+  const uint32_t* const step_counts = running.steps.data();
+  const std::vector<ControlLink>& links = running.links;
   const uint64_t budget = options.step_budget;
   uint64_t steps = 0;
   Storage* registers;
@@ -221,9 +248,14 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
 
   uint32_t pc = 0;
   while (pc < end) {
-    if (++steps > budget) {
-      steps_ = steps - 1;
-      return budget_error(pc, budget);
+    // An elided instruction counts the dropped ones before it, and the
+    // budget runs out on the same original instruction as in the whole code.
+    const uint64_t before = steps;
+    steps += step_counts[pc];
+    if (steps > budget) {
+      steps_ = budget;
+      return budget_error(running.original_pc[pc] - (step_counts[pc] - 1) + static_cast<uint32_t>(budget - before),
+                          budget);
     }
     const Instruction& instruction = code[pc];
     const LaneMask ran_with = active_;
@@ -238,14 +270,14 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
         Frame& frame = frames_[frame_count_++];
         frame = Frame{Frame::Kind::If, false, pc, active_, active_ & where_true(instruction.a), 0};
         set_active(frame.held);
-        if (active_ == 0) next = links_[pc].jump;
+        if (active_ == 0) next = links[pc].jump;
         break;
       }
       case Op::Else: {
         Frame& frame = frames_[frame_count_ - 1];
         frame.in_else = true;
         set_active(frame.entry & ~frame.held & ~suspended_);
-        if (active_ == 0) next = links_[pc].jump;
+        if (active_ == 0) next = links[pc].jump;
         break;
       }
       case Op::EndIf: {
@@ -354,7 +386,7 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
 #undef GLINT_OP
 #undef GLINT_DATA_CASE
 
-      case Op::Count: break;  // check_program() rejects it
+      case Op::Count: break;  // check_code() rejects it
     }
 
     if constexpr (kModel == FloatModel::MediumpAsFp16) {

@@ -127,7 +127,8 @@ TEST_P(ShaderCase, MeetsItsExpectations) {
   if (text.find("// expect compiles") != std::string::npos) return;
   ASSERT_FALSE(shader_case.vertex_only) << "a .vert case states 'expect error' or 'expect compiles'";
   const Program& program = compiled.fragment;
-  Executor executor(program);
+  // The case runs whole, and as the pipeline runs it (copies elided), from the same inputs.
+  Executor executor(program), as_pipeline(program);
   float frag_x = 0.5f, frag_y = 0.5f;
   std::regex frag_coord_line(R"(// frag_coord: (.*))");
   if (std::regex_search(text, match, frag_coord_line)) {
@@ -136,29 +137,45 @@ TEST_P(ShaderCase, MeetsItsExpectations) {
     frag_x = xy[0];
     frag_y = xy[1];
   }
-  // One 2x2 quad, lanes ordered (x,y) (x+1,y) (x,y+1) (x+1,y+1).
-  if (program.builtins.frag_coord != kNoRegister) {
-    for (int lane = 0; lane < 4; ++lane) {
-      executor.lanes(program.builtins.frag_coord)[lane].f = frag_x + static_cast<float>(lane % 2);
-      executor.lanes(program.builtins.frag_coord + 1)[lane].f = frag_y + static_cast<float>(lane / 2);
-      executor.lanes(program.builtins.frag_coord + 2)[lane].f = 0.5f;
-      executor.lanes(program.builtins.frag_coord + 3)[lane].f = 1.0f;
+  for (Executor* run : {&executor, &as_pipeline}) {
+    // One 2x2 quad, lanes ordered (x,y) (x+1,y) (x,y+1) (x+1,y+1).
+    if (program.builtins.frag_coord != kNoRegister) {
+      for (int lane = 0; lane < 4; ++lane) {
+        run->lanes(program.builtins.frag_coord)[lane].f = frag_x + static_cast<float>(lane % 2);
+        run->lanes(program.builtins.frag_coord + 1)[lane].f = frag_y + static_cast<float>(lane / 2);
+        run->lanes(program.builtins.frag_coord + 2)[lane].f = 0.5f;
+        run->lanes(program.builtins.frag_coord + 3)[lane].f = 1.0f;
+      }
     }
-  }
-  if (program.builtins.front_facing != kNoRegister) executor.broadcast(program.builtins.front_facing, Scalar{.i = 1});
-  std::regex uniform_line(R"(// uniform: (\w+) = (.*))");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), uniform_line); it != std::sregex_iterator(); ++it) {
-    const Variable* uniform = program.find_uniform((*it)[1].str());
-    ASSERT_NE(uniform, nullptr) << "no uniform " << (*it)[1].str();
-    if (uniform->first_register == kNoRegister) continue;  // pruned: the shader never reads it
-    std::vector<float> values = parse_numbers((*it)[2].str());
-    ASSERT_EQ(values.size(), uniform->type.register_count()) << "values for " << uniform->name;
-    for (size_t i = 0; i < values.size(); ++i) {
-      executor.broadcast(uniform->first_register + static_cast<uint32_t>(i), Scalar{.f = values[i]});
+    if (program.builtins.front_facing != kNoRegister) run->broadcast(program.builtins.front_facing, Scalar{.i = 1});
+    std::regex uniform_line(R"(// uniform: (\w+) = (.*))");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), uniform_line); it != std::sregex_iterator(); ++it) {
+      const Variable* uniform = program.find_uniform((*it)[1].str());
+      ASSERT_NE(uniform, nullptr) << "no uniform " << (*it)[1].str();
+      if (uniform->first_register == kNoRegister) continue;  // pruned: the shader never reads it
+      std::vector<float> values = parse_numbers((*it)[2].str());
+      ASSERT_EQ(values.size(), uniform->type.register_count()) << "values for " << uniform->name;
+      for (size_t i = 0; i < values.size(); ++i) {
+        run->broadcast(uniform->first_register + static_cast<uint32_t>(i), Scalar{.f = values[i]});
+      }
     }
   }
   ExecutionError error = executor.run(0xF, ExecutionOptions{});
   ASSERT_FALSE(error.failed()) << error.message;
+  const ExecutionError pipeline_error = as_pipeline.run_for_outputs(0xF, ExecutionOptions{});
+  ASSERT_FALSE(pipeline_error.failed()) << pipeline_error.message;
+  EXPECT_EQ(as_pipeline.discarded(), executor.discarded());
+  EXPECT_EQ(as_pipeline.steps(), executor.steps());
+  const uint32_t output = program.builtins.frag_color != kNoRegister ? program.builtins.frag_color : program.builtins.frag_data;
+  if (output != kNoRegister) {
+    for (uint32_t c = 0; c < 4; ++c) {
+      for (int lane = 0; lane < 4; ++lane) {
+        if ((executor.discarded() >> lane) & 1u) continue;
+        EXPECT_EQ(as_pipeline.lanes(output + c)[lane].u, executor.lanes(output + c)[lane].u)
+            << "run_for_outputs differs in component " << c << ", lane " << lane;
+      }
+    }
+  }
 
   bool expects_discard = text.find("// expect discard") != std::string::npos;
   EXPECT_EQ((executor.discarded() & 1) != 0, expects_discard);

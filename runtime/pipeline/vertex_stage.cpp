@@ -290,7 +290,9 @@ void VertexStage::shade(size_t worker, size_t workers, const std::vector<Uniform
       for (int lane = 0; lane < count; ++lane) batch.vertex[lane] = vertices_[first + lane];
       observer->begin_batch(batch);
     }
-    ExecutionError error = executor.run(present, options, observer);
+    // Only gl_Position and the varyings are read afterwards.
+    ExecutionError error =
+        observer != nullptr ? executor.run(present, options, observer) : executor.run_for_outputs(present, options);
     if (observer != nullptr) observer->end_batch(batch, error.failed() ? 0 : present);
     if (error.failed()) {
       errors_[worker] = error;

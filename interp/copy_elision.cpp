@@ -1,0 +1,155 @@
+// Eliding the copies of a Program: the lowering copies every argument into
+// its parameter, every result into its variable and every variable into the
+// expression that names it; a run that only reads outputs needs none of them.
+#include "interp/copy_elision.h"
+
+#include "interp/op_writes.h"
+
+namespace glint {
+
+namespace {
+
+constexpr uint32_t kNever = 0xffffffffu;
+
+// What the code does with one register.
+struct RegisterUse {
+  uint32_t writes = 0;
+  uint32_t last_write = kNever;
+  uint32_t first_read = kNever;
+  // Part of an array an indexed op reaches, or of a lookup's coordinates:
+  // read or written through a range, so its name cannot be swapped.
+  bool ranged = false;
+  // Read by the pipeline after the run.
+  bool output = false;
+};
+
+void mark_range(std::vector<RegisterUse>& uses, uint64_t first, uint64_t count, bool RegisterUse::*flag) {
+  for (uint64_t reg = first; reg < first + count && reg < uses.size(); ++reg) uses[reg].*flag = true;
+}
+
+std::vector<RegisterUse> register_uses(const Program& program) {
+  std::vector<RegisterUse> uses(program.register_count());
+  const BuiltinRegisters& builtins = program.builtins;
+  auto mark_output = [&](uint32_t first, uint64_t count) {
+    if (first != kNoRegister) mark_range(uses, first, count, &RegisterUse::output);
+  };
+  mark_output(builtins.position, 4);
+  mark_output(builtins.point_size, 1);
+  mark_output(builtins.frag_color, 4);
+  mark_output(builtins.frag_data, 4ull * builtins.frag_data_count);
+  if (program.stage == Stage::Vertex) {
+    for (const Variable& varying : program.varyings) mark_output(varying.first_register, varying.type.register_count());
+  }
+
+  for (uint32_t pc = 0; pc < program.code.size(); ++pc) {
+    const Instruction& instruction = program.code[pc];
+    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+    for (int k = 0; k < op_source_count(instruction.op); ++k) {
+      if (sources[k] < uses.size() && uses[sources[k]].first_read == kNever) uses[sources[k]].first_read = pc;
+    }
+    registers_written(instruction).for_each([&](uint32_t reg) {
+      if (reg >= uses.size()) return;
+      ++uses[reg].writes;
+      uses[reg].last_write = pc;
+    });
+    const uint64_t elements = static_cast<uint64_t>(instruction.c) * static_cast<uint64_t>(instruction.imm);
+    if (instruction.op == Op::LoadIndexed) mark_range(uses, instruction.a, elements, &RegisterUse::ranged);
+    if (instruction.op == Op::StoreIndexed) mark_range(uses, instruction.dst, elements, &RegisterUse::ranged);
+    if (op_group(instruction.op) == OpGroup::Texture) mark_range(uses, instruction.b, 3, &RegisterUse::ranged);
+  }
+  return uses;
+}
+
+// Ops a jump lands on (the executor's links and rejoin points).
+bool is_jump_target(Op op) {
+  return op == Op::Else || op == Op::EndIf || op == Op::LoopContinue || op == Op::LoopEnd || op == Op::CallEnd;
+}
+
+}  // namespace
+
+ElidedCode elide_copies(const Program& program) {
+  const std::vector<Instruction>& code = program.code;
+  const std::vector<RegisterUse> uses = register_uses(program);
+  std::vector<uint32_t> replacement(program.register_count(), kNoRegister);
+  auto resolved = [&](uint32_t reg) { return reg < replacement.size() && replacement[reg] != kNoRegister ? replacement[reg] : reg; };
+  std::vector<bool> dropped(code.size(), false);
+
+  // Whether every live lane runs the instruction at hand: no if or loop is
+  // open, and no lane has returned from a call still open, or from main, or
+  // discarded (lanes that returned from a call that has ended run again).
+  int open_branches = 0;
+  std::vector<bool> call_returned;
+  int open_calls_returned = 0;
+  bool lanes_ended = false;
+  for (uint32_t pc = 0; pc < code.size(); ++pc) {
+    const Instruction& instruction = code[pc];
+    switch (instruction.op) {
+      case Op::Statement:
+      case Op::Nop: dropped[pc] = true; break;
+      case Op::IfBegin:
+      case Op::LoopBegin: ++open_branches; break;
+      case Op::EndIf:
+      case Op::LoopEnd: --open_branches; break;
+      case Op::CallBegin: call_returned.push_back(false); break;
+      case Op::CallEnd:
+        if (!call_returned.empty()) {
+          if (call_returned.back()) --open_calls_returned;
+          call_returned.pop_back();
+        }
+        break;
+      case Op::Return:
+        if (call_returned.empty()) {
+          lanes_ended = true;
+        } else if (!call_returned.back()) {
+          call_returned.back() = true;
+          ++open_calls_returned;
+        }
+        break;
+      case Op::Discard: lanes_ended = true; break;
+      case Op::Move: {
+        const bool every_live_lane = open_branches == 0 && open_calls_returned == 0 && !lanes_ended;
+        const uint32_t copied = resolved(instruction.a), target = instruction.dst;
+        if (!every_live_lane || copied >= uses.size() || target >= uses.size() || copied == target) break;
+        const RegisterUse& to = uses[target];
+        const RegisterUse& from = uses[copied];
+        const bool target_is_only_this = to.writes == 1 && !to.ranged && !to.output && to.first_read > pc;
+        const bool copied_stays = !from.ranged && (from.last_write == kNever || from.last_write < pc);
+        if (target_is_only_this && copied_stays &&
+            program.register_kinds[target] == program.register_kinds[copied]) {
+          replacement[target] = copied;
+          dropped[pc] = true;
+        }
+        break;
+      }
+      default: break;
+    }
+  }
+
+  // A jump to a target skips what comes just before it; so does the end.
+  auto keep_before = [&](size_t end) {
+    for (size_t pc = end; pc > 0 && dropped[pc - 1]; --pc) dropped[pc - 1] = false;
+  };
+  for (size_t pc = 0; pc < code.size(); ++pc) {
+    if (!dropped[pc] && is_jump_target(code[pc].op)) keep_before(pc);
+  }
+  keep_before(code.size());
+
+  ElidedCode elided;
+  uint32_t pending = 0;
+  for (uint32_t pc = 0; pc < code.size(); ++pc) {
+    if (dropped[pc]) {
+      ++pending;
+      continue;
+    }
+    Instruction instruction = code[pc];
+    uint32_t* sources[] = {&instruction.a, &instruction.b, &instruction.c, &instruction.d};
+    for (int k = 0; k < op_source_count(instruction.op); ++k) *sources[k] = resolved(*sources[k]);
+    elided.code.push_back(instruction);
+    elided.steps.push_back(1 + pending);
+    elided.original_pc.push_back(pc);
+    pending = 0;
+  }
+  return elided;
+}
+
+}  // namespace glint

@@ -1,0 +1,244 @@
+// Tests of interp/copy_elision: which copies and marks a run for outputs
+// drops, and that such a run gives run()'s outputs, step count and
+// step-budget error bit for bit.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "frontend/frontend.h"
+#include "interp/copy_elision.h"
+#include "interp/executor.h"
+#include "tests/program_builder.h"
+
+namespace glint {
+namespace {
+
+using testing_support::ProgramBuilder;
+
+constexpr LaneMask kAllLanes = ~LaneMask{0};
+
+// Lane l of `reg` holds l * scale.
+void fill_lanes(Executor& executor, uint32_t reg, float scale) {
+  for (int lane = 0; lane < kBatchLanes; ++lane) executor.lanes(reg)[lane].f = static_cast<float>(lane) * scale;
+}
+
+size_t count_op(const std::vector<Instruction>& code, Op op) {
+  size_t count = 0;
+  for (const Instruction& instruction : code) count += instruction.op == op ? 1 : 0;
+  return count;
+}
+
+uint64_t total_steps(const ElidedCode& elided) {
+  uint64_t total = 0;
+  for (uint32_t steps : elided.steps) total += steps;
+  return total;
+}
+
+TEST(CopyElision, StraightLineCopiesAndMarksGoAndTheirReadersReadTheSource) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 1);
+  const uint32_t color = builder.frag_color();
+  const uint32_t copy = builder.float_reg(), second = builder.float_reg(), doubled = builder.float_reg();
+  builder.emit(Op::Statement);
+  builder.emit(Op::Move, copy, x);
+  builder.emit(Op::Move, second, copy);
+  builder.emit(Op::Statement);
+  builder.emit(Op::FloatAdd, doubled, second, copy);
+  for (uint32_t c = 0; c < 4; ++c) builder.emit(Op::Move, color + c, doubled);
+
+  const ElidedCode elided = elide_copies(builder.program);
+  EXPECT_EQ(count_op(elided.code, Op::Statement), 0u);
+  // Only the copies into gl_FragColor, an output, stay.
+  EXPECT_EQ(count_op(elided.code, Op::Move), 4u);
+  ASSERT_EQ(elided.code.size(), 5u);
+  EXPECT_EQ(elided.code[0].op, Op::FloatAdd);
+  EXPECT_EQ(elided.code[0].a, x);
+  EXPECT_EQ(elided.code[0].b, x);
+  EXPECT_EQ(elided.steps[0], 5u);
+  EXPECT_EQ(elided.original_pc[0], 4u);
+  EXPECT_EQ(total_steps(elided), builder.program.code.size());
+
+  Executor whole(builder.program), for_outputs(builder.program);
+  fill_lanes(whole, x, 0.25f);
+  fill_lanes(for_outputs, x, 0.25f);
+  ASSERT_FALSE(whole.run(kAllLanes, ExecutionOptions{}).failed());
+  ASSERT_FALSE(for_outputs.run_for_outputs(kAllLanes, ExecutionOptions{}).failed());
+  EXPECT_EQ(for_outputs.steps(), whole.steps());
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    EXPECT_EQ(for_outputs.lanes(color)[lane].f, 0.5f * static_cast<float>(lane)) << lane;
+    EXPECT_EQ(for_outputs.lanes(color + 3)[lane].u, whole.lanes(color + 3)[lane].u) << lane;
+  }
+}
+
+TEST(CopyElision, CopiesSomeLanesMaySkipStay) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 1);
+  const uint32_t color = builder.frag_color();
+  const uint32_t half = builder.float_constant(0.5f), condition = builder.bool_reg();
+  const uint32_t in_branch = builder.float_reg(), after_discard = builder.float_reg();
+  builder.emit(Op::FloatLess, condition, x, half);
+  builder.if_begin(condition);
+  builder.emit(Op::Move, in_branch, x);           // only the lanes that take the branch
+  builder.emit(Op::Move, color, in_branch);
+  builder.end_if();
+  builder.emit(Op::Discard);                       // (no lane is left, but the analysis cannot know)
+  builder.emit(Op::Move, after_discard, x);
+  builder.emit(Op::Move, color + 1, after_discard);
+
+  const ElidedCode elided = elide_copies(builder.program);
+  EXPECT_EQ(count_op(elided.code, Op::Move), 4u);
+  EXPECT_EQ(elided.code.size(), builder.program.code.size());
+}
+
+TEST(CopyElision, ACopyIntoAVariableReadBeforeOrWrittenAgainOrOfAChangingOneStays) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 1);
+  const uint32_t color = builder.frag_color();
+  const uint32_t leftover = builder.float_reg(), twice = builder.float_reg(), source = builder.float_reg();
+  const uint32_t early_copy = builder.float_reg(), copy = builder.float_reg();
+  builder.emit(Op::Move, color, leftover);  // reads what the last batch left
+  builder.emit(Op::Move, leftover, x);
+  builder.emit(Op::Move, twice, x);
+  builder.emit(Op::Move, twice, color);  // written twice
+  builder.emit(Op::Move, color + 1, twice);
+  builder.emit(Op::FloatNegate, source, x);
+  builder.emit(Op::Move, early_copy, source);
+  builder.emit(Op::FloatAdd, source, x, x);  // the copied register changes after the copy
+  builder.emit(Op::Move, color + 2, early_copy);
+  builder.emit(Op::Move, copy, source);
+  builder.emit(Op::Move, color + 3, copy);
+
+  const ElidedCode elided = elide_copies(builder.program);
+  // Only `copy` goes: `source` is written for the last time before it.
+  EXPECT_EQ(elided.code.size(), builder.program.code.size() - 1);
+  EXPECT_EQ(elided.code.back().a, source);
+  EXPECT_EQ(elided.code[elided.code.size() - 2].a, early_copy);
+}
+
+TEST(CopyElision, MarksBeforeAJumpsTargetStaySoSkippedCodeIsNotCounted) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 1);
+  const uint32_t color = builder.frag_color();
+  const uint32_t never = builder.bool_reg();
+  builder.if_begin(never);
+  builder.emit(Op::Move, color, x);
+  builder.emit(Op::Statement);  // just before the endif the false lanes jump to
+  builder.end_if();
+  builder.emit(Op::Statement);
+  builder.emit(Op::Move, color + 1, x);
+
+  const ElidedCode elided = elide_copies(builder.program);
+  EXPECT_EQ(count_op(elided.code, Op::Statement), 1u);
+  Executor whole(builder.program), for_outputs(builder.program);
+  ASSERT_FALSE(whole.run(kAllLanes, ExecutionOptions{}).failed());
+  ASSERT_FALSE(for_outputs.run_for_outputs(kAllLanes, ExecutionOptions{}).failed());
+  EXPECT_EQ(whole.steps(), 4u);  // if, endif, stmt, mov: the branch is skipped
+  EXPECT_EQ(for_outputs.steps(), whole.steps());
+}
+
+// An endless loop whose body is mostly marks and copies: the budget runs out
+// on the same instruction, so the same message and line.
+TEST(CopyElision, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 1);
+  const uint32_t color = builder.frag_color();
+  const uint32_t copy = builder.float_reg();
+  builder.at_line(3);
+  builder.emit(Op::Statement);
+  builder.emit(Op::Move, copy, x);
+  builder.at_line(4);
+  builder.emit(Op::Statement);
+  builder.emit(Op::Move, color, copy);
+  builder.at_line(5);
+  builder.loop_begin();
+  builder.at_line(6);
+  builder.emit(Op::Statement);
+  builder.emit(Op::Statement);
+  builder.emit(Op::FloatAdd, color + 1, x, x);
+  builder.loop_end();
+
+  for (uint64_t budget : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 1000u, 1001u, 1002u}) {
+    ExecutionOptions options;
+    options.step_budget = budget;
+    Executor whole(builder.program), for_outputs(builder.program);
+    const ExecutionError expected = whole.run(kAllLanes, options);
+    const ExecutionError error = for_outputs.run_for_outputs(kAllLanes, options);
+    ASSERT_TRUE(expected.failed()) << budget;
+    EXPECT_EQ(error.message, expected.message) << budget;
+    EXPECT_EQ(error.where.line, expected.where.line) << budget;
+    EXPECT_EQ(for_outputs.steps(), whole.steps()) << budget;
+  }
+  ExecutionOptions options;
+  options.step_budget = 2;
+  Executor for_outputs(builder.program);
+  EXPECT_EQ(for_outputs.run_for_outputs(kAllLanes, options).where.line, 4u);  // the mark of line 4, dropped
+}
+
+// The lecture's Phong shading, compiled: the run for outputs drops most of
+// the code and still gives every lane's colour bit for bit.
+TEST(CopyElision, TheLecturesPhongShaderKeepsItsColours) {
+  ShaderPair pair;
+  pair.vertex.file = "phong.vert";
+  pair.vertex.text = "varying vec3 p; varying vec3 n;\n"
+                     "void main() { p = position; n = normal; gl_Position = vec4(position, 1.0); }\n";
+  pair.fragment.file = "phong.frag";
+  pair.fragment.text = R"(varying vec3 p;
+varying vec3 n;
+uniform vec3 light_position;
+vec3 phong(vec3 C, vec3 L, vec3 N, vec3 V) {
+  vec3 R = reflect(-L, N);
+  float dd = max(dot(N, L), 0.0);
+  float ds = pow(max(dot(R, V), 0.0), 50.0);
+  if (dd <= 0.0) { ds = 0.0; }
+  return C * (0.3 + 0.5 * dd + 0.8 * ds);
+}
+void main() {
+  vec3 L = normalize(light_position - p);
+  vec3 N = normalize(n);
+  vec3 V = normalize(-p);
+  gl_FragColor = vec4(phong(vec3(1.0, 0.5, 0.25), L, N, V), 1.0);
+}
+)";
+  const CompiledPair compiled = compile_pair(pair, MaterialOptions{});
+  ASSERT_TRUE(compiled.ok());
+  const Program& program = compiled.fragment;
+  const ElidedCode elided = elide_copies(program);
+  EXPECT_LT(elided.code.size() * 10, program.code.size() * 8);
+  EXPECT_EQ(total_steps(elided), program.code.size());
+
+  const Variable* p = program.find_varying("p");
+  const Variable* n = program.find_varying("n");
+  const Variable* light = program.find_uniform("light_position");
+  ASSERT_TRUE(p && n && light);
+  Executor whole(program), for_outputs(program);
+  for (Executor* run : {&whole, &for_outputs}) {
+    for (uint32_t c = 0; c < 3; ++c) {
+      fill_lanes(*run, p->first_register + c, 0.03f * static_cast<float>(c + 1) - 0.9f);
+      run->broadcast(light->first_register + c, Scalar{.f = 5.0f});
+    }
+    // Normals on both sides of the light, and a zero one (NaN from normalize).
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      run->lanes(n->first_register)[lane].f = static_cast<float>(lane % 3 - 1);
+      run->lanes(n->first_register + 1)[lane].f = static_cast<float>((lane / 3) % 3 - 1);
+      run->lanes(n->first_register + 2)[lane].f = static_cast<float>((lane / 9) % 3 - 1);
+    }
+  }
+  ASSERT_FALSE(whole.run(kAllLanes, ExecutionOptions{}).failed());
+  ASSERT_FALSE(for_outputs.run_for_outputs(kAllLanes, ExecutionOptions{}).failed());
+  EXPECT_EQ(for_outputs.steps(), whole.steps());
+  const uint32_t color = program.builtins.frag_color;
+  int lit = 0, unlit = 0;
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    for (uint32_t c = 0; c < 4; ++c) {
+      EXPECT_EQ(for_outputs.lanes(color + c)[lane].u, whole.lanes(color + c)[lane].u) << lane << " " << c;
+    }
+    lit += whole.lanes(color)[lane].f > 0.3f ? 1 : 0;
+    unlit += whole.lanes(color)[lane].f == 0.3f ? 1 : 0;
+  }
+  // Lanes face the light and away from it, so the if divides them.
+  EXPECT_GT(lit, 0);
+  EXPECT_GT(unlit, 0);
+}
+
+}  // namespace
+}  // namespace glint
