@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "frontend/frontend.h"
 #include "runtime/observer.h"
+#include "runtime/pipeline/output_merge.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/geometry.h"
@@ -356,6 +358,47 @@ TEST(SceneLoad, MergingAKnotAllocatesPerBufferNotPerFace) {
   EXPECT_EQ(removed, 401u * 81u - 400u * 80u) << "the seams merge";
   EXPECT_EQ(drawn.vertex_count, 400u * 80u * 2u * 3u);
   EXPECT_LT(counted_allocations.load(), 64u);
+}
+
+// The batch clamp gives clamp_unit's bits for every lane (NaN and negatives
+// +0, -0 kept, above 1 one) and counts the lanes with NaN or ±Inf in any
+// channel, none past `count`.
+TEST(OutputMerge, ClampColorsIsClampUnitOfEveryLane) {
+  const float infinity = std::numeric_limits<float>::infinity();
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::quiet_NaN(),
+                            infinity, -infinity, 0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 2.0f),
+                            std::nextafter(1.0f, 0.0f), std::numeric_limits<float>::denorm_min(), -1e-30f, 0.5f,
+                            3.0e38f, -2.0f, 0.25f, 0.75f};
+  constexpr int kSpecials = sizeof specials / sizeof specials[0];
+  std::vector<Scalar> channels[4];
+  for (int c = 0; c < 4; ++c) {
+    channels[c].resize(kBatchLanes);
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      // Channel c of lane l: a special value, or plain colour for most lanes of channels 1..3.
+      const int pick = (lane * (c + 3) + c) % kSpecials;
+      channels[c][lane].f = c == 0 || lane % 5 == 0 ? specials[pick] : 0.125f * static_cast<float>(c);
+    }
+  }
+  const Scalar* const lanes[4] = {channels[0].data(), channels[1].data(), channels[2].data(), channels[3].data()};
+  for (int count : {1, 3, 4, 5, 17, 63, 64}) {
+    alignas(64) float clamped[4][kBatchLanes];
+    const uint64_t non_finite = OutputMerge::clamp_colors(count, lanes, clamped);
+    uint64_t expected_non_finite = 0;
+    for (int lane = 0; lane < count; ++lane) {
+      bool finite = true;
+      for (int c = 0; c < 4; ++c) {
+        const float expected = OutputMerge::clamp_unit(lanes[c][lane].f);
+        uint32_t expected_bits, actual_bits;
+        std::memcpy(&expected_bits, &expected, 4);
+        std::memcpy(&actual_bits, &clamped[c][lane], 4);
+        EXPECT_EQ(actual_bits, expected_bits) << "count " << count << ", lane " << lane << ", channel " << c;
+        finite = finite && std::isfinite(lanes[c][lane].f);
+      }
+      expected_non_finite += finite ? 0 : 1;
+    }
+    EXPECT_EQ(non_finite, expected_non_finite) << "count " << count;
+    EXPECT_GT(expected_non_finite, 0u);
+  }
 }
 
 }  // namespace

@@ -448,18 +448,10 @@ void FragmentStage::flush_pixels() {
     for (int c = 0; c < 4; ++c) color_lanes[c] = executor_.lanes(color_register_ + c);
   }
   if (early_depth_ && discarded == 0 && color_register_ != kNoRegister && merge_.writes_plain_color()) {
-    // The common case: every pixel is written, so the clamp runs a
-    // component at a time over the batch (vectorized), then one store per pixel.
+    // The common case: every pixel is written, so the clamp runs over the
+    // whole batch four lanes at a time, then one store per pixel.
     alignas(64) float clamped[4][kBatchLanes];
-    uint32_t non_finite[kBatchLanes] = {};
-    for (int c = 0; c < 4; ++c) {
-      for (int slot = 0; slot < count; ++slot) {
-        const float value = color_lanes[c][slot].f;
-        non_finite[slot] |= static_cast<uint32_t>(!std::isfinite(value));
-        clamped[c][slot] = OutputMerge::clamp_unit(value);
-      }
-    }
-    for (int slot = 0; slot < count; ++slot) statistics_.fragments_non_finite_colour += non_finite[slot];
+    statistics_.fragments_non_finite_colour += OutputMerge::clamp_colors(count, color_lanes, clamped);
     merge_.write_clamped_colors(count, pixel_x_, pixel_y_, clamped);
     return;
   }

@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace glint {
 
@@ -13,6 +18,44 @@ namespace {
 float stored_unorm8(float value) { return static_cast<float>(unorm8(value)) / 255.0f; }
 
 }  // namespace
+
+// Four lanes at a time with SSE2, which every x86-64 has: min(value, 1)
+// gives `value < 1 ? value : 1` (MINPS returns its second operand unless the
+// first is less), and the mask of `value >= 0`, false for NaN, makes
+// negatives and NaN +0 while -0 stays, as clamp_unit does.
+uint64_t OutputMerge::clamp_colors(int count, const Scalar* const channels[4], float (*clamped)[kBatchLanes]) {
+#if defined(__x86_64__)
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  uint64_t non_finite = 0;
+  for (int slot = 0; slot < count; slot += 4) {
+    __m128 not_finite = _mm_setzero_ps();
+    for (int c = 0; c < 4; ++c) {
+      const __m128 value = _mm_loadu_ps(&channels[c][slot].f);
+      // !(|value| < inf): NaN and ±Inf.
+      not_finite = _mm_or_ps(not_finite, _mm_cmpnlt_ps(_mm_and_ps(value, magnitude), infinity));
+      _mm_storeu_ps(&clamped[c][slot], _mm_and_ps(_mm_min_ps(value, one), _mm_cmpge_ps(value, zero)));
+    }
+    const int in_batch = std::min(4, count - slot);
+    const unsigned lanes = static_cast<unsigned>(_mm_movemask_ps(not_finite)) & ((1u << in_batch) - 1u);
+    // Four bits added by hand: baseline x86-64 has no POPCNT, and std::popcount would be a libgcc call.
+    non_finite += (lanes & 1u) + ((lanes >> 1) & 1u) + ((lanes >> 2) & 1u) + (lanes >> 3);
+  }
+  return non_finite;
+#else
+  uint64_t non_finite = 0;
+  for (int slot = 0; slot < count; ++slot) {
+    bool finite = true;
+    for (int c = 0; c < 4; ++c) {
+      finite = finite && std::isfinite(channels[c][slot].f);
+      clamped[c][slot] = clamp_unit(channels[c][slot].f);
+    }
+    non_finite += finite ? 0 : 1;
+  }
+  return non_finite;
+#endif
+}
 
 MergeState merge_state(const Material& material) {
   MergeState state;

@@ -81,6 +81,10 @@ class OutputMerge {
 
   // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).
   static float clamp_unit(float value) { return value >= 0.0f ? (value < 1.0f ? value : 1.0f) : 0.0f; }
+  // clamp_unit of the first `count` lanes of four channels, into one array
+  // per channel; returns how many of those lanes hold NaN or ±Inf in any
+  // channel, for RenderStatistics.
+  static uint64_t clamp_colors(int count, const Scalar* const channels[4], float (*clamped)[kBatchLanes]);
 
  private:
   void blend(float destination[4], const float color[4]) const;
