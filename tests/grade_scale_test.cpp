@@ -204,10 +204,15 @@ TEST_F(ShardedClass, MergeRefusesWhatIsNotOneClass) {
   refused(" " + shards_[0] + " " + other_assignment + " " + shards_[2],
           "was graded against another assignment than shard 1/3 ('" + shards_[0] + "'): assignment.toml differs");
 
-  // Another build of glint: the same program with a byte more, which runs the same and hashes apart.
+  // Another build of glint: the same program with another build ID (a byte of its GNU build-ID note
+  // changed), which runs the same and fingerprints apart.
   const std::string program = folder + "/glint_other_build";
-  fs::copy_file(std::string(GLINT_BINARY_DIR) + "/glint", program);
-  std::ofstream(program, std::ios::binary | std::ios::app) << '\n';
+  std::string bytes = read_text(std::string(GLINT_BINARY_DIR) + "/glint");
+  const size_t note = bytes.find(std::string("\x04\0\0\0\x14\0\0\0\x03\0\0\0GNU\0", 16));
+  ASSERT_NE(note, std::string::npos) << "glint has no GNU build ID note";
+  bytes[note + 16] = static_cast<char>(bytes[note + 16] ^ 0x5a);
+  write_text(program, bytes);
+  fs::permissions(program, fs::perms::owner_all, fs::perm_options::add);
   const std::string other_glint = folder + "/other_glint";
   run = grade("grade " + kAssignment + joined(kClass) + " -q --shard 2/3 --out " + other_glint, program);
   ASSERT_LE(run.exit_code, 1) << run.output;

@@ -133,6 +133,30 @@ void /* entry */ main
 
 }  // namespace
 
+// The fingerprint is of the build ID the linker wrote, found here in the
+// file's bytes (a note: name size 4, type NT_GNU_BUILD_ID, "GNU") rather
+// than through the mapped program headers the fingerprint reads.
+TEST(Fingerprint, ProgramFingerprintIsOfTheExecutablesBuildId) {
+  using glint::grade::executable_build_id;
+  using glint::grade::hash_bytes;
+  using glint::grade::hex_hash;
+  using glint::grade::kHashSeed;
+  const std::string bytes = glint::grade::read_file_bytes("/proc/self/exe");
+  const std::string marker("\x04\0\0\0", 4);
+  const std::string type_and_name("\x03\0\0\0GNU\0", 8);
+  std::string id_in_file;
+  for (size_t at = bytes.find(type_and_name); at != std::string::npos; at = bytes.find(type_and_name, at + 1)) {
+    if (at < 8 || bytes.compare(at - 8, 4, marker) != 0) continue;
+    const size_t size = static_cast<unsigned char>(bytes[at - 4]);
+    id_in_file = bytes.substr(at + 8, size);
+    break;
+  }
+  ASSERT_EQ(id_in_file.size(), 20u) << "the test program has no GNU build ID note";
+  EXPECT_EQ(executable_build_id(), id_in_file);
+  EXPECT_EQ(glint::grade::program_fingerprint(), hex_hash(hash_bytes(kHashSeed, "build-id:" + id_in_file)));
+  EXPECT_NE(glint::grade::program_fingerprint(), hex_hash(hash_bytes(kHashSeed, bytes)));
+}
+
 TEST(FunctionSignatures, FromTheAstWhateverTheLayout) {
   const glint::FunctionListing listing =
       glint::list_functions(fragment_source(kAwkwardShader), glint::Stage::Fragment, shader_material());

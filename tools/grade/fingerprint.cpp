@@ -1,9 +1,13 @@
 #include "tools/grade/fingerprint.h"
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <elf.h>
+#include <link.h>
 
 namespace glint::grade {
 
@@ -52,8 +56,45 @@ std::vector<std::pair<std::string, std::string>> assignment_fingerprints(const A
   return files;
 }
 
+std::string executable_build_id() {
+  std::string id;
+  // The first object dl_iterate_phdr reports is the executable itself.
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* found) -> int {
+        for (int i = 0; i < info->dlpi_phnum; ++i) {
+          const ElfW(Phdr)& segment = info->dlpi_phdr[i];
+          if (segment.p_type != PT_NOTE) continue;
+          // A note's name and description are padded to the segment's alignment (4, or 8 for GNU properties).
+          const size_t align = segment.p_align == 8 ? 8 : 4;
+          auto padded = [align](size_t size) { return (size + align - 1) / align * align; };
+          const char* note = reinterpret_cast<const char*>(info->dlpi_addr + segment.p_vaddr);
+          const char* const end = note + segment.p_memsz;
+          while (note + sizeof(ElfW(Nhdr)) <= end) {
+            const auto* header = reinterpret_cast<const ElfW(Nhdr)*>(note);
+            const char* name = note + sizeof(ElfW(Nhdr));
+            const char* description = name + padded(header->n_namesz);
+            if (description + header->n_descsz > end) break;
+            if (header->n_type == NT_GNU_BUILD_ID && header->n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0) {
+              static_cast<std::string*>(found)->assign(description, header->n_descsz);
+              return 1;
+            }
+            note = description + padded(header->n_descsz);
+          }
+        }
+        return 1;
+      },
+      &id);
+  return id;
+}
+
+// The linker's build ID is a hash of the whole executable already, and is
+// mapped: hashing the 11 MB file instead took a batch parent about 90 ms
+// before its first child could start. A glint linked without one is hashed.
 std::string program_fingerprint() {
-  static const std::string fingerprint = hex_hash(hash_bytes(kHashSeed, read_file_bytes("/proc/self/exe")));
+  static const std::string fingerprint = [] {
+    const std::string id = executable_build_id();
+    return hex_hash(hash_bytes(kHashSeed, id.empty() ? read_file_bytes("/proc/self/exe") : "build-id:" + id));
+  }();
   return fingerprint;
 }
 

@@ -25,7 +25,12 @@ std::string read_file_bytes(const std::string& path, uint64_t offset = 0);
 // machine that holds the same files, wherever they are.
 std::vector<std::pair<std::string, std::string>> assignment_fingerprints(const Assignment& assignment);
 
-// The hash of this glint program's bytes: a rebuilt glint grades again.
+// The raw GNU build ID (NT_GNU_BUILD_ID) of this executable, read from its
+// mapped notes; empty when it was linked without one.
+std::string executable_build_id();
+
+// The hash of this glint program: of its build ID, else of its bytes. A
+// rebuilt glint grades again.
 std::string program_fingerprint();
 
 }  // namespace glint::grade
