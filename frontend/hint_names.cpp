@@ -447,7 +447,12 @@ std::string undeclared_hint(const std::string& name, uint32_t line, const Shader
            (similar.empty() ? std::string() : ", or did you mean '" + similar + "'?");
   }
   if (!similar.empty()) {
-    return "did you mean '" + similar + "'? (names are case-sensitive)";
+    // The case note only where case is the whole difference (modelviewMatrix), not a spelling (gl_FragColour).
+    const bool only_case = similar.size() == name.size() &&
+                           std::equal(similar.begin(), similar.end(), name.begin(), [](char a, char b) {
+                             return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+                           });
+    return "did you mean '" + similar + "'?" + (only_case ? " (names are case-sensitive)" : "");
   }
   if (name.rfind("gl_", 0) == 0) {
     std::string hint = "names beginning with gl_ belong to GLSL's built-ins, and the " +

@@ -312,7 +312,8 @@ TEST(AddHints, MisspelledNameGetsADidYouMean) {
       diagnose("ERROR: 1:3: 'modelviewMatrix' : undeclared identifier \n", source, Stage::Vertex);
   ASSERT_EQ(diagnostics.size(), 1u);
   EXPECT_EQ(diagnostics[0].column, 35u);
-  EXPECT_TRUE(contains(diagnostics[0].hint, "did you mean 'modelViewMatrix'?")) << diagnostics[0].hint;
+  EXPECT_TRUE(contains(diagnostics[0].hint, "did you mean 'modelViewMatrix'? (names are case-sensitive)"))
+      << diagnostics[0].hint;
 }
 
 TEST(AddHints, UnbalancedBraces) {
@@ -805,6 +806,14 @@ TEST(Hints, NoSuggestionThatCannotBeTheFix) {
   error = first_error_of(kRawVertex, "precision mediump float;\nuniform vec3 light_color;\n"
                                      "void main() { gl_FragColor = vec4( light_colour, 1.0 ); }\n");
   EXPECT_TRUE(contains(error.hint, "did you mean 'light_color'?")) << error.hint;
+}
+
+// The case note belongs only where case is all that differs.
+TEST(AddHints, AMisspellingIsNotCalledACaseMistake) {
+  const Diagnostic error = first_error_of(kRawVertex, "precision mediump float;\nuniform vec3 light_color;\n"
+                                                      "void main() { gl_FragColour = vec4( light_color, 1.0 ); }\n");
+  EXPECT_TRUE(contains(error.hint, "did you mean 'gl_FragColor'?")) << error.hint;
+  EXPECT_FALSE(contains(error.hint, "case")) << error.hint;
 }
 
 }  // namespace
