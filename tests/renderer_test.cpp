@@ -180,16 +180,16 @@ TEST(Renderer, PairsDrawnInTurnEachGiveTheirOwnFrame) {
 }
 
 // glint grade draws one pair on several scenes in turn, each with its own
-// copy of the knot; the vertex stage keeps the last few numberings of
-// distinct vertices. Every draw still shades what a fresh render shades,
-// when the copies number alike and when one numbers differently, and after
-// more scenes than are kept.
+// copy of the knot; the renderer keeps the last few numberings of distinct
+// vertices. Every draw still shades what a fresh render shades, when the
+// copies number alike and when one numbers differently, and after more
+// scenes than are kept.
 TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
   RenderOptions options = sized(71, 64);
   Renderer renderer(options);
   std::vector<Scene> scenes;
-  for (int angle = 0; angle < 400; angle += 40) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
+  for (int angle = 0; angle < 400; angle += 10) scenes.push_back(lecture_scene(angle, kLitVertex, kLitFragment));
   // Two copies whose normals are nudged by vertex number: most vertices the knot shared now differ.
   for (size_t split : {1u, 4u}) {
     Geometry copy = *scenes[split].meshes[0].geometry;
@@ -199,10 +199,12 @@ TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   }
   const std::vector<MeshPrograms> programs(1, MeshPrograms{&lit.vertex, &lit.fragment});
   std::vector<uint64_t> shaded_first(scenes.size(), 0);
-  // Kept ones found again (0, 1, 0 …); ten scenes, more than are kept, so
-  // 0 and 1 are evicted and numbered again.
-  const size_t order[] = {0, 1, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 0, 1, 2, 9, 8, 0, 4, 4};
-  for (size_t draw = 0; draw < std::size(order); ++draw) {
+  // Kept ones found again (0, 1, 0 …); forty scenes, more than are kept,
+  // so 0 and 1 are evicted and numbered again.
+  std::vector<size_t> order = {0, 1, 0, 1};
+  for (size_t which = 2; which < scenes.size(); ++which) order.push_back(which);
+  order.insert(order.end(), {0, 1, 2, 39, 38, 0, 4, 4});
+  for (size_t draw = 0; draw < order.size(); ++draw) {
     const size_t which = order[draw];
     const Scene& scene = scenes[which];
     const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
@@ -214,6 +216,44 @@ TEST(Renderer, ScenesDrawnInTurnEachGetTheirOwnVertexNumbering) {
   }
   EXPECT_GT(shaded_first[1], 2 * shaded_first[0]) << "the split copy shades more vertices than the merged knot";
   EXPECT_EQ(shaded_first[0], shaded_first[2]);
+}
+
+// The renderer's pairs share numberings, which must follow what each binds:
+// a pair reading position and uv numbers the split knot as the merged one,
+// a pair reading its normals does not, and both meet a fresh render in turn
+// on the same geometry.
+TEST(Renderer, PairsSharingNumberingsEachNumberByTheirOwnAttributes) {
+  // As many bound components as the lit pair's (3 + 3), from other attributes (3 + 2 + a missing 1).
+  const char* const position_only = "attribute float extra;\n"
+                                    "varying vec3 point_position;\n"
+                                    "void main() {\n"
+                                    "  point_position = (modelViewMatrix * vec4(position, 1.0)).xyz;\n"
+                                    "  gl_Position = projectionMatrix * vec4(point_position, 1.0 + 0.0 * (uv.x + uv.y + extra));\n"
+                                    "}\n";
+  const char* const position_fragment = "varying vec3 point_position;\n"
+                                         "void main() { gl_FragColor = vec4(fract(point_position), 1.0); }\n";
+  const CompiledPair lit = compile(kLitVertex, kLitFragment, /*raw=*/false);
+  const CompiledPair plain = compile(position_only, position_fragment, /*raw=*/false);
+  ASSERT_TRUE(lit.ok() && plain.ok());
+  Scene scene = lecture_scene(30, kLitVertex, kLitFragment);
+  Geometry copy = *scene.meshes[0].geometry;
+  std::vector<float>& normals = const_cast<std::vector<float>&>(copy.find("normal")->data);
+  for (size_t v = 0; v < normals.size() / 3; ++v) normals[v * 3] += 1e-3f * static_cast<float>(v % 7 + 1);
+  scene.meshes[0].geometry = std::make_shared<const Geometry>(std::move(copy));
+  RenderOptions options = sized(64, 60);
+  Renderer renderer(options);
+  uint64_t shaded[2] = {0, 0};
+  for (int draw = 0; draw < 6; ++draw) {
+    const CompiledPair& pair = draw % 2 == 0 ? lit : plain;
+    const std::vector<MeshPrograms> programs(1, MeshPrograms{&pair.vertex, &pair.fragment});
+    const RenderResult fresh = render(scene, scene.cameras.at(0), programs, options);
+    const RenderResult& kept = renderer.draw(scene, scene.cameras.at(0), programs);
+    const std::string what = "draw " + std::to_string(draw);
+    expect_same_frame(kept, fresh, what);
+    EXPECT_EQ(kept.statistics.vertices_shaded, fresh.statistics.vertices_shaded) << what;
+    shaded[draw % 2] = kept.statistics.vertices_shaded;
+  }
+  EXPECT_GT(shaded[0], 2 * shaded[1]) << "the normals split vertices only for the pair that reads them";
 }
 
 // Sees every batch and changes nothing.

@@ -390,6 +390,7 @@ Renderer::Renderer(const RenderOptions& options) : options_(options) {
   stripes_ = framebuffer_stripes(options.width, options.height);
   bands_ = std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, stripes_.size());
   pool_ = std::make_unique<WorkerPool>(std::max(options.threads, 1));
+  vertex_numberings_ = std::make_unique<VertexNumberings>();
   size_frame();
 }
 
@@ -459,7 +460,7 @@ Renderer::MeshDraw& Renderer::mesh_draw(size_t mesh, const MeshPrograms& program
   draw->vertex_serial = programs.vertex->serial.value();
   draw->fragment_serial = programs.fragment->serial.value();
   draw->layout = link_varyings(*programs.vertex, *programs.fragment, draw->link_warnings);
-  draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get());
+  draw->vertex_stage = std::make_unique<VertexStage>(*programs.vertex, pool_.get(), vertex_numberings_.get());
   draw->merge = std::make_unique<OutputMerge>(result_.frame, MergeState{});
   draw->clippers.assign(pool_->size(), Clipper(draw->layout.components));
   draw->statistics.resize(bands_);

@@ -105,7 +105,8 @@ VaryingLayout vertex_output_layout(const Program& vertex) {
   return layout;
 }
 
-VertexStage::VertexStage(const Program& vertex, WorkerPool* pool) : program_(vertex), pool_(pool) {}
+VertexStage::VertexStage(const Program& vertex, WorkerPool* pool, VertexNumberings* numberings)
+    : program_(vertex), pool_(pool), numberings_(numberings != nullptr ? numberings : &own_numberings_) {}
 
 VertexStage::~VertexStage() = default;
 
@@ -170,8 +171,9 @@ uint32_t attribute_bits(const AttributeBinding& binding, uint32_t vertex) {
   return bits;
 }
 
-bool same_binding(const AttributeBinding& a, const AttributeBinding& b) {
-  return a.reg == b.reg && a.source == b.source && a.component == b.component && a.constant == b.constant;
+// The same values for every vertex, whichever register they go to.
+bool same_values(const AttributeBinding& a, const AttributeBinding& b) {
+  return a.source == b.source && a.component == b.component && a.constant == b.constant;
 }
 
 const float* storage_of(const AttributeBinding& binding) {
@@ -208,17 +210,18 @@ void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uin
   for (uint32_t slot = 0; slot < vertices_.size(); ++slot) slot_of_vertex[vertices_[slot]] = slot;
 }
 
-bool VertexStage::NumberingKey::operator==(const NumberingKey& other) const {
+bool VertexNumberings::Key::operator==(const Key& other) const {
   if (geometry != other.geometry || serial != other.serial || vertex_count != other.vertex_count ||
       storage != other.storage || bindings.size() != other.bindings.size())
     return false;
   for (size_t b = 0; b < bindings.size(); ++b)
-    if (!same_binding(bindings[b], other.bindings[b])) return false;
+    if (!same_values(bindings[b], other.bindings[b])) return false;
   return true;
 }
 
-VertexStage::VertexNumbering VertexStage::distinct_vertices(const Geometry& geometry) const {
-  VertexNumbering numbering;
+VertexNumberings::Numbering VertexNumberings::number(const Geometry& geometry,
+                                                     const std::vector<AttributeBinding>& bindings) {
+  Numbering numbering;
   numbering.slots.assign(geometry.vertex_count, kNotShaded);
   // An open-addressing table of first vertices, keyed by a hash of the
   // attribute bits and checked value by value.
@@ -227,7 +230,7 @@ VertexStage::VertexNumbering VertexStage::distinct_vertices(const Geometry& geom
   std::vector<uint32_t> table(capacity, kNotShaded);
   for (uint32_t v = 0; v < geometry.vertex_count; ++v) {
     uint64_t hash = 0x9e3779b97f4a7c15ull;
-    for (const AttributeBinding& binding : bindings_) {
+    for (const AttributeBinding& binding : bindings) {
       hash = (hash ^ attribute_bits(binding, v)) * 0xff51afd7ed558ccdull;
       hash ^= hash >> 29;
     }
@@ -239,7 +242,7 @@ VertexStage::VertexNumbering VertexStage::distinct_vertices(const Geometry& geom
         numbering.vertices.push_back(v);
         break;
       }
-      const bool equal = std::all_of(bindings_.begin(), bindings_.end(), [&](const AttributeBinding& binding) {
+      const bool equal = std::all_of(bindings.begin(), bindings.end(), [&](const AttributeBinding& binding) {
         return attribute_bits(binding, v) == attribute_bits(binding, first);
       });
       if (equal) {
@@ -251,16 +254,20 @@ VertexStage::VertexNumbering VertexStage::distinct_vertices(const Geometry& geom
   return numbering;
 }
 
+const VertexNumberings::Numbering& VertexNumberings::of(const Geometry& geometry,
+                                                        const std::vector<AttributeBinding>& bindings) {
+  Key key{&geometry, geometry.serial.value(), geometry.vertex_count, bindings, {}};
+  for (const AttributeBinding& binding : bindings) key.storage.push_back(storage_of(binding));
+  if (const Numbering* numbering = kept_.find(key)) return *numbering;
+  const Numbering& numbering = kept_.keep(std::move(key), number(geometry, bindings));
+  kept_.trim(kKeptEntries, [](const Numbering& kept) { return kept.vertices.size() + kept.slots.size(); });
+  return numbering;
+}
+
 void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
-  NumberingKey key{&geometry, geometry.serial.value(), geometry.vertex_count, bindings_, {}};
-  for (const AttributeBinding& binding : bindings_) key.storage.push_back(storage_of(binding));
-  const VertexNumbering* numbering = numberings_.find(key);
-  if (numbering == nullptr) {
-    numbering = &numberings_.keep(std::move(key), distinct_vertices(geometry));
-    numberings_.trim(kKeptEntries, [](const VertexNumbering& kept) { return kept.vertices.size() + kept.slots.size(); });
-  }
-  vertices_ = numbering->vertices;
-  slot_of_vertex = numbering->slots;
+  const VertexNumberings::Numbering& numbering = numberings_->of(geometry, bindings_);
+  vertices_ = numbering.vertices;
+  slot_of_vertex = numbering.slots;
 }
 
 // Worker w shades batches w, w + workers, …; each batch writes only its own

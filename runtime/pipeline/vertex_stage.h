@@ -73,6 +73,42 @@ struct AttributeBinding {
   float constant = 0.0f;                    // value when the source lacks the component
 };
 
+// The numberings of non-indexed geometries' distinct vertices, kept for
+// the vertex stages that share them. A numbering depends on the geometry
+// and on which attribute components are bound, not on the program or its
+// registers: a renderer's program pairs share theirs, and glint grade draws
+// a dozen pairs on the same six scenes, each with its own copy of the knot.
+// The last kKept are kept, each for as long as its geometry and bindings
+// stay the same; older ones give way beyond kKeptEntries vertex entries
+// (16 MB), so big geometries keep only the newest.
+class VertexNumberings {
+ public:
+  struct Numbering {
+    std::vector<uint32_t> vertices;  // slot -> geometry vertex
+    std::vector<uint32_t> slots;     // geometry vertex -> slot
+  };
+  // One vertex per distinct set of the bound attributes' bits, in vertex
+  // order; made when none is kept for this geometry and these bindings.
+  const Numbering& of(const Geometry& geometry, const std::vector<AttributeBinding>& bindings);
+
+ private:
+  static constexpr size_t kKept = 32;
+  static constexpr size_t kKeptEntries = size_t{1} << 22;
+  // What a numbering holds for: the geometry (by its serial too: another
+  // may be built where it was, even on its storage), its attribute storage
+  // and the bindings' sources, components and defaults.
+  struct Key {
+    const Geometry* geometry = nullptr;
+    uint64_t serial = 0;
+    uint32_t vertex_count = 0;
+    std::vector<AttributeBinding> bindings;
+    std::vector<const float*> storage;
+    bool operator==(const Key& other) const;
+  };
+  static Numbering number(const Geometry& geometry, const std::vector<AttributeBinding>& bindings);
+  KeptList<Key, Numbering> kept_{kKept};
+};
+
 // Shades every vertex the geometry's triangles use, each once. Attributes
 // bind by name; one the geometry lacks reads (0,0,0,1), with a warning.
 // run() returns the executor's error when a batch stops early (step budget).
@@ -82,8 +118,9 @@ struct AttributeBinding {
 // when the geometry grows.
 class VertexStage {
  public:
-  // `pool` may be null (one thread); both must outlive the stage.
-  VertexStage(const Program& vertex, WorkerPool* pool);
+  // `pool` may be null (one thread); `numberings` may be null (the stage
+  // keeps its own). Both must outlive the stage.
+  VertexStage(const Program& vertex, WorkerPool* pool, VertexNumberings* numberings = nullptr);
   ~VertexStage();
 
   ExecutionError run(const Geometry& geometry, const std::vector<UniformAssignment>& uniforms,
@@ -97,30 +134,6 @@ class VertexStage {
 
   // Both fill vertices_ (slot -> geometry vertex) and `slot_of_vertex`.
   // Non-indexed geometry: one vertex per distinct set of attribute values.
-  // The last kKeptNumberings numberings are kept, each for as long as its
-  // geometry and bindings stay the same: glint grade draws one program pair
-  // on several scenes in turn (six in the lecture's assignment), each with
-  // its own copy of the knot. Older ones give way beyond kKeptEntries
-  // vertex entries (16 MB), so big geometries keep only the newest.
-  static constexpr size_t kKeptNumberings = 8;
-  static constexpr size_t kKeptEntries = size_t{1} << 22;
-  // What a numbering holds for: the geometry (by its serial too: another
-  // may be built where it was, even on its storage), its attribute storage
-  // and the bindings, which stay the same from frame to frame.
-  struct NumberingKey {
-    const Geometry* geometry = nullptr;
-    uint64_t serial = 0;
-    uint32_t vertex_count = 0;
-    std::vector<AttributeBinding> bindings;
-    std::vector<const float*> storage;
-    bool operator==(const NumberingKey& other) const;
-  };
-  struct VertexNumbering {
-    std::vector<uint32_t> vertices;  // slot -> geometry vertex
-    std::vector<uint32_t> slots;     // geometry vertex -> slot
-  };
-  // One vertex per distinct set of the bound attributes' bits, in vertex order.
-  VertexNumbering distinct_vertices(const Geometry& geometry) const;
   void number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex);
   // Indexed geometry, or any geometry under an observer: every vertex used.
   void number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
@@ -133,7 +146,8 @@ class VertexStage {
   std::vector<AttributeBinding> bindings_;
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
-  KeptList<NumberingKey, VertexNumbering> numberings_{kKeptNumberings};
+  VertexNumberings own_numberings_;
+  VertexNumberings* numberings_;  // the renderer's, or own_numberings_
 };
 
 // One run of a VertexStage with its own threads, for callers that shade once.
