@@ -447,11 +447,9 @@ std::string undeclared_hint(const std::string& name, uint32_t line, const Shader
            (similar.empty() ? std::string() : ", or did you mean '" + similar + "'?");
   }
   if (!similar.empty()) {
-    // The case note only where case is the whole difference (modelviewMatrix), not a spelling (gl_FragColour).
-    const bool only_case = similar.size() == name.size() &&
-                           std::equal(similar.begin(), similar.end(), name.begin(), [](char a, char b) {
-                             return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
-                           });
+    // The case note only where case is the whole difference (modelviewMatrix), not a spelling
+    // (gl_FragColour): edit_distance ignores case, so it is 0 just then.
+    const bool only_case = edit_distance(similar, name) == 0;
     return "did you mean '" + similar + "'?" + (only_case ? " (names are case-sensitive)" : "");
   }
   if (name.rfind("gl_", 0) == 0) {

@@ -71,15 +71,18 @@ ElidedCode elide_copies(const Program& program) {
   const std::vector<Instruction>& code = program.code;
   const std::vector<RegisterUse> uses = register_uses(program);
   std::vector<uint32_t> replacement(program.register_count(), kNoRegister);
-  auto resolved = [&](uint32_t reg) { return reg < replacement.size() && replacement[reg] != kNoRegister ? replacement[reg] : reg; };
+  auto resolved = [&](uint32_t reg) {
+    return reg < replacement.size() && replacement[reg] != kNoRegister ? replacement[reg] : reg;
+  };
   std::vector<bool> dropped(code.size(), false);
 
   // Whether every live lane runs the instruction at hand: no if or loop is
-  // open, and no lane has returned from a call still open, or from main, or
-  // discarded (lanes that returned from a call that has ended run again).
+  // open, no lane has returned from a call still open, and none has
+  // returned from main or discarded. Lanes that return wait at the end of
+  // their own call, so only the outermost open call with a return matters.
   int open_branches = 0;
-  std::vector<bool> call_returned;
-  int open_calls_returned = 0;
+  size_t open_calls = 0;
+  size_t returned_from_call = 0;  // the depth of that call; 0 when there is none
   bool lanes_ended = false;
   for (uint32_t pc = 0; pc < code.size(); ++pc) {
     const Instruction& instruction = code[pc];
@@ -90,24 +93,18 @@ ElidedCode elide_copies(const Program& program) {
       case Op::LoopBegin: ++open_branches; break;
       case Op::EndIf:
       case Op::LoopEnd: --open_branches; break;
-      case Op::CallBegin: call_returned.push_back(false); break;
+      case Op::CallBegin: ++open_calls; break;
       case Op::CallEnd:
-        if (!call_returned.empty()) {
-          if (call_returned.back()) --open_calls_returned;
-          call_returned.pop_back();
-        }
+        if (returned_from_call == open_calls) returned_from_call = 0;
+        if (open_calls > 0) --open_calls;
         break;
       case Op::Return:
-        if (call_returned.empty()) {
-          lanes_ended = true;
-        } else if (!call_returned.back()) {
-          call_returned.back() = true;
-          ++open_calls_returned;
-        }
+        if (open_calls == 0) lanes_ended = true;
+        else if (returned_from_call == 0) returned_from_call = open_calls;
         break;
       case Op::Discard: lanes_ended = true; break;
       case Op::Move: {
-        const bool every_live_lane = open_branches == 0 && open_calls_returned == 0 && !lanes_ended;
+        const bool every_live_lane = open_branches == 0 && returned_from_call == 0 && !lanes_ended;
         const uint32_t copied = resolved(instruction.a), target = instruction.dst;
         if (!every_live_lane || copied >= uses.size() || target >= uses.size() || copied == target) break;
         const RegisterUse& to = uses[target];

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "interp/copy_elision.h"
 #include "interp/program.h"
 
 namespace glint {
@@ -142,8 +141,10 @@ class Executor {
   // gl_PointSize, a vertex shader's varyings, gl_FragColor, gl_FragData)
   // and discarded() afterwards: copies into locals may be elided
   // (interp/copy_elision.h), so a local's register is left unspecified. The
-  // outputs, the step count and a step-budget error are run()'s.
-  ExecutionError run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options);
+  // outputs, the step count and a step-budget error are run()'s. With an
+  // observer, which may read any register, it is run().
+  ExecutionError run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options,
+                                 ExecutionObserver* observer = nullptr);
 
   // Lanes that executed `discard` in the last run.
   LaneMask discarded() const { return discarded_; }
@@ -221,8 +222,8 @@ class Executor {
   uint64_t steps_ = 0;
 
   Code whole_;
-  // Built on the first run_for_outputs; elided_ points into elided_copies_.code.
-  ElidedCode elided_copies_;
+  // Built on the first run_for_outputs; elided_ points into elided_instructions_.
+  std::vector<Instruction> elided_instructions_;
   Code elided_;
   bool elided_built_ = false;
   bool running_elided_ = false;

@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "interp/copy_elision.h"
 #include "interp/executor.h"
 #include "interp/float_environment.h"
 #include "interp/lane_kernels.h"
@@ -30,14 +31,18 @@ ExecutionError Executor::run(LaneMask lanes_present, const ExecutionOptions& opt
 }
 
 // A MediumpAsFp16 run rounds a mediump copy's result, so its copies stay.
-ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options) {
-  if (options.float_model == FloatModel::MediumpAsFp16) return start_run(lanes_present, options, nullptr, false);
+ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options,
+                                         ExecutionObserver* observer) {
+  if (observer != nullptr || options.float_model == FloatModel::MediumpAsFp16) {
+    return start_run(lanes_present, options, observer, false);
+  }
   if (!elided_built_) {
-    elided_copies_ = elide_copies(program_);
-    elided_.instructions = elided_copies_.code.data();
-    elided_.size = static_cast<uint32_t>(elided_copies_.code.size());
-    elided_.steps = std::move(elided_copies_.steps);
-    elided_.original_pc = std::move(elided_copies_.original_pc);
+    ElidedCode elided = elide_copies(program_);
+    elided_instructions_ = std::move(elided.code);
+    elided_.instructions = elided_instructions_.data();
+    elided_.size = static_cast<uint32_t>(elided_instructions_.size());
+    elided_.steps = std::move(elided.steps);
+    elided_.original_pc = std::move(elided.original_pc);
     check_code(elided_.instructions, elided_.size, elided_.links);
     elided_built_ = true;
   }

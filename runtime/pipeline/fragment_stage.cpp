@@ -147,8 +147,7 @@ const ExecutionError& FragmentStage::flush() {
     observer_->begin_batch(batch);
   }
   // Only the colour and the discards are read afterwards (a probe's too).
-  ExecutionError error =
-      observer_ != nullptr ? executor_.run(present, options_, observer_) : executor_.run_for_outputs(present, options_);
+  ExecutionError error = executor_.run_for_outputs(present, options_, observer_);
   if (observer_ != nullptr) observer_->end_batch(batch, error.failed() ? 0 : batch.real_lanes & ~executor_.discarded());
   if (error.failed()) {
     error_ = error;
@@ -434,8 +433,7 @@ void FragmentStage::flush_pixels() {
     std::copy(pixel_y_, pixel_y_ + count, batch.y);
     observer_->begin_batch(batch);
   }
-  const ExecutionError error =
-      observer_ != nullptr ? executor_.run(present, options_, observer_) : executor_.run_for_outputs(present, options_);
+  const ExecutionError error = executor_.run_for_outputs(present, options_, observer_);
   if (observer_ != nullptr) observer_->end_batch(batch, error.failed() ? 0 : present & ~executor_.discarded());
   if (error.failed()) {
     error_ = error;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__x86_64__)
+#if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -24,7 +24,7 @@ float stored_unorm8(float value) { return static_cast<float>(unorm8(value)) / 25
 // first is less), and the mask of `value >= 0`, false for NaN, makes
 // negatives and NaN +0 while -0 stays, as clamp_unit does.
 uint64_t OutputMerge::clamp_colors(int count, const Scalar* const channels[4], float (*clamped)[kBatchLanes]) {
-#if defined(__x86_64__)
+#if defined(__SSE2__)
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));

@@ -298,8 +298,7 @@ void VertexStage::shade(size_t worker, size_t workers, const std::vector<Uniform
       observer->begin_batch(batch);
     }
     // Only gl_Position and the varyings are read afterwards.
-    ExecutionError error =
-        observer != nullptr ? executor.run(present, options, observer) : executor.run_for_outputs(present, options);
+    ExecutionError error = executor.run_for_outputs(present, options, observer);
     if (observer != nullptr) observer->end_batch(batch, error.failed() ? 0 : present);
     if (error.failed()) {
       errors_[worker] = error;
