@@ -126,6 +126,15 @@ foreach(test_file ${test_files})
   endif()
   glint_add_test(${module})
 endforeach()
+# A walk of a kept parse that wrote into the pool of a shader glslang has
+# freed would still pass as a plain test; memcheck sees it.
+# (A grading package's build has no tests.)
+if(TARGET lowering_test)
+  find_program(GLINT_VALGRIND valgrind REQUIRED)
+  add_test(NAME lowering_memcheck COMMAND ${GLINT_VALGRIND} --error-exitcode=9 --quiet
+           $<TARGET_FILE:lowering_test> --gtest_filter=SharedParse.*)
+  set_tests_properties(lowering_memcheck PROPERTIES TIMEOUT 300)
+endif()
 # glint view in headless Chromium; scripts/setup-browser.sh installs Chromium and playwright-core.
 if(GLINT_WITH_OSMESA)
   add_test(NAME view_browser COMMAND node ${CMAKE_SOURCE_DIR}/tests/browser/view_page.mjs

@@ -211,7 +211,9 @@ FunctionListing list_functions(const ShaderSource& source, Stage stage, const Ma
   std::string text = version < 300 ? without_comment_backslashes(source.text) : source.text;
   const IdentifierAliases aliases(version < 300 ? text : std::string());
   text = aliases.apply(text);
-  const ParsedStage parsed(text, stage, options);
+  const std::shared_ptr<const ParsedStage> shared = shared_parse(text, stage, options);
+  const ParsedStage& parsed = *shared;
+  const WalkPool walk_pool;
   if (!parsed.ok()) listing.error = "the " + std::string(stage_name(stage)) + " shader does not compile";
   if (parsed.root() == nullptr) return listing;
   const std::vector<SourceToken> tokens = code_tokens(text);

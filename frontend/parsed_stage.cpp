@@ -3,12 +3,14 @@
 #include <mutex>
 #include <vector>
 
+#include <glslang/Include/PoolAlloc.h>
 #include <glslang/Include/intermediate.h>
 #include <glslang/MachineIndependent/localintermediate.h>
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 
 #include "frontend/prelude.h"
+#include "interp/kept_list.h"
 
 namespace glint {
 
@@ -48,5 +50,43 @@ ParsedStage::ParsedStage(const std::string& text, Stage stage, const MaterialOpt
 ParsedStage::~ParsedStage() = default;
 
 std::string ParsedStage::log() const { return shader_ ? shader_->getInfoLog() : ""; }
+
+WalkPool::WalkPool()
+    : pool_(std::make_unique<glslang::TPoolAllocator>()), previous_(&glslang::GetThreadPoolAllocator()) {
+  glslang::SetThreadPoolAllocator(pool_.get());
+}
+
+WalkPool::~WalkPool() { glslang::SetThreadPoolAllocator(previous_); }
+
+namespace {
+
+struct ParseKey {
+  std::string text, prelude;
+  Stage stage = Stage::Vertex;
+
+  bool operator==(const ParseKey& other) const {
+    return stage == other.stage && text == other.text && prelude == other.prelude;
+  }
+};
+
+// A submission's ten or so shaders, each under a prelude or two.
+constexpr size_t kKeptParses = 16;
+
+}  // namespace
+
+std::shared_ptr<const ParsedStage> shared_parse(const std::string& text, Stage stage, const MaterialOptions& options) {
+  static std::mutex mutex;
+  static KeptList<ParseKey, std::shared_ptr<const ParsedStage>> kept(kKeptParses);
+  // The prelude is what the options change in the parse, so it is the key, not the options.
+  ParseKey key{text, prelude_text(stage, options), stage};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (const std::shared_ptr<const ParsedStage>* parsed = kept.find(key)) return *parsed;
+  }
+  auto parsed = std::make_shared<const ParsedStage>(text, stage, options);
+  std::lock_guard<std::mutex> lock(mutex);
+  kept.keep(std::move(key), parsed);
+  return parsed;
+}
 
 }  // namespace glint

@@ -1,6 +1,7 @@
 // One stage parsed by glslang for the walks over its AST that need no
 // lowering (the WebGL limitations, the list of a shader's functions): the
 // three.js prelude is its own string, so the student's lines stay their own.
+// The walks only read the AST, so one parse serves every walk of the same text.
 #pragma once
 
 #include <memory>
@@ -11,6 +12,7 @@
 class TIntermNode;
 
 namespace glslang {
+class TPoolAllocator;
 class TShader;
 }
 
@@ -42,5 +44,28 @@ class ParsedStage {
   bool ok_ = false;
   int student_string_ = 0;
 };
+
+// While it lives, the strings glslang makes during a walk (a sampler's or a
+// callee's name) come from a pool of its own. glslang otherwise takes them
+// from the pool of the shader this thread parsed last, which a shared parse
+// may have outlived; and two threads may walk one shared parse at once.
+class WalkPool {
+ public:
+  WalkPool();
+  ~WalkPool();
+  WalkPool(const WalkPool&) = delete;
+  WalkPool& operator=(const WalkPool&) = delete;
+
+ private:
+  std::unique_ptr<glslang::TPoolAllocator> pool_;
+  glslang::TPoolAllocator* previous_;
+};
+
+// A ParsedStage of `text`, shared with every caller that asked for the same
+// text, stage and prelude since: grading lists a shader's functions and
+// checks its WebGL limits several times over, and each parse costs as much
+// as a small frame. The last few are kept, matched by their whole text.
+// Walk it under a WalkPool.
+std::shared_ptr<const ParsedStage> shared_parse(const std::string& text, Stage stage, const MaterialOptions& options);
 
 }  // namespace glint

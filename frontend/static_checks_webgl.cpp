@@ -309,10 +309,11 @@ std::vector<StaticFinding> check_webgl_limitations(const ShaderSource& source, S
                                                    const MaterialOptions& options) {
   // GLSL ES 3.00 (WebGL 2) has no Appendix A limits.
   if (find_version_directive(source.text).version >= 300) return {};
-  const ParsedStage parsed(source.text, stage, options);
-  if (!parsed.ok() || parsed.root() == nullptr) return {};
-  LimitationWalk walk(source, stage, parsed.student_string());
-  parsed.root()->traverse(&walk);
+  const std::shared_ptr<const ParsedStage> parsed = shared_parse(source.text, stage, options);
+  if (!parsed->ok() || parsed->root() == nullptr) return {};
+  const WalkPool walk_pool;
+  LimitationWalk walk(source, stage, parsed->student_string());
+  parsed->root()->traverse(&walk);
   return walk.findings;
 }
 

@@ -14,6 +14,7 @@ packages=(
   libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev libcpp-httplib-dev
   libegl-dev libegl-mesa0 libgbm-dev
   unzip  # the tests unpack the zip glint grade package writes
+  valgrind  # lowering_memcheck: a walk of a shared parse must never touch a pool glslang freed
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,8 @@
 #include <cstring>
 
 #include "frontend/frontend.h"
+#include "frontend/parsed_stage.h"
+#include "frontend/static_checks.h"
 #include "interp/executor.h"
 #include "tests/test_support.h"
 
@@ -457,6 +459,61 @@ TEST(Lowering, FragDataHasWebGlOneDrawBuffer) {
   EXPECT_EQ(compiled.fragment.builtins.frag_color, kNoRegister);
   CompiledPair second = compile(kVertex, "precision mediump float;\nvoid main() { gl_FragData[1] = vec4(1.0); }\n", true);
   EXPECT_FALSE(second.ok());
+}
+
+TEST(SharedParse, OneParseServesTheSameTextStageAndPreludeOnly) {
+  const std::string text = "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); }\n";
+  MaterialOptions shader_material, raw;
+  raw.raw = true;
+  const std::shared_ptr<const ParsedStage> first = shared_parse(text, Stage::Fragment, shader_material);
+  ASSERT_TRUE(first->ok()) << first->log();
+  EXPECT_EQ(shared_parse(text, Stage::Fragment, shader_material), first);
+  // Another prelude, stage or text is another parse.
+  const std::shared_ptr<const ParsedStage> unprefixed = shared_parse(text, Stage::Fragment, raw);
+  EXPECT_NE(unprefixed, first);
+  EXPECT_EQ(unprefixed->student_string(), 0);
+  EXPECT_EQ(first->student_string(), 1);
+  EXPECT_FALSE(shared_parse(text, Stage::Vertex, shader_material)->ok());
+  EXPECT_NE(shared_parse(text + "\n", Stage::Fragment, shader_material), first);
+}
+
+TEST(SharedParse, AWalkOfAKeptParseAfterOtherCompilesListsTheSame) {
+  // glslang makes a walk's strings (a sampler's type name, a long callee's
+  // name) in the pool of the shader the thread parsed last; here that is a
+  // compile whose shader is gone, so the walk must bring a pool of its own.
+  ShaderSource source;
+  source.text =
+      "precision mediump float;\n"
+      "uniform sampler2D albedo_texture_of_the_knot;\n"
+      "vec3 SampledLambertianReflectionOfTheKnot(sampler2D map, vec2 where) { return vec3(dot(texture2D(map, where).rgb, vec3(0.3))); }\n"
+      "vec3 ShadeWithTheLambertianReflectionModel(vec2 where) {\n"
+      "  return SampledLambertianReflectionOfTheKnot(albedo_texture_of_the_knot, where);\n"
+      "}\n"
+      "void main() { gl_FragColor = vec4(ShadeWithTheLambertianReflectionModel(gl_FragCoord.xy), 1.0); }\n";
+  const MaterialOptions options;
+  auto described = [](const FunctionListing& listing) {
+    std::string text;
+    for (const FunctionDefinition& function : listing.functions) {
+      text += function.signature() + " @" + std::to_string(function.line) + ":";
+      for (const FunctionCall& call : function.calls) text += " " + call.name + "@" + std::to_string(call.line);
+      for (const GlobalRead& read : function.globals) text += " reads " + read.name;
+      text += "\n";
+    }
+    return text;
+  };
+  const std::string first = described(list_functions(source, Stage::Fragment, options));
+  ASSERT_NE(first.find("vec3 SampledLambertianReflectionOfTheKnot(sampler2D map, vec2 where) @3: dot@3"),
+            std::string::npos)
+      << first;
+  ASSERT_NE(first.find("ShadeWithTheLambertianReflectionModel(vec2 where) @4: SampledLambertianReflectionOfTheKnot@5"),
+            std::string::npos)
+      << first;
+  for (int round = 0; round < 3; ++round) {
+    CompiledPair other = compile(kVertex, "precision mediump float;\nvoid main() { gl_FragColor = vec4(0.5); }\n", false);
+    ASSERT_TRUE(other.ok()) << diagnostics_text(other);
+    EXPECT_EQ(described(list_functions(source, Stage::Fragment, options)), first);
+    EXPECT_TRUE(check_webgl_limitations(source, Stage::Fragment, options).empty());
+  }
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 
 #include "interp/executor.h"
 #include "interp/program.h"
-#include "runtime/kept_list.h"
+#include "interp/kept_list.h"
 #include "runtime/observer.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/uniforms.h"

@@ -10,7 +10,7 @@
 
 #include "tools/grade/assignment.h"
 #include "tools/grade/frames.h"
-#include "runtime/kept_list.h"
+#include "interp/kept_list.h"
 #include "tools/grade/reflection_models.h"
 #include "tools/grade/scene_probes.h"
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "runtime/kept_list.h"
+#include "interp/kept_list.h"
 
 namespace glint::grade {
 
