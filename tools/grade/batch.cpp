@@ -14,6 +14,8 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
+#include <sys/syscall.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,6 +114,8 @@ void read_progress(const std::string& path, Progress& progress) {
 struct Running {
   size_t job = 0;
   pid_t pid = -1;
+  // A descriptor that polls readable once the child has exited; -1 where the kernel has none (before Linux 5.3).
+  int exit_descriptor = -1;
   size_t start_index = 0;
   Clock::time_point submission_started;
   Clock::time_point check_started;
@@ -125,6 +129,24 @@ struct Running {
 // The most bytes one file of a child may reach: twice its output budget, so
 // the budget the child keeps acts first and this only stops a runaway.
 uint64_t file_size_cap(const Limits& limits) { return 2 * limits.output_kilobytes * 1024 + 64 * 1024; }
+
+// Waits until one of `running` exits or `timeout` passes, whichever is
+// first: a child's end starts the next one at once, not at the next poll.
+void wait_for_an_exit(const std::vector<Running>& running, std::chrono::milliseconds timeout) {
+  std::vector<pollfd> descriptors;
+  for (const Running& run : running)
+    if (run.exit_descriptor >= 0) descriptors.push_back({run.exit_descriptor, POLLIN, 0});
+  if (descriptors.size() != running.size() || descriptors.empty()) {
+    std::this_thread::sleep_for(timeout);
+    return;
+  }
+  ::poll(descriptors.data(), descriptors.size(), static_cast<int>(timeout.count()));
+}
+
+void close_exit_descriptor(Running& run) {
+  if (run.exit_descriptor >= 0) ::close(run.exit_descriptor);
+  run.exit_descriptor = -1;
+}
 
 }  // namespace
 
@@ -384,9 +406,17 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   const auto check_limit = std::chrono::duration<double>(assignment.limits.check_seconds);
   const auto submission_limit = std::chrono::duration<double>(assignment.limits.submission_seconds);
   auto launch = [&](Running& run) {
+    close_exit_descriptor(run);
     run.pid = start_child(assignment, jobs[run.job], run.start_index, run.progress_file, cache_folder);
+    if (run.pid > 0) run.exit_descriptor = static_cast<int>(::syscall(SYS_pidfd_open, run.pid, 0));
     run.check_started = Clock::now();
     run.watched_begin = -2;
+  };
+  // A finished submission's files are written after the next child starts, so no core waits for them.
+  std::vector<size_t> finished;
+  auto write_finished = [&] {
+    for (size_t job : finished) write_outputs(assignment, jobs[job], results[job], keys[job]);
+    finished.clear();
   };
   while (next < waiting.size() || !running.empty()) {
     while (next < waiting.size() && running.size() < static_cast<size_t>(std::max(options.jobs, 1))) {
@@ -401,8 +431,9 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
       launch(run);
       running.push_back(std::move(run));
     }
+    write_finished();
     if (options.progress) draw_progress(done, jobs.size(), running.size());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    wait_for_an_exit(running, std::chrono::milliseconds(20));
     for (size_t r = 0; r < running.size();) {
       Running& run = running[r];
       read_progress(run.progress_file, run.progress);
@@ -455,13 +486,15 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
         result.outcomes.push_back(run.progress.outcomes.count(index)
                                       ? run.progress.outcomes[index]
                                       : unrun_outcome(assignment, index, "crashed", "this check never ran"));
-      write_outputs(assignment, jobs[run.job], result, keys[run.job]);
+      finished.push_back(run.job);
       std::error_code ignored;
       fs::remove(run.progress_file, ignored);
       ++done;
+      close_exit_descriptor(run);
       running.erase(running.begin() + static_cast<long>(r));
     }
   }
+  write_finished();
   if (options.progress) {
     draw_progress(done, jobs.size(), 0);
     std::cerr << "\n";
