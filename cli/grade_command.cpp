@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/batch.h"
+#include "tools/grade/child_spawner.h"
 #include "tools/grade/merge.h"
 #include "tools/grade/package.h"
 #include "tools/grade/shard.h"
@@ -58,6 +59,8 @@ struct GradeCommand {
   // The hidden one-submission mode a batch runs in each child.
   std::string child_progress, child_images, child_cache;
   size_t child_start = 0;
+  // The hidden mode that forks those children: the batch's end of a socket.
+  int child_spawner = -1;
   // glint grade merge SHARD_OUT…
   CLI::App* merge = nullptr;
   std::vector<std::string> shard_folders;
@@ -70,6 +73,7 @@ struct GradeCommand {
   int run() {
     if (merge->parsed()) return run_merge();
     if (package->parsed()) return run_package();
+    if (child_spawner >= 0) return grade::serve_children(assignment_path, child_spawner);
     if (!child_progress.empty())
       return grade::grade_in_child(assignment_path, submissions, child_progress, child_start, child_images, child_cache);
     if (assignment_path.empty() || submissions.empty())
@@ -187,6 +191,7 @@ void register_grade_command(CLI::App& app, CommandRegistry& registry) {
   command->add_option("--child-start", state->child_start)->group("");
   command->add_option("--child-images", state->child_images)->group("");
   command->add_option("--child-cache", state->child_cache)->group("");
+  command->add_option("--child-spawner", state->child_spawner)->group("");
 
   state->merge = command->add_subcommand(
       "merge", "merge the --out folders of glint grade --shard K/N into one, as one unsharded run writes it");

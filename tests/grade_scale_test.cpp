@@ -4,6 +4,7 @@
 // shards missing, given twice or incomplete; the limits per submission
 // (memory, output, time) enforced in the child and reported per check.
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,12 +12,16 @@
 #include <set>
 #include <string>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/glint_process.h"
 #include "tests/grade_files.h"
 #include "tools/grade/batch.h"
+#include "tools/grade/child_spawner.h"
 #include "tools/grade/shard.h"
 
 namespace fs = std::filesystem;
@@ -342,4 +347,97 @@ TEST(Limits, BadLimitsAreUsageErrors) {
     EXPECT_EQ(run.exit_code, 2) << limits;
     EXPECT_TRUE(contains(run.output, "limits")) << run.output;
   }
+}
+
+namespace {
+
+// The time-limit fixture's assignment with its shaders' paths made absolute, written into `folder`.
+std::string timeout_assignment(const std::string& folder, const std::string& limits_line = "check_seconds = 2") {
+  std::string toml = read_text(kFixtures + "/timeout/assignment.toml");
+  toml.replace(toml.find("check_seconds = 2"), 17, limits_line);
+  const std::string path = folder + "/assignment.toml";
+  write_text(path, std::regex_replace(toml, std::regex("flat\\."), kFixtures + "/timeout/flat."));
+  return path;
+}
+
+bool wait_for_exit(glint::grade::ChildSpawner& spawner, pid_t pid, int& status) {
+  for (int tries = 0; tries < 3000; ++tries) {
+    if (spawner.exited(pid, status)) return true;
+    ::usleep(10000);
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(ChildSpawner, ForksEachChildInItsOwnGroupAndReportsHowItEnded) {
+  const std::string folder = fresh_folder("spawner");
+  const std::string glint = std::string(GLINT_BINARY_DIR) + "/glint";
+  const char* const environment[] = {"LANG=C", nullptr};
+  glint::grade::ChildSpawner spawner(timeout_assignment(folder, "check_seconds = 60"),
+                                     glint::grade::child_environment(environment), glint);
+  ASSERT_TRUE(spawner.ok());
+  glint::grade::ChildRequest request;
+  request.paths = {kFixtures + "/limits/dim"};
+  request.progress_file = folder + "/dim.progress.jsonl";
+  request.image_folder = folder + "/dim_images";
+  request.cache_folder = folder + "/cache";
+  fs::create_directories(request.cache_folder);
+  request.memory_bytes = 2048ull << 20;
+  request.file_size_bytes = 64ull << 20;
+  const pid_t finishing = spawner.start(request);
+  ASSERT_GT(finishing, 0);
+  int status = -1;
+  ASSERT_TRUE(wait_for_exit(spawner, finishing, status));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  // It graded both checks, in order, as an exec'd child writes them.
+  const std::string progress = read_text(request.progress_file);
+  EXPECT_TRUE(contains(progress, "\"index\":0") && contains(progress, "\"index\":1")) << progress;
+  EXPECT_FALSE(spawner.exited(finishing, status));
+
+  // An endless check, stopped as the batch stops one: the whole group, reported as killed.
+  request.paths = {kFixtures + "/timeout/endless"};
+  request.progress_file = folder + "/endless.progress.jsonl";
+  request.image_folder = folder + "/endless_images";
+  const pid_t endless = spawner.start(request);
+  ASSERT_GT(endless, 0);
+  EXPECT_NE(endless, finishing);
+  EXPECT_EQ(::getpgid(endless), endless);
+  EXPECT_FALSE(spawner.exited(endless, status));
+  ::kill(-endless, SIGKILL);
+  ASSERT_TRUE(wait_for_exit(spawner, endless, status));
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+}
+
+TEST(ChildSpawner, ASpawnerThatCannotLoadTheAssignmentIsGivenUp) {
+  const char* const environment[] = {"LANG=C", nullptr};
+  glint::grade::ChildSpawner spawner(fresh_folder("spawner_gone") + "/missing.toml",
+                                     glint::grade::child_environment(environment),
+                                     std::string(GLINT_BINARY_DIR) + "/glint");
+  glint::grade::ChildRequest request;
+  request.paths = {kFixtures + "/limits/dim"};
+  EXPECT_EQ(spawner.start(request), -1);
+  EXPECT_FALSE(spawner.ok());
+}
+
+TEST(ChildSpawner, ForkedAndExecdChildrenGradeTheSame) {
+  // GLINT_GRADE_CHILDREN=exec grades as where no spawner starts; the class, with a
+  // broken page and failed images, and an endless check stopped by its time limit.
+  const std::string folder = fresh_folder("spawned_or_execd");
+  const std::string assignment = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/assignment.toml";
+  const std::string timed = timeout_assignment(folder);
+  std::map<std::string, std::string> trees[2];
+  for (int exec = 0; exec < 2; ++exec) {
+    const std::string out = folder + (exec ? "/execd" : "/spawned");
+    const std::string mode = exec ? "GLINT_GRADE_CHILDREN=exec " : "";
+    auto run = run_command(mode + glint_command("grade " + assignment + joined(kClass) + " -j 2 -q --out " + out + "/class") + " 2>&1");
+    EXPECT_LE(run.exit_code, 1) << run.output;
+    run = run_command(mode + glint_command("grade " + timed + " " + kFixtures + "/timeout/endless -q --out " + out + "/timed") + " 2>&1");
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    trees[exec] = comparable_tree(out);
+  }
+  ASSERT_EQ(trees[0].size(), trees[1].size());
+  EXPECT_GT(trees[0].size(), 20u);
+  for (const auto& [file, text] : trees[0]) EXPECT_TRUE(trees[1][file] == text) << file;
+  EXPECT_TRUE(contains(trees[0]["timed/results.json"], "at most 2 s")) << trees[0]["timed/results.json"];
 }

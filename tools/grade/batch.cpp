@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tools/grade/child_spawner.h"
 #include "tools/grade/discovery.h"
 #include "tools/grade/fingerprint.h"
 #include "tools/grade/grader.h"
@@ -114,7 +116,9 @@ void read_progress(const std::string& path, Progress& progress) {
 struct Running {
   size_t job = 0;
   pid_t pid = -1;
-  // A descriptor that polls readable once the child has exited; -1 where the kernel has none (before Linux 5.3).
+  // Forked by the spawner, which reports its exit; else exec'd from here.
+  bool spawned = false;
+  // A descriptor that polls readable once an exec'd child has exited; -1 where the kernel has none (before Linux 5.3).
   int exit_descriptor = -1;
   size_t start_index = 0;
   Clock::time_point submission_started;
@@ -132,11 +136,17 @@ uint64_t file_size_cap(const Limits& limits) { return 2 * limits.output_kilobyte
 
 // Waits until one of `running` exits or `timeout` passes, whichever is
 // first: a child's end starts the next one at once, not at the next poll.
-void wait_for_an_exit(const std::vector<Running>& running, std::chrono::milliseconds timeout) {
+void wait_for_an_exit(const std::vector<Running>& running, const ChildSpawner* spawner,
+                      std::chrono::milliseconds timeout) {
+  const bool spawning = spawner != nullptr && spawner->ok();
   std::vector<pollfd> descriptors;
-  for (const Running& run : running)
+  bool all_watched = true;
+  for (const Running& run : running) {
     if (run.exit_descriptor >= 0) descriptors.push_back({run.exit_descriptor, POLLIN, 0});
-  if (descriptors.size() != running.size() || descriptors.empty()) {
+    all_watched = all_watched && (run.exit_descriptor >= 0 || (run.spawned && spawning));
+  }
+  if (spawning) descriptors.push_back({spawner->descriptor(), POLLIN, 0});
+  if (!all_watched || descriptors.empty()) {
     std::this_thread::sleep_for(timeout);
     return;
   }
@@ -172,13 +182,26 @@ std::vector<std::string> child_environment(const char* const* parent) {
 
 namespace {
 
-pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t start_index,
-                  const std::string& progress_file, const std::string& cache_folder) {
+ChildRequest child_request(const Assignment& assignment, const SubmissionJob& job, size_t start_index,
+                           const std::string& progress_file, const std::string& cache_folder) {
+  ChildRequest request;
+  request.paths = job.paths;
+  request.progress_file = progress_file;
+  request.image_folder = (fs::path(job.folder) / "images").string();
+  request.cache_folder = cache_folder;
+  request.start_index = start_index;
+  request.memory_bytes = assignment.limits.memory_megabytes * 1024ull * 1024ull;
+  request.file_size_bytes = file_size_cap(assignment.limits);
+  return request;
+}
+
+// A child exec'd from here, for when there is no spawner.
+pid_t exec_child(const Assignment& assignment, const ChildRequest& request) {
   std::vector<std::string> arguments = {"glint", "grade", assignment.path};
-  for (const std::string& path : job.paths) arguments.push_back(path);
-  arguments.insert(arguments.end(), {"--child-progress", progress_file, "--child-start", std::to_string(start_index),
-                                     "--child-images", (fs::path(job.folder) / "images").string(), "--child-cache",
-                                     cache_folder});
+  for (const std::string& path : request.paths) arguments.push_back(path);
+  arguments.insert(arguments.end(), {"--child-progress", request.progress_file, "--child-start",
+                                     std::to_string(request.start_index), "--child-images", request.image_folder,
+                                     "--child-cache", request.cache_folder});
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
   argv.push_back(nullptr);
@@ -186,15 +209,13 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
   std::vector<char*> envp;
   for (std::string& variable : environment) envp.push_back(variable.data());
   envp.push_back(nullptr);
-  const uint64_t memory = assignment.limits.memory_megabytes * 1024ull * 1024ull;
-  const uint64_t file_size = file_size_cap(assignment.limits);
   const pid_t pid = ::fork();
   if (pid == 0) {
     // Its own process group, so a stop reaches anything it started.
     ::setpgid(0, 0);
-    rlimit limit{memory, memory};
+    rlimit limit{request.memory_bytes, request.memory_bytes};
     ::setrlimit(RLIMIT_AS, &limit);
-    rlimit file_limit{file_size, file_size};
+    rlimit file_limit{request.file_size_bytes, request.file_size_bytes};
     ::setrlimit(RLIMIT_FSIZE, &file_limit);
     rlimit no_core{0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);
@@ -206,6 +227,8 @@ pid_t start_child(const Assignment& assignment, const SubmissionJob& job, size_t
     ::execve("/proc/self/exe", argv.data(), envp.data());
     ::_exit(127);
   }
+  // Set on both sides, so the group exists before a limit may stop it.
+  if (pid > 0) ::setpgid(pid, pid);
   return pid;
 }
 
@@ -381,6 +404,12 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   const size_t total_checks = assignment.check_count();
   const std::string cache_folder = (fs::path(options.out) / ".reference_frames").string();
   fs::create_directories(cache_folder);
+  // Started first, so that it loads while the references are drawn.
+  // GLINT_GRADE_CHILDREN=exec execs every child, as where no spawner starts.
+  std::optional<ChildSpawner> spawner;
+  const char* children_mode = std::getenv("GLINT_GRADE_CHILDREN");
+  const bool exec_only = children_mode != nullptr && std::string(children_mode) == "exec";
+  if (!jobs.empty() && !exec_only) spawner.emplace(assignment.path, child_environment(environ));
   if (!jobs.empty()) {
     // References are drawn once here, so every child only reads them.
     ReferenceFrames references(assignment, cache_folder, false);
@@ -407,8 +436,13 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
   const auto submission_limit = std::chrono::duration<double>(assignment.limits.submission_seconds);
   auto launch = [&](Running& run) {
     close_exit_descriptor(run);
-    run.pid = start_child(assignment, jobs[run.job], run.start_index, run.progress_file, cache_folder);
-    if (run.pid > 0) run.exit_descriptor = static_cast<int>(::syscall(SYS_pidfd_open, run.pid, 0));
+    const ChildRequest request = child_request(assignment, jobs[run.job], run.start_index, run.progress_file, cache_folder);
+    run.pid = spawner && spawner->ok() ? spawner->start(request) : -1;
+    run.spawned = run.pid > 0;
+    if (!run.spawned) {
+      run.pid = exec_child(assignment, request);
+      if (run.pid > 0) run.exit_descriptor = static_cast<int>(::syscall(SYS_pidfd_open, run.pid, 0));
+    }
     run.check_started = Clock::now();
     run.watched_begin = -2;
   };
@@ -433,7 +467,7 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
     }
     write_finished();
     if (options.progress) draw_progress(done, jobs.size(), running.size());
-    wait_for_an_exit(running, std::chrono::milliseconds(20));
+    wait_for_an_exit(running, spawner ? &*spawner : nullptr, std::chrono::milliseconds(20));
     for (size_t r = 0; r < running.size();) {
       Running& run = running[r];
       read_progress(run.progress_file, run.progress);
@@ -451,7 +485,8 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
         }
       }
       int status = 0;
-      if (::waitpid(run.pid, &status, WNOHANG) != run.pid) {
+      const bool ended = run.spawned ? spawner->exited(run.pid, status) : ::waitpid(run.pid, &status, WNOHANG) == run.pid;
+      if (!ended) {
         ++r;
         continue;
       }
@@ -586,13 +621,28 @@ class OutputBudget {
 int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
                    const std::string& progress_file, size_t first_index, const std::string& image_folder,
                    const std::string& cache_folder) {
+  Assignment assignment;
+  try {
+    assignment = load_assignment(assignment_path);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "glint grade: out of memory\n";
+    return kOutOfMemoryExit;
+  } catch (const std::exception& error) {
+    std::cerr << "glint grade: " << error.what() << "\n";
+    return 2;
+  }
+  return grade_in_child(assignment, paths, progress_file, first_index, image_folder, cache_folder);
+}
+
+int grade_in_child(const Assignment& assignment, const std::vector<std::string>& paths,
+                   const std::string& progress_file, size_t first_index, const std::string& image_folder,
+                   const std::string& cache_folder) {
   const int descriptor = ::open(progress_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (descriptor < 0) {
     std::cerr << "glint grade: cannot write '" << progress_file << "'\n";
     return 2;
   }
   try {
-    const Assignment assignment = load_assignment(assignment_path);
     OutputBudget budget(assignment.limits, progress_file, image_folder);
     const Submission submission = discover_submission(paths);
     std::vector<PairChoice> choices = choose_pairs(submission, assignment.tasks);

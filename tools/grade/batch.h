@@ -71,5 +71,9 @@ std::vector<std::string> child_environment(const char* const* parent);
 int grade_in_child(const std::string& assignment_path, const std::vector<std::string>& paths,
                    const std::string& progress_file, size_t first_index, const std::string& image_folder,
                    const std::string& cache_folder);
+// The same for an assignment already loaded (a spawner's child).
+int grade_in_child(const Assignment& assignment, const std::vector<std::string>& paths,
+                   const std::string& progress_file, size_t first_index, const std::string& image_folder,
+                   const std::string& cache_folder);
 
 }  // namespace glint::grade
