@@ -2,11 +2,9 @@
 // string, so the student's lines are never shifted), then the AST is lowered
 // and the two stages' interfaces are checked against each other.
 #include <chrono>
-#include <mutex>
 #include <span>
 #include <sstream>
 
-#include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 
 #include "frontend/character_set.h"
@@ -15,18 +13,10 @@
 #include "frontend/frontend.h"
 #include "frontend/identifier_aliases.h"
 #include "frontend/lowering.h"
+#include "frontend/parsed_stage.h"
 #include "frontend/prelude.h"
 
 namespace glint {
-
-namespace {
-
-void initialize_glslang() {
-  static std::once_flag once;
-  std::call_once(once, [] { glslang::InitializeProcess(); });
-}
-
-}  // namespace
 
 VersionDirective find_version_directive(const std::string& text) {
   VersionDirective directive;
@@ -88,44 +78,14 @@ thread_local double lowering_milliseconds = 0;
 // One stage through glslang and the lowering. Returns false on any error.
 bool compile_aliased_stage(const ShaderSource& source, Stage stage, const MaterialOptions& options, Program& program,
                    StageQualifiers& qualifiers, std::vector<Diagnostic>& diagnostics) {
-  initialize_glslang();
-  std::string prelude = prelude_text(stage, options);
-  EShLanguage language = stage == Stage::Vertex ? EShLangVertex : EShLangFragment;
-  glslang::TShader shader(language);
-  std::vector<const char*> strings;
-  std::vector<int> lengths;
-  int student_string = 0;
-  int version = find_version_directive(source.text).version;
-  std::string preamble;
-  if (!prelude.empty() && version != 0) {
-    // #version must come first: the prelude then goes in glslang's preamble,
-    // which it reads before string 0 without numbering it among the strings.
-    // GLSL ES 3.00 has no attribute/varying; map them the way three.js does
-    // for WebGL 2 programs, so the prelude's declarations still compile.
-    if (version >= 300) {
-      preamble = stage == Stage::Vertex ? "#define attribute in\n#define varying out\n" : "#define varying in\n";
-    }
-    preamble += prelude;
-    shader.setPreamble(preamble.c_str());
-  } else if (!prelude.empty()) {
-    strings.push_back(prelude.c_str());
-    lengths.push_back(static_cast<int>(prelude.size()));
-    student_string = 1;
-  }
-  strings.push_back(source.text.c_str());
-  lengths.push_back(static_cast<int>(source.text.size()));
-  shader.setStringsWithLengths(strings.data(), lengths.data(), static_cast<int>(strings.size()));
-  shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientNone, 100);
-
+  ParsedStage parsed(source.text, stage, options);
+  const EShLanguage language = stage == Stage::Vertex ? EShLangVertex : EShLangFragment;
+  const int student_string = parsed.student_string();
   const EShMessages messages = EShMsgDefault;
-  // WebGL 1 without WEBGL_draw_buffers has one draw buffer, so gl_FragData has one element.
-  TBuiltInResource resources = *GetDefaultResources();
-  resources.maxDrawBuffers = 1;
-  bool parsed = shader.parse(&resources, 100, ENoProfile, false, false, messages);
   std::vector<Diagnostic> stage_diagnostics;
-  std::string log = shader.getInfoLog();
+  std::string log = parsed.log();
   if (!log.empty()) stage_diagnostics = parse_glslang_log(log, source, stage, student_string);
-  if (!parsed) {
+  if (!parsed.ok()) {
     // glslang failed, so there must be an error even if its log was not understood.
     if (!has_error(stage_diagnostics)) {
       Diagnostic diagnostic;
@@ -138,7 +98,7 @@ bool compile_aliased_stage(const ShaderSource& source, Stage stage, const Materi
     return false;
   }
   glslang::TProgram linker;
-  linker.addShader(&shader);
+  linker.addShader(&parsed.shader());
   if (!linker.link(messages)) {
     append(stage_diagnostics, parse_glslang_log(linker.getInfoLog(), source, stage, student_string));
     if (!has_error(stage_diagnostics)) {
@@ -159,7 +119,7 @@ bool compile_aliased_stage(const ShaderSource& source, Stage stage, const Materi
   input.stage = stage;
   input.source = &source;
   input.student_string = student_string;
-  input.prelude = prelude;
+  input.prelude = parsed.prelude();
   try {
     const auto lowering_started = std::chrono::steady_clock::now();
     program = lower_shader(input);

@@ -2,26 +2,20 @@
 // in a tiny shader that declares every variable in scope as a uniform, so
 // glslang checks it exactly as it would in the student's shader, and the
 // usual lowering turns it into a Program the Executor runs.
-#include <mutex>
 #include <set>
 #include <sstream>
 
-#include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 
 #include "frontend/frontend.h"
 #include "frontend/lowering.h"
+#include "frontend/parsed_stage.h"
 
 namespace glint {
 
 namespace {
 
 constexpr const char* kResultName = "glint_debug_result";
-
-void initialize_glslang_once() {
-  static std::once_flag once;
-  std::call_once(once, [] { glslang::InitializeProcess(); });
-}
 
 Type without_array(const Type& type) {
   Type element = type;
@@ -96,26 +90,25 @@ std::string first_error(const std::string& log) {
   return log.empty() ? "the expression does not compile" : log;
 }
 
-// Parses and links `text`; on failure returns false with `error` set.
-bool parse(const std::string& text, Stage stage, glslang::TShader& shader, glslang::TProgram& linker,
-           std::string& error) {
-  const EShLanguage language = stage == Stage::Vertex ? EShLangVertex : EShLangFragment;
-  const char* strings[] = {text.c_str()};
-  const int lengths[] = {static_cast<int>(text.size())};
-  shader.setStringsWithLengths(strings, lengths, 1);
-  shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientNone, 100);
-  TBuiltInResource resources = *GetDefaultResources();
-  resources.maxDrawBuffers = 1;
-  if (!shader.parse(&resources, 100, ENoProfile, false, false, EShMsgDefault)) {
-    error = first_error(shader.getInfoLog());
+// Links `parsed`, the raw `text` of an expression's wrapper; on failure returns false with `error` set.
+bool link(ParsedStage& parsed, glslang::TProgram& linker, std::string& error) {
+  if (!parsed.ok()) {
+    error = first_error(parsed.log());
     return false;
   }
-  linker.addShader(&shader);
+  linker.addShader(&parsed.shader());
   if (!linker.link(EShMsgDefault)) {
     error = first_error(linker.getInfoLog());
     return false;
   }
   return true;
+}
+
+// An expression's wrapper declares its own scope: no prelude.
+MaterialOptions raw_material() {
+  MaterialOptions raw;
+  raw.raw = true;
+  return raw;
 }
 
 // The type of the expression statement that is main's first statement.
@@ -141,7 +134,6 @@ class ExpressionTypeFinder : public glslang::TIntermTraverser {
 
 CompiledExpression compile_expression(const std::string& expression, Stage stage,
                                       const std::vector<ScopeVariable>& scope) {
-  initialize_glslang_once();
   CompiledExpression result;
   if (expression.find_first_not_of(" \t") == std::string::npos) {
     result.error = "an expression is needed";
@@ -152,10 +144,9 @@ CompiledExpression compile_expression(const std::string& expression, Stage stage
 
   // First pass: what type is it? GLSL has no `auto`, so glslang is asked.
   {
-    glslang::TShader shader(language);
+    ParsedStage parsed(header + "void main() {\n(" + expression + "\n);\n}\n", stage, raw_material());
     glslang::TProgram linker;
-    const std::string text = header + "void main() {\n(" + expression + "\n);\n}\n";
-    if (!parse(text, stage, shader, linker, result.error)) return result;
+    if (!link(parsed, linker, result.error)) return result;
     ExpressionTypeFinder finder;
     linker.getIntermediate(language)->getTreeRoot()->traverse(&finder);
     if (finder.expression == nullptr) {
@@ -192,12 +183,12 @@ CompiledExpression compile_expression(const std::string& expression, Stage stage
               std::to_string(i) + "];\n";
     }
   }
-  glslang::TShader shader(language);
-  glslang::TProgram linker;
   ShaderSource source;
   source.file = "<expression>";
   source.text = header + "void main() {\n" + body + "}\n";
-  if (!parse(source.text, stage, shader, linker, result.error)) return result;
+  ParsedStage parsed(source.text, stage, raw_material());
+  glslang::TProgram linker;
+  if (!link(parsed, linker, result.error)) return result;
   LoweringInput input;
   input.intermediate = linker.getIntermediate(language);
   input.stage = stage;

@@ -1,6 +1,7 @@
-// One stage parsed by glslang for the walks over its AST that need no
-// lowering (the WebGL limitations, the list of a shader's functions): the
-// three.js prelude is its own string, so the student's lines stay their own.
+// One stage parsed by glslang: for the compile, which links and lowers it,
+// and for the walks over its AST that need no lowering (the WebGL
+// limitations, the list of a shader's functions). The three.js prelude is
+// its own string, so the student's lines stay their own.
 // The walks only read the AST, so one parse serves every walk of the same text.
 #pragma once
 
@@ -36,6 +37,11 @@ class ParsedStage {
   int student_string() const { return student_string_; }
   // glslang's info log, for a caller that explains why root() is null.
   std::string log() const;
+  // The prelude put before the student's text ("" for a raw shader).
+  const std::string& prelude() const { return prelude_; }
+  // The glslang shader, for the owner that links it. Linking drops uncalled
+  // functions from the AST, so a shared parse is never linked.
+  glslang::TShader& shader() { return *shader_; }
 
  private:
   std::string text_, preamble_, prelude_;
