@@ -10,9 +10,9 @@
 namespace glint {
 namespace {
 
-// Each worker index runs once per run, on distinct threads, and a task's
+// Each task runs once per run, task 0 on the caller, and a task's
 // exception reaches the caller without breaking the pool.
-TEST(WorkerPool, RunsEachWorkerOnceAndPassesOnExceptions) {
+TEST(WorkerPool, RunsEachTaskOnceAndPassesOnExceptions) {
   WorkerPool pool(3);
   EXPECT_EQ(pool.size(), 3u);
   for (int round = 0; round < 200; ++round) {
@@ -26,10 +26,6 @@ TEST(WorkerPool, RunsEachWorkerOnceAndPassesOnExceptions) {
     pool.run(count, task);
     for (size_t w = 0; w < 3; ++w) EXPECT_EQ(runs[w].load(), w < count ? 1 : 0) << "round " << round;
     EXPECT_EQ(ids[0], std::this_thread::get_id());
-    if (count == 3) {
-      EXPECT_NE(ids[1], ids[0]);
-      EXPECT_NE(ids[2], ids[1]);
-    }
   }
   auto failing = [](size_t worker) {
     if (worker == 2) throw std::runtime_error("worker 2 failed");
@@ -40,6 +36,34 @@ TEST(WorkerPool, RunsEachWorkerOnceAndPassesOnExceptions) {
   pool.run(3, counting_task);
   EXPECT_EQ(after.load(), 3);
   EXPECT_THROW(pool.run(4, counting_task), std::logic_error);
+}
+
+// Tasks are taken, by the workers or by the caller when they are late: a
+// run returns only when every task has ended, each ran once, and no task
+// ran on two threads at once, whatever the tasks' lengths.
+TEST(WorkerPool, ARunEndsWhenEveryTakenTaskHasEnded) {
+  WorkerPool pool(4);
+  uint64_t state = 7;
+  for (int round = 0; round < 3000; ++round) {
+    const size_t count = 1 + static_cast<size_t>(round % 4);
+    std::atomic<int> started[4] = {0, 0, 0, 0}, ended[4] = {0, 0, 0, 0};
+    int spins[4];
+    for (int& spin : spins) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      spin = static_cast<int>((state >> 33) % 2000);
+    }
+    auto task = [&](size_t worker) {
+      ++started[worker];
+      volatile int sink = 0;
+      for (int i = 0; i < spins[worker]; ++i) sink = sink + i;
+      ++ended[worker];
+    };
+    pool.run(count, task);
+    for (size_t w = 0; w < 4; ++w) {
+      ASSERT_EQ(started[w].load(), w < count ? 1 : 0) << "round " << round << " task " << w;
+      ASSERT_EQ(ended[w].load(), w < count ? 1 : 0) << "round " << round << " task " << w;
+    }
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // A fixed pool of workers woken by a generation counter. A draw runs its
 // stages back to back, so waiting threads spin a little before they sleep:
 // waking a sleeping thread costs far more than a stage's gap, most of all
-// on virtual machines.
+// on virtual machines. Tasks are taken, not handed out, so the caller
+// does the tasks of a worker that has not woken yet instead of waiting.
 #include "runtime/pipeline/worker_pool.h"
 
 #include <algorithm>
@@ -34,13 +35,21 @@ bool spin_until(bool spin, Done done) {
   }
 }
 
+// WorkerPool::tasks_: the run's generation, its next task and its tasks running.
+constexpr int kNextShift = 16, kGenerationShift = 32;
+constexpr uint64_t kFieldMask = 0xFFFF;
+
+uint64_t generation_of_tasks(uint64_t tasks) { return tasks >> kGenerationShift; }
+size_t next_task(uint64_t tasks) { return static_cast<size_t>((tasks >> kNextShift) & kFieldMask); }
+size_t tasks_running(uint64_t tasks) { return static_cast<size_t>(tasks & kFieldMask); }
+
 }  // namespace
 
 WorkerPool::WorkerPool(int threads) {
   const size_t count = static_cast<size_t>(std::clamp<int>(threads, 1, static_cast<int>(kCountMask)));
   spin_ = count <= std::max(1u, std::thread::hardware_concurrency());
   failures_.resize(count);
-  for (size_t worker = 1; worker < count; ++worker) threads_.emplace_back([this, worker] { work(worker); });
+  for (size_t worker = 1; worker < count; ++worker) threads_.emplace_back([this] { work(); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -52,15 +61,35 @@ WorkerPool::~WorkerPool() {
   for (std::thread& thread : threads_) thread.join();
 }
 
-void WorkerPool::call(size_t worker) {
+void WorkerPool::call(size_t task) {
   try {
-    trampoline_(context_, worker);
+    trampoline_(context_, task);
   } catch (...) {
-    failures_[worker] = std::current_exception();
+    failures_[task] = std::current_exception();
   }
 }
 
-void WorkerPool::work(size_t worker) {
+bool WorkerPool::take(uint64_t generation, size_t count, size_t& task) {
+  uint64_t tasks = tasks_.load(std::memory_order_acquire);
+  for (;;) {
+    // Another run, or this one with every task taken: nothing to do.
+    if (generation_of_tasks(tasks) != (generation & 0xFFFFFFFF) || next_task(tasks) >= count) return false;
+    if (tasks_.compare_exchange_weak(tasks, tasks + (uint64_t{1} << kNextShift) + 1, std::memory_order_acq_rel)) {
+      task = next_task(tasks);
+      return true;
+    }
+  }
+}
+
+void WorkerPool::finish(size_t count) {
+  const uint64_t after = tasks_.fetch_sub(1, std::memory_order_acq_rel) - 1;
+  if (tasks_running(after) == 0 && next_task(after) >= count) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished_.notify_one();
+  }
+}
+
+void WorkerPool::work() {
   uint64_t seen = 0;  // the generation this worker last saw
   uint64_t published = 0;
   const auto newer = [&] {
@@ -74,11 +103,10 @@ void WorkerPool::work(size_t worker) {
       if (stopping_) return;
     }
     seen = published >> kCountBits;
-    if (worker >= (published & kCountMask)) continue;
-    call(worker);
-    if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      finished_.notify_one();
+    const size_t count = published & kCountMask;
+    for (size_t task = 0; take(seen, count, task);) {
+      call(task);
+      finish(count);
     }
   }
 }
@@ -89,19 +117,29 @@ void WorkerPool::run_erased(size_t count, void* context, Trampoline trampoline) 
   std::fill(failures_.begin(), failures_.end(), nullptr);
   context_ = context;
   trampoline_ = trampoline;
+  uint64_t generation = 0;
   if (count > 1) {
-    running_.store(count - 1, std::memory_order_relaxed);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const uint64_t generation = (published_.load(std::memory_order_relaxed) >> kCountBits) + 1;
+      generation = (published_.load(std::memory_order_relaxed) >> kCountBits) + 1;
+      // Task 0 is the caller's; the workers take from task 1 on.
+      tasks_.store((generation & 0xFFFFFFFF) << kGenerationShift | uint64_t{1} << kNextShift,
+                   std::memory_order_release);
       published_.store(generation << kCountBits | count, std::memory_order_release);
     }
     started_.notify_all();
   }
   call(0);
-  if (count > 1 && !spin_until(spin_, [&] { return running_.load(std::memory_order_acquire) == 0; })) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [&] { return running_.load(std::memory_order_acquire) == 0; });
+  if (count > 1) {
+    for (size_t task = 0; take(generation, count, task);) {
+      call(task);
+      finish(count);
+    }
+    const auto done = [&] { return tasks_running(tasks_.load(std::memory_order_acquire)) == 0; };
+    if (!spin_until(spin_, done)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      finished_.wait(lock, done);
+    }
   }
   for (const std::exception_ptr& failure : failures_) {
     if (failure) std::rethrow_exception(failure);
