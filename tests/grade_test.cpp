@@ -489,6 +489,31 @@ TEST(AcceptedSet, ToonBandsAreJudgedFromAnImage) {
   EXPECT_TRUE(contains(smooth.text, "a continuous gradient")) << smooth.text;
 }
 
+TEST(AcceptedSet, TheKeptAcceptedCompileIsOfTheFilesAsTheyAreNow) {
+  // A spawner compiles the accepted pair before its children fork; a child
+  // reads the page again and compiles what it holds now, not what was kept.
+  const std::string folder = fresh_folder("accepted_kept");
+  std::filesystem::copy(std::filesystem::path(kAssignment).parent_path(), folder,
+                        std::filesystem::copy_options::recursive);
+  const std::string page = folder + "/reference.html";
+  const std::string original = read_text(page);
+  const glint::grade::Assignment assignment = glint::grade::load_assignment(folder + "/assignment.toml");
+  ASSERT_NO_THROW(glint::grade::compile_accepted(assignment));
+  std::string broken = original;
+  const size_t main_at = broken.find("void main()", broken.find("id=\"accepted.frag\""));
+  ASSERT_NE(main_at, std::string::npos);
+  broken.replace(main_at, 11, "void main(");
+  write_text(page, broken);
+  try {
+    glint::grade::compile_accepted(assignment);
+    ADD_FAILURE() << "the kept compile of the page before its change was used";
+  } catch (const glint::grade::AssignmentError& error) {
+    EXPECT_TRUE(contains(error.what(), "the accepted pair does not compile")) << error.what();
+  }
+  write_text(page, original);
+  EXPECT_NO_THROW(glint::grade::compile_accepted(assignment));
+}
+
 TEST(AcceptedSet, AFrameHeldOutlivesTheKeptOnesAndIsDrawnAgainTheSame) {
   const glint::grade::Assignment assignment = glint::grade::load_assignment(kAssignment);
   glint::grade::AcceptedDrawer drawer(assignment);

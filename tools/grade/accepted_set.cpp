@@ -1,5 +1,7 @@
 #include "tools/grade/accepted_set.h"
 
+#include <mutex>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -60,16 +62,42 @@ std::string AcceptedAnswer::describe() const {
 
 AcceptedDrawer::AcceptedDrawer(const Assignment& assignment) : assignment_(assignment) {}
 
-void AcceptedDrawer::compile() {
-  if (programs_) return;
-  sources_ = load_reference(assignment_.accepted);
-  programs_ = std::make_unique<CompiledPair>(compile_pair(sources_, grading_material()));
-  if (!programs_->ok()) {
+namespace {
+
+bool same_source(const ShaderSource& a, const ShaderSource& b) {
+  return a.text == b.text && a.file == b.file && a.id == b.id && a.first_line == b.first_line &&
+         a.first_column == b.first_column;
+}
+
+// The accepted pair compiled, kept by its whole sources as read now: every
+// task of every submission draws with it, and it is the longest shader a
+// child compiles. Read afresh each time, so a changed file is compiled anew.
+std::shared_ptr<const CompiledPair> compiled_accepted(const ShaderPair& sources) {
+  static std::mutex mutex;
+  static ShaderPair kept_sources;
+  static std::shared_ptr<const CompiledPair> kept;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!kept || !same_source(kept_sources.vertex, sources.vertex) || !same_source(kept_sources.fragment, sources.fragment)) {
+    kept = std::make_shared<const CompiledPair>(compile_pair(sources, grading_material()));
+    kept_sources = sources;
+  }
+  if (!kept->ok()) {
     std::string errors;
-    for (const Diagnostic& diagnostic : programs_->diagnostics)
+    for (const Diagnostic& diagnostic : kept->diagnostics)
       if (diagnostic.severity == Diagnostic::Severity::Error) errors += format_diagnostic(diagnostic) + "\n";
     throw AssignmentError("the accepted pair does not compile:\n" + errors);
   }
+  return kept;
+}
+
+}  // namespace
+
+void compile_accepted(const Assignment& assignment) { compiled_accepted(load_reference(assignment.accepted)); }
+
+void AcceptedDrawer::compile() {
+  if (programs_) return;
+  sources_ = load_reference(assignment_.accepted);
+  programs_ = compiled_accepted(sources_);
 }
 
 FloatUniforms AcceptedDrawer::uniforms(const AcceptedAnswer& answer, bool terms) const {

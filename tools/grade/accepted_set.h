@@ -30,6 +30,11 @@ struct AcceptedAnswer {
 // submission's checks draw some fifty answers and ask again only for one of
 // the last four, so keeping them all cost a fresh 0.5 MB of memory (a page
 // fault per 4 KiB) each. A frame handed out stays valid while it is held.
+// The accepted pair of `assignment` compiled into the process's kept
+// compile, which AcceptedDrawer takes it from, so that children forked
+// afterwards find it compiled. Throws AssignmentError when it does not compile.
+void compile_accepted(const Assignment& assignment);
+
 class AcceptedDrawer {
  public:
   using SharedFrame = std::shared_ptr<const Framebuffer>;
@@ -60,7 +65,7 @@ class AcceptedDrawer {
                             bool terms);
   const Assignment& assignment_;
   ShaderPair sources_;
-  std::unique_ptr<CompiledPair> programs_;
+  std::shared_ptr<const CompiledPair> programs_;
   KeptList<std::string, SharedFrame> kept_{kKeptFrames};
   KeptList<std::string, std::shared_ptr<const ProbedDraw>> kept_vectors_{kKeptVectors};
   size_t drawn_frames_ = 0, kept_frames_found_ = 0;

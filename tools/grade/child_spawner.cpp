@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/grade/accepted_set.h"
 #include "tools/grade/assignment.h"
 #include "tools/grade/batch.h"
 #include "tools/grade/frames.h"
@@ -222,12 +223,20 @@ struct LiveChild {
   ::_exit(code);
 }
 
-// glslang builds its built-in tables at the first parse; made here once, every child has them.
-void warm_up() {
+// What every child would otherwise make for itself, made here once: glslang's
+// built-in tables (at the first parse), the assignment's scenes and its
+// accepted pair. None of it depends on a submission.
+void warm_up(const Assignment& assignment) {
   ShaderPair pair;
   pair.vertex.text = "void main() { gl_Position = vec4(position, 1.0); }\n";
   pair.fragment.text = "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); }\n";
   compile_pair(pair, grading_material());
+  // A scene or an accepted pair that fails is each child's to report, in the check that needs it.
+  try {
+    build_scenes(assignment);
+    if (!assignment.accepted.page.empty() || !assignment.accepted.vertex_file.empty()) compile_accepted(assignment);
+  } catch (const std::exception&) {
+  }
 }
 
 }  // namespace
@@ -236,7 +245,7 @@ int serve_children(const std::string& assignment_path, int socket) {
   Assignment assignment;
   try {
     assignment = load_assignment(assignment_path);
-    warm_up();
+    warm_up(assignment);
   } catch (const std::exception& error) {
     std::cerr << "glint grade: " << error.what() << "\n";
     return 2;

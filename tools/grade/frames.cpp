@@ -39,6 +39,14 @@ const Scene& built_scene(const SceneSpec& spec) {
   return *built.back().second;
 }
 
+}  // namespace
+
+void build_scenes(const Assignment& assignment) {
+  for (const auto& [name, spec] : assignment.scenes) built_scene(spec);
+}
+
+namespace {
+
 // A copy of the built scene whose materials (its own, not the cache's)
 // carry the pair's shaders and the fitted uniforms; the geometry is shared.
 Scene build_scene(const SceneSpec& spec, const ShaderPair& sources, const FloatUniforms& uniforms) {

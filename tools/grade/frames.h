@@ -24,6 +24,10 @@ using FloatUniforms = std::map<std::string, float>;
 // The material options every grading compile uses: a ShaderMaterial with vertex colours.
 MaterialOptions grading_material();
 
+// Builds every scene of `assignment` into this process's kept scenes, so
+// that children forked afterwards find them built.
+void build_scenes(const Assignment& assignment);
+
 // Compiles `pair` and draws it.
 DrawnFrame draw_pair(const ShaderPair& pair, const SceneSpec& scene, const Limits& limits);
 // Draws already compiled programs, watched by `observers` when given.
