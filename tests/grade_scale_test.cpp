@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <string>
@@ -360,6 +361,27 @@ std::string timeout_assignment(const std::string& folder, const std::string& lim
   return path;
 }
 
+// A spawner of `glint` for the time-limit assignment (a check may take 60 s), written into `folder`.
+std::unique_ptr<glint::grade::ChildSpawner> test_spawner(const std::string& folder) {
+  const char* const environment[] = {"LANG=C", nullptr};
+  return std::make_unique<glint::grade::ChildSpawner>(timeout_assignment(folder, "check_seconds = 60"),
+                                                      glint::grade::child_environment(environment),
+                                                      std::string(GLINT_BINARY_DIR) + "/glint");
+}
+
+// A child's request for `submission`, its files named after `name` in `folder`, with an exec'd child's limits.
+glint::grade::ChildRequest test_request(const std::string& folder, const std::string& submission, const std::string& name) {
+  glint::grade::ChildRequest request;
+  request.paths = {submission};
+  request.progress_file = folder + "/" + name + ".progress.jsonl";
+  request.image_folder = folder + "/" + name + "_images";
+  request.cache_folder = folder + "/cache";
+  fs::create_directories(request.cache_folder);
+  request.memory_bytes = 2048ull << 20;
+  request.file_size_bytes = 64ull << 20;
+  return request;
+}
+
 bool wait_for_exit(glint::grade::ChildSpawner& spawner, pid_t pid, int& status) {
   for (int tries = 0; tries < 3000; ++tries) {
     if (spawner.exited(pid, status)) return true;
@@ -372,19 +394,10 @@ bool wait_for_exit(glint::grade::ChildSpawner& spawner, pid_t pid, int& status) 
 
 TEST(ChildSpawner, ForksEachChildInItsOwnGroupAndReportsHowItEnded) {
   const std::string folder = fresh_folder("spawner");
-  const std::string glint = std::string(GLINT_BINARY_DIR) + "/glint";
-  const char* const environment[] = {"LANG=C", nullptr};
-  glint::grade::ChildSpawner spawner(timeout_assignment(folder, "check_seconds = 60"),
-                                     glint::grade::child_environment(environment), glint);
+  const std::unique_ptr<glint::grade::ChildSpawner> started = test_spawner(folder);
+  glint::grade::ChildSpawner& spawner = *started;
   ASSERT_TRUE(spawner.ok());
-  glint::grade::ChildRequest request;
-  request.paths = {kFixtures + "/limits/dim"};
-  request.progress_file = folder + "/dim.progress.jsonl";
-  request.image_folder = folder + "/dim_images";
-  request.cache_folder = folder + "/cache";
-  fs::create_directories(request.cache_folder);
-  request.memory_bytes = 2048ull << 20;
-  request.file_size_bytes = 64ull << 20;
+  glint::grade::ChildRequest request = test_request(folder, kFixtures + "/limits/dim", "dim");
   const pid_t finishing = spawner.start(request);
   ASSERT_GT(finishing, 0);
   int status = -1;
@@ -396,9 +409,7 @@ TEST(ChildSpawner, ForksEachChildInItsOwnGroupAndReportsHowItEnded) {
   EXPECT_FALSE(spawner.exited(finishing, status));
 
   // An endless check, stopped as the batch stops one: the whole group, reported as killed.
-  request.paths = {kFixtures + "/timeout/endless"};
-  request.progress_file = folder + "/endless.progress.jsonl";
-  request.image_folder = folder + "/endless_images";
+  request = test_request(folder, kFixtures + "/timeout/endless", "endless");
   const pid_t endless = spawner.start(request);
   ASSERT_GT(endless, 0);
   EXPECT_NE(endless, finishing);
@@ -440,4 +451,85 @@ TEST(ChildSpawner, ForkedAndExecdChildrenGradeTheSame) {
   EXPECT_GT(trees[0].size(), 20u);
   for (const auto& [file, text] : trees[0]) EXPECT_TRUE(trees[1][file] == text) << file;
   EXPECT_TRUE(contains(trees[0]["timed/results.json"], "at most 2 s")) << trees[0]["timed/results.json"];
+}
+
+namespace {
+
+// The pids of the processes whose command line holds every one of `words`.
+std::vector<pid_t> processes_with(const std::vector<std::string>& words) {
+  std::vector<pid_t> found;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stream(entry.path() / "cmdline", std::ios::binary);
+    const std::string line((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+    bool all = true;
+    for (const std::string& word : words) all = all && line.find(word) != std::string::npos;
+    if (all) found.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return found;
+}
+
+}  // namespace
+
+TEST(ChildSpawner, ChildrenOfASpawnerThatDiesAreStoppedAndCountAsLost) {
+  const std::string folder = fresh_folder("spawner_dies");
+  const std::unique_ptr<glint::grade::ChildSpawner> started = test_spawner(folder);
+  glint::grade::ChildSpawner& spawner = *started;
+  const glint::grade::ChildRequest request = test_request(folder, kFixtures + "/timeout/endless", "endless");
+  const pid_t endless = spawner.start(request);
+  ASSERT_GT(endless, 0);
+  ASSERT_GT(spawner.spawner_pid(), 0);
+  ::kill(spawner.spawner_pid(), SIGKILL);
+  int status = -1;
+  ASSERT_TRUE(wait_for_exit(spawner, endless, status));
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+  EXPECT_TRUE(spawner.lost(endless));
+  EXPECT_FALSE(spawner.ok());
+  EXPECT_EQ(spawner.start(request), -1);
+  // The endless child itself was stopped: it is gone, or a zombie no one has reaped yet.
+  for (int tries = 0; tries < 500; ++tries) {
+    std::ifstream stat("/proc/" + std::to_string(endless) + "/stat");
+    std::string pid, command, state;
+    if (!(stat >> pid >> command >> state) || state == "Z" || state == "X") break;
+    ASSERT_LT(tries, 499) << "the endless child still runs, in state " << state;
+    ::usleep(10000);
+  }
+}
+
+TEST(ChildSpawner, ACheckTheSpawnerDiedInRunsAgainInsteadOfCountingAsACrash) {
+  // The spawner is killed while the endless check runs; the check is run
+  // again in an exec'd child, which the time limit stops, so the student
+  // reads "at most 2 s" and never "crashed".
+  const std::string folder = fresh_folder("spawner_killed_in_batch");
+  const std::string command = glint_command("grade " + timeout_assignment(folder) + " " + kFixtures +
+                                            "/timeout/endless -q --out " + folder + "/out") + " > " + folder + "/log 2>&1";
+  FILE* batch = ::popen(command.c_str(), "r");
+  ASSERT_NE(batch, nullptr);
+  bool killed = false;
+  for (int tries = 0; tries < 1000 && !killed; ++tries) {
+    // Once the child is grading (its progress file exists), its spawner is
+    // killed: the one of the two with this command line (a forked child
+    // keeps it) whose parent is not the other.
+    if (fs::exists(folder + "/out/.progress.jsonl")) {
+      const std::vector<pid_t> found = processes_with({folder, "--child-spawner"});
+      for (pid_t pid : found) {
+        std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+        std::string field, state;
+        pid_t parent = 0;
+        stat >> field >> field >> state >> parent;
+        if (found.size() == 2 && std::find(found.begin(), found.end(), parent) == found.end())
+          killed = ::kill(pid, SIGKILL) == 0;
+      }
+    }
+    ::usleep(10000);
+  }
+  const int status = ::pclose(batch);
+  ASSERT_TRUE(killed) << read_text(folder + "/log");
+  EXPECT_EQ(WEXITSTATUS(status), 1) << read_text(folder + "/log");
+  const nlohmann::json results = read_json(folder + "/out/results.json");
+  const nlohmann::json& image = results.at("tests").at(0);
+  EXPECT_TRUE(contains(image.at("output"), "at most 2 s")) << image.at("output");
+  EXPECT_FALSE(contains(image.at("output"), "crashed")) << image.at("output");
+  EXPECT_EQ(results.at("tests").at(1).at("score"), 1) << results.at("tests").at(1).at("output");
 }

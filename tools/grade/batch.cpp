@@ -494,6 +494,13 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
       // The first check without an outcome is the one it stopped in.
       size_t missing = run.start_index;
       while (missing < total_checks && run.progress.outcomes.count(missing)) ++missing;
+      if (missing < total_checks && run.spawned && run.stopped == Running::Stop::None && spawner->lost(run.pid)) {
+        // The spawner went away, not the submission: the check it was in runs again, in an exec'd child.
+        run.start_index = missing;
+        launch(run);
+        ++r;
+        continue;
+      }
       if (missing < total_checks) {
         const bool clean_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0 && run.stopped == Running::Stop::None;
         const StopReason reason = clean_exit ? StopReason{"crashed", "the grader ended before this check"}

@@ -127,6 +127,7 @@ void ChildSpawner::fail() {
   for (pid_t pid : live_) {
     stop_group(pid);
     exits_[pid] = W_EXITCODE(0, SIGKILL);
+    lost_.insert(pid);
   }
   live_.clear();
 }

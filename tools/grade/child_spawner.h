@@ -44,6 +44,10 @@ class ChildSpawner {
   int descriptor() const { return socket_; }
   // Whether `pid` has exited, with its wait status, as waitpid(WNOHANG) says.
   bool exited(pid_t pid, int& status);
+  // Whether `pid` was stopped because the spawner went away, not by its own doing.
+  bool lost(pid_t pid) const { return lost_.count(pid) != 0; }
+  // The spawner's own pid; -1 once it is gone.
+  pid_t spawner_pid() const { return spawner_; }
 
  private:
   // Reads what the spawner has written, waiting at most `timeout_ms`; false when it is gone.
@@ -55,6 +59,7 @@ class ChildSpawner {
   std::string pending_;
   std::vector<pid_t> started_;
   std::set<pid_t> live_;  // started, and no exit reported yet
+  std::set<pid_t> lost_;  // stopped here when the spawner went away
   std::map<pid_t, int> exits_;
 };
 
