@@ -19,10 +19,14 @@ struct ShaderSource {
   uint32_t first_line = 1;
   uint32_t first_column = 1;  // column of text[0] on first_line
   std::string id;          // script id, when from a page
+
+  bool operator==(const ShaderSource&) const = default;
 };
 
 struct ShaderPair {
   ShaderSource vertex, fragment;
+
+  bool operator==(const ShaderPair&) const = default;
 };
 
 struct Diagnostic {

@@ -394,29 +394,28 @@ bool wait_for_exit(glint::grade::ChildSpawner& spawner, pid_t pid, int& status) 
 
 TEST(ChildSpawner, ForksEachChildInItsOwnGroupAndReportsHowItEnded) {
   const std::string folder = fresh_folder("spawner");
-  const std::unique_ptr<glint::grade::ChildSpawner> started = test_spawner(folder);
-  glint::grade::ChildSpawner& spawner = *started;
-  ASSERT_TRUE(spawner.ok());
+  const std::unique_ptr<glint::grade::ChildSpawner> spawner = test_spawner(folder);
+  ASSERT_TRUE(spawner->ok());
   glint::grade::ChildRequest request = test_request(folder, kFixtures + "/limits/dim", "dim");
-  const pid_t finishing = spawner.start(request);
+  const pid_t finishing = spawner->start(request);
   ASSERT_GT(finishing, 0);
   int status = -1;
-  ASSERT_TRUE(wait_for_exit(spawner, finishing, status));
+  ASSERT_TRUE(wait_for_exit(*spawner, finishing, status));
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   // It graded both checks, in order, as an exec'd child writes them.
   const std::string progress = read_text(request.progress_file);
   EXPECT_TRUE(contains(progress, "\"index\":0") && contains(progress, "\"index\":1")) << progress;
-  EXPECT_FALSE(spawner.exited(finishing, status));
+  EXPECT_FALSE(spawner->exited(finishing, status));
 
   // An endless check, stopped as the batch stops one: the whole group, reported as killed.
   request = test_request(folder, kFixtures + "/timeout/endless", "endless");
-  const pid_t endless = spawner.start(request);
+  const pid_t endless = spawner->start(request);
   ASSERT_GT(endless, 0);
   EXPECT_NE(endless, finishing);
   EXPECT_EQ(::getpgid(endless), endless);
-  EXPECT_FALSE(spawner.exited(endless, status));
+  EXPECT_FALSE(spawner->exited(endless, status));
   ::kill(-endless, SIGKILL);
-  ASSERT_TRUE(wait_for_exit(spawner, endless, status));
+  ASSERT_TRUE(wait_for_exit(*spawner, endless, status));
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
 }
 
@@ -474,19 +473,18 @@ std::vector<pid_t> processes_with(const std::vector<std::string>& words) {
 
 TEST(ChildSpawner, ChildrenOfASpawnerThatDiesAreStoppedAndCountAsLost) {
   const std::string folder = fresh_folder("spawner_dies");
-  const std::unique_ptr<glint::grade::ChildSpawner> started = test_spawner(folder);
-  glint::grade::ChildSpawner& spawner = *started;
+  const std::unique_ptr<glint::grade::ChildSpawner> spawner = test_spawner(folder);
   const glint::grade::ChildRequest request = test_request(folder, kFixtures + "/timeout/endless", "endless");
-  const pid_t endless = spawner.start(request);
+  const pid_t endless = spawner->start(request);
   ASSERT_GT(endless, 0);
-  ASSERT_GT(spawner.spawner_pid(), 0);
-  ::kill(spawner.spawner_pid(), SIGKILL);
+  ASSERT_GT(spawner->spawner_pid(), 0);
+  ::kill(spawner->spawner_pid(), SIGKILL);
   int status = -1;
-  ASSERT_TRUE(wait_for_exit(spawner, endless, status));
+  ASSERT_TRUE(wait_for_exit(*spawner, endless, status));
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
-  EXPECT_TRUE(spawner.lost(endless));
-  EXPECT_FALSE(spawner.ok());
-  EXPECT_EQ(spawner.start(request), -1);
+  EXPECT_TRUE(spawner->lost(endless));
+  EXPECT_FALSE(spawner->ok());
+  EXPECT_EQ(spawner->start(request), -1);
   // The endless child itself was stopped: it is gone, or a zombie no one has reaped yet.
   for (int tries = 0; tries < 500; ++tries) {
     std::ifstream stat("/proc/" + std::to_string(endless) + "/stat");

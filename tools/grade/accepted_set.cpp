@@ -64,11 +64,6 @@ AcceptedDrawer::AcceptedDrawer(const Assignment& assignment) : assignment_(assig
 
 namespace {
 
-bool same_source(const ShaderSource& a, const ShaderSource& b) {
-  return a.text == b.text && a.file == b.file && a.id == b.id && a.first_line == b.first_line &&
-         a.first_column == b.first_column;
-}
-
 // The accepted pair compiled, kept by its whole sources as read now: every
 // task of every submission draws with it, and it is the longest shader a
 // child compiles. Read afresh each time, so a changed file is compiled anew.
@@ -77,7 +72,7 @@ std::shared_ptr<const CompiledPair> compiled_accepted(const ShaderPair& sources)
   static ShaderPair kept_sources;
   static std::shared_ptr<const CompiledPair> kept;
   std::lock_guard<std::mutex> lock(mutex);
-  if (!kept || !same_source(kept_sources.vertex, sources.vertex) || !same_source(kept_sources.fragment, sources.fragment)) {
+  if (!kept || kept_sources != sources) {
     kept = std::make_shared<const CompiledPair>(compile_pair(sources, grading_material()));
     kept_sources = sources;
   }

@@ -16,8 +16,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <sys/syscall.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -118,7 +116,7 @@ struct Running {
   pid_t pid = -1;
   // Forked by the spawner, which reports its exit; else exec'd from here.
   bool spawned = false;
-  // A descriptor that polls readable once an exec'd child has exited; -1 where the kernel has none (before Linux 5.3).
+  // An exec'd child's open_exit_descriptor.
   int exit_descriptor = -1;
   size_t start_index = 0;
   Clock::time_point submission_started;
@@ -193,43 +191,6 @@ ChildRequest child_request(const Assignment& assignment, const SubmissionJob& jo
   request.memory_bytes = assignment.limits.memory_megabytes * 1024ull * 1024ull;
   request.file_size_bytes = file_size_cap(assignment.limits);
   return request;
-}
-
-// A child exec'd from here, for when there is no spawner.
-pid_t exec_child(const Assignment& assignment, const ChildRequest& request) {
-  std::vector<std::string> arguments = {"glint", "grade", assignment.path};
-  for (const std::string& path : request.paths) arguments.push_back(path);
-  arguments.insert(arguments.end(), {"--child-progress", request.progress_file, "--child-start",
-                                     std::to_string(request.start_index), "--child-images", request.image_folder,
-                                     "--child-cache", request.cache_folder});
-  std::vector<char*> argv;
-  for (std::string& argument : arguments) argv.push_back(argument.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> environment = child_environment(environ);
-  std::vector<char*> envp;
-  for (std::string& variable : environment) envp.push_back(variable.data());
-  envp.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    // Its own process group, so a stop reaches anything it started.
-    ::setpgid(0, 0);
-    rlimit limit{request.memory_bytes, request.memory_bytes};
-    ::setrlimit(RLIMIT_AS, &limit);
-    rlimit file_limit{request.file_size_bytes, request.file_size_bytes};
-    ::setrlimit(RLIMIT_FSIZE, &file_limit);
-    rlimit no_core{0, 0};
-    ::setrlimit(RLIMIT_CORE, &no_core);
-    const int null = ::open("/dev/null", O_RDWR);
-    if (null >= 0) {
-      ::dup2(null, 0);
-      ::dup2(null, 1);
-    }
-    ::execve("/proc/self/exe", argv.data(), envp.data());
-    ::_exit(127);
-  }
-  // Set on both sides, so the group exists before a limit may stop it.
-  if (pid > 0) ::setpgid(pid, pid);
-  return pid;
 }
 
 struct StopReason {
@@ -440,8 +401,8 @@ std::vector<SubmissionResult> grade_jobs(const Assignment& assignment, const std
     run.pid = spawner && spawner->ok() ? spawner->start(request) : -1;
     run.spawned = run.pid > 0;
     if (!run.spawned) {
-      run.pid = exec_child(assignment, request);
-      if (run.pid > 0) run.exit_descriptor = static_cast<int>(::syscall(SYS_pidfd_open, run.pid, 0));
+      run.pid = exec_child(assignment.path, request, child_environment(environ));
+      if (run.pid > 0) run.exit_descriptor = open_exit_descriptor(run.pid);
     }
     run.check_started = Clock::now();
     run.watched_begin = -2;

@@ -63,21 +63,90 @@ bool read_available(int descriptor, std::string& pending) {
   return count < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR);
 }
 
+nlohmann::json request_to_json(const ChildRequest& request) {
+  return {{"paths", request.paths},         {"progress", request.progress_file}, {"images", request.image_folder},
+          {"cache", request.cache_folder},  {"start", request.start_index},      {"memory", request.memory_bytes},
+          {"file_size", request.file_size_bytes}};
+}
+
+ChildRequest request_from_json(const nlohmann::json& json) {
+  ChildRequest request;
+  request.paths = json.at("paths").get<std::vector<std::string>>();
+  request.progress_file = json.at("progress").get<std::string>();
+  request.image_folder = json.at("images").get<std::string>();
+  request.cache_folder = json.at("cache").get<std::string>();
+  request.start_index = json.at("start").get<size_t>();
+  request.memory_bytes = json.at("memory").get<uint64_t>();
+  request.file_size_bytes = json.at("file_size").get<uint64_t>();
+  return request;
+}
+
+// A command line and environment made ready before a fork: the forked
+// child of a parent with threads may only make system calls.
+class ExecLine {
+ public:
+  ExecLine(std::vector<std::string> arguments, std::vector<std::string> environment)
+      : arguments_(std::move(arguments)), environment_(std::move(environment)) {
+    for (std::string& argument : arguments_) argv_.push_back(argument.data());
+    argv_.push_back(nullptr);
+    for (std::string& variable : environment_) envp_.push_back(variable.data());
+    envp_.push_back(nullptr);
+  }
+
+  [[noreturn]] void exec(const std::string& program) const {
+    ::execve(program.c_str(), argv_.data(), envp_.data());
+    ::_exit(127);
+  }
+
+ private:
+  std::vector<std::string> arguments_, environment_;
+  std::vector<char*> argv_, envp_;
+};
+
+// A grading child's own process group (so a stop reaches anything it
+// started), its limits, and stdin and stdout on /dev/null.
+void enter_child_limits(const ChildRequest& request) {
+  ::setpgid(0, 0);
+  rlimit limit{request.memory_bytes, request.memory_bytes};
+  ::setrlimit(RLIMIT_AS, &limit);
+  rlimit file_limit{request.file_size_bytes, request.file_size_bytes};
+  ::setrlimit(RLIMIT_FSIZE, &file_limit);
+  rlimit no_core{0, 0};
+  ::setrlimit(RLIMIT_CORE, &no_core);
+  const int null = ::open("/dev/null", O_RDWR);
+  if (null >= 0) {
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+  }
+}
+
 }  // namespace
+
+int open_exit_descriptor(pid_t pid) { return static_cast<int>(::syscall(SYS_pidfd_open, pid, 0)); }
+
+pid_t exec_child(const std::string& assignment_path, const ChildRequest& request,
+                 const std::vector<std::string>& environment) {
+  std::vector<std::string> arguments = {"glint", "grade", assignment_path};
+  arguments.insert(arguments.end(), request.paths.begin(), request.paths.end());
+  arguments.insert(arguments.end(), {"--child-progress", request.progress_file, "--child-start",
+                                     std::to_string(request.start_index), "--child-images", request.image_folder,
+                                     "--child-cache", request.cache_folder});
+  const ExecLine line(std::move(arguments), environment);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    enter_child_limits(request);
+    line.exec("/proc/self/exe");
+  }
+  // Set on both sides, so the group exists before a limit may stop it.
+  if (pid > 0) ::setpgid(pid, pid);
+  return pid;
+}
 
 ChildSpawner::ChildSpawner(const std::string& assignment_path, const std::vector<std::string>& environment,
                            const std::string& program) {
   int ends[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) != 0) return;
-  const std::string child_end = std::to_string(ends[1]);
-  std::vector<std::string> arguments = {"glint", "grade", assignment_path, "--child-spawner", child_end};
-  std::vector<char*> argv;
-  for (std::string& argument : arguments) argv.push_back(argument.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> variables = environment;
-  std::vector<char*> envp;
-  for (std::string& variable : variables) envp.push_back(variable.data());
-  envp.push_back(nullptr);
+  const ExecLine line({"glint", "grade", assignment_path, "--child-spawner", std::to_string(ends[1])}, environment);
   const pid_t pid = ::fork();
   if (pid == 0) {
     // The spawner keeps its end across the exec, and nothing of the parent's.
@@ -87,8 +156,7 @@ ChildSpawner::ChildSpawner(const std::string& assignment_path, const std::vector
       ::dup2(null, 0);
       ::dup2(null, 1);
     }
-    ::execve(program.c_str(), argv.data(), envp.data());
-    ::_exit(127);
+    line.exec(program);
   }
   ::close(ends[1]);
   if (pid < 0) {
@@ -144,9 +212,8 @@ bool ChildSpawner::read_reports(int timeout_ms) {
         exits_[pid] = report.at("status").get<int>();
         live_.erase(pid);
       } else if (report.contains("started")) {
-        const pid_t pid = report["started"].get<pid_t>();
-        started_.push_back(pid);
-        if (pid > 0) live_.insert(pid);
+        answer_ = report["started"].get<pid_t>();
+        if (*answer_ > 0) live_.insert(*answer_);
       }
     } catch (const std::exception&) {
       return false;
@@ -157,27 +224,21 @@ bool ChildSpawner::read_reports(int timeout_ms) {
 
 pid_t ChildSpawner::start(const ChildRequest& request) {
   if (socket_ < 0) return -1;
-  const nlohmann::json message = {{"paths", request.paths},
-                                  {"progress", request.progress_file},
-                                  {"images", request.image_folder},
-                                  {"cache", request.cache_folder},
-                                  {"start", request.start_index},
-                                  {"memory", request.memory_bytes},
-                                  {"file_size", request.file_size_bytes}};
-  if (!write_all(socket_, message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")) {
+  const std::string message = request_to_json(request).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (!write_all(socket_, message + "\n")) {
     fail();
     return -1;
   }
-  const size_t before = started_.size();
+  answer_.reset();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kAnswerMilliseconds);
-  while (started_.size() == before) {
+  while (!answer_) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0 || !read_reports(static_cast<int>(left.count()))) {
       fail();
       return -1;
     }
   }
-  return started_.back();
+  return *answer_;
 }
 
 bool ChildSpawner::exited(pid_t pid, int& status) {
@@ -197,24 +258,15 @@ struct LiveChild {
 };
 
 // The forked child: limits and descriptors as an exec'd child has them, then the grading.
-[[noreturn]] void run_child(const Assignment& assignment, const nlohmann::json& request, int socket,
+[[noreturn]] void run_child(const Assignment& assignment, const ChildRequest& request, int socket,
                             const std::vector<LiveChild>& others) {
   ::close(socket);
   for (const LiveChild& other : others) ::close(other.exit_descriptor);
-  // Its own process group, so a stop reaches anything it started.
-  ::setpgid(0, 0);
-  const uint64_t memory = request.at("memory").get<uint64_t>(), file_size = request.at("file_size").get<uint64_t>();
-  rlimit limit{memory, memory};
-  ::setrlimit(RLIMIT_AS, &limit);
-  rlimit file_limit{file_size, file_size};
-  ::setrlimit(RLIMIT_FSIZE, &file_limit);
-  rlimit no_core{0, 0};
-  ::setrlimit(RLIMIT_CORE, &no_core);
+  enter_child_limits(request);
   int code = 2;
   try {
-    code = grade_in_child(assignment, request.at("paths").get<std::vector<std::string>>(),
-                          request.at("progress").get<std::string>(), request.at("start").get<size_t>(),
-                          request.at("images").get<std::string>(), request.at("cache").get<std::string>());
+    code = grade_in_child(assignment, request.paths, request.progress_file, request.start_index, request.image_folder,
+                          request.cache_folder);
   } catch (const std::exception& error) {
     std::cerr << "glint grade: " << error.what() << "\n";
   }
@@ -267,9 +319,9 @@ int serve_children(const std::string& assignment_path, int socket) {
     if (open && (descriptors[0].revents & (POLLIN | POLLHUP | POLLERR))) {
       open = read_available(socket, pending);
       for (const std::string& line : whole_lines(pending)) {
-        nlohmann::json request;
+        ChildRequest request;
         try {
-          request = nlohmann::json::parse(line);
+          request = request_from_json(nlohmann::json::parse(line));
         } catch (const std::exception&) {
           open = false;
           break;
@@ -282,7 +334,7 @@ int serve_children(const std::string& assignment_path, int socket) {
         }
         // Set on both sides, so the group exists before the batch may stop it.
         ::setpgid(pid, pid);
-        const int exit_descriptor = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+        const int exit_descriptor = open_exit_descriptor(pid);
         children.push_back({pid, exit_descriptor});
         reports.push_back(nlohmann::json{{"started", pid}}.dump());
       }

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -23,6 +24,14 @@ struct ChildRequest {
   size_t start_index = 0;
   uint64_t memory_bytes = 0, file_size_bytes = 0;  // its RLIMIT_AS and RLIMIT_FSIZE
 };
+
+// A child exec'd from here as `glint grade ASSIGNMENT SUBMISSION --child-progress …`
+// with `environment`, for when there is no spawner; -1 when fork fails.
+pid_t exec_child(const std::string& assignment_path, const ChildRequest& request,
+                 const std::vector<std::string>& environment);
+
+// A descriptor that polls readable once `pid` has exited (a pidfd); -1 where the kernel has none (before Linux 5.3).
+int open_exit_descriptor(pid_t pid);
 
 class ChildSpawner {
  public:
@@ -57,7 +66,7 @@ class ChildSpawner {
   int socket_ = -1;
   pid_t spawner_ = -1;
   std::string pending_;
-  std::vector<pid_t> started_;
+  std::optional<pid_t> answer_;  // the pid the spawner gave for the last request
   std::set<pid_t> live_;  // started, and no exit reported yet
   std::set<pid_t> lost_;  // stopped here when the spawner went away
   std::map<pid_t, int> exits_;

@@ -10,11 +10,9 @@ namespace glint::grade {
 
 namespace {
 
-// A field added to either would change the listing without changing the
-// key below; these fail first, so that it is added to the key too.
+// A material option added would change the listing without changing the
+// key below; this fails first, so that it is added to the key too.
 static_assert(sizeof(MaterialOptions) == 2 * sizeof(bool), "a new material option must join ListingKey::operator==");
-static_assert(sizeof(ShaderSource) == 3 * sizeof(std::string) + 2 * sizeof(uint32_t),
-              "a new ShaderSource field must join ListingKey::operator==");
 
 struct ListingKey {
   ShaderSource source;
@@ -23,9 +21,7 @@ struct ListingKey {
 
   bool operator==(const ListingKey& other) const {
     return stage == other.stage && options.raw == other.options.raw &&
-           options.vertex_colors == other.options.vertex_colors && source.first_line == other.source.first_line &&
-           source.first_column == other.source.first_column && source.file == other.source.file &&
-           source.id == other.source.id && source.text == other.source.text;
+           options.vertex_colors == other.options.vertex_colors && source == other.source;
   }
 };
 
