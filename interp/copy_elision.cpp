@@ -29,17 +29,8 @@ void mark_range(std::vector<RegisterUse>& uses, uint64_t first, uint64_t count, 
 
 std::vector<RegisterUse> register_uses(const Program& program) {
   std::vector<RegisterUse> uses(program.register_count());
-  const BuiltinRegisters& builtins = program.builtins;
-  auto mark_output = [&](uint32_t first, uint64_t count) {
-    if (first != kNoRegister) mark_range(uses, first, count, &RegisterUse::output);
-  };
-  mark_output(builtins.position, 4);
-  mark_output(builtins.point_size, 1);
-  mark_output(builtins.frag_color, 4);
-  mark_output(builtins.frag_data, 4ull * builtins.frag_data_count);
-  if (program.stage == Stage::Vertex) {
-    for (const Variable& varying : program.varyings) mark_output(varying.first_register, varying.type.register_count());
-  }
+  const std::vector<bool> outputs = output_registers(program);
+  for (size_t reg = 0; reg < uses.size(); ++reg) uses[reg].output = outputs[reg];
 
   for (uint32_t pc = 0; pc < program.code.size(); ++pc) {
     const Instruction& instruction = program.code[pc];
@@ -66,6 +57,23 @@ bool is_jump_target(Op op) {
 }
 
 }  // namespace
+
+std::vector<bool> output_registers(const Program& program) {
+  std::vector<bool> outputs(program.register_count(), false);
+  auto mark = [&](uint32_t first, uint64_t count) {
+    if (first == kNoRegister) return;
+    for (uint64_t reg = first; reg < first + count && reg < outputs.size(); ++reg) outputs[reg] = true;
+  };
+  const BuiltinRegisters& builtins = program.builtins;
+  mark(builtins.position, 4);
+  mark(builtins.point_size, 1);
+  mark(builtins.frag_color, 4);
+  mark(builtins.frag_data, 4ull * builtins.frag_data_count);
+  if (program.stage == Stage::Vertex) {
+    for (const Variable& varying : program.varyings) mark(varying.first_register, varying.type.register_count());
+  }
+  return outputs;
+}
 
 ElidedCode elide_copies(const Program& program) {
   const std::vector<Instruction>& code = program.code;

@@ -21,6 +21,10 @@ struct ElidedCode {
   std::vector<uint32_t> original_pc;
 };
 
+// The registers the pipeline reads after a run for outputs: gl_Position,
+// gl_PointSize, gl_FragColor, gl_FragData and a vertex shader's varyings.
+std::vector<bool> output_registers(const Program& program);
+
 // A copy `mov d, s` is elided only where all of a run's live lanes execute
 // it (outside every if and loop, before any return or discard that could
 // hold lanes back), when d is written nowhere else, read nowhere before,

@@ -75,6 +75,11 @@ std::string operand_text(const Program& program, const Instruction& instruction)
       return register_name(instruction.dst) + "[" + register_name(instruction.b) + "] count " +
              std::to_string(instruction.c) + " stride " + std::to_string(instruction.imm) + ", " +
              register_name(instruction.a);
+    case Op::Dot: {
+      const std::string last = std::to_string(instruction.imm - 1);
+      return register_name(instruction.dst) + ", " + register_name(instruction.a) + "+0.." + last + ", " +
+             register_name(instruction.b) + "+0.." + last;
+    }
     default: break;
   }
   if (op_group(op) != OpGroup::Control) add(register_name(instruction.dst));

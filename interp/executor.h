@@ -140,7 +140,8 @@ class Executor {
   // run() for a caller that reads only the program's outputs (gl_Position,
   // gl_PointSize, a vertex shader's varyings, gl_FragColor, gl_FragData)
   // and discarded() afterwards: copies into locals may be elided
-  // (interp/copy_elision.h), so a local's register is left unspecified. The
+  // (interp/copy_elision.h) and dot products fused (interp/dot_fusion.h),
+  // so the register of a local or of a dot's products is left unspecified. The
   // outputs, the step count and a step-budget error are run()'s. With an
   // observer, which may read any register, it is run().
   ExecutionError run_for_outputs(LaneMask lanes_present, const ExecutionOptions& options,

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "interp/copy_elision.h"
+#include "interp/dot_fusion.h"
 #include "interp/executor.h"
 #include "interp/float_environment.h"
 #include "interp/lane_kernels.h"
@@ -38,6 +39,7 @@ ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const Execution
   }
   if (!elided_built_) {
     ElidedCode elided = elide_copies(program_);
+    fuse_dot_products(program_, elided);
     elided_instructions_ = std::move(elided.code);
     elided_.instructions = elided_instructions_.data();
     elided_.size = static_cast<uint32_t>(elided_instructions_.size());
@@ -386,6 +388,7 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
     texture<kWide>(instruction, options); \
     break;
 #define GLINT_CASE_OF_GROUP_Derivative(name) GLINT_DATA_CASE(name)
+#define GLINT_CASE_OF_GROUP_Fused(name) GLINT_DATA_CASE(name)
 #define GLINT_OP(name, mnemonic, sources, group, writes) GLINT_CASE_OF_GROUP_##group(name)
 #include "interp/ops.def"
 #undef GLINT_OP

@@ -235,6 +235,35 @@ inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& in
   store_computed(context, instruction.dst, result);
 }
 
+// Dot over kComponents consecutive registers from a and from b: each
+// product, then the sums left to right, as the lowering writes dot(), so
+// the result has the bits of the fmul and fadd ops it stands for.
+template <int kComponents, class Storage>
+[[gnu::always_inline]] inline void dot_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
+  using Real = typename LaneContext<Storage>::Real;
+  using Bits = typename LaneContext<Storage>::Bits;
+  const Storage* a = context.lanes(instruction.a);
+  const Storage* b = context.lanes(instruction.b);
+  alignas(64) Bits result[kBatchLanes];
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    Real sum = value_of<Real>(a[lane]) * value_of<Real>(b[lane]);
+    for (int k = 1; k < kComponents; ++k) {
+      sum = sum + value_of<Real>(a[k * kBatchLanes + lane]) * value_of<Real>(b[k * kBatchLanes + lane]);
+    }
+    result[lane] = bits_of<Bits>(sum);
+  }
+  store_computed(context, instruction.dst, result);
+}
+
+template <class Storage>
+inline void dot(const LaneContext<Storage>& context, const Instruction& instruction) {
+  switch (instruction.imm) {
+    case 2: dot_lanes<2>(context, instruction); break;
+    case 3: dot_lanes<3>(context, instruction); break;
+    default: dot_lanes<4>(context, instruction); break;  // check_code allows 2..4 only
+  }
+}
+
 // A Float op over the batch: its one scalar definition mapped over the lanes.
 template <Op kOp, class Storage>
 inline void map_float_op(const LaneContext<Storage>& context, const Instruction& instruction) {
@@ -297,6 +326,8 @@ inline void execute_data(const LaneContext<Storage>& context, const Instruction&
   else if constexpr (kOp == Op::StoreIndexed) store_indexed(cx, in);
   else if constexpr (kOp == Op::DerivativeX) derivative(cx, in, true);
   else if constexpr (kOp == Op::DerivativeY) derivative(cx, in, false);
+  // Fused ops (interp/dot_fusion.h).
+  else if constexpr (kOp == Op::Dot) dot(cx, in);
   else static_assert(kNoKernelFor<kOp>, "an op in ops.def has no kernel in interp/lane_kernels.h");
 }
 

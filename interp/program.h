@@ -20,7 +20,7 @@ enum class Op : uint16_t {
   Count
 };
 
-enum class OpGroup : uint8_t { Control, Move, Float, Int, Bool, Convert, Index, Texture, Derivative };
+enum class OpGroup : uint8_t { Control, Move, Float, Int, Bool, Convert, Index, Texture, Derivative, Fused };
 
 // The registers an op's dst names (ops.def's `writes` column); the registers
 // themselves are enumerated by interp/op_writes.h.

@@ -9,6 +9,7 @@
 #include "interp/copy_elision.h"
 #include "interp/executor.h"
 #include "tests/program_builder.h"
+#include "tests/run_for_outputs_check.h"
 
 namespace glint {
 namespace {
@@ -157,17 +158,8 @@ TEST(CopyElision, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
   builder.emit(Op::FloatAdd, color + 1, x, x);
   builder.loop_end();
 
-  for (uint64_t budget : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 1000u, 1001u, 1002u}) {
-    ExecutionOptions options;
-    options.step_budget = budget;
-    Executor whole(builder.program), for_outputs(builder.program);
-    const ExecutionError expected = whole.run(kAllLanes, options);
-    const ExecutionError error = for_outputs.run_for_outputs(kAllLanes, options);
-    ASSERT_TRUE(expected.failed()) << budget;
-    EXPECT_EQ(error.message, expected.message) << budget;
-    EXPECT_EQ(error.where.line, expected.where.line) << budget;
-    EXPECT_EQ(for_outputs.steps(), whole.steps()) << budget;
-  }
+  testing_support::expect_budget_runs_out_as_in_run(builder.program,
+                                                    {1, 2, 3, 4, 5, 6, 7, 8, 1000, 1001, 1002});
   ExecutionOptions options;
   options.step_budget = 2;
   Executor for_outputs(builder.program);

@@ -1,0 +1,288 @@
+// Tests of interp/dot_fusion: which runs of products and sums become Dot
+// ops, and that a run for outputs with them gives run()'s outputs, step
+// count and step-budget error bit for bit, NaN, infinities, signed zeros and
+// denormals included.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "frontend/frontend.h"
+#include "interp/dot_fusion.h"
+#include "interp/executor.h"
+#include "tests/program_builder.h"
+#include "tests/run_for_outputs_check.h"
+
+namespace glint {
+namespace {
+
+using testing_support::ProgramBuilder;
+
+constexpr LaneMask kAllLanes = ~LaneMask{0};
+
+ElidedCode fused_code(const Program& program) {
+  ElidedCode code = elide_copies(program);
+  fuse_dot_products(program, code);
+  return code;
+}
+
+std::vector<int32_t> dot_sizes(const ElidedCode& code) {
+  std::vector<int32_t> sizes;
+  for (const Instruction& instruction : code.code) {
+    if (instruction.op == Op::Dot) sizes.push_back(instruction.imm);
+  }
+  return sizes;
+}
+
+uint64_t total_steps(const ElidedCode& code) {
+  uint64_t total = 0;
+  for (uint32_t steps : code.steps) total += steps;
+  return total;
+}
+
+// dot(a, b) over `components` registers as the lowering writes it, into `result`.
+void emit_dot(ProgramBuilder& builder, uint32_t a, uint32_t b, uint32_t components, uint32_t result) {
+  uint32_t sum = builder.float_reg();
+  const uint32_t first = builder.float_reg();
+  builder.emit(Op::FloatMultiply, first, a, b);
+  const uint32_t second = builder.float_reg();
+  builder.emit(Op::FloatMultiply, second, a + 1, b + 1);
+  builder.emit(Op::FloatAdd, components == 2 ? result : sum, first, second);
+  for (uint32_t k = 2; k < components; ++k) {
+    const uint32_t product = builder.float_reg();
+    builder.emit(Op::FloatMultiply, product, a + k, b + k);
+    const uint32_t next = k + 1 == components ? result : builder.float_reg();
+    builder.emit(Op::FloatAdd, next, sum, product);
+    sum = next;
+  }
+}
+
+// The values a driver must carry through a dot product: quiet NaNs
+// with payloads, infinities, signed zeros, denormals (flushed by Fp32, kept
+// by Fp64), and numbers whose products overflow or underflow.
+std::vector<float> awkward_values() {
+  return {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 3.0e38f, -3.0e38f, 1.0e-20f, 1.0e-39f, -1.0e-39f,
+          std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+          std::bit_cast<float>(0x7fc00001u), std::bit_cast<float>(0xffc12345u), 0.1f, 7.25f,
+          // Plain numbers whose sums round, so an order other than the lowering's shows.
+          1.0f / 3.0f, -2.2f, 12345.678f, 0.3f, -1.0e-3f, 6.02e7f};
+}
+
+void fill_awkward(Executor& executor, uint32_t first, uint32_t count, uint32_t salt) {
+  const std::vector<float> values = awkward_values();
+  for (uint32_t reg = first; reg < first + count; ++reg) {
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      const size_t pick = (static_cast<size_t>(lane) * 7 + reg * 3 + salt) % values.size();
+      executor.lanes(reg)[lane].f = values[pick] * (lane % 5 == 0 ? 1.0f : 1.5f);
+    }
+  }
+}
+
+// The same bits, or NaN for NaN: which operand's NaN an add or multiply
+// passes on is the compiler's choice of operand order (interp/dot_fusion.h).
+bool same_value(Scalar fused, Scalar whole) {
+  return fused.u == whole.u || (std::isnan(fused.f) && std::isnan(whole.f));
+}
+
+TEST(DotFusion, DotsOfTwoThreeAndFourComponentsBecomeOneOpEach) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
+  const uint32_t color = builder.frag_color();
+  emit_dot(builder, a, b, 2, color);
+  emit_dot(builder, a, b, 3, color + 1);
+  emit_dot(builder, a, a, 4, color + 2);  // a length squared: both operands one vector
+  builder.emit(Op::Move, color + 3, a);
+
+  const ElidedCode code = fused_code(builder.program);
+  EXPECT_EQ(dot_sizes(code), (std::vector<int32_t>{2, 3, 4}));
+  ASSERT_EQ(code.code.size(), 4u);
+  EXPECT_EQ(code.code[2].dst, color + 2);
+  EXPECT_EQ(code.code[2].a, a);
+  EXPECT_EQ(code.code[2].b, a);
+  // Each Dot counts the instructions it stands for and ends where they end.
+  EXPECT_EQ(code.steps[0], 3u);
+  EXPECT_EQ(code.steps[1], 5u);
+  EXPECT_EQ(code.steps[2], 7u);
+  EXPECT_EQ(code.original_pc[2], 14u);
+  EXPECT_EQ(total_steps(code), builder.program.code.size());
+}
+
+TEST(DotFusion, ARunWithAProductOrSumReadElsewhereOrSpreadOutStays) {
+  // The product of the first components is also read on its own.
+  {
+    ProgramBuilder builder;
+    const uint32_t a = builder.varying("a", 3), b = builder.varying("b", 3);
+    const uint32_t color = builder.frag_color();
+    emit_dot(builder, a, b, 3, color);
+    builder.emit(Op::Move, color + 1, builder.program.code[0].dst);
+    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
+  }
+  // The partial sum of a vec3's dot is an output, so the dot stops there.
+  {
+    ProgramBuilder builder;
+    const uint32_t a = builder.varying("a", 3), b = builder.varying("b", 3);
+    const uint32_t color = builder.frag_color();
+    const uint32_t first = builder.float_reg(), second = builder.float_reg(), third = builder.float_reg();
+    builder.emit(Op::FloatMultiply, first, a, b);
+    builder.emit(Op::FloatMultiply, second, a + 1, b + 1);
+    builder.emit(Op::FloatAdd, color, first, second);
+    builder.emit(Op::FloatMultiply, third, a + 2, b + 2);
+    builder.emit(Op::FloatAdd, color + 1, color, third);
+    // The vec2 dot into gl_FragColor.r fuses; the sum reading it cannot join.
+    EXPECT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{2}));
+  }
+  // Components that are not consecutive registers (a swizzle, a matrix row).
+  {
+    ProgramBuilder builder;
+    const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
+    const uint32_t color = builder.frag_color();
+    const uint32_t first = builder.float_reg(), second = builder.float_reg();
+    builder.emit(Op::FloatMultiply, first, a, b);
+    builder.emit(Op::FloatMultiply, second, a + 2, b + 2);
+    builder.emit(Op::FloatAdd, color, first, second);
+    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
+  }
+  // Operands in the other order: b·a is not a·b for a NaN's payload.
+  {
+    ProgramBuilder builder;
+    const uint32_t a = builder.varying("a", 2), b = builder.varying("b", 2);
+    const uint32_t color = builder.frag_color();
+    const uint32_t first = builder.float_reg(), second = builder.float_reg();
+    builder.emit(Op::FloatMultiply, first, a, b);
+    builder.emit(Op::FloatMultiply, second, b + 1, a + 1);
+    builder.emit(Op::FloatAdd, color, first, second);
+    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
+    // And the sum taken the other way round.
+    builder.program.code[1] = Instruction{.op = Op::FloatMultiply, .dst = second, .a = a + 1, .b = b + 1};
+    builder.program.code[2] = Instruction{.op = Op::FloatAdd, .dst = color, .a = second, .b = first};
+    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
+  }
+}
+
+// Dots in straight code and under an if that divides the lanes, over every
+// awkward value: the outputs of the run for outputs are run()'s, bit for bit,
+// in both the driver's float model and the fp64 reference.
+TEST(DotFusion, DotsOfNaNInfinitiesZerosAndDenormalsKeepTheirBits) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
+  const uint32_t color = builder.frag_color();
+  const uint32_t zero = builder.float_constant(0.0f);
+  emit_dot(builder, a, b, 4, color);
+  emit_dot(builder, b, a, 3, color + 1);
+  const uint32_t positive = builder.bool_reg();
+  builder.emit(Op::FloatGreater, positive, a + 3, zero);
+  builder.if_begin(positive);
+  emit_dot(builder, a + 1, b + 2, 2, color + 2);
+  builder.else_branch();
+  emit_dot(builder, b, b, 3, color + 2);
+  builder.end_if();
+  emit_dot(builder, a, a, 2, color + 3);
+  ASSERT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{4, 3, 2, 3, 2}));
+
+  for (FloatModel model : {FloatModel::Fp32, FloatModel::Fp64}) {
+    for (uint32_t salt = 0; salt < 16; ++salt) {
+      ExecutionOptions options;
+      options.float_model = model;
+      Executor whole(builder.program), for_outputs(builder.program);
+      for (Executor* run : {&whole, &for_outputs}) {
+        fill_awkward(*run, a, 4, salt);
+        fill_awkward(*run, b, 4, salt * 5 + 1);
+      }
+      const LaneMask present = salt % 2 == 0 ? kAllLanes : 0x0f0f'f0f0'00ff'ff01ull;
+      ASSERT_FALSE(whole.run(present, options).failed());
+      ASSERT_FALSE(for_outputs.run_for_outputs(present, options).failed());
+      EXPECT_EQ(for_outputs.steps(), whole.steps());
+      for (int lane = 0; lane < kBatchLanes; ++lane) {
+        if ((present >> lane & 1) == 0) continue;
+        for (uint32_t c = 0; c < 4; ++c) {
+          EXPECT_TRUE(same_value(for_outputs.lanes(color + c)[lane], whole.lanes(color + c)[lane]))
+              << "model " << static_cast<int>(model) << " salt " << salt << " lane " << lane << " channel " << c
+              << ": " << for_outputs.lanes(color + c)[lane].f << " against " << whole.lanes(color + c)[lane].f;
+        }
+      }
+    }
+  }
+}
+
+TEST(DotFusion, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 3);
+  const uint32_t color = builder.frag_color();
+  builder.at_line(3);
+  builder.loop_begin();
+  builder.at_line(4);
+  builder.emit(Op::Statement);
+  emit_dot(builder, a, a, 3, color);
+  builder.at_line(5);
+  builder.emit(Op::Statement);
+  builder.emit(Op::FloatAdd, color + 1, color, a);
+  builder.loop_end();
+  ASSERT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{3}));
+
+  testing_support::expect_budget_runs_out_as_in_run(builder.program,
+                                                    {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 1000, 1001, 1006});
+}
+
+// A Dot the executor is handed must name registers that exist.
+TEST(DotFusion, ADotPastTheLastRegisterOrOfFiveComponentsIsRefused) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 3);
+  const uint32_t color = builder.frag_color();
+  builder.emit(Op::Dot, color, a, color + 2, kNoRegister, 3);  // color + 2 .. color + 4: one past the end
+  EXPECT_THROW(Executor{builder.program}, ProgramError);
+  builder.program.code[0] = Instruction{.op = Op::Dot, .dst = color, .a = a, .b = a, .imm = 5};
+  EXPECT_THROW(Executor{builder.program}, ProgramError);
+  builder.program.code[0].imm = 3;
+  EXPECT_NO_THROW(Executor{builder.program});
+}
+
+// The lecture's five tasks, as the assignment's reference page has them: each
+// fuses its dot products, and every lane's colour of a run for outputs is
+// run()'s, for lanes lit, unlit and degenerate (a zero normal).
+TEST(DotFusion, TheLecturesFiveTasksKeepTheirColours) {
+  // The page's vertex shader reads three.js's vertex colours.
+  const MaterialOptions kVertexColors{.raw = false, .vertex_colors = true};
+  const std::string page = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/reference.html";
+  const char* const fragments[] = {"phong_lambert.frag", "phong_phong.frag", "blinn_phong.frag", "cook_torrance.frag",
+                                   "toon.frag"};
+  for (const char* fragment : fragments) {
+    SCOPED_TRACE(fragment);
+    const CompiledPair compiled = compile_pair(load_page(page + "#phong.vert," + fragment), kVertexColors);
+    ASSERT_TRUE(compiled.ok());
+    const Program& program = compiled.fragment;
+    EXPECT_GE(dot_sizes(fused_code(program)).size(), 3u);
+
+    Executor whole(program), for_outputs(program);
+    for (Executor* run : {&whole, &for_outputs}) {
+      for (const Variable& varying : program.varyings) {
+        if (varying.first_register == kNoRegister) continue;
+        for (uint32_t c = 0; c < varying.type.register_count(); ++c) {
+          for (int lane = 0; lane < kBatchLanes; ++lane) {
+            // Lane 0's normal is zero; the rest point every way.
+            const float value = std::sin(static_cast<float>(lane * 3 + c * 7 + varying.first_register));
+            run->lanes(varying.first_register + c)[lane].f = lane == 0 ? 0.0f : value;
+          }
+        }
+      }
+      if (const Variable* light = program.find_uniform("light_position")) {
+        for (uint32_t c = 0; c < 3; ++c) run->broadcast(light->first_register + c, Scalar{.f = 5.0f});
+      }
+    }
+    ASSERT_FALSE(whole.run(kAllLanes, ExecutionOptions{}).failed());
+    ASSERT_FALSE(for_outputs.run_for_outputs(kAllLanes, ExecutionOptions{}).failed());
+    EXPECT_EQ(for_outputs.steps(), whole.steps());
+    const uint32_t color = program.builtins.frag_color;
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      for (uint32_t c = 0; c < 4; ++c) {
+        EXPECT_TRUE(same_value(for_outputs.lanes(color + c)[lane], whole.lanes(color + c)[lane])) << lane << " " << c;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace glint
