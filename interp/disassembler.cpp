@@ -80,6 +80,10 @@ std::string operand_text(const Program& program, const Instruction& instruction)
       return register_name(instruction.dst) + ", " + register_name(instruction.a) + "+0.." + last + ", " +
              register_name(instruction.b) + "+0.." + last;
     }
+    case Op::Normalize: {
+      const std::string last = std::to_string(instruction.imm - 1);
+      return register_name(instruction.dst) + "+0.." + last + ", " + register_name(instruction.a) + "+0.." + last;
+    }
     default: break;
   }
   if (op_group(op) != OpGroup::Control) add(register_name(instruction.dst));

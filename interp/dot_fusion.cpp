@@ -1,4 +1,5 @@
-// Fusing the lowering's dot products into Dot ops (interp/dot_fusion.h).
+// Fusing the lowering's dot products and normalizations into Dot and
+// Normalize ops (interp/dot_fusion.h).
 #include "interp/dot_fusion.h"
 
 #include <cstdint>
@@ -38,9 +39,9 @@ std::vector<RegisterTouches> register_touches(const Program& program, const std:
     if (instruction.op == Op::LoadIndexed) pin(instruction.a, elements);
     if (instruction.op == Op::StoreIndexed) pin(instruction.dst, elements);
     if (op_group(instruction.op) == OpGroup::Texture) pin(instruction.b, 3);
-    if (instruction.op == Op::Dot) {
+    if (instruction.op == Op::Dot || instruction.op == Op::Normalize) {
       pin(instruction.a, static_cast<uint64_t>(instruction.imm));
-      pin(instruction.b, static_cast<uint64_t>(instruction.imm));
+      if (instruction.op == Op::Dot) pin(instruction.b, static_cast<uint64_t>(instruction.imm));
     }
   }
   return touches;
@@ -48,88 +49,123 @@ std::vector<RegisterTouches> register_touches(const Program& program, const std:
 
 bool is_op(const std::vector<Instruction>& code, size_t pc, Op op) { return pc < code.size() && code[pc].op == op; }
 
-// The run of a dot product that starts at `pc`; components 0 when there is none.
-struct DotRun {
-  uint32_t components = 0;
-  size_t length = 0;  // instructions
+// A run of `length` instructions at some pc that one fused instruction does.
+struct Fusion {
+  size_t length = 0;  // 0: no run starts there
+  Instruction fused;
 };
 
-DotRun match_dot(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterTouches>& touches) {
+bool lives_inside(const std::vector<RegisterTouches>& touches, uint32_t reg, uint32_t reads) {
+  return reg < touches.size() && touches[reg].reads == reads && touches[reg].writes == 1 && !touches[reg].pinned;
+}
+
+// The fused instruction takes the place, the precision and the location of
+// the run's last one.
+Fusion fused_run(const std::vector<Instruction>& code, size_t pc, size_t length, Op op, uint32_t dst, uint32_t a,
+                 uint32_t b, uint32_t components) {
+  Fusion fusion{length, code[pc + length - 1]};
+  fusion.fused.op = op;
+  fusion.fused.dst = dst;
+  fusion.fused.a = a;
+  fusion.fused.b = b;
+  fusion.fused.c = fusion.fused.d = kNoRegister;
+  fusion.fused.imm = static_cast<int32_t>(components);
+  return fusion;
+}
+
+Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterTouches>& touches) {
   if (!is_op(code, pc, Op::FloatMultiply) || !is_op(code, pc + 1, Op::FloatMultiply) ||
       !is_op(code, pc + 2, Op::FloatAdd)) {
     return {};
   }
   const uint32_t a = code[pc].a, b = code[pc].b;
-  // Only the sum a run ends with may be read after it; the rest live inside it.
-  std::vector<uint32_t> inside;
-  auto is_component = [&](uint32_t reg, uint32_t components) {
-    return (reg >= a && reg - a < components) || (reg >= b && reg - b < components);
-  };
-  auto lives_inside = [&](uint32_t reg) {
-    return reg < touches.size() && touches[reg].reads == 1 && touches[reg].writes == 1 && !touches[reg].pinned;
-  };
   auto product_of = [&](size_t at, uint32_t component) {
-    const Instruction& instruction = code[at];
-    return instruction.a == a + component && instruction.b == b + component;
+    return code[at].a == a + component && code[at].b == b + component;
   };
   if (!product_of(pc + 1, 1)) return {};
   const uint32_t first = code[pc].dst, second = code[pc + 1].dst;
   const Instruction& sum = code[pc + 2];
-  if (sum.a != first || sum.b != second || !lives_inside(first) || !lives_inside(second)) return {};
-  inside = {first, second};
-
-  DotRun run{2, 3};
-  uint32_t total = sum.dst;
-  while (run.components < 4) {
-    const size_t next = pc + run.length;
+  if (sum.a != first || sum.b != second || !lives_inside(touches, first, 1) || !lives_inside(touches, second, 1)) {
+    return {};
+  }
+  // Only the sum a run ends with may be read after it; the rest live inside it.
+  std::vector<uint32_t> inside = {first, second};
+  uint32_t components = 2, total = sum.dst;
+  size_t length = 3;
+  while (components < 4) {
+    const size_t next = pc + length;
     if (!is_op(code, next, Op::FloatMultiply) || !is_op(code, next + 1, Op::FloatAdd)) break;
-    if (!product_of(next, run.components)) break;
+    if (!product_of(next, components)) break;
     const uint32_t product = code[next].dst;
     const Instruction& added = code[next + 1];
-    if (added.a != total || added.b != product || !lives_inside(total) || !lives_inside(product)) break;
+    if (added.a != total || added.b != product || !lives_inside(touches, total, 1) ||
+        !lives_inside(touches, product, 1)) {
+      break;
+    }
     inside.push_back(total);
     inside.push_back(product);
     total = added.dst;
-    ++run.components;
-    run.length += 2;
+    ++components;
+    length += 2;
   }
   // No register the run skips may be one it reads: the Dot reads them all first.
   for (uint32_t reg : inside) {
-    if (is_component(reg, run.components)) return {};
+    if ((reg >= a && reg - a < components) || (reg >= b && reg - b < components)) return {};
   }
-  return run;
+  return fused_run(code, pc, length, Op::Dot, total, a, b, components);
+}
+
+// normalize(v) after the dots are fused: `dot d, v, v; inversesqrt r, d;`
+// then `fmul x+k, v+k, r` for each component, into consecutive registers
+// that are v's own or apart from them (else a product would overwrite a
+// component a later one reads).
+Fusion match_normalize(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterTouches>& touches) {
+  if (!is_op(code, pc, Op::Dot) || !is_op(code, pc + 1, Op::InverseSqrt) || !is_op(code, pc + 2, Op::FloatMultiply)) {
+    return {};
+  }
+  const Instruction& dot = code[pc];
+  const uint32_t v = dot.a, components = static_cast<uint32_t>(dot.imm);
+  const uint32_t scale = code[pc + 1].dst;
+  if (dot.b != v || code[pc + 1].a != dot.dst || !lives_inside(touches, dot.dst, 1) ||
+      !lives_inside(touches, scale, components)) {
+    return {};
+  }
+  const uint32_t x = code[pc + 2].dst;
+  for (uint32_t k = 0; k < components; ++k) {
+    const size_t at = pc + 2 + k;
+    if (!is_op(code, at, Op::FloatMultiply)) return {};
+    if (code[at].dst != x + k || code[at].a != v + k || code[at].b != scale) return {};
+  }
+  const bool apart = x + components <= v || v + components <= x;
+  if (x != v && !apart) return {};
+  return fused_run(code, pc, 2 + components, Op::Normalize, x, v, kNoRegister, components);
+}
+
+// Replaces every run `match` finds by its fused instruction, which counts
+// the run's steps and takes the original pc of its last instruction.
+template <class Match>
+void replace_runs(const Program& program, ElidedCode& code, const Match& match) {
+  const std::vector<RegisterTouches> touches = register_touches(program, code.code);
+  ElidedCode fused;
+  fused.code.reserve(code.code.size());
+  for (size_t pc = 0; pc < code.code.size();) {
+    const Fusion fusion = match(code.code, pc, touches);
+    const size_t length = fusion.length == 0 ? 1 : fusion.length;
+    uint32_t steps = 0;
+    for (size_t k = pc; k < pc + length; ++k) steps += code.steps[k];
+    fused.code.push_back(fusion.length == 0 ? code.code[pc] : fusion.fused);
+    fused.steps.push_back(steps);
+    fused.original_pc.push_back(code.original_pc[pc + length - 1]);
+    pc += length;
+  }
+  code = std::move(fused);
 }
 
 }  // namespace
 
 void fuse_dot_products(const Program& program, ElidedCode& code) {
-  const std::vector<RegisterTouches> touches = register_touches(program, code.code);
-  ElidedCode fused;
-  fused.code.reserve(code.code.size());
-  for (size_t pc = 0; pc < code.code.size();) {
-    const DotRun run = match_dot(code.code, pc, touches);
-    if (run.components == 0) {
-      fused.code.push_back(code.code[pc]);
-      fused.steps.push_back(code.steps[pc]);
-      fused.original_pc.push_back(code.original_pc[pc]);
-      ++pc;
-      continue;
-    }
-    const size_t last = pc + run.length - 1;
-    Instruction dot = code.code[last];
-    dot.op = Op::Dot;
-    dot.a = code.code[pc].a;
-    dot.b = code.code[pc].b;
-    dot.c = dot.d = kNoRegister;
-    dot.imm = static_cast<int32_t>(run.components);
-    uint32_t steps = 0;
-    for (size_t k = pc; k <= last; ++k) steps += code.steps[k];
-    fused.code.push_back(dot);
-    fused.steps.push_back(steps);
-    fused.original_pc.push_back(code.original_pc[last]);
-    pc = last + 1;
-  }
-  code = std::move(fused);
+  replace_runs(program, code, match_dot);
+  replace_runs(program, code, match_normalize);
 }
 
 }  // namespace glint

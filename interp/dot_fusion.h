@@ -1,9 +1,11 @@
-// Dot products in the code of a run for outputs: the lowering writes
-// dot(a, b) of vec2, vec3 or vec4 as a product per component and a sum from
-// left to right, each into its own register. When nothing else reads those
-// registers, one Dot op computes the same operations in the same order
-// without storing them, so the outputs keep their bits and the batch
-// passes over its register file once instead of five to seven times.
+// Dot products and normalizations in the code of a run for outputs: the
+// lowering writes dot(a, b) of vec2, vec3 or vec4 as a product per
+// component and a sum from left to right, each into its own register, and
+// normalize(v) as dot(v, v), its inversesqrt and a product per component.
+// When nothing else reads those registers, one Dot or Normalize op computes
+// the same operations in the same order without storing them, so the
+// outputs keep their bits and the batch passes over its register file once
+// instead of five to eleven times.
 #pragma once
 
 #include "interp/copy_elision.h"
@@ -19,9 +21,12 @@ namespace glint {
 // is no output, is not reached through an array or a lookup's coordinates,
 // and is none of the components. The Dot counts the steps of the run and
 // takes the original pc of its last instruction, so the step count and a
-// step-budget error stay those of the whole code. A NaN stays a NaN; which
-// operand's NaN comes out, sign and payload, is the compiler's choice of
-// operand order for an add or a multiply, here as in every other kernel.
+// step-budget error stay those of the whole code. Then replaces each
+//   dot d, V, V;  inversesqrt r, d;  fmul X+k, V+k, r  (for every component k)
+// by `normalize X, V`, where d and r are read only there and X is V or
+// apart from it. A NaN stays a NaN; which operand's NaN comes out, sign and
+// payload, is the compiler's choice of operand order for an add or a
+// multiply, here as in every other kernel.
 void fuse_dot_products(const Program& program, ElidedCode& code);
 
 }  // namespace glint

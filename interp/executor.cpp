@@ -116,11 +116,12 @@ void Executor::check_code(const Instruction* code, uint32_t size, std::vector<Co
         // Two or three coordinates in consecutive registers.
         check_register(instruction.b + (op == Op::TextureCube ? 2 : 1), "b (last coordinate)");
       }
-      if (op == Op::Dot) {
+      if (op == Op::Dot || op == Op::Normalize) {
+        // Before registers_written, which takes imm as the count of a Normalize.
         if (instruction.imm < 2 || instruction.imm > 4) fail("component count imm must be 2, 3 or 4");
         const uint32_t last = static_cast<uint32_t>(instruction.imm) - 1;
         check_register(instruction.a + last, "a (last component)");
-        check_register(instruction.b + last, "b (last component)");
+        if (op == Op::Dot) check_register(instruction.b + last, "b (last component)");
       }
       const WrittenRegisters written = registers_written(instruction);
       if (written.last() >= register_count) {

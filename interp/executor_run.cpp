@@ -127,7 +127,7 @@ constexpr auto kRoundsToHalf = [] {
   } table{};
   for (size_t op = 0; op < static_cast<size_t>(Op::Count); ++op) {
     const OpWrites writes = op_writes(static_cast<Op>(op));
-    table.value[op] = writes == OpWrites::One || writes == OpWrites::Four;
+    table.value[op] = writes == OpWrites::One || writes == OpWrites::Four || writes == OpWrites::Vector;
   }
   return table;
 }();

@@ -255,6 +255,36 @@ template <int kComponents, class Storage>
   store_computed(context, instruction.dst, result);
 }
 
+// normalize(a) over kComponents consecutive registers as the lowering
+// writes it: the dot of a with itself, its inverse square root (the op's own
+// definition), and each component times that.
+template <int kComponents, class Storage>
+[[gnu::always_inline]] inline void normalize_lanes(const LaneContext<Storage>& context,
+                                                   const Instruction& instruction) {
+  using Real = typename LaneContext<Storage>::Real;
+  using Bits = typename LaneContext<Storage>::Bits;
+  const Storage* a = context.lanes(instruction.a);
+  alignas(64) Bits result[kComponents][kBatchLanes];
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    Real sum = value_of<Real>(a[lane]) * value_of<Real>(a[lane]);
+    for (int k = 1; k < kComponents; ++k) {
+      sum = sum + value_of<Real>(a[k * kBatchLanes + lane]) * value_of<Real>(a[k * kBatchLanes + lane]);
+    }
+    const Real scale = kernels::float_op<Op::InverseSqrt>(sum, Real(0), Real(0));
+    for (int k = 0; k < kComponents; ++k) result[k][lane] = bits_of<Bits>(value_of<Real>(a[k * kBatchLanes + lane]) * scale);
+  }
+  for (int k = 0; k < kComponents; ++k) store_computed(context, instruction.dst + static_cast<uint32_t>(k), result[k]);
+}
+
+template <class Storage>
+inline void normalize(const LaneContext<Storage>& context, const Instruction& instruction) {
+  switch (instruction.imm) {
+    case 2: normalize_lanes<2>(context, instruction); break;
+    case 3: normalize_lanes<3>(context, instruction); break;
+    default: normalize_lanes<4>(context, instruction); break;  // check_code allows 2..4 only
+  }
+}
+
 template <class Storage>
 inline void dot(const LaneContext<Storage>& context, const Instruction& instruction) {
   switch (instruction.imm) {
@@ -328,6 +358,7 @@ inline void execute_data(const LaneContext<Storage>& context, const Instruction&
   else if constexpr (kOp == Op::DerivativeY) derivative(cx, in, false);
   // Fused ops (interp/dot_fusion.h).
   else if constexpr (kOp == Op::Dot) dot(cx, in);
+  else if constexpr (kOp == Op::Normalize) normalize(cx, in);
   else static_assert(kNoKernelFor<kOp>, "an op in ops.def has no kernel in interp/lane_kernels.h");
 }
 

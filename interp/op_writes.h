@@ -45,6 +45,7 @@ constexpr WrittenRegisters registers_written(const Instruction& instruction) {
     case OpWrites::None: return {};
     case OpWrites::One: return {instruction.dst, 1, 1, false};
     case OpWrites::Four: return {instruction.dst, 4, 1, false};
+    case OpWrites::Vector: return {instruction.dst, static_cast<uint32_t>(instruction.imm), 1, false};
     case OpWrites::Indexed:
       return {instruction.dst, instruction.c, static_cast<uint32_t>(instruction.imm), instruction.c > 1};
   }

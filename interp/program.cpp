@@ -16,7 +16,9 @@ namespace {
   static_assert((OpGroup::group == OpGroup::Texture) == (OpWrites::writes == OpWrites::Four),             \
                 "ops.def: " #name ": texture lookups, and only they, write the four registers of RGBA"); \
   static_assert(OpWrites::writes != OpWrites::Indexed || OpGroup::group == OpGroup::Index,                \
-                "ops.def: " #name ": only indexing ops write an element chosen by an index");
+                "ops.def: " #name ": only indexing ops write an element chosen by an index");            \
+  static_assert(OpWrites::writes != OpWrites::Vector || OpGroup::group == OpGroup::Fused,                 \
+                "ops.def: " #name ": only fused ops write a vector of imm registers");
 #include "interp/ops.def"
 #undef GLINT_OP
 

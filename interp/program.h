@@ -28,6 +28,7 @@ enum class OpWrites : uint8_t {
   None,     // control ops
   One,      // dst
   Four,     // dst .. dst + 3 (a texture lookup's RGBA)
+  Vector,   // dst .. dst + imm - 1 (a fused op's vector)
   Indexed,  // one element of an array: dst + clamp(index) * imm, per lane
 };
 

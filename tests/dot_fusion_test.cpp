@@ -30,13 +30,15 @@ ElidedCode fused_code(const Program& program) {
   return code;
 }
 
-std::vector<int32_t> dot_sizes(const ElidedCode& code) {
+// The component counts of the code's fused ops of one kind, in order.
+std::vector<int32_t> sizes_of(const ElidedCode& code, Op op) {
   std::vector<int32_t> sizes;
   for (const Instruction& instruction : code.code) {
-    if (instruction.op == Op::Dot) sizes.push_back(instruction.imm);
+    if (instruction.op == op) sizes.push_back(instruction.imm);
   }
   return sizes;
 }
+std::vector<int32_t> dot_sizes(const ElidedCode& code) { return sizes_of(code, Op::Dot); }
 
 uint64_t total_steps(const ElidedCode& code) {
   uint64_t total = 0;
@@ -59,6 +61,15 @@ void emit_dot(ProgramBuilder& builder, uint32_t a, uint32_t b, uint32_t componen
     builder.emit(Op::FloatAdd, next, sum, product);
     sum = next;
   }
+}
+
+// normalize(v) over `components` registers as the lowering writes it, into x .. x + components - 1.
+void emit_normalize(ProgramBuilder& builder, uint32_t v, uint32_t components, uint32_t x) {
+  const uint32_t length_squared = builder.float_reg();
+  emit_dot(builder, v, v, components, length_squared);
+  const uint32_t scale = builder.float_reg();
+  builder.emit(Op::InverseSqrt, scale, length_squared);
+  for (uint32_t k = 0; k < components; ++k) builder.emit(Op::FloatMultiply, x + k, v + k, scale);
 }
 
 // The values a driver must carry through a dot product: quiet NaNs
@@ -109,6 +120,36 @@ TEST(DotFusion, DotsOfTwoThreeAndFourComponentsBecomeOneOpEach) {
   EXPECT_EQ(code.steps[2], 7u);
   EXPECT_EQ(code.original_pc[2], 14u);
   EXPECT_EQ(total_steps(code), builder.program.code.size());
+}
+
+TEST(DotFusion, NormalizationsIntoTheirOwnOrSeparateRegistersBecomeOneOp) {
+  ProgramBuilder builder;
+  const uint32_t v = builder.varying("v", 4);
+  const uint32_t color = builder.frag_color();
+  const uint32_t separate = builder.reg(ScalarKind::Float, 3);
+  emit_normalize(builder, v, 3, separate);
+  emit_normalize(builder, v, 4, color);
+  emit_normalize(builder, separate, 2, separate);  // in place, as v = normalize(v) can be
+  const ElidedCode code = fused_code(builder.program);
+  EXPECT_EQ(sizes_of(code, Op::Normalize), (std::vector<int32_t>{3, 4, 2}));
+  EXPECT_TRUE(dot_sizes(code).empty());
+  ASSERT_EQ(code.code.size(), 3u);
+  EXPECT_EQ(code.code[1].dst, color);
+  EXPECT_EQ(code.code[1].a, v);
+  EXPECT_EQ(code.steps[0], 9u);  // a vec3 dot of 5, inversesqrt, 3 products
+  EXPECT_EQ(total_steps(code), builder.program.code.size());
+
+  // Into registers that overlap the vector's, one component along: the
+  // first product would overwrite a component the second reads.
+  ProgramBuilder shifted;
+  const uint32_t w = shifted.reg(ScalarKind::Float, 4);
+  shifted.program.varyings.push_back(ProgramBuilder::float_variable("w", 4, w));
+  const uint32_t out = shifted.frag_color();
+  emit_normalize(shifted, w, 3, w + 1);
+  shifted.emit(Op::Move, out, w + 3);
+  const ElidedCode kept = fused_code(shifted.program);
+  EXPECT_TRUE(sizes_of(kept, Op::Normalize).empty());
+  EXPECT_EQ(dot_sizes(kept), (std::vector<int32_t>{3}));
 }
 
 TEST(DotFusion, ARunWithAProductOrSumReadElsewhereOrSpreadOutStays) {
@@ -180,8 +221,12 @@ TEST(DotFusion, DotsOfNaNInfinitiesZerosAndDenormalsKeepTheirBits) {
   builder.else_branch();
   emit_dot(builder, b, b, 3, color + 2);
   builder.end_if();
-  emit_dot(builder, a, a, 2, color + 3);
-  ASSERT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{4, 3, 2, 3, 2}));
+  const uint32_t unit = builder.reg(ScalarKind::Float, 3);
+  emit_normalize(builder, b + 1, 3, unit);
+  emit_dot(builder, unit, a, 3, color + 3);
+  const ElidedCode code = fused_code(builder.program);
+  ASSERT_EQ(dot_sizes(code), (std::vector<int32_t>{4, 3, 2, 3, 3}));
+  ASSERT_EQ(sizes_of(code, Op::Normalize), (std::vector<int32_t>{3}));
 
   for (FloatModel model : {FloatModel::Fp32, FloatModel::Fp64}) {
     for (uint32_t salt = 0; salt < 16; ++salt) {
@@ -227,14 +272,21 @@ TEST(DotFusion, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
                                                     {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 1000, 1001, 1006});
 }
 
-// A Dot the executor is handed must name registers that exist.
-TEST(DotFusion, ADotPastTheLastRegisterOrOfFiveComponentsIsRefused) {
+// A fused op the executor is handed must name registers that exist.
+TEST(DotFusion, AFusedOpPastTheLastRegisterOrOfTheWrongSizeIsRefused) {
   ProgramBuilder builder;
   const uint32_t a = builder.varying("a", 3);
   const uint32_t color = builder.frag_color();
   builder.emit(Op::Dot, color, a, color + 2, kNoRegister, 3);  // color + 2 .. color + 4: one past the end
   EXPECT_THROW(Executor{builder.program}, ProgramError);
   builder.program.code[0] = Instruction{.op = Op::Dot, .dst = color, .a = a, .b = a, .imm = 5};
+  EXPECT_THROW(Executor{builder.program}, ProgramError);
+  builder.program.code[0].imm = 3;
+  EXPECT_NO_THROW(Executor{builder.program});
+  // A Normalize writes its imm registers, so they too must exist.
+  builder.program.code[0] = Instruction{.op = Op::Normalize, .dst = color + 2, .a = a, .imm = 3};
+  EXPECT_THROW(Executor{builder.program}, ProgramError);
+  builder.program.code[0] = Instruction{.op = Op::Normalize, .dst = color, .a = a, .imm = 1};
   EXPECT_THROW(Executor{builder.program}, ProgramError);
   builder.program.code[0].imm = 3;
   EXPECT_NO_THROW(Executor{builder.program});
@@ -254,7 +306,8 @@ TEST(DotFusion, TheLecturesFiveTasksKeepTheirColours) {
     const CompiledPair compiled = compile_pair(load_page(page + "#phong.vert," + fragment), kVertexColors);
     ASSERT_TRUE(compiled.ok());
     const Program& program = compiled.fragment;
-    EXPECT_GE(dot_sizes(fused_code(program)).size(), 3u);
+    const ElidedCode code = fused_code(program);
+    EXPECT_GE(dot_sizes(code).size() + sizes_of(code, Op::Normalize).size(), 3u);
 
     Executor whole(program), for_outputs(program);
     for (Executor* run : {&whole, &for_outputs}) {
