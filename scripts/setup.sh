@@ -15,6 +15,7 @@ packages=(
   libegl-dev libegl-mesa0 libgbm-dev
   unzip  # the tests unpack the zip glint grade package writes
   valgrind  # lowering_memcheck: a walk of a shared parse must never touch a pool glslang freed
+  ccache  # grade_package builds glint again from its package; the objects of this build serve it
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -30,7 +31,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+# Paths under the source folder are hashed relative to the build folder, so
+# a copy of the sources built in the same layout (a grading package) finds
+# this build's objects in the cache.
+export CCACHE_BASEDIR="$here"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache
 if [ ${#targets[@]} -gt 0 ]; then
   cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 else
