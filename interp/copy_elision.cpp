@@ -9,48 +9,6 @@ namespace glint {
 
 namespace {
 
-constexpr uint32_t kNever = 0xffffffffu;
-
-// What the code does with one register.
-struct RegisterUse {
-  uint32_t writes = 0;
-  uint32_t last_write = kNever;
-  uint32_t first_read = kNever;
-  // Part of an array an indexed op reaches, or of a lookup's coordinates:
-  // read or written through a range, so its name cannot be swapped.
-  bool ranged = false;
-  // Read by the pipeline after the run.
-  bool output = false;
-};
-
-void mark_range(std::vector<RegisterUse>& uses, uint64_t first, uint64_t count, bool RegisterUse::*flag) {
-  for (uint64_t reg = first; reg < first + count && reg < uses.size(); ++reg) uses[reg].*flag = true;
-}
-
-std::vector<RegisterUse> register_uses(const Program& program) {
-  std::vector<RegisterUse> uses(program.register_count());
-  const std::vector<bool> outputs = output_registers(program);
-  for (size_t reg = 0; reg < uses.size(); ++reg) uses[reg].output = outputs[reg];
-
-  for (uint32_t pc = 0; pc < program.code.size(); ++pc) {
-    const Instruction& instruction = program.code[pc];
-    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
-    for (int k = 0; k < op_source_count(instruction.op); ++k) {
-      if (sources[k] < uses.size() && uses[sources[k]].first_read == kNever) uses[sources[k]].first_read = pc;
-    }
-    registers_written(instruction).for_each([&](uint32_t reg) {
-      if (reg >= uses.size()) return;
-      ++uses[reg].writes;
-      uses[reg].last_write = pc;
-    });
-    const uint64_t elements = static_cast<uint64_t>(instruction.c) * static_cast<uint64_t>(instruction.imm);
-    if (instruction.op == Op::LoadIndexed) mark_range(uses, instruction.a, elements, &RegisterUse::ranged);
-    if (instruction.op == Op::StoreIndexed) mark_range(uses, instruction.dst, elements, &RegisterUse::ranged);
-    if (op_group(instruction.op) == OpGroup::Texture) mark_range(uses, instruction.b, 3, &RegisterUse::ranged);
-  }
-  return uses;
-}
-
 // Ops a jump lands on (the executor's links and rejoin points).
 bool is_jump_target(Op op) {
   return op == Op::Else || op == Op::EndIf || op == Op::LoopContinue || op == Op::LoopEnd || op == Op::CallEnd;
@@ -58,26 +16,49 @@ bool is_jump_target(Op op) {
 
 }  // namespace
 
-std::vector<bool> output_registers(const Program& program) {
-  std::vector<bool> outputs(program.register_count(), false);
-  auto mark = [&](uint32_t first, uint64_t count) {
+std::vector<RegisterUse> register_uses(const Program& program, const std::vector<Instruction>& code) {
+  std::vector<RegisterUse> uses(program.register_count());
+  auto mark = [&](uint64_t first, uint64_t count, bool RegisterUse::*flag) {
     if (first == kNoRegister) return;
-    for (uint64_t reg = first; reg < first + count && reg < outputs.size(); ++reg) outputs[reg] = true;
+    for (uint64_t reg = first; reg < first + count && reg < uses.size(); ++reg) uses[reg].*flag = true;
   };
   const BuiltinRegisters& builtins = program.builtins;
-  mark(builtins.position, 4);
-  mark(builtins.point_size, 1);
-  mark(builtins.frag_color, 4);
-  mark(builtins.frag_data, 4ull * builtins.frag_data_count);
+  mark(builtins.position, 4, &RegisterUse::output);
+  mark(builtins.point_size, 1, &RegisterUse::output);
+  mark(builtins.frag_color, 4, &RegisterUse::output);
+  mark(builtins.frag_data, 4ull * builtins.frag_data_count, &RegisterUse::output);
   if (program.stage == Stage::Vertex) {
-    for (const Variable& varying : program.varyings) mark(varying.first_register, varying.type.register_count());
+    for (const Variable& varying : program.varyings) {
+      mark(varying.first_register, varying.type.register_count(), &RegisterUse::output);
+    }
   }
-  return outputs;
+
+  for (uint32_t pc = 0; pc < code.size(); ++pc) {
+    const Instruction& instruction = code[pc];
+    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+    for (int k = 0; k < op_source_count(instruction.op); ++k) {
+      if (sources[k] >= uses.size()) continue;
+      if (uses[sources[k]].reads++ == 0) uses[sources[k]].first_read = pc;
+    }
+    registers_written(instruction).for_each([&](uint32_t reg) {
+      if (reg >= uses.size()) return;
+      ++uses[reg].writes;
+      uses[reg].last_write = pc;
+    });
+    const uint64_t elements = static_cast<uint64_t>(instruction.c) * static_cast<uint64_t>(instruction.imm);
+    const uint64_t components = static_cast<uint64_t>(instruction.imm);
+    if (instruction.op == Op::LoadIndexed) mark(instruction.a, elements, &RegisterUse::ranged);
+    if (instruction.op == Op::StoreIndexed) mark(instruction.dst, elements, &RegisterUse::ranged);
+    if (op_group(instruction.op) == OpGroup::Texture) mark(instruction.b, 3, &RegisterUse::ranged);
+    if (instruction.op == Op::Dot || instruction.op == Op::Normalize) mark(instruction.a, components, &RegisterUse::ranged);
+    if (instruction.op == Op::Dot) mark(instruction.b, components, &RegisterUse::ranged);
+  }
+  return uses;
 }
 
 ElidedCode elide_copies(const Program& program) {
   const std::vector<Instruction>& code = program.code;
-  const std::vector<RegisterUse> uses = register_uses(program);
+  const std::vector<RegisterUse> uses = register_uses(program, code);
   std::vector<uint32_t> replacement(program.register_count(), kNoRegister);
   auto resolved = [&](uint32_t reg) {
     return reg < replacement.size() && replacement[reg] != kNoRegister ? replacement[reg] : reg;

@@ -21,9 +21,24 @@ struct ElidedCode {
   std::vector<uint32_t> original_pc;
 };
 
-// The registers the pipeline reads after a run for outputs: gl_Position,
-// gl_PointSize, gl_FragColor, gl_FragData and a vertex shader's varyings.
-std::vector<bool> output_registers(const Program& program);
+constexpr uint32_t kNever = 0xffffffffu;
+
+// What some code of a Program does with one of its registers; the passes
+// that build a run for outputs' code decide from these what they may drop.
+struct RegisterUse {
+  uint32_t reads = 0;  // instructions that name it as a source
+  uint32_t writes = 0;
+  uint32_t last_write = kNever;  // pcs in the code
+  uint32_t first_read = kNever;
+  // Part of an array an indexed op reaches, of a lookup's coordinates or of
+  // a fused op's vectors: read or written through a range the counts miss,
+  // so its name cannot be swapped nor its value dropped.
+  bool ranged = false;
+  // Read by the pipeline after the run: gl_Position, gl_PointSize,
+  // gl_FragColor, gl_FragData or a vertex shader's varying.
+  bool output = false;
+};
+std::vector<RegisterUse> register_uses(const Program& program, const std::vector<Instruction>& code);
 
 // A copy `mov d, s` is elided only where all of a run's live lanes execute
 // it (outside every if and loop, before any return or discard that could

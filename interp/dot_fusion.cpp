@@ -6,46 +6,9 @@
 #include <utility>
 #include <vector>
 
-#include "interp/op_writes.h"
-
 namespace glint {
 
 namespace {
-
-// How often the code reads and writes one register, and whether it may be
-// touched in ways the counts miss.
-struct RegisterTouches {
-  uint32_t reads = 0;
-  uint32_t writes = 0;
-  bool pinned = false;  // an output, or part of an array or a lookup's coordinates
-};
-
-std::vector<RegisterTouches> register_touches(const Program& program, const std::vector<Instruction>& code) {
-  std::vector<RegisterTouches> touches(program.register_count());
-  const std::vector<bool> outputs = output_registers(program);
-  for (size_t reg = 0; reg < touches.size(); ++reg) touches[reg].pinned = outputs[reg];
-  auto pin = [&](uint64_t first, uint64_t count) {
-    for (uint64_t reg = first; reg < first + count && reg < touches.size(); ++reg) touches[reg].pinned = true;
-  };
-  for (const Instruction& instruction : code) {
-    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
-    for (int k = 0; k < op_source_count(instruction.op); ++k) {
-      if (sources[k] < touches.size()) ++touches[sources[k]].reads;
-    }
-    registers_written(instruction).for_each([&](uint32_t reg) {
-      if (reg < touches.size()) ++touches[reg].writes;
-    });
-    const uint64_t elements = static_cast<uint64_t>(instruction.c) * static_cast<uint64_t>(instruction.imm);
-    if (instruction.op == Op::LoadIndexed) pin(instruction.a, elements);
-    if (instruction.op == Op::StoreIndexed) pin(instruction.dst, elements);
-    if (op_group(instruction.op) == OpGroup::Texture) pin(instruction.b, 3);
-    if (instruction.op == Op::Dot || instruction.op == Op::Normalize) {
-      pin(instruction.a, static_cast<uint64_t>(instruction.imm));
-      if (instruction.op == Op::Dot) pin(instruction.b, static_cast<uint64_t>(instruction.imm));
-    }
-  }
-  return touches;
-}
 
 bool is_op(const std::vector<Instruction>& code, size_t pc, Op op) { return pc < code.size() && code[pc].op == op; }
 
@@ -55,8 +18,13 @@ struct Fusion {
   Instruction fused;
 };
 
-bool lives_inside(const std::vector<RegisterTouches>& touches, uint32_t reg, uint32_t reads) {
-  return reg < touches.size() && touches[reg].reads == reads && touches[reg].writes == 1 && !touches[reg].pinned;
+// Whether a fused op may skip storing `reg`: the run writes it once and is
+// all that reads it, `reads` times. A register the run also reads as a
+// component would be read more often, so this also keeps a fused op from
+// reading a component the run would have overwritten.
+bool lives_inside(const std::vector<RegisterUse>& uses, uint32_t reg, uint32_t reads) {
+  return reg < uses.size() && uses[reg].reads == reads && uses[reg].writes == 1 && !uses[reg].ranged &&
+         !uses[reg].output;
 }
 
 // The fused instruction takes the place, the precision and the location of
@@ -73,7 +41,7 @@ Fusion fused_run(const std::vector<Instruction>& code, size_t pc, size_t length,
   return fusion;
 }
 
-Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterTouches>& touches) {
+Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterUse>& uses) {
   if (!is_op(code, pc, Op::FloatMultiply) || !is_op(code, pc + 1, Op::FloatMultiply) ||
       !is_op(code, pc + 2, Op::FloatAdd)) {
     return {};
@@ -85,11 +53,10 @@ Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vec
   if (!product_of(pc + 1, 1)) return {};
   const uint32_t first = code[pc].dst, second = code[pc + 1].dst;
   const Instruction& sum = code[pc + 2];
-  if (sum.a != first || sum.b != second || !lives_inside(touches, first, 1) || !lives_inside(touches, second, 1)) {
+  if (sum.a != first || sum.b != second || !lives_inside(uses, first, 1) || !lives_inside(uses, second, 1)) {
     return {};
   }
   // Only the sum a run ends with may be read after it; the rest live inside it.
-  std::vector<uint32_t> inside = {first, second};
   uint32_t components = 2, total = sum.dst;
   size_t length = 3;
   while (components < 4) {
@@ -98,19 +65,13 @@ Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vec
     if (!product_of(next, components)) break;
     const uint32_t product = code[next].dst;
     const Instruction& added = code[next + 1];
-    if (added.a != total || added.b != product || !lives_inside(touches, total, 1) ||
-        !lives_inside(touches, product, 1)) {
+    if (added.a != total || added.b != product || !lives_inside(uses, total, 1) ||
+        !lives_inside(uses, product, 1)) {
       break;
     }
-    inside.push_back(total);
-    inside.push_back(product);
     total = added.dst;
     ++components;
     length += 2;
-  }
-  // No register the run skips may be one it reads: the Dot reads them all first.
-  for (uint32_t reg : inside) {
-    if ((reg >= a && reg - a < components) || (reg >= b && reg - b < components)) return {};
   }
   return fused_run(code, pc, length, Op::Dot, total, a, b, components);
 }
@@ -119,15 +80,15 @@ Fusion match_dot(const std::vector<Instruction>& code, size_t pc, const std::vec
 // then `fmul x+k, v+k, r` for each component, into consecutive registers
 // that are v's own or apart from them (else a product would overwrite a
 // component a later one reads).
-Fusion match_normalize(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterTouches>& touches) {
+Fusion match_normalize(const std::vector<Instruction>& code, size_t pc, const std::vector<RegisterUse>& uses) {
   if (!is_op(code, pc, Op::Dot) || !is_op(code, pc + 1, Op::InverseSqrt) || !is_op(code, pc + 2, Op::FloatMultiply)) {
     return {};
   }
   const Instruction& dot = code[pc];
   const uint32_t v = dot.a, components = static_cast<uint32_t>(dot.imm);
   const uint32_t scale = code[pc + 1].dst;
-  if (dot.b != v || code[pc + 1].a != dot.dst || !lives_inside(touches, dot.dst, 1) ||
-      !lives_inside(touches, scale, components)) {
+  if (dot.b != v || code[pc + 1].a != dot.dst || !lives_inside(uses, dot.dst, 1) ||
+      !lives_inside(uses, scale, components)) {
     return {};
   }
   const uint32_t x = code[pc + 2].dst;
@@ -145,11 +106,11 @@ Fusion match_normalize(const std::vector<Instruction>& code, size_t pc, const st
 // the run's steps and takes the original pc of its last instruction.
 template <class Match>
 void replace_runs(const Program& program, ElidedCode& code, const Match& match) {
-  const std::vector<RegisterTouches> touches = register_touches(program, code.code);
+  const std::vector<RegisterUse> uses = register_uses(program, code.code);
   ElidedCode fused;
   fused.code.reserve(code.code.size());
   for (size_t pc = 0; pc < code.code.size();) {
-    const Fusion fusion = match(code.code, pc, touches);
+    const Fusion fusion = match(code.code, pc, uses);
     const size_t length = fusion.length == 0 ? 1 : fusion.length;
     uint32_t steps = 0;
     for (size_t k = pc; k < pc + length; ++k) steps += code.steps[k];

@@ -235,62 +235,51 @@ inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& in
   store_computed(context, instruction.dst, result);
 }
 
-// Dot over kComponents consecutive registers from a and from b: each
-// product, then the sums left to right, as the lowering writes dot(), so
-// the result has the bits of the fmul and fadd ops it stands for.
-template <int kComponents, class Storage>
-[[gnu::always_inline]] inline void dot_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
+// dot() of one lane over kComponents consecutive registers from a and from
+// b: each product, then the sums left to right, as the lowering writes it,
+// so the result has the bits of the fmul and fadd ops it stands for.
+template <int kComponents, class Real, class Storage>
+[[gnu::always_inline]] inline Real lane_dot(const Storage* a, const Storage* b, int lane) {
+  Real sum = value_of<Real>(a[lane]) * value_of<Real>(b[lane]);
+  for (int k = 1; k < kComponents; ++k) {
+    sum = sum + value_of<Real>(a[k * kBatchLanes + lane]) * value_of<Real>(b[k * kBatchLanes + lane]);
+  }
+  return sum;
+}
+
+// A fused op (interp/dot_fusion.h) over vectors of kComponents registers.
+// Dot: dst = dot(a, b). Normalize: dst + k = a + k times the op's own
+// inversesqrt of dot(a, a), each product as the lowering writes it.
+template <Op kOp, int kComponents, class Storage>
+[[gnu::always_inline]] inline void fused_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
   using Real = typename LaneContext<Storage>::Real;
   using Bits = typename LaneContext<Storage>::Bits;
   const Storage* a = context.lanes(instruction.a);
-  const Storage* b = context.lanes(instruction.b);
-  alignas(64) Bits result[kBatchLanes];
-  for (int lane = 0; lane < kBatchLanes; ++lane) {
-    Real sum = value_of<Real>(a[lane]) * value_of<Real>(b[lane]);
-    for (int k = 1; k < kComponents; ++k) {
-      sum = sum + value_of<Real>(a[k * kBatchLanes + lane]) * value_of<Real>(b[k * kBatchLanes + lane]);
+  if constexpr (kOp == Op::Dot) {
+    const Storage* b = context.lanes(instruction.b);
+    alignas(64) Bits result[kBatchLanes];
+    for (int lane = 0; lane < kBatchLanes; ++lane) result[lane] = bits_of<Bits>(lane_dot<kComponents, Real>(a, b, lane));
+    store_computed(context, instruction.dst, result);
+  } else {
+    static_assert(kOp == Op::Normalize, "a fused op in ops.def has no kernel in interp/lane_kernels.h");
+    alignas(64) Bits result[kComponents][kBatchLanes];
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      const Real scale = kernels::float_op<Op::InverseSqrt>(lane_dot<kComponents, Real>(a, a, lane), Real(0), Real(0));
+      for (int k = 0; k < kComponents; ++k) {
+        result[k][lane] = bits_of<Bits>(value_of<Real>(a[k * kBatchLanes + lane]) * scale);
+      }
     }
-    result[lane] = bits_of<Bits>(sum);
+    for (int k = 0; k < kComponents; ++k) store_computed(context, instruction.dst + static_cast<uint32_t>(k), result[k]);
   }
-  store_computed(context, instruction.dst, result);
 }
 
-// normalize(a) over kComponents consecutive registers as the lowering
-// writes it: the dot of a with itself, its inverse square root (the op's own
-// definition), and each component times that.
-template <int kComponents, class Storage>
-[[gnu::always_inline]] inline void normalize_lanes(const LaneContext<Storage>& context,
-                                                   const Instruction& instruction) {
-  using Real = typename LaneContext<Storage>::Real;
-  using Bits = typename LaneContext<Storage>::Bits;
-  const Storage* a = context.lanes(instruction.a);
-  alignas(64) Bits result[kComponents][kBatchLanes];
-  for (int lane = 0; lane < kBatchLanes; ++lane) {
-    Real sum = value_of<Real>(a[lane]) * value_of<Real>(a[lane]);
-    for (int k = 1; k < kComponents; ++k) {
-      sum = sum + value_of<Real>(a[k * kBatchLanes + lane]) * value_of<Real>(a[k * kBatchLanes + lane]);
-    }
-    const Real scale = kernels::float_op<Op::InverseSqrt>(sum, Real(0), Real(0));
-    for (int k = 0; k < kComponents; ++k) result[k][lane] = bits_of<Bits>(value_of<Real>(a[k * kBatchLanes + lane]) * scale);
-  }
-  for (int k = 0; k < kComponents; ++k) store_computed(context, instruction.dst + static_cast<uint32_t>(k), result[k]);
-}
-
-template <class Storage>
-inline void normalize(const LaneContext<Storage>& context, const Instruction& instruction) {
+// A fused op's component count is its imm, which check_code keeps to 2..4.
+template <Op kOp, class Storage>
+inline void fused_op(const LaneContext<Storage>& context, const Instruction& instruction) {
   switch (instruction.imm) {
-    case 2: normalize_lanes<2>(context, instruction); break;
-    case 3: normalize_lanes<3>(context, instruction); break;
-    default: normalize_lanes<4>(context, instruction); break;  // check_code allows 2..4 only
-  }
-}
-
-template <class Storage>
-inline void dot(const LaneContext<Storage>& context, const Instruction& instruction) {
-  switch (instruction.imm) {
-    case 2: dot_lanes<2>(context, instruction); break;
-    case 3: dot_lanes<3>(context, instruction); break;
-    default: dot_lanes<4>(context, instruction); break;  // check_code allows 2..4 only
+    case 2: fused_lanes<kOp, 2>(context, instruction); break;
+    case 3: fused_lanes<kOp, 3>(context, instruction); break;
+    default: fused_lanes<kOp, 4>(context, instruction); break;
   }
 }
 
@@ -357,8 +346,7 @@ inline void execute_data(const LaneContext<Storage>& context, const Instruction&
   else if constexpr (kOp == Op::DerivativeX) derivative(cx, in, true);
   else if constexpr (kOp == Op::DerivativeY) derivative(cx, in, false);
   // Fused ops (interp/dot_fusion.h).
-  else if constexpr (kOp == Op::Dot) dot(cx, in);
-  else if constexpr (kOp == Op::Normalize) normalize(cx, in);
+  else if constexpr (op_group(kOp) == OpGroup::Fused) fused_op<kOp>(cx, in);
   else static_assert(kNoKernelFor<kOp>, "an op in ops.def has no kernel in interp/lane_kernels.h");
 }
 

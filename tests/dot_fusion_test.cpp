@@ -99,6 +99,27 @@ bool same_value(Scalar fused, Scalar whole) {
   return fused.u == whole.u || (std::isnan(fused.f) && std::isnan(whole.f));
 }
 
+// What a vec2 dot's second product reads and its sum adds, given the two
+// vectors and the two products' registers.
+struct TwoProducts {
+  uint32_t second_a, second_b, sum_a, sum_b;
+};
+
+// Whether `fmul first, a, b; fmul second, …; fadd gl_FragColor.r, …` with
+// the operands `pick` gives becomes a Dot.
+template <class Pick>
+bool two_products_fuse(const Pick& pick) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
+  const uint32_t color = builder.frag_color();
+  const uint32_t first = builder.float_reg(), second = builder.float_reg();
+  const TwoProducts operands = pick(a, b, first, second);
+  builder.emit(Op::FloatMultiply, first, a, b);
+  builder.emit(Op::FloatMultiply, second, operands.second_a, operands.second_b);
+  builder.emit(Op::FloatAdd, color, operands.sum_a, operands.sum_b);
+  return !dot_sizes(fused_code(builder.program)).empty();
+}
+
 TEST(DotFusion, DotsOfTwoThreeAndFourComponentsBecomeOneOpEach) {
   ProgramBuilder builder;
   const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
@@ -176,32 +197,22 @@ TEST(DotFusion, ARunWithAProductOrSumReadElsewhereOrSpreadOutStays) {
     // The vec2 dot into gl_FragColor.r fuses; the sum reading it cannot join.
     EXPECT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{2}));
   }
+  // Two products and their sum as the lowering writes a vec2's dot fuse; any
+  // other registers or order is some other sum and stays.
+  EXPECT_TRUE(two_products_fuse([](uint32_t a, uint32_t b, uint32_t first, uint32_t second) {
+    return TwoProducts{a + 1, b + 1, first, second};
+  }));
   // Components that are not consecutive registers (a swizzle, a matrix row).
-  {
-    ProgramBuilder builder;
-    const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4);
-    const uint32_t color = builder.frag_color();
-    const uint32_t first = builder.float_reg(), second = builder.float_reg();
-    builder.emit(Op::FloatMultiply, first, a, b);
-    builder.emit(Op::FloatMultiply, second, a + 2, b + 2);
-    builder.emit(Op::FloatAdd, color, first, second);
-    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
-  }
-  // Operands in the other order: b·a is not a·b for a NaN's payload.
-  {
-    ProgramBuilder builder;
-    const uint32_t a = builder.varying("a", 2), b = builder.varying("b", 2);
-    const uint32_t color = builder.frag_color();
-    const uint32_t first = builder.float_reg(), second = builder.float_reg();
-    builder.emit(Op::FloatMultiply, first, a, b);
-    builder.emit(Op::FloatMultiply, second, b + 1, a + 1);
-    builder.emit(Op::FloatAdd, color, first, second);
-    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
-    // And the sum taken the other way round.
-    builder.program.code[1] = Instruction{.op = Op::FloatMultiply, .dst = second, .a = a + 1, .b = b + 1};
-    builder.program.code[2] = Instruction{.op = Op::FloatAdd, .dst = color, .a = second, .b = first};
-    EXPECT_TRUE(dot_sizes(fused_code(builder.program)).empty());
-  }
+  EXPECT_FALSE(two_products_fuse([](uint32_t a, uint32_t b, uint32_t first, uint32_t second) {
+    return TwoProducts{a + 2, b + 2, first, second};
+  }));
+  // The second product's operands swapped, or the sum taken the other way round.
+  EXPECT_FALSE(two_products_fuse([](uint32_t a, uint32_t b, uint32_t first, uint32_t second) {
+    return TwoProducts{b + 1, a + 1, first, second};
+  }));
+  EXPECT_FALSE(two_products_fuse([](uint32_t a, uint32_t b, uint32_t first, uint32_t second) {
+    return TwoProducts{a + 1, b + 1, second, first};
+  }));
 }
 
 // Dots in straight code and under an if that divides the lanes, over every
