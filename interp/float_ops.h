@@ -16,7 +16,7 @@
 namespace glint::kernels {
 
 template <Op>
-[[gnu::always_inline]] inline constexpr bool kNoFloatKernelFor = false;
+inline constexpr bool kNoFloatKernelFor = false;
 
 // Float op kOp on operands a, b, c in ops.def's order; operands the op does
 // not read are ignored. The result is a Real, or for a comparison an int32_t

@@ -274,8 +274,10 @@ template <Op kOp, int kComponents, class Storage>
 }
 
 // A fused op's component count is its imm, which check_code keeps to 2..4.
+// Without always_inline, flatten leaves this switch a call out of the AVX2
+// loop, into its baseline copy.
 template <Op kOp, class Storage>
-inline void fused_op(const LaneContext<Storage>& context, const Instruction& instruction) {
+[[gnu::always_inline]] inline void fused_op(const LaneContext<Storage>& context, const Instruction& instruction) {
   switch (instruction.imm) {
     case 2: fused_lanes<kOp, 2>(context, instruction); break;
     case 3: fused_lanes<kOp, 3>(context, instruction); break;
@@ -304,7 +306,7 @@ inline constexpr bool kNoKernelFor = false;
 // One data op over the batch. Control ops never reach here; a data op added
 // to ops.def without a kernel below stops the build at the static_assert.
 template <Op kOp, class Storage>
-inline void execute_data(const LaneContext<Storage>& context, const Instruction& instruction) {
+[[gnu::always_inline]] inline void execute_data(const LaneContext<Storage>& context, const Instruction& instruction) {
   using namespace kernels;
   using Real = typename LaneContext<Storage>::Real;
   using Bits = typename LaneContext<Storage>::Bits;

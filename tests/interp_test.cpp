@@ -13,14 +13,11 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "interp/executor.h"
 #include "interp/float_environment.h"
 #include "interp/float_kernels.h"
 #include "interp/op_writes.h"
 #include "interp/program.h"
-#include "tests/glint_process.h"
 #include "tests/program_builder.h"
 
 namespace glint {
@@ -793,47 +790,6 @@ TEST(InterpDisassembler, ListsMnemonicsRegistersAndLines) {
   // One line per instruction, plus the header and one per constant.
   size_t lines = static_cast<size_t>(std::count(listing.begin(), listing.end(), '\n'));
   EXPECT_EQ(lines, builder.program.code.size() + 2);
-}
-
-// The run loop is compiled twice: for AVX2, and for a CPU without it, which
-// GLINT_KERNELS=baseline forces. Both must give the same bits: each shader
-// here is traced at pixels in its branches, loops and specular highlight,
-// and its frame drawn, once each way.
-TEST(InterpKernels, TheAvx2AndBaselineLoopsGiveTheSameBits) {
-  using testing_support::glint_command;
-  using testing_support::run_command;
-  const std::string source = GLINT_SOURCE_DIR;
-  const std::string reference = source + "/samples/assignments/w06/reference.html";
-  const std::vector<std::string> scenes = {
-      source + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag",
-      reference + "#phong.vert,cook_torrance.frag", reference + "#phong.vert,toon.frag",
-      reference + "#gouraud_phong.vert,gouraud.frag", source + "/tests/data/show/ub.frag"};
-  const auto both = [&](const std::string& arguments) {
-    const auto fast = run_command(glint_command(arguments) + " 2>&1");
-    const auto baseline = run_command("GLINT_KERNELS=baseline " + glint_command(arguments) + " 2>&1");
-    EXPECT_EQ(fast.exit_code, baseline.exit_code) << arguments;
-    EXPECT_EQ(fast.output, baseline.output) << arguments;
-    return fast;
-  };
-  const std::string forced = run_command("GLINT_KERNELS=baseline " + glint_command("--version")).output;
-  EXPECT_NE(forced.find("interpreter kernels: baseline"), std::string::npos) << forced;
-  for (const std::string& scene : scenes) {
-    const std::string shaders = scene.find(".frag") != std::string::npos && scene.find('#') == std::string::npos
-                                    ? "--vertex " + source + "/tests/data/show/phong.vert --fragment " + scene
-                                    : scene;
-    int covered = 0;
-    for (const char* pixel : {"213,217", "200,200", "255,61", "437,299"}) {
-      const auto traced = both("trace " + shaders + " --pixel " + pixel + " --json");
-      if (traced.output.find("gl_FragColor") != std::string::npos) ++covered;
-    }
-    EXPECT_GE(covered, 3) << scene << ": the pixels compared are on the knot";
-    const std::string png = ::testing::TempDir() + "glint_kernels_" + std::to_string(getpid());
-    both("render -q " + shaders + " --size 200x150 -o " + png + "_a.png");
-    run_command("GLINT_KERNELS=baseline " + glint_command("render -q " + shaders + " --size 200x150 -o " + png + "_b.png"));
-    EXPECT_EQ(run_command("cmp " + png + "_a.png " + png + "_b.png").exit_code, 0) << scene;
-    std::remove((png + "_a.png").c_str());
-    std::remove((png + "_b.png").c_str());
-  }
 }
 
 }  // namespace

@@ -1,0 +1,101 @@
+// Tests of interp/executor_run.cpp's two copies of the run loop: the one
+// for AVX2, and the baseline one a CPU without AVX2 runs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "tests/glint_process.h"
+
+namespace glint {
+namespace {
+
+// The AVX2 copy is `flatten`ed so that every lane kernel is compiled into
+// it; a kernel the compiler leaves as a call runs its baseline copy, lane
+// by lane in SSE2, and a frame takes 5 to 10% longer with the same bits.
+// So the frames cannot see it; the glint binary's disassembly can. Each
+// call out of an AVX2 copy must leave glint (libm, the allocator) or reach
+// one of the few members that are no lane kernel.
+TEST(InterpKernels, TheAvx2LoopCallsNoBaselineKernel) {
+  using testing_support::run_command;
+  const std::string binary = std::string(GLINT_BINARY_DIR) + "/glint";
+  const auto listing = run_command("objdump -d -C --no-show-raw-insn " + binary);
+  ASSERT_EQ(listing.exit_code, 0) << "objdump could not read " << binary;
+  const std::regex function_start(R"(^[0-9a-f]+ <(.*)>:$)");
+  const std::regex call(R"(\bcall\s+[0-9a-f]+ <([^>+]*)(\+0x[0-9a-f]+)?>)");
+  std::istringstream lines(listing.output);
+  std::string line, function;
+  int avx2_copies = 0;
+  std::map<std::string, int> calls;  // what the AVX2 copies call, and how often
+  std::smatch match;
+  while (std::getline(lines, line)) {
+    if (std::regex_match(line, match, function_start)) {
+      function = match[1];
+      if (function.find("glint::Executor::run_code_avx2<") != std::string::npos) ++avx2_copies;
+      continue;
+    }
+    if (function.find("glint::Executor::run_code_avx2<") == std::string::npos) continue;
+    if (line.find("call") == std::string::npos || !std::regex_search(line, match, call)) continue;
+    ++calls[match[1]];
+  }
+  // One copy per float model, observed or not (clones may add more).
+  EXPECT_GE(avx2_copies, 4) << "no AVX2 copy of the run loop was found in " << binary;
+  bool calls_powf = false;
+  for (const auto& [target, count] : calls) {
+    if (target.rfind("powf", 0) == 0) calls_powf = true;
+    EXPECT_EQ(target.find("glint::lanes::"), std::string::npos) << count << " call(s) of " << target;
+    EXPECT_EQ(target.find("glint::kernels::"), std::string::npos) << count << " call(s) of " << target;
+  }
+  // pow() stays glibc's call; that it is seen shows the calls are read.
+  EXPECT_TRUE(calls_powf) << "the AVX2 loops' calls were not found";
+}
+
+// The run loop is compiled twice: for AVX2, and for a CPU without it, which
+// GLINT_KERNELS=baseline forces. Both must give the same bits: each shader
+// here is traced at pixels in its branches, loops and specular highlight,
+// and its frame drawn, once each way.
+TEST(InterpKernels, TheAvx2AndBaselineLoopsGiveTheSameBits) {
+  using testing_support::glint_command;
+  using testing_support::run_command;
+  const std::string source = GLINT_SOURCE_DIR;
+  const std::string reference = source + "/samples/assignments/w06/reference.html";
+  const std::vector<std::string> scenes = {
+      source + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag",
+      reference + "#phong.vert,cook_torrance.frag", reference + "#phong.vert,toon.frag",
+      reference + "#gouraud_phong.vert,gouraud.frag", source + "/tests/data/show/ub.frag"};
+  const auto both = [&](const std::string& arguments) {
+    const auto fast = run_command(glint_command(arguments) + " 2>&1");
+    const auto baseline = run_command("GLINT_KERNELS=baseline " + glint_command(arguments) + " 2>&1");
+    EXPECT_EQ(fast.exit_code, baseline.exit_code) << arguments;
+    EXPECT_EQ(fast.output, baseline.output) << arguments;
+    return fast;
+  };
+  const std::string forced = run_command("GLINT_KERNELS=baseline " + glint_command("--version")).output;
+  EXPECT_NE(forced.find("interpreter kernels: baseline"), std::string::npos) << forced;
+  for (const std::string& scene : scenes) {
+    const std::string shaders = scene.find(".frag") != std::string::npos && scene.find('#') == std::string::npos
+                                    ? "--vertex " + source + "/tests/data/show/phong.vert --fragment " + scene
+                                    : scene;
+    int covered = 0;
+    for (const char* pixel : {"213,217", "200,200", "255,61", "437,299"}) {
+      const auto traced = both("trace " + shaders + " --pixel " + pixel + " --json");
+      if (traced.output.find("gl_FragColor") != std::string::npos) ++covered;
+    }
+    EXPECT_GE(covered, 3) << scene << ": the pixels compared are on the knot";
+    const std::string png = ::testing::TempDir() + "glint_kernels_" + std::to_string(getpid());
+    both("render -q " + shaders + " --size 200x150 -o " + png + "_a.png");
+    run_command("GLINT_KERNELS=baseline " + glint_command("render -q " + shaders + " --size 200x150 -o " + png + "_b.png"));
+    EXPECT_EQ(run_command("cmp " + png + "_a.png " + png + "_b.png").exit_code, 0) << scene;
+    std::remove((png + "_a.png").c_str());
+    std::remove((png + "_b.png").c_str());
+  }
+}
+
+}  // namespace
+}  // namespace glint
