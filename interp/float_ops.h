@@ -67,6 +67,13 @@ template <Op kOp, class Real>
   else static_assert(kNoFloatKernelFor<kOp>, "a Float op in ops.def has no definition in interp/float_ops.h");
 }
 
+// The ops above whose definition calls libm for each lane: no vector loop
+// computes them, so a lane computed for nothing costs a whole call.
+constexpr bool float_op_calls_libm(Op op) {
+  return op == Op::Sin || op == Op::Cos || op == Op::Tan || op == Op::Exp || op == Op::Log || op == Op::Exp2 ||
+         op == Op::Log2;
+}
+
 // float_op as a Real (a comparison's 0 or 1 too); NaN for ops of other groups.
 template <Op kOp, class Real>
 Real float_op_as_real(Real a, Real b, Real c) {

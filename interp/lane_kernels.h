@@ -217,6 +217,9 @@ inline void round_register_to_half(const LaneContext<Scalar>& context, uint32_t 
 
 // pow over the batch: powf lane by lane, then pow_special_cases in a pass
 // that vectorizes; the composition is pow_real, the op's one definition.
+// powf is called only where its value is kept: pow_special_cases gives
+// x <= 0 and NaN x their value itself, and an inactive lane is not stored.
+// (Half the lanes of a Phong highlight's pow(max(dot(V, R), 0.0), n) are 0.)
 template <class Storage>
 inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
   using Real = typename LaneContext<Storage>::Real;
@@ -225,7 +228,9 @@ inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& in
   const Storage* y = context.lanes(instruction.b);
   alignas(64) Real power[kBatchLanes];
   for (int lane = 0; lane < kBatchLanes; ++lane) {
-    power[lane] = std::pow(value_of<Real>(x[lane]), value_of<Real>(y[lane]));
+    const Real base = value_of<Real>(x[lane]);
+    const bool kept = base > Real(0) && (context.all_active || context.active_bits[lane] != 0);
+    power[lane] = kept ? std::pow(base, value_of<Real>(y[lane])) : Real(0);
   }
   alignas(64) Bits result[kBatchLanes];
   for (int lane = 0; lane < kBatchLanes; ++lane) {
@@ -286,11 +291,27 @@ template <Op kOp, class Storage>
 }
 
 // A Float op over the batch: its one scalar definition mapped over the lanes.
+// One that calls libm is called for the active lanes only when some are
+// not, as blend_into keeps the others (Cook-Torrance's exp() in its if).
 template <Op kOp, class Storage>
 inline void map_float_op(const LaneContext<Storage>& context, const Instruction& instruction) {
   using R = typename LaneContext<Storage>::Real;
+  using Bits = typename LaneContext<Storage>::Bits;
   constexpr int kSources = op_source_count(kOp);
   static_assert(kSources >= 1 && kSources <= 3, "a float op reads one to three registers");
+  if constexpr (kernels::float_op_calls_libm(kOp)) {
+    static_assert(kSources == 1, "a float op that calls libm reads one register");
+    if (!context.all_active) {
+      const Storage* a = context.lanes(instruction.a);
+      alignas(64) Bits result[kBatchLanes];
+      for (int lane = 0; lane < kBatchLanes; ++lane) {
+        result[lane] = context.active_bits[lane] != 0 ? bits_of<Bits>(kernels::float_op<kOp>(value_of<R>(a[lane]), R(0), R(0)))
+                                                      : Bits(0);
+      }
+      blend_into(context, context.lanes(instruction.dst), result);
+      return;
+    }
+  }
   if constexpr (kSources == 1) {
     map1<R>(context, instruction, [](R a) { return kernels::float_op<kOp>(a, R(0), R(0)); });
   } else if constexpr (kSources == 2) {

@@ -2,7 +2,9 @@
 // for AVX2, and the baseline one a CPU without AVX2 runs.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -11,7 +13,11 @@
 
 #include <unistd.h>
 
+#include "interp/executor.h"
+#include "interp/float_environment.h"
+#include "interp/float_ops.h"
 #include "tests/glint_process.h"
+#include "tests/program_builder.h"
 
 namespace glint {
 namespace {
@@ -54,6 +60,64 @@ TEST(InterpKernels, TheAvx2LoopCallsNoBaselineKernel) {
   }
   // pow() stays glibc's call; that it is seen shows the calls are read.
   EXPECT_TRUE(calls_powf) << "the AVX2 loops' calls were not found";
+}
+
+// pow and the float ops that call libm compute only the lanes whose value
+// is kept. Under a divided mask, in a partly filled batch, each active lane
+// must hold the op's own value (special cases and NaN included) and each
+// other lane its earlier bits.
+TEST(InterpKernels, MaskedLibmOpsComputeTheActiveLanesAndKeepTheRest) {
+  using testing_support::ProgramBuilder;
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  const float bases[] = {0.0f, -0.0f, 0.5f, 2.0f, -2.0f, kInfinity, -kInfinity, std::nanf(""),
+                         1e-40f, 1.0f, 88.0f, 0.3f, 1e30f, -0.7f, 3.25f, 1e-3f};
+  const float exponents[] = {50.0f, 5.0f, 0.0f, -1.5f, kInfinity, std::nanf(""), 0.5f};
+  const Op ops[] = {Op::Pow, Op::Sin, Op::Cos, Op::Tan, Op::Exp, Op::Log, Op::Exp2, Op::Log2};
+  ProgramBuilder builder;
+  const uint32_t x = builder.float_reg(), y = builder.float_reg(), taken = builder.bool_reg();
+  std::vector<uint32_t> results;
+  builder.if_begin(taken);
+  for (Op op : ops) {
+    results.push_back(builder.float_reg());
+    builder.emit(op, results.back(), x, op == Op::Pow ? y : kNoRegister);
+  }
+  builder.end_if();
+  Executor executor(builder.program);
+  const auto lane_x = [&](int lane) { return bases[lane % 16]; };
+  const auto lane_y = [&](int lane) { return exponents[lane % 7]; };
+  const auto sentinel = [](int lane, size_t op) { return 0x7f800001u + static_cast<uint32_t>(lane * 16 + op); };
+  for (LaneMask present : {~LaneMask{0}, LaneMask{0x0000ffff0000ffffull}}) {
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      executor.lanes(x)[lane].f = lane_x(lane);
+      executor.lanes(y)[lane].f = lane_y(lane);
+      executor.lanes(taken)[lane].i = lane % 3 != 0;
+      for (size_t op = 0; op < results.size(); ++op) executor.lanes(results[op])[lane].u = sentinel(lane, op);
+    }
+    ExecutionOptions options;
+    options.step_budget = 1000;
+    ASSERT_FALSE(executor.run(present, options).failed());
+    // The run computes with denormals flushed, as llvmpipe does; so does the expectation.
+    const FloatModes flushed(true);
+    int computed = 0;
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      const bool active = ((present >> lane) & 1) != 0 && lane % 3 != 0;
+      for (size_t op = 0; op < results.size(); ++op) {
+        const uint32_t got = executor.lanes(results[op])[lane].u;
+        if (!active) {
+          EXPECT_EQ(got, sentinel(lane, op)) << "inactive lane " << lane << " of op " << op << " was written";
+          continue;
+        }
+        const float want = kernels::float_op_at_run_time(ops[op], lane_x(lane), lane_y(lane), 0.0f);
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(std::bit_cast<float>(got))) << "lane " << lane << " op " << op;
+        } else {
+          EXPECT_EQ(got, std::bit_cast<uint32_t>(want)) << "lane " << lane << " op " << op << " x " << lane_x(lane);
+        }
+        ++computed;
+      }
+    }
+    EXPECT_GT(computed, 100);
+  }
 }
 
 // The run loop is compiled twice: for AVX2, and for a CPU without it, which
