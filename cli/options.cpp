@@ -39,7 +39,15 @@ void add_scene_options(CLI::App& command, SceneOptions& options) {
   command.add_option("--precision", options.float_model,
                      "interpreter arithmetic: fp32 (as drivers, default), fp64 (reference), fp16 (mediump and "
                      "lowp rounded to half, as mobile GPUs)")
-      ->transform(CLI::CheckedTransformer(models))
+      // CheckedTransformer would print the enum's values, which have no text.
+      ->transform(CLI::Validator(
+          [models](std::string& text) -> std::string {
+            const auto model = models.find(text);
+            if (model == models.end()) return text + " not in {fp32,fp64,fp16}";
+            text = std::to_string(static_cast<int>(model->second));
+            return "";
+          },
+          "fp32|fp64|fp16"))
       ->option_text("fp32|fp64|fp16");
 }
 

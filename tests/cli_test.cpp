@@ -217,6 +217,12 @@ TEST_F(CliTest, BadUsageExitsTwo) {
   EXPECT_EQ(run_glint("").exit_code, 2);
   EXPECT_EQ(run_glint("render --no-such-flag").exit_code, 2);
   EXPECT_EQ(run_glint("render --vertex only.vert").exit_code, 2);
+  // A value outside an option's list names the option, the value and the list.
+  const auto precision = run_glint("render --precision mediump -o never.png");
+  EXPECT_EQ(precision.exit_code, 2);
+  EXPECT_NE(precision.output.find("--precision: mediump not in {fp32,fp64,fp16}"), std::string::npos)
+      << precision.output;
+  EXPECT_NE(run_glint("render --driver gpu -o never.png").output.find("--driver: gpu not in {interp,"), std::string::npos);
 }
 
 // --- quiet by default, one source of warnings ---------------------------------
