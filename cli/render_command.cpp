@@ -53,7 +53,8 @@ struct RenderCommand {
     if (show.line != 0 || !show.range.empty() || show.grid || show.no_legend || show.stage != "fragment" || json)
       throw UsageError("--at, --stage, --range, --no-legend, --grid and --json go with --show or --map");
     if (driver != "interp") return run_reference(loaded, findings, compiled - started);
-    const RenderOptions options = loaded.render_options(scene);
+    RenderOptions options = loaded.render_options(scene);
+    options.float_color = false;  // only the PNG's bytes are read
     RenderResult result = render(loaded.scene, *loaded.camera, loaded.programs, options);
     auto drawn = std::chrono::steady_clock::now();
     if (result.error.failed()) {

@@ -24,6 +24,7 @@
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
 #include "tests/test_support.h"
+#include "tools/scene/scene_input.h"
 
 namespace glint {
 namespace {
@@ -348,6 +349,77 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
   EXPECT_GT(covered_count(renderer.draw(scene, scene.cameras.at(0), programs).frame), 10000);
 }
 
+// A frame that keeps only its 8-bit image (glint render, glint bench) must
+// hold the bytes rgba8() makes of the float frame, pixel for pixel, with the
+// same depth, coverage and counts: lit triangles, a transparent mesh that
+// blends, points and lines, several meshes, frame after frame and on more
+// than one thread.
+TEST(Renderer, AnEightBitFrameHoldsTheFloatFramesBytes) {
+  const std::string source = GLINT_SOURCE_DIR;
+  const std::vector<std::string> inputs = {
+      source + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag",
+      source + "/samples/scenes/shapes_blinn_phong.json",
+      source + "/tests/data/scenes/points_material.json",
+      source + "/tests/data/scenes/lines_perspective.json"};
+  const auto expect_same_image = [](const RenderResult& bytes, const RenderResult& floats, const std::string& what) {
+    ASSERT_FALSE(bytes.frame.keeps_float_color()) << what;
+    EXPECT_TRUE(bytes.frame.color.empty()) << what;
+    EXPECT_EQ(bytes.frame.color8.size(), floats.frame.color.size()) << what;
+    EXPECT_TRUE(bytes.frame.rgba8() == floats.frame.rgba8()) << what;
+    EXPECT_EQ(bytes.frame.depth, floats.frame.depth) << what;
+    EXPECT_EQ(bytes.frame.covered, floats.frame.covered) << what;
+    EXPECT_EQ(bytes.statistics.fragments_shaded, floats.statistics.fragments_shaded) << what;
+    EXPECT_EQ(bytes.statistics.fragments_non_finite_colour, floats.statistics.fragments_non_finite_colour) << what;
+  };
+  // The knot blended over itself and the background: each pixel is blended
+  // once per fragment that passes the depth test, against the stored bytes.
+  const char* const translucent =
+      "varying vec3 normal_vector;\n"
+      "varying vec3 point_position;\n"
+      "void main() { gl_FragColor = vec4(abs(normalize(normal_vector)), 0.37 + 0.5 * fract(point_position.x)); }\n";
+  const CompiledPair glass = compile(kLitVertex, translucent, /*raw=*/false);
+  ASSERT_TRUE(glass.ok());
+  for (bool depth_write : {true, false}) {
+    Scene scene = lecture_scene(11, kLitVertex, translucent);
+    scene.background = glm::vec3(0.2f, 0.45f, 0.7f);
+    for (Mesh& mesh : scene.meshes) {
+      auto material = std::make_shared<Material>(*mesh.material);
+      material->transparent = true;
+      material->depth_write = depth_write;
+      mesh.material = material;
+    }
+    const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&glass.vertex, &glass.fragment});
+    RenderOptions options = sized(157, 121);
+    options.threads = 2;
+    const RenderResult floats = render(scene, scene.cameras.at(0), programs, options);
+    options.float_color = false;
+    expect_same_image(render(scene, scene.cameras.at(0), programs, options), floats,
+                      std::string("blended, depth write ") + (depth_write ? "on" : "off"));
+    EXPECT_GT(covered_count(floats.frame), 1000);
+  }
+  for (const std::string& input : inputs) {
+    SceneOptions scene_options;
+    scene_options.input = input;
+    scene_options.size = "173x131";
+    scene_options.quiet = true;
+    const LoadedScene loaded = load_scene_input(scene_options);
+    ASSERT_TRUE(loaded.ok()) << input;
+    for (int threads : {1, 2}) {
+      RenderOptions options = loaded.render_options(scene_options);
+      options.threads = threads;
+      const RenderResult floats = render(loaded.scene, *loaded.camera, loaded.programs, options);
+      ASSERT_TRUE(floats.frame.keeps_float_color());
+      ASSERT_GT(covered_count(floats.frame), 100) << input;
+      options.float_color = false;
+      Renderer renderer(options);
+      for (int frame = 0; frame < 2; ++frame) {
+        expect_same_image(renderer.draw(loaded.scene, *loaded.camera, loaded.programs), floats,
+                          input + ", " + std::to_string(threads) + " threads, frame " + std::to_string(frame));
+      }
+    }
+  }
+}
+
 // A one-off frame's buffers are asked to be huge pages before their first
 // touch: each 4 KiB page's first touch is a fault, ~1300 for a 500×500 frame.
 TEST(Renderer, FramebufferIsAdvisedHugePages) {
@@ -377,7 +449,13 @@ TEST(Renderer, FramebufferIsAdvisedHugePages) {
     std::fclose(smaps);
     return flags;
   };
-  for (const void* buffer : {static_cast<const void*>(frame.color.data()), static_cast<const void*>(frame.depth.data())}) {
+  // A frame that keeps only its 8-bit image (glint render's) is advised too.
+  options.float_color = false;
+  Renderer bytes_renderer(options);
+  const Framebuffer& bytes = bytes_renderer.draw(scene, scene.cameras.at(0), {}).frame;
+  ASSERT_EQ(bytes.color8.size(), 500u * 500u * 4u);
+  for (const void* buffer : {static_cast<const void*>(frame.color.data()), static_cast<const void*>(frame.depth.data()),
+                             static_cast<const void*>(bytes.color8.data())}) {
     const std::string flags = advised(buffer);
     EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
   }

@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #if defined(__SSE2__)
+#include <xmmintrin.h>
 #include <emmintrin.h>
 #endif
 
@@ -79,6 +81,49 @@ void OutputMerge::blend(float destination[4], const float color[4]) const {
     destination[c] = clamp_unit(source[c] * alpha + stored_unorm8(destination[c]) * (1.0f - alpha));
   }
   destination[3] = clamp_unit(source[3] + stored_unorm8(destination[3]) * (1.0f - alpha));
+}
+
+void OutputMerge::write_color8(uint8_t destination[4], const float color[4]) const {
+  float value[4];
+  if (state_.blend) {
+    // The float frame blends against unorm8 of what it holds, which is these bytes.
+    for (int c = 0; c < 4; ++c) value[c] = static_cast<float>(destination[c]) / 255.0f;
+    blend(value, color);
+  } else {
+    for (int c = 0; c < 4; ++c) value[c] = clamp_unit(color[c]);
+  }
+  const uint8_t bytes[4] = {unorm8(value[0]), unorm8(value[1]), unorm8(value[2]), unorm8(value[3])};
+  std::memcpy(destination, bytes, sizeof bytes);
+}
+
+// The batch's bytes first, four pixels at a time (their channels turned
+// from one array per channel into RGBA order), then one 4-byte store per pixel.
+void OutputMerge::write_clamped_colors8(int count, const int32_t* xs, const int32_t* ys,
+                                        const float (*clamped)[kBatchLanes]) {
+  alignas(64) uint8_t bytes[kBatchLanes][4];
+#if defined(__SSE2__)
+  for (int i = 0; i < count; i += 4) {
+    __m128 red = _mm_load_ps(&clamped[0][i]), green = _mm_load_ps(&clamped[1][i]);
+    __m128 blue = _mm_load_ps(&clamped[2][i]), alpha = _mm_load_ps(&clamped[3][i]);
+    _MM_TRANSPOSE4_PS(red, green, blue, alpha);  // now pixel i, i + 1, i + 2, i + 3 as RGBA
+    const __m128i first = _mm_packs_epi32(unorm8_of_four(red), unorm8_of_four(green));
+    const __m128i second = _mm_packs_epi32(unorm8_of_four(blue), unorm8_of_four(alpha));
+    _mm_store_si128(reinterpret_cast<__m128i*>(bytes[i]), _mm_packus_epi16(first, second));
+  }
+#else
+  for (int i = 0; i < count; ++i) {
+    for (int c = 0; c < 4; ++c) bytes[i][c] = unorm8(clamped[c][i]);
+  }
+#endif
+  uint8_t* const covered = frame_.covered.data();
+  uint8_t* const color = frame_.color8.data();
+  const size_t width = static_cast<size_t>(frame_.width);
+  const int top = frame_.height - 1;
+  for (int i = 0; i < count; ++i) {
+    const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
+    covered[pixel] = 1;
+    std::memcpy(color + pixel * 4, bytes[i], 4);
+  }
 }
 
 }  // namespace glint

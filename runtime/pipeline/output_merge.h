@@ -46,6 +46,10 @@ class OutputMerge {
     const size_t pixel = pixel_index(x, y);
     frame_.covered[pixel] = 1;
     if (!state_.color_write) return;
+    if (!frame_.keeps_float_color()) {
+      write_color8(&frame_.color8[pixel * 4], color);
+      return;
+    }
     float* destination = &frame_.color[pixel * 4];
     if (state_.blend) {
       blend(destination, color);
@@ -68,6 +72,10 @@ class OutputMerge {
     float* const color = frame_.color.data();
     const size_t width = static_cast<size_t>(frame_.width);
     const int top = frame_.height - 1;
+    if (!frame_.keeps_float_color()) {
+      write_clamped_colors8(count, xs, ys, clamped);
+      return;
+    }
     for (int i = 0; i < count; ++i) {
       const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
       const float rgba[4] = {clamped[0][i], clamped[1][i], clamped[2][i], clamped[3][i]};
@@ -88,6 +96,10 @@ class OutputMerge {
 
  private:
   void blend(float destination[4], const float color[4]) const;
+  // write_color into an 8-bit frame: the bytes rgba8() makes of the float
+  // the float frame would hold, blended against the same stored value.
+  void write_color8(uint8_t destination[4], const float color[4]) const;
+  void write_clamped_colors8(int count, const int32_t* xs, const int32_t* ys, const float (*clamped)[kBatchLanes]);
 
   size_t pixel_index(int x, int y) const {
     return static_cast<size_t>(frame_.height - 1 - y) * static_cast<size_t>(frame_.width) + static_cast<size_t>(x);

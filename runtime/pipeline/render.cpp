@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -288,11 +289,19 @@ void set_up_points_or_lines(const PointOrLineDraw& draw, size_t first, size_t en
 void clear_stripe(Framebuffer& frame, const PixelRegion& stripe, const glm::vec3& background) {
   const size_t first = static_cast<size_t>(stripe.first_row) * static_cast<size_t>(frame.width);
   const size_t end = static_cast<size_t>(stripe.last_row + 1) * static_cast<size_t>(frame.width);
-  for (size_t p = first; p < end; ++p) {
-    frame.color[p * 4 + 0] = background.r;
-    frame.color[p * 4 + 1] = background.g;
-    frame.color[p * 4 + 2] = background.b;
-    frame.color[p * 4 + 3] = 1.0f;
+  if (frame.keeps_float_color()) {
+    for (size_t p = first; p < end; ++p) {
+      frame.color[p * 4 + 0] = background.r;
+      frame.color[p * 4 + 1] = background.g;
+      frame.color[p * 4 + 2] = background.b;
+      frame.color[p * 4 + 3] = 1.0f;
+    }
+  } else {
+    const uint8_t bytes[4] = {unorm8(background.r), unorm8(background.g), unorm8(background.b), unorm8(1.0f)};
+    uint32_t pixel;
+    std::memcpy(&pixel, bytes, sizeof pixel);
+    uint8_t* const color = frame.color8.data();
+    for (size_t p = first; p < end; ++p) std::memcpy(color + p * 4, &pixel, sizeof pixel);
   }
   std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(first), frame.depth.begin() + static_cast<ptrdiff_t>(end),
             1.0f);
@@ -407,13 +416,17 @@ void Renderer::set_observers(RenderObserverFactory observers) { options_.observe
 void Renderer::size_frame() {
   Framebuffer& frame = result_.frame;
   const size_t pixels = static_cast<size_t>(options_.width) * static_cast<size_t>(options_.height);
-  if (frame.color.size() == pixels * 4) return;
+  const bool sized = options_.float_color ? frame.color.size() == pixels * 4 : frame.color8.size() == pixels * 4;
+  if (sized && frame.depth.size() == pixels) return;
   frame.width = options_.width;
   frame.height = options_.height;
-  reserve_untouched(frame.color, pixels * 4);
+  // The colour it does not keep is freed, so that rgba8() reads the other.
+  reserve_untouched(frame.color, options_.float_color ? pixels * 4 : 0);
+  reserve_untouched(frame.color8, options_.float_color ? 0 : pixels * 4);
   reserve_untouched(frame.depth, pixels);
   reserve_untouched(frame.covered, pixels);
-  frame.color.resize(pixels * 4);
+  frame.color.resize(options_.float_color ? pixels * 4 : 0);
+  frame.color8.resize(options_.float_color ? 0 : pixels * 4);
   frame.depth.resize(pixels);
   frame.covered.resize(pixels);
 }

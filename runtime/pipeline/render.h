@@ -34,6 +34,10 @@ struct RenderOptions {
   int threads = 1;
   PixelProbe* probe = nullptr;  // records the fragments of one pixel (glint trace); may be null
   RenderObserverFactory observers;  // glint check: watches every invocation; may be empty
+  // Keep each pixel's float colour, which the tools that compare or fit
+  // colours read; false keeps only the 8-bit image (Framebuffer::color8),
+  // 9 bytes a pixel to clear and write instead of 21.
+  bool float_color = true;
 };
 
 struct RenderResult {

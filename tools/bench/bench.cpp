@@ -90,7 +90,10 @@ RenderOptions render_options(const BenchOptions& bench, const LoadedScene& loade
 
 // Interpreter frame time. Throws ShaderFailure when a shader stopped.
 InterpreterTiming time_frames(const BenchOptions& bench, const LoadedScene& loaded, const SceneOptions& options) {
-  InterpreterTiming timing = time_interpreter(loaded, render_options(bench, loaded, options), bench.frames);
+  // Into an 8-bit image, as glint render draws and as the driver's RGBA8 target holds it.
+  RenderOptions render = render_options(bench, loaded, options);
+  render.float_color = false;
+  InterpreterTiming timing = time_interpreter(loaded, render, bench.frames);
   if (timing.last.error.failed()) throw ShaderFailure(format_execution_error(timing.last.error, loaded));
   return timing;
 }

@@ -38,9 +38,9 @@ nlohmann::json optional_json(const std::optional<double>& value) {
 const std::vector<BenchColumn>& bench_columns() {
   static const std::vector<BenchColumn> columns = {
       {"interp_ms", "interpreter frame",
-       "glint's Renderer drawing the loaded scene into its framebuffer (clear, vertex and fragment shading, "
-       "rasterization, depth test and blending), median of the timed frames after one untimed frame; loading, "
-       "compiling and thread start are outside"},
+       "glint's Renderer drawing the loaded scene into an RGBA8 image, as glint render does (clear, vertex and "
+       "fragment shading, rasterization, depth test and blending), median of the timed frames after one untimed "
+       "frame; loading, compiling and thread start are outside"},
       {"llvmpipe_ms", "llvmpipe frame",
        "Mesa llvmpipe through OSMesa timed as an application draws: clear, the draw calls and glFinish only; "
        "shader compile and link, buffer and uniform upload and one untimed frame come before, read-back after, "
