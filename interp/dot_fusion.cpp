@@ -1,10 +1,12 @@
-// Fusing the lowering's dot products and normalizations into Dot and
-// Normalize ops (interp/dot_fusion.h).
+// Fusing the lowering's dot products, normalizations and summed products
+// into Dot, Normalize and the multiply-add ops (interp/dot_fusion.h).
 #include "interp/dot_fusion.h"
 
 #include <cstdint>
 #include <utility>
 #include <vector>
+
+#include "interp/op_writes.h"
 
 namespace glint {
 
@@ -122,7 +124,59 @@ void replace_runs(const Program& program, ElidedCode& code, const Match& match) 
   code = std::move(fused);
 }
 
+// The fused op that computes `sum` with its operand `product` (written by
+// `fmul product, a, b`) computed in place, or Move when there is none.
+Op fused_sum(const Instruction& sum, uint32_t product) {
+  const bool first = sum.a == product, second = sum.b == product;
+  if (first == second) return Op::Move;  // neither, or the product twice
+  if (sum.op == Op::FloatAdd) return Op::MultiplyAdd;
+  if (sum.op == Op::FloatSubtract) return first ? Op::MultiplySubtract : Op::SubtractProduct;
+  return Op::Move;
+}
+
 }  // namespace
+
+void fuse_products_into_sums(const Program& program, ElidedCode& code) {
+  const std::vector<RegisterUse> uses = register_uses(program, code.code);
+  std::vector<Instruction> rewritten = code.code;
+  std::vector<bool> dropped(rewritten.size(), false);
+  for (size_t pc = 0; pc < rewritten.size(); ++pc) {
+    const Instruction product = rewritten[pc];
+    if (product.op != Op::FloatMultiply || !lives_inside(uses, product.dst, 1)) continue;
+    for (size_t at = pc + 1; at < rewritten.size(); ++at) {
+      Instruction& reader = rewritten[at];
+      if (op_group(reader.op) == OpGroup::Control) break;
+      const uint32_t sources[] = {reader.a, reader.b, reader.c, reader.d};
+      bool reads_product = false;
+      for (int k = 0; k < op_source_count(reader.op); ++k) reads_product = reads_product || sources[k] == product.dst;
+      if (reads_product) {
+        const Op op = fused_sum(reader, product.dst);
+        if (op == Op::Move) break;
+        const uint32_t other = reader.a == product.dst ? reader.b : reader.a;
+        reader.op = op;
+        reader.a = product.a;
+        reader.b = product.b;
+        reader.c = other;
+        dropped[pc] = true;
+        break;
+      }
+      bool moves_a_factor = false;
+      registers_written(reader).for_each([&](uint32_t reg) { moves_a_factor = moves_a_factor || reg == product.a || reg == product.b; });
+      if (moves_a_factor) break;
+    }
+  }
+  ElidedCode fused;
+  uint32_t pending = 0;
+  for (size_t pc = 0; pc < rewritten.size(); ++pc) {
+    pending += code.steps[pc];
+    if (dropped[pc]) continue;
+    fused.code.push_back(rewritten[pc]);
+    fused.steps.push_back(pending);
+    fused.original_pc.push_back(code.original_pc[pc]);
+    pending = 0;
+  }
+  code = std::move(fused);
+}
 
 void fuse_dot_products(const Program& program, ElidedCode& code) {
   replace_runs(program, code, match_dot);

@@ -1,11 +1,13 @@
-// Dot products and normalizations in the code of a run for outputs: the
+// Dot products, normalizations and products summed in the code of a run
+// for outputs: the
 // lowering writes dot(a, b) of vec2, vec3 or vec4 as a product per
 // component and a sum from left to right, each into its own register, and
 // normalize(v) as dot(v, v), its inversesqrt and a product per component.
 // When nothing else reads those registers, one Dot or Normalize op computes
 // the same operations in the same order without storing them, so the
 // outputs keep their bits and the batch passes over its register file once
-// instead of five to eleven times.
+// instead of five to eleven times. A product read only by a sum is summed
+// where it is made.
 #pragma once
 
 #include "interp/copy_elision.h"
@@ -28,5 +30,15 @@ namespace glint {
 // payload, is the compiler's choice of operand order for an add or a
 // multiply, here as in every other kernel.
 void fuse_dot_products(const Program& program, ElidedCode& code);
+
+// After fuse_dot_products: each `fmul t, a, b` whose one reader is a later
+// `fadd d, t, c`, `fadd d, c, t`, `fsub d, t, c` or `fsub d, c, t` in the
+// same stretch of code (no control op between, so both run on the same
+// lanes), with t written once, no output and not reached through a range,
+// and a and b written nowhere between, is dropped, and the sum becomes
+// `muladd d, a, b, c`, `mulsub d, a, b, c` or `subprod d, a, b, c`: the
+// same product and sum, each rounded, without storing the product. The
+// product's steps count on the instruction after it, as a dropped copy's do.
+void fuse_products_into_sums(const Program& program, ElidedCode& code);
 
 }  // namespace glint

@@ -368,7 +368,10 @@ template <Op kOp, class Storage>
   else if constexpr (kOp == Op::StoreIndexed) store_indexed(cx, in);
   else if constexpr (kOp == Op::DerivativeX) derivative(cx, in, true);
   else if constexpr (kOp == Op::DerivativeY) derivative(cx, in, false);
-  // Fused ops (interp/dot_fusion.h).
+  // Fused ops (interp/dot_fusion.h). A product and its sum are two roundings, as the fmul and fadd were.
+  else if constexpr (kOp == Op::MultiplyAdd) map3<R, R, R>(cx, in, [](R a, R b, R c) { return a * b + c; });
+  else if constexpr (kOp == Op::MultiplySubtract) map3<R, R, R>(cx, in, [](R a, R b, R c) { return a * b - c; });
+  else if constexpr (kOp == Op::SubtractProduct) map3<R, R, R>(cx, in, [](R a, R b, R c) { return c - a * b; });
   else if constexpr (op_group(kOp) == OpGroup::Fused) fused_op<kOp>(cx, in);
   else static_assert(kNoKernelFor<kOp>, "an op in ops.def has no kernel in interp/lane_kernels.h");
 }

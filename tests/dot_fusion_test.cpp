@@ -1,7 +1,7 @@
-// Tests of interp/dot_fusion: which runs of products and sums become Dot
-// ops, and that a run for outputs with them gives run()'s outputs, step
-// count and step-budget error bit for bit, NaN, infinities, signed zeros and
-// denormals included.
+// Tests of interp/dot_fusion: which runs of products and sums become Dot,
+// Normalize and multiply-add ops, and that a run for outputs with them gives
+// run()'s outputs, step count and step-budget error bit for bit, NaN,
+// infinities, signed zeros and denormals included.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -24,10 +24,18 @@ using testing_support::ProgramBuilder;
 
 constexpr LaneMask kAllLanes = ~LaneMask{0};
 
+// The code a run for outputs executes (Executor::run_for_outputs).
 ElidedCode fused_code(const Program& program) {
   ElidedCode code = elide_copies(program);
   fuse_dot_products(program, code);
+  fuse_products_into_sums(program, code);
   return code;
+}
+
+size_t count_of(const ElidedCode& code, Op op) {
+  size_t count = 0;
+  for (const Instruction& instruction : code.code) count += instruction.op == op ? 1 : 0;
+  return count;
 }
 
 // The component counts of the code's fused ops of one kind, in order.
@@ -97,6 +105,36 @@ void fill_awkward(Executor& executor, uint32_t first, uint32_t count, uint32_t s
 // passes on is the compiler's choice of operand order (interp/dot_fusion.h).
 bool same_value(Scalar fused, Scalar whole) {
   return fused.u == whole.u || (std::isnan(fused.f) && std::isnan(whole.f));
+}
+
+// With each vec4 of `inputs` filled with every awkward value, for all lanes
+// and under a divided mask, in the driver's float model and the fp64
+// reference: the run for outputs gives run()'s steps and `outputs`.
+void expect_outputs_as_in_run(const Program& program, const std::vector<uint32_t>& inputs,
+                              const std::vector<uint32_t>& outputs) {
+  for (FloatModel model : {FloatModel::Fp32, FloatModel::Fp64}) {
+    for (uint32_t salt = 0; salt < 16; ++salt) {
+      ExecutionOptions options;
+      options.float_model = model;
+      Executor whole(program), for_outputs(program);
+      for (Executor* run : {&whole, &for_outputs}) {
+        const uint32_t salts[] = {salt, salt * 5 + 1, salt * 3 + 2, salt * 7 + 3};
+        for (size_t k = 0; k < inputs.size(); ++k) fill_awkward(*run, inputs[k], 4, salts[k % 4]);
+      }
+      const LaneMask present = salt % 2 == 0 ? kAllLanes : 0x0f0f'f0f0'00ff'ff01ull;
+      ASSERT_FALSE(whole.run(present, options).failed());
+      ASSERT_FALSE(for_outputs.run_for_outputs(present, options).failed());
+      EXPECT_EQ(for_outputs.steps(), whole.steps());
+      for (int lane = 0; lane < kBatchLanes; ++lane) {
+        if ((present >> lane & 1) == 0) continue;
+        for (uint32_t output : outputs) {
+          EXPECT_TRUE(same_value(for_outputs.lanes(output)[lane], whole.lanes(output)[lane]))
+              << "model " << static_cast<int>(model) << " salt " << salt << " lane " << lane << " r" << output
+              << ": " << for_outputs.lanes(output)[lane].f << " against " << whole.lanes(output)[lane].f;
+        }
+      }
+    }
+  }
 }
 
 // What a vec2 dot's second product reads and its sum adds, given the two
@@ -239,31 +277,11 @@ TEST(DotFusion, DotsOfNaNInfinitiesZerosAndDenormalsKeepTheirBits) {
   ASSERT_EQ(dot_sizes(code), (std::vector<int32_t>{4, 3, 2, 3, 3}));
   ASSERT_EQ(sizes_of(code, Op::Normalize), (std::vector<int32_t>{3}));
 
-  for (FloatModel model : {FloatModel::Fp32, FloatModel::Fp64}) {
-    for (uint32_t salt = 0; salt < 16; ++salt) {
-      ExecutionOptions options;
-      options.float_model = model;
-      Executor whole(builder.program), for_outputs(builder.program);
-      for (Executor* run : {&whole, &for_outputs}) {
-        fill_awkward(*run, a, 4, salt);
-        fill_awkward(*run, b, 4, salt * 5 + 1);
-      }
-      const LaneMask present = salt % 2 == 0 ? kAllLanes : 0x0f0f'f0f0'00ff'ff01ull;
-      ASSERT_FALSE(whole.run(present, options).failed());
-      ASSERT_FALSE(for_outputs.run_for_outputs(present, options).failed());
-      EXPECT_EQ(for_outputs.steps(), whole.steps());
-      for (int lane = 0; lane < kBatchLanes; ++lane) {
-        if ((present >> lane & 1) == 0) continue;
-        for (uint32_t c = 0; c < 4; ++c) {
-          EXPECT_TRUE(same_value(for_outputs.lanes(color + c)[lane], whole.lanes(color + c)[lane]))
-              << "model " << static_cast<int>(model) << " salt " << salt << " lane " << lane << " channel " << c
-              << ": " << for_outputs.lanes(color + c)[lane].f << " against " << whole.lanes(color + c)[lane].f;
-        }
-      }
-    }
-  }
+  expect_outputs_as_in_run(builder.program, {a, b}, {color, color + 1, color + 2, color + 3});
 }
 
+// A Dot counts its run's steps; a product dropped before its sum counts its
+// step on the next instruction, as a dropped copy does.
 TEST(DotFusion, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
   ProgramBuilder builder;
   const uint32_t a = builder.varying("a", 3);
@@ -273,14 +291,80 @@ TEST(DotFusion, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
   builder.at_line(4);
   builder.emit(Op::Statement);
   emit_dot(builder, a, a, 3, color);
+  const uint32_t product = builder.float_reg();
+  builder.emit(Op::FloatMultiply, product, a, a + 1);
   builder.at_line(5);
   builder.emit(Op::Statement);
   builder.emit(Op::FloatAdd, color + 1, color, a);
+  builder.at_line(6);
+  builder.emit(Op::FloatSubtract, color + 2, a + 2, product);
   builder.loop_end();
-  ASSERT_EQ(dot_sizes(fused_code(builder.program)), (std::vector<int32_t>{3}));
+  const ElidedCode code = fused_code(builder.program);
+  ASSERT_EQ(dot_sizes(code), (std::vector<int32_t>{3}));
+  ASSERT_EQ(count_of(code, Op::SubtractProduct), 1u);
 
   testing_support::expect_budget_runs_out_as_in_run(builder.program,
                                                     {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 1000, 1001, 1006});
+}
+
+// Products that only a sum reads, next to it or a few instructions before,
+// are summed where they are made; a product read twice, one whose factor
+// changes before the sum, one an if stands between, one that is an output
+// and one added to itself stay. Under a divided mask, over every awkward
+// value, in fp32 and fp64, the outputs are run()'s.
+TEST(DotFusion, ProductsReadOnlyByASumAreSummedWhereTheyAreMade) {
+  ProgramBuilder builder;
+  const uint32_t a = builder.varying("a", 4), b = builder.varying("b", 4), c = builder.varying("c", 4);
+  const uint32_t color = builder.frag_color();
+  const uint32_t data = builder.reg(ScalarKind::Float, 8);
+  builder.program.builtins.frag_data = data;
+  builder.program.builtins.frag_data_count = 2;
+  const auto product = [&](uint32_t x, uint32_t y) {
+    const uint32_t t = builder.float_reg();
+    builder.emit(Op::FloatMultiply, t, x, y);
+    return t;
+  };
+  // Next to their sums, in every order of operands.
+  builder.emit(Op::FloatAdd, color, product(a, b), c);
+  builder.emit(Op::FloatAdd, color + 1, c + 1, product(a + 1, b + 1));
+  builder.emit(Op::FloatSubtract, color + 2, product(a + 2, b + 2), c + 2);
+  builder.emit(Op::FloatSubtract, color + 3, c + 3, product(a + 3, b));
+  // Apart from them, as the lowering writes r = 2.0 * d * n - l per component.
+  const uint32_t first = product(a, c + 1), second = product(b + 2, c + 3);
+  builder.emit(Op::FloatSubtract, data, first, a + 3);
+  builder.emit(Op::FloatSubtract, data + 1, second, b + 1);
+  // These stay: read twice; a factor written before the sum; an if between;
+  // an output; added to itself.
+  const uint32_t twice = product(a, a);
+  builder.emit(Op::FloatAdd, data + 2, twice, c);
+  builder.emit(Op::FloatAdd, data + 3, twice, b);
+  const uint32_t factor = builder.float_reg();
+  builder.emit(Op::FloatAdd, factor, a, b);
+  const uint32_t changed = product(factor, c);
+  builder.emit(Op::FloatMultiply, factor, factor, b + 3);
+  builder.emit(Op::FloatAdd, data + 4, changed, factor);
+  const uint32_t across = product(b, c);
+  const uint32_t positive = builder.bool_reg();
+  builder.emit(Op::FloatGreater, positive, a + 1, c + 2);
+  builder.if_begin(positive);
+  builder.emit(Op::FloatAdd, data + 5, across, a + 2);
+  builder.end_if();
+  builder.emit(Op::FloatMultiply, data + 6, c, c + 1);
+  builder.emit(Op::FloatSubtract, data + 7, data + 6, a);
+  builder.emit(Op::FloatAdd, data + 7, data + 7, product(b + 1, b + 3));  // fuses: one reader, itself apart
+  const uint32_t doubled = product(c + 2, a + 1);
+  builder.emit(Op::FloatAdd, data + 7, doubled, doubled);
+
+  const ElidedCode code = fused_code(builder.program);
+  EXPECT_EQ(count_of(code, Op::MultiplyAdd), 3u);
+  EXPECT_EQ(count_of(code, Op::MultiplySubtract), 3u);
+  EXPECT_EQ(count_of(code, Op::SubtractProduct), 1u);
+  EXPECT_EQ(count_of(code, Op::FloatMultiply), 6u);  // twice, changed, the one into factor, across, data + 6, doubled
+  EXPECT_EQ(total_steps(code), builder.program.code.size());
+
+  expect_outputs_as_in_run(builder.program, {a, b, c},
+                           {color, color + 1, color + 2, color + 3, data, data + 1, data + 2, data + 3, data + 4,
+                            data + 5, data + 6, data + 7});
 }
 
 // A fused op the executor is handed must name registers that exist.
