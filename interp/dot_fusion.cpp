@@ -2,6 +2,7 @@
 // into Dot, Normalize and the multiply-add ops (interp/dot_fusion.h).
 #include "interp/dot_fusion.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -134,6 +135,11 @@ Op fused_sum(const Instruction& sum, uint32_t product) {
   return Op::Move;
 }
 
+// How far after a product its sum is looked for. The lowering puts a sum
+// within a few instructions of its product (a vector's components side by
+// side); the bound keeps the pass linear in a long straight shader.
+constexpr size_t kSumReach = 32;
+
 }  // namespace
 
 void fuse_products_into_sums(const Program& program, ElidedCode& code) {
@@ -143,7 +149,7 @@ void fuse_products_into_sums(const Program& program, ElidedCode& code) {
   for (size_t pc = 0; pc < rewritten.size(); ++pc) {
     const Instruction product = rewritten[pc];
     if (product.op != Op::FloatMultiply || !lives_inside(uses, product.dst, 1)) continue;
-    for (size_t at = pc + 1; at < rewritten.size(); ++at) {
+    for (size_t at = pc + 1; at < std::min(rewritten.size(), pc + 1 + kSumReach); ++at) {
       Instruction& reader = rewritten[at];
       if (op_group(reader.op) == OpGroup::Control) break;
       const uint32_t sources[] = {reader.a, reader.b, reader.c, reader.d};

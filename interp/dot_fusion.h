@@ -34,7 +34,7 @@ void fuse_dot_products(const Program& program, ElidedCode& code);
 // After fuse_dot_products: each `fmul t, a, b` whose one reader is a later
 // `fadd d, t, c`, `fadd d, c, t`, `fsub d, t, c` or `fsub d, c, t` in the
 // same stretch of code (no control op between, so both run on the same
-// lanes), with t written once, no output and not reached through a range,
+// lanes) and at most 32 instructions on, with t written once, no output and not reached through a range,
 // and a and b written nowhere between, is dropped, and the sum becomes
 // `muladd d, a, b, c`, `mulsub d, a, b, c` or `subprod d, a, b, c`: the
 // same product and sum, each rounded, without storing the product. The

@@ -365,6 +365,19 @@ TEST(DotFusion, ProductsReadOnlyByASumAreSummedWhereTheyAreMade) {
   expect_outputs_as_in_run(builder.program, {a, b, c},
                            {color, color + 1, color + 2, color + 3, data, data + 1, data + 2, data + 3, data + 4,
                             data + 5, data + 6, data + 7});
+
+  // A sum is looked for up to 32 instructions after its product, which keeps
+  // the pass linear in a long straight shader.
+  for (const int between : {30, 40}) {
+    ProgramBuilder far;
+    const uint32_t x = far.varying("x", 2);
+    const uint32_t out = far.frag_color();
+    const uint32_t made = far.float_reg();
+    far.emit(Op::FloatMultiply, made, x, x + 1);
+    for (int k = 0; k < between; ++k) far.emit(Op::FloatAdd, out + 1, x, x);
+    far.emit(Op::FloatAdd, out, made, x);
+    EXPECT_EQ(count_of(fused_code(far.program), Op::MultiplyAdd), between < 32 ? 1u : 0u) << between;
+  }
 }
 
 // A fused op the executor is handed must name registers that exist.
