@@ -138,4 +138,53 @@ ElidedCode elide_copies(const Program& program) {
   return elided;
 }
 
+ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>& rewritten,
+                          const std::vector<bool>& dropped) {
+  ElidedCode kept;
+  uint32_t pending = 0;
+  for (size_t pc = 0; pc < rewritten.size(); ++pc) {
+    pending += code.steps[pc];
+    if (dropped[pc]) continue;
+    kept.code.push_back(rewritten[pc]);
+    kept.steps.push_back(pending);
+    kept.original_pc.push_back(code.original_pc[pc]);
+    pending = 0;
+  }
+  return kept;
+}
+
+void retarget_copied_results(const Program& program, ElidedCode& code) {
+  const std::vector<RegisterUse> uses = register_uses(program, code.code);
+  std::vector<Instruction> rewritten = code.code;
+  ElidedCode counted = code;
+  std::vector<bool> dropped(rewritten.size(), false);
+  for (size_t pc = 0; pc < rewritten.size(); ++pc) {
+    const Instruction& copy = rewritten[pc];
+    if (copy.op != Op::Move) continue;
+    const uint32_t source = copy.a, target = copy.dst;
+    if (source >= uses.size() || target >= uses.size() || source == target) continue;
+    const RegisterUse& from = uses[source];
+    if (from.writes != 1 || from.reads != 1 || from.ranged || from.output || uses[target].ranged) continue;
+    if (program.register_kinds[source] != program.register_kinds[target]) continue;
+    const size_t made = from.last_write;
+    if (made >= pc || dropped[made]) continue;
+    Instruction& producer = rewritten[made];
+    if (op_writes(producer.op) != OpWrites::One || producer.dst != source) continue;
+    bool apart = true;
+    for (size_t at = made + 1; at < pc && apart; ++at) {
+      const Instruction& between = rewritten[at];
+      if (op_group(between.op) == OpGroup::Control) apart = false;
+      const uint32_t sources[] = {between.a, between.b, between.c, between.d};
+      for (int k = 0; k < op_source_count(between.op); ++k) apart = apart && sources[k] != target;
+      registers_written(between).for_each([&](uint32_t reg) { apart = apart && reg != target; });
+    }
+    if (!apart) continue;
+    producer.dst = target;
+    counted.steps[made] += counted.steps[pc];
+    counted.steps[pc] = 0;
+    dropped[pc] = true;
+  }
+  code = keep_undropped(counted, rewritten, dropped);
+}
+
 }  // namespace glint

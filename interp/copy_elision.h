@@ -49,4 +49,19 @@ std::vector<RegisterUse> register_uses(const Program& program, const std::vector
 // a jump would skip it but not the instruction that counts it.
 ElidedCode elide_copies(const Program& program);
 
+// `code` with `rewritten` instructions in place of its own and the `dropped`
+// ones left out; a dropped instruction's steps count on the next kept one.
+ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>& rewritten,
+                          const std::vector<bool>& dropped);
+
+// After the fusions (interp/dot_fusion.h): `op s, ...` then `mov d, s` in
+// the same stretch of code (no control op between, so both run on the same
+// lanes) becomes `op d, ...`, where s is written and read only there, is no
+// output and not reached through a range, d is of s's kind and not reached
+// through a range, and nothing between reads or writes d. Each lane that
+// ran the copy holds the same value in d; s, which only the copy read, is
+// not written. The copy's steps count on the op that now writes d, which
+// runs whenever the copy did, so a jump that skips both skips its steps.
+void retarget_copied_results(const Program& program, ElidedCode& code);
+
 }  // namespace glint

@@ -171,17 +171,7 @@ void fuse_products_into_sums(const Program& program, ElidedCode& code) {
       if (moves_a_factor) break;
     }
   }
-  ElidedCode fused;
-  uint32_t pending = 0;
-  for (size_t pc = 0; pc < rewritten.size(); ++pc) {
-    pending += code.steps[pc];
-    if (dropped[pc]) continue;
-    fused.code.push_back(rewritten[pc]);
-    fused.steps.push_back(pending);
-    fused.original_pc.push_back(code.original_pc[pc]);
-    pending = 0;
-  }
-  code = std::move(fused);
+  code = keep_undropped(code, rewritten, dropped);
 }
 
 void fuse_dot_products(const Program& program, ElidedCode& code) {

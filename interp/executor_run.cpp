@@ -41,6 +41,7 @@ ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const Execution
     ElidedCode elided = elide_copies(program_);
     fuse_dot_products(program_, elided);
     fuse_products_into_sums(program_, elided);
+    retarget_copied_results(program_, elided);
     elided_instructions_ = std::move(elided.code);
     elided_.instructions = elided_instructions_.data();
     elided_.size = static_cast<uint32_t>(elided_instructions_.size());

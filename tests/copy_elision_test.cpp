@@ -7,6 +7,7 @@
 
 #include "frontend/frontend.h"
 #include "interp/copy_elision.h"
+#include "interp/dot_fusion.h"
 #include "interp/executor.h"
 #include "tests/program_builder.h"
 #include "tests/run_for_outputs_check.h"
@@ -164,6 +165,69 @@ TEST(CopyElision, TheStepBudgetRunsOutWhereTheWholeCodesDoes) {
   options.step_budget = 2;
   Executor for_outputs(builder.program);
   EXPECT_EQ(for_outputs.run_for_outputs(kAllLanes, options).where.line, 4u);  // the mark of line 4, dropped
+}
+
+// After the fusions, a result copied once in its own stretch of code is
+// written by the op that makes it into the copy's register: in straight
+// code and inside an if, but not across an if,
+// nor when the copy's register is read between, nor when the result is read
+// again. Every lane's outputs are run()'s, and when no lane takes the if,
+// the skipped copy's step is skipped too.
+TEST(CopyElision, AResultCopiedInItsOwnStretchIsWrittenWhereTheCopyGoes) {
+  ProgramBuilder builder;
+  const uint32_t x = builder.varying("x", 2);
+  const uint32_t color = builder.frag_color();
+  const uint32_t data = builder.reg(ScalarKind::Float, 8);
+  builder.program.builtins.frag_data = data;
+  builder.program.builtins.frag_data_count = 2;
+  const uint32_t taken = builder.bool_reg();
+  const auto made = [&](Op op, uint32_t a, uint32_t b) {
+    const uint32_t result = builder.float_reg();
+    builder.emit(op, result, a, b);
+    return result;
+  };
+  builder.emit(Op::Move, color, made(Op::FloatMultiply, x, x + 1));  // becomes fmul gl_FragColor.r
+  builder.emit(Op::FloatLess, taken, x, x + 1);
+  const uint32_t across = made(Op::FloatSubtract, x, x + 1);
+  builder.if_begin(taken);
+  builder.emit(Op::Move, color + 1, made(Op::FloatAdd, x, x + 1));  // inside the if, just before its end
+  builder.end_if();
+  builder.emit(Op::Move, color + 2, across);  // across the if: stays
+  const uint32_t early = made(Op::FloatMultiply, x, x);
+  builder.emit(Op::FloatAdd, data, data + 2, x);  // reads the copy's register first: stays
+  builder.emit(Op::Move, data + 2, early);
+  const uint32_t twice = made(Op::FloatDivide, x + 1, x);
+  builder.emit(Op::Move, data + 3, twice);  // the result is read again: stays
+  builder.emit(Op::FloatAdd, data + 4, twice, x);
+
+  ElidedCode code = elide_copies(builder.program);
+  fuse_dot_products(builder.program, code);
+  fuse_products_into_sums(builder.program, code);
+  const size_t copies = count_op(code.code, Op::Move);
+  retarget_copied_results(builder.program, code);
+  EXPECT_EQ(count_op(code.code, Op::Move), copies - 2);
+  EXPECT_EQ(count_op(code.code, Op::Move), 3u);
+  EXPECT_EQ(total_steps(code), builder.program.code.size());
+  EXPECT_EQ(code.code[0].dst, color);
+
+  for (const float scale : {1.0f, -1.0f}) {  // x.x < x.y in some lanes, or in none
+    Executor whole(builder.program), for_outputs(builder.program);
+    for (Executor* run : {&whole, &for_outputs}) {
+      fill_lanes(*run, x, scale * 0.75f);
+      for (int lane = 0; lane < kBatchLanes; ++lane) run->lanes(x + 1)[lane].f = scale > 0 ? 32.0f - lane : -1000.0f;
+      for (uint32_t reg = data; reg < data + 8; ++reg) fill_lanes(*run, reg, 2.5f);
+    }
+    const LaneMask present = scale > 0 ? kAllLanes : LaneMask{0x00ff'ff00'0f0f'f0f0ull};
+    ASSERT_FALSE(whole.run(present, ExecutionOptions{}).failed());
+    ASSERT_FALSE(for_outputs.run_for_outputs(present, ExecutionOptions{}).failed());
+    EXPECT_EQ(for_outputs.steps(), whole.steps()) << scale;
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      if ((present >> lane & 1) == 0) continue;
+      for (uint32_t reg : {color, color + 1, color + 2, data, data + 2, data + 3, data + 4}) {
+        EXPECT_EQ(for_outputs.lanes(reg)[lane].u, whole.lanes(reg)[lane].u) << "lane " << lane << " r" << reg;
+      }
+    }
+  }
 }
 
 // The lecture's Phong shading, compiled: the run for outputs drops most of
