@@ -153,6 +153,24 @@ ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>
   return kept;
 }
 
+namespace {
+
+// Whether the function whose body holds `pc` has no return before it, so
+// that every lane that entered the call and was not discarded reaches pc.
+// Returns of the calls it makes rejoin at their endcall and do not count.
+bool returns_only_at_its_end(const std::vector<Instruction>& code, size_t pc) {
+  int depth = 0;
+  for (size_t at = pc; at > 0; --at) {
+    const Op op = code[at - 1].op;
+    if (op == Op::CallEnd) ++depth;
+    if (op == Op::Return && depth == 0) return false;
+    if (op == Op::CallBegin && depth-- == 0) return true;
+  }
+  return false;  // main's own code
+}
+
+}  // namespace
+
 void retarget_copied_results(const Program& program, ElidedCode& code) {
   const std::vector<RegisterUse> uses = register_uses(program, code.code);
   std::vector<Instruction> rewritten = code.code;
@@ -171,8 +189,14 @@ void retarget_copied_results(const Program& program, ElidedCode& code) {
     Instruction& producer = rewritten[made];
     if (op_writes(producer.op) != OpWrites::One || producer.dst != source) continue;
     bool apart = true;
+    size_t call_end = 0;  // the last `return; endcall` crossed, if any
     for (size_t at = made + 1; at < pc && apart; ++at) {
       const Instruction& between = rewritten[at];
+      if (between.op == Op::Return && at + 1 < pc && rewritten[at + 1].op == Op::CallEnd && call_end == 0 &&
+          returns_only_at_its_end(rewritten, made)) {
+        call_end = ++at;
+        continue;
+      }
       if (op_group(between.op) == OpGroup::Control) apart = false;
       const uint32_t sources[] = {between.a, between.b, between.c, between.d};
       for (int k = 0; k < op_source_count(between.op); ++k) apart = apart && sources[k] != target;
@@ -180,7 +204,8 @@ void retarget_copied_results(const Program& program, ElidedCode& code) {
     }
     if (!apart) continue;
     producer.dst = target;
-    counted.steps[made] += counted.steps[pc];
+    const size_t counter = call_end != 0 ? call_end : made;
+    counted.steps[counter] += counted.steps[pc];
     counted.steps[pc] = 0;
     dropped[pc] = true;
   }

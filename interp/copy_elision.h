@@ -62,6 +62,12 @@ ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>
 // ran the copy holds the same value in d; s, which only the copy read, is
 // not written. The copy's steps count on the op that now writes d, which
 // runs whenever the copy did, so a jump that skips both skips its steps.
+// One function's last `return; endcall` may stand between, as when main
+// copies what a call returned (gl_FragColor = vec4(shade(...), 1.0)), when
+// that function returns nowhere else: then the lanes that reach the copy
+// are those that ran the op (a discarded lane reaches neither). The copy's
+// steps then count on the endcall, which runs once per call, just before
+// the copy, on the call's line.
 void retarget_copied_results(const Program& program, ElidedCode& code);
 
 }  // namespace glint

@@ -230,6 +230,72 @@ TEST(CopyElision, AResultCopiedInItsOwnStretchIsWrittenWhereTheCopyGoes) {
   }
 }
 
+// gl_FragColor = vec4(shade(x), 1.0): the copies after the call of what it
+// returned are written by the ops that made them, before its last return,
+// when the function returns nowhere else. With an earlier return, the lanes
+// that took it reach the copy without the op, so the copy stays. Bits,
+// steps and the step budget (the call inside a loop) are run()'s.
+TEST(CopyElision, WhatACallReturnsIsWrittenWhereMainCopiesIt) {
+  for (const bool early_return : {false, true}) {
+    SCOPED_TRACE(early_return ? "with an early return" : "returning at its end only");
+    ProgramBuilder builder;
+    builder.program.calls.push_back(InlineCall{"shade(", "shade", {}, 0});
+    const uint32_t x = builder.varying("x", 2);
+    const uint32_t color = builder.frag_color();
+    const uint32_t returned = builder.reg(ScalarKind::Float, 2), near = builder.bool_reg();
+    const uint32_t one = builder.float_constant(1.0f);
+    builder.at_line(3);
+    builder.loop_begin();
+    builder.emit(Op::CallBegin, kNoRegister, kNoRegister, kNoRegister, kNoRegister, 1);
+    builder.at_line(7);
+    if (early_return) {
+      builder.emit(Op::FloatLess, near, x, x + 1);
+      builder.if_begin(near);
+      builder.emit(Op::Return);
+      builder.end_if();
+    }
+    builder.emit(Op::FloatMultiply, returned, x, x + 1);
+    builder.emit(Op::FloatAdd, returned + 1, x, x + 1);
+    builder.emit(Op::Return);
+    builder.emit(Op::CallEnd);
+    builder.at_line(4);
+    builder.emit(Op::Move, color, returned);
+    builder.emit(Op::Move, color + 1, returned + 1);
+    builder.emit(Op::Move, color + 3, one);
+    builder.loop_end();
+
+    ElidedCode code = elide_copies(builder.program);
+    fuse_dot_products(builder.program, code);
+    fuse_products_into_sums(builder.program, code);
+    retarget_copied_results(builder.program, code);
+    EXPECT_EQ(count_op(code.code, Op::Move), early_return ? 3u : 1u);
+    EXPECT_EQ(total_steps(code), builder.program.code.size());
+
+    // One pass of the loop's body, then the budget runs out on the loop.
+    ExecutionOptions options;
+    options.step_budget = early_return ? 18 : 11;
+    Executor whole(builder.program), for_outputs(builder.program);
+    for (Executor* run : {&whole, &for_outputs}) {
+      fill_lanes(*run, x, 1.0f);
+      for (int lane = 0; lane < kBatchLanes; ++lane) run->lanes(x + 1)[lane].f = 32.0f;
+      fill_lanes(*run, returned, -3.0f);  // what the lanes that return early leave behind
+      fill_lanes(*run, color, 7.0f);
+    }
+    const ExecutionError expected = whole.run(kAllLanes, options);
+    const ExecutionError error = for_outputs.run_for_outputs(kAllLanes, options);
+    ASSERT_TRUE(expected.failed());
+    EXPECT_EQ(error.message, expected.message);
+    EXPECT_EQ(for_outputs.steps(), whole.steps());
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      for (uint32_t c : {0u, 1u, 3u}) {
+        EXPECT_EQ(for_outputs.lanes(color + c)[lane].u, whole.lanes(color + c)[lane].u) << "lane " << lane << " " << c;
+      }
+    }
+    testing_support::expect_budget_runs_out_as_in_run(builder.program, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14,
+                                                                         15, 16, 17, 18, 19, 20, 101, 102, 103});
+  }
+}
+
 // The lecture's Phong shading, compiled: the run for outputs drops most of
 // the code and still gives every lane's colour bit for bit.
 TEST(CopyElision, TheLecturesPhongShaderKeepsItsColours) {
