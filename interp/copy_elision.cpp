@@ -197,10 +197,8 @@ void retarget_copied_results(const Program& program, ElidedCode& code) {
         call_end = ++at;
         continue;
       }
-      if (op_group(between.op) == OpGroup::Control) apart = false;
-      const uint32_t sources[] = {between.a, between.b, between.c, between.d};
-      for (int k = 0; k < op_source_count(between.op); ++k) apart = apart && sources[k] != target;
-      registers_written(between).for_each([&](uint32_t reg) { apart = apart && reg != target; });
+      apart = op_group(between.op) != OpGroup::Control && !names_as_source(between, target) &&
+              !may_write(between, target);
     }
     if (!apart) continue;
     producer.dst = target;

@@ -152,10 +152,7 @@ void fuse_products_into_sums(const Program& program, ElidedCode& code) {
     for (size_t at = pc + 1; at < std::min(rewritten.size(), pc + 1 + kSumReach); ++at) {
       Instruction& reader = rewritten[at];
       if (op_group(reader.op) == OpGroup::Control) break;
-      const uint32_t sources[] = {reader.a, reader.b, reader.c, reader.d};
-      bool reads_product = false;
-      for (int k = 0; k < op_source_count(reader.op); ++k) reads_product = reads_product || sources[k] == product.dst;
-      if (reads_product) {
+      if (names_as_source(reader, product.dst)) {
         const Op op = fused_sum(reader, product.dst);
         if (op == Op::Move) break;
         const uint32_t other = reader.a == product.dst ? reader.b : reader.a;
@@ -166,9 +163,7 @@ void fuse_products_into_sums(const Program& program, ElidedCode& code) {
         dropped[pc] = true;
         break;
       }
-      bool moves_a_factor = false;
-      registers_written(reader).for_each([&](uint32_t reg) { moves_a_factor = moves_a_factor || reg == product.a || reg == product.b; });
-      if (moves_a_factor) break;
+      if (may_write(reader, product.a) || may_write(reader, product.b)) break;
     }
   }
   code = keep_undropped(code, rewritten, dropped);

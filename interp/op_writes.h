@@ -52,6 +52,27 @@ constexpr WrittenRegisters registers_written(const Instruction& instruction) {
   return {};
 }
 
+// Whether the instruction may write `reg` in some lane.
+constexpr bool may_write(const Instruction& instruction, uint32_t reg) {
+  const WrittenRegisters written = registers_written(instruction);
+  for (uint32_t k = 0; k < written.count; ++k) {
+    if (written.at(k) == reg) return true;
+  }
+  return false;
+}
+
+// Whether the instruction names `reg` as a source. Registers it reaches
+// beyond one (an array's elements, a lookup's coordinates, a fused op's
+// vectors) are not counted; RegisterUse::ranged (interp/copy_elision.h)
+// marks those.
+constexpr bool names_as_source(const Instruction& instruction, uint32_t reg) {
+  const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+  for (int k = 0; k < op_source_count(instruction.op) && k < 4; ++k) {
+    if (sources[k] == reg) return true;
+  }
+  return false;
+}
+
 // The registers the instruction writes in a lane whose index operand (b of
 // an indexed store) holds `index`; `index` is ignored by every other op.
 constexpr WrittenRegisters registers_written(const Instruction& instruction, int32_t index) {
