@@ -120,22 +120,18 @@ ElidedCode elide_copies(const Program& program) {
   }
   keep_before(code.size());
 
-  ElidedCode elided;
-  uint32_t pending = 0;
+  // The whole code, one step per instruction, each reader reading the copied register.
+  ElidedCode whole;
+  whole.code = code;
+  whole.steps.assign(code.size(), 1);
+  whole.original_pc.resize(code.size());
   for (uint32_t pc = 0; pc < code.size(); ++pc) {
-    if (dropped[pc]) {
-      ++pending;
-      continue;
-    }
-    Instruction instruction = code[pc];
+    whole.original_pc[pc] = pc;
+    Instruction& instruction = whole.code[pc];
     uint32_t* sources[] = {&instruction.a, &instruction.b, &instruction.c, &instruction.d};
     for (int k = 0; k < op_source_count(instruction.op); ++k) *sources[k] = resolved(*sources[k]);
-    elided.code.push_back(instruction);
-    elided.steps.push_back(1 + pending);
-    elided.original_pc.push_back(pc);
-    pending = 0;
   }
-  return elided;
+  return keep_undropped(whole, whole.code, dropped);
 }
 
 ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>& rewritten,
@@ -174,7 +170,6 @@ bool returns_only_at_its_end(const std::vector<Instruction>& code, size_t pc) {
 void retarget_copied_results(const Program& program, ElidedCode& code) {
   const std::vector<RegisterUse> uses = register_uses(program, code.code);
   std::vector<Instruction> rewritten = code.code;
-  ElidedCode counted = code;
   std::vector<bool> dropped(rewritten.size(), false);
   for (size_t pc = 0; pc < rewritten.size(); ++pc) {
     const Instruction& copy = rewritten[pc];
@@ -203,11 +198,11 @@ void retarget_copied_results(const Program& program, ElidedCode& code) {
     if (!apart) continue;
     producer.dst = target;
     const size_t counter = call_end != 0 ? call_end : made;
-    counted.steps[counter] += counted.steps[pc];
-    counted.steps[pc] = 0;
+    code.steps[counter] += code.steps[pc];
+    code.steps[pc] = 0;
     dropped[pc] = true;
   }
-  code = keep_undropped(counted, rewritten, dropped);
+  code = keep_undropped(code, rewritten, dropped);
 }
 
 }  // namespace glint

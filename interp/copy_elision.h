@@ -50,7 +50,8 @@ std::vector<RegisterUse> register_uses(const Program& program, const std::vector
 ElidedCode elide_copies(const Program& program);
 
 // `code` with `rewritten` instructions in place of its own and the `dropped`
-// ones left out; a dropped instruction's steps count on the next kept one.
+// ones left out; a dropped instruction's steps count on the next kept one,
+// which each pass leaves after it (elide_copies keeps the last instruction).
 ElidedCode keep_undropped(const ElidedCode& code, const std::vector<Instruction>& rewritten,
                           const std::vector<bool>& dropped);
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <utility>
+#include <optional>
 #include <vector>
 
 #include "interp/op_writes.h"
@@ -105,34 +105,35 @@ Fusion match_normalize(const std::vector<Instruction>& code, size_t pc, const st
   return fused_run(code, pc, 2 + components, Op::Normalize, x, v, kNoRegister, components);
 }
 
-// Replaces every run `match` finds by its fused instruction, which counts
-// the run's steps and takes the original pc of its last instruction.
+// Replaces every run `match` finds by its fused instruction, in the place
+// of the run's last one: so it counts the run's steps and takes that one's
+// original pc.
 template <class Match>
 void replace_runs(const Program& program, ElidedCode& code, const Match& match) {
   const std::vector<RegisterUse> uses = register_uses(program, code.code);
-  ElidedCode fused;
-  fused.code.reserve(code.code.size());
+  std::vector<Instruction> rewritten = code.code;
+  std::vector<bool> dropped(rewritten.size(), false);
   for (size_t pc = 0; pc < code.code.size();) {
     const Fusion fusion = match(code.code, pc, uses);
-    const size_t length = fusion.length == 0 ? 1 : fusion.length;
-    uint32_t steps = 0;
-    for (size_t k = pc; k < pc + length; ++k) steps += code.steps[k];
-    fused.code.push_back(fusion.length == 0 ? code.code[pc] : fusion.fused);
-    fused.steps.push_back(steps);
-    fused.original_pc.push_back(code.original_pc[pc + length - 1]);
-    pc += length;
+    if (fusion.length == 0) {
+      ++pc;
+      continue;
+    }
+    for (size_t k = pc; k + 1 < pc + fusion.length; ++k) dropped[k] = true;
+    rewritten[pc + fusion.length - 1] = fusion.fused;
+    pc += fusion.length;
   }
-  code = std::move(fused);
+  code = keep_undropped(code, rewritten, dropped);
 }
 
 // The fused op that computes `sum` with its operand `product` (written by
-// `fmul product, a, b`) computed in place, or Move when there is none.
-Op fused_sum(const Instruction& sum, uint32_t product) {
+// `fmul product, a, b`) computed in place, if there is one.
+std::optional<Op> fused_sum(const Instruction& sum, uint32_t product) {
   const bool first = sum.a == product, second = sum.b == product;
-  if (first == second) return Op::Move;  // neither, or the product twice
+  if (first == second) return std::nullopt;  // neither, or the product twice
   if (sum.op == Op::FloatAdd) return Op::MultiplyAdd;
   if (sum.op == Op::FloatSubtract) return first ? Op::MultiplySubtract : Op::SubtractProduct;
-  return Op::Move;
+  return std::nullopt;
 }
 
 // How far after a product its sum is looked for. The lowering puts a sum
@@ -153,10 +154,10 @@ void fuse_products_into_sums(const Program& program, ElidedCode& code) {
       Instruction& reader = rewritten[at];
       if (op_group(reader.op) == OpGroup::Control) break;
       if (names_as_source(reader, product.dst)) {
-        const Op op = fused_sum(reader, product.dst);
-        if (op == Op::Move) break;
+        const std::optional<Op> op = fused_sum(reader, product.dst);
+        if (!op) break;
         const uint32_t other = reader.a == product.dst ? reader.b : reader.a;
-        reader.op = op;
+        reader.op = *op;
         reader.a = product.a;
         reader.b = product.b;
         reader.c = other;

@@ -30,6 +30,7 @@ struct LaneContext {
   DerivativeMode derivatives;
 
   Storage* lanes(uint32_t reg) const { return registers + static_cast<size_t>(reg) * kBatchLanes; }
+  bool active(int lane) const { return all_active || active_bits[lane] != 0; }
 };
 
 // A lane's value read as T (float or double for floats, int32_t for ints
@@ -172,7 +173,7 @@ inline void store_indexed(const LaneContext<Storage>& context, const Instruction
     targets[lane] = instruction.dst + clamped_element(value_of<int32_t>(index[lane]), instruction.c) * stride;
   }
   for (int lane = 0; lane < kBatchLanes; ++lane) {
-    if (context.all_active || context.active_bits[lane] != 0) {
+    if (context.active(lane)) {
       context.registers[static_cast<size_t>(targets[lane]) * kBatchLanes + lane].u = values[lane];
     }
   }
@@ -229,7 +230,7 @@ inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& in
   alignas(64) Real power[kBatchLanes];
   for (int lane = 0; lane < kBatchLanes; ++lane) {
     const Real base = value_of<Real>(x[lane]);
-    const bool kept = base > Real(0) && (context.all_active || context.active_bits[lane] != 0);
+    const bool kept = base > Real(0) && context.active(lane);
     power[lane] = kept ? std::pow(base, value_of<Real>(y[lane])) : Real(0);
   }
   alignas(64) Bits result[kBatchLanes];
@@ -305,8 +306,8 @@ inline void map_float_op(const LaneContext<Storage>& context, const Instruction&
       const Storage* a = context.lanes(instruction.a);
       alignas(64) Bits result[kBatchLanes];
       for (int lane = 0; lane < kBatchLanes; ++lane) {
-        result[lane] = context.active_bits[lane] != 0 ? bits_of<Bits>(kernels::float_op<kOp>(value_of<R>(a[lane]), R(0), R(0)))
-                                                      : Bits(0);
+        const R value = value_of<R>(a[lane]);
+        result[lane] = context.active(lane) ? bits_of<Bits>(kernels::float_op<kOp>(value, R(0), R(0))) : Bits(0);
       }
       blend_into(context, context.lanes(instruction.dst), result);
       return;

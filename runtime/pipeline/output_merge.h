@@ -68,14 +68,14 @@ class OutputMerge {
   // addresses are held in locals: a store to the coverage bytes could
   // otherwise alias them and force a reload per pixel.
   void write_clamped_colors(int count, const int32_t* xs, const int32_t* ys, const float (*clamped)[kBatchLanes]) {
-    uint8_t* const covered = frame_.covered.data();
-    float* const color = frame_.color.data();
-    const size_t width = static_cast<size_t>(frame_.width);
-    const int top = frame_.height - 1;
     if (!frame_.keeps_float_color()) {
       write_clamped_colors8(count, xs, ys, clamped);
       return;
     }
+    uint8_t* const covered = frame_.covered.data();
+    float* const color = frame_.color.data();
+    const size_t width = static_cast<size_t>(frame_.width);
+    const int top = frame_.height - 1;
     for (int i = 0; i < count; ++i) {
       const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
       const float rgba[4] = {clamped[0][i], clamped[1][i], clamped[2][i], clamped[3][i]};
