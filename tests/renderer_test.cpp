@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +21,7 @@
 #include "runtime/observer.h"
 #include "runtime/pipeline/output_merge.h"
 #include "runtime/pipeline/render.h"
+#include "runtime/pipeline/vertex_stage.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
@@ -354,6 +356,44 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
 // same depth, coverage and counts: lit triangles, a transparent mesh that
 // blends, points and lines, several meshes, frame after frame and on more
 // than one thread.
+// A numbering keeps what each binding gives each distinct vertex, so that
+// the vertex stage's batches read them in slot order; each value must be
+// its binding's at the slot's geometry vertex, including a binding that
+// reads a constant and a component the data lacks.
+TEST(VertexNumberings, KeepEachDistinctVertexsAttributeValuesInSlotOrder) {
+  const Scene scene = lecture_scene(0, kLitVertex, kLitFragment);
+  const Geometry& knot = *scene.meshes.at(0).geometry;
+  const VertexAttribute* position = knot.find("position");
+  const VertexAttribute* normal = knot.find("normal");
+  ASSERT_TRUE(position != nullptr && normal != nullptr);
+  std::vector<AttributeBinding> bindings(4);
+  bindings[0] = AttributeBinding{0, position, 2, 0.0f};
+  bindings[1] = AttributeBinding{1, normal, 0, 0.0f};
+  bindings[2] = AttributeBinding{2, nullptr, 3, 1.0f};  // the default w
+  bindings[3] = AttributeBinding{3, position, 0, 0.0f};
+  VertexNumberings numberings;
+  const VertexNumberings::Numbering& numbering = numberings.of(knot, bindings);
+  ASSERT_GT(numbering.vertices.size(), size_t{100});
+  ASSERT_LT(numbering.vertices.size(), size_t{knot.vertex_count});
+  ASSERT_EQ(numbering.attribute_values.size(), bindings.size() * numbering.vertices.size());
+  size_t wrong = 0;
+  for (size_t b = 0; b < bindings.size(); ++b) {
+    for (size_t slot = 0; slot < numbering.vertices.size(); ++slot) {
+      const uint32_t vertex = numbering.vertices[slot];
+      const AttributeBinding& binding = bindings[b];
+      const float expected = binding.source == nullptr
+                                 ? binding.constant
+                                 : binding.source->data[size_t{vertex} * binding.source->item_size + binding.component];
+      const float got = numbering.values_of(b, slot)[0];
+      if (std::memcmp(&got, &expected, sizeof got) != 0 && wrong++ == 0) {
+        ADD_FAILURE() << "binding " << b << ", slot " << slot << " (vertex " << vertex << "): " << got
+                      << ", the geometry gives " << expected;
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+}
+
 TEST(Renderer, AnEightBitFrameHoldsTheFloatFramesBytes) {
   const std::string source = GLINT_SOURCE_DIR;
   const std::vector<std::string> inputs = {

@@ -187,6 +187,7 @@ const float* storage_of(const AttributeBinding& binding) {
 // non-indexed geometry shades every vertex.
 void VertexStage::number_used_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex,
                                        std::vector<std::string>& warnings) {
+  distinct_ = nullptr;
   vertices_.clear();
   slot_of_vertex.assign(geometry.vertex_count, kNotShaded);
   if (geometry.index.empty()) {
@@ -251,6 +252,13 @@ VertexNumberings::Numbering VertexNumberings::number(const Geometry& geometry,
       }
     }
   }
+  const size_t distinct = numbering.vertices.size();
+  numbering.attribute_values.resize(bindings.size() * distinct);
+  for (size_t b = 0; b < bindings.size(); ++b) {
+    for (size_t slot = 0; slot < distinct; ++slot) {
+      numbering.attribute_values[b * distinct + slot] = attribute_value(bindings[b], numbering.vertices[slot]);
+    }
+  }
   return numbering;
 }
 
@@ -260,12 +268,15 @@ const VertexNumberings::Numbering& VertexNumberings::of(const Geometry& geometry
   for (const AttributeBinding& binding : bindings) key.storage.push_back(storage_of(binding));
   if (const Numbering* numbering = kept_.find(key)) return *numbering;
   const Numbering& numbering = kept_.keep(std::move(key), number(geometry, bindings));
-  kept_.trim(kKeptEntries, [](const Numbering& kept) { return kept.vertices.size() + kept.slots.size(); });
+  kept_.trim(kKeptEntries, [](const Numbering& kept) {
+    return kept.vertices.size() + kept.slots.size() + kept.attribute_values.size();
+  });
   return numbering;
 }
 
 void VertexStage::number_distinct_vertices(const Geometry& geometry, std::vector<uint32_t>& slot_of_vertex) {
   const VertexNumberings::Numbering& numbering = numberings_->of(geometry, bindings_);
+  distinct_ = &numbering;
   vertices_ = numbering.vertices;
   slot_of_vertex = numbering.slots;
 }
@@ -283,9 +294,14 @@ void VertexStage::shade(size_t worker, size_t workers, const std::vector<Uniform
   for (size_t batch_index = worker; batch_index < batch_count; batch_index += workers) {
     const size_t first = batch_index * kBatchLanes;
     const int count = static_cast<int>(std::min<size_t>(kBatchLanes, vertices_.size() - first));
-    for (const AttributeBinding& binding : bindings_) {
-      Scalar* lanes = executor.lanes(binding.reg);
-      for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(binding, vertices_[first + lane]);
+    for (size_t b = 0; b < bindings_.size(); ++b) {
+      Scalar* lanes = executor.lanes(bindings_[b].reg);
+      if (distinct_ != nullptr) {
+        const float* values = distinct_->values_of(b, first);
+        for (int lane = 0; lane < count; ++lane) lanes[lane].f = values[lane];
+      } else {
+        for (int lane = 0; lane < count; ++lane) lanes[lane].f = attribute_value(bindings_[b], vertices_[first + lane]);
+      }
     }
     const LaneMask present = first_lanes(count);
     InvocationBatch batch;

@@ -79,13 +79,22 @@ struct AttributeBinding {
 // registers: a renderer's program pairs share theirs, and glint grade draws
 // a dozen pairs on the same six scenes, each with its own copy of the knot.
 // The last kKept are kept, each for as long as its geometry and bindings
-// stay the same; older ones give way beyond kKeptEntries vertex entries
-// (16 MB), so big geometries keep only the newest.
+// stay the same; older ones give way beyond kKeptEntries entries (vertex
+// numbers and attribute values, 16 MB), so big geometries keep only the
+// newest.
 class VertexNumberings {
  public:
   struct Numbering {
     std::vector<uint32_t> vertices;  // slot -> geometry vertex
     std::vector<uint32_t> slots;     // geometry vertex -> slot
+    // What binding b gives slot s, at [b * vertices.size() + s]: the
+    // distinct vertices' attributes side by side, so that a batch reads
+    // them in a line instead of picking them out of the whole geometry.
+    std::vector<float> attribute_values;
+    // The values binding `binding` gives the slots from `first` on.
+    const float* values_of(size_t binding, size_t first) const {
+      return attribute_values.data() + binding * vertices.size() + first;
+    }
   };
   // One vertex per distinct set of the bound attributes' bits, in vertex
   // order; made when none is kept for this geometry and these bindings.
@@ -144,6 +153,9 @@ class VertexStage {
   std::vector<std::unique_ptr<Executor>> executors_;  // one per worker, made on first use
   std::vector<uint32_t> vertices_;                     // slot -> geometry vertex
   std::vector<AttributeBinding> bindings_;
+  // The numbering of this run's distinct vertices, whose attribute values
+  // the batches read; null when vertices_ is every used vertex.
+  const VertexNumberings::Numbering* distinct_ = nullptr;
   std::vector<ExecutionError> errors_;
   std::vector<size_t> failed_batch_;
   VertexNumberings own_numberings_;
