@@ -19,9 +19,11 @@
 
 #include "frontend/frontend.h"
 #include "runtime/observer.h"
+#include "runtime/pipeline/clipper.h"
 #include "runtime/pipeline/output_merge.h"
 #include "runtime/pipeline/render.h"
 #include "runtime/pipeline/vertex_stage.h"
+#include "runtime/pipeline/worker_pool.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/geometry.h"
 #include "runtime/threejs/scene_loader.h"
@@ -356,6 +358,71 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
 // same depth, coverage and counts: lit triangles, a transparent mesh that
 // blends, points and lines, several meshes, frame after frame and on more
 // than one thread.
+// The vertex stage ends each batch with the viewport transform, as
+// llvmpipe's vertex shader code does; triangle setup takes a triangle inside
+// the view volume straight from it. Each slot must hold its own position's
+// clip code and fused window position, for whichever worker shaded it and
+// for the viewport of this run, not an earlier one.
+TEST(VertexStage, ProjectsEachShadedVertexAsTheViewportTransformsIt) {
+  const char* const vertex_source =
+      "attribute vec3 position;\n"
+      "varying vec3 place;\n"
+      "void main() {\n"
+      "  place = position * 0.5;\n"
+      "  gl_Position = vec4(position.xy * 0.9, position.z * 2.0, 1.0 + 0.4 * position.z);\n"
+      "}\n";
+  const CompiledPair pair = compile(vertex_source, "void main() { gl_FragColor = vec4(1.0); }\n", /*raw=*/true);
+  ASSERT_TRUE(pair.ok());
+  const Scene scene = lecture_scene(0, vertex_source, "");
+  const Geometry& knot = *scene.meshes.at(0).geometry;
+  const VaryingLayout layout = vertex_output_layout(pair.vertex);
+  ASSERT_EQ(layout.components, 3u);
+
+  WorkerPool pool(2);
+  VertexStage stage(pair.vertex, &pool);
+  for (const Viewport viewport : {Viewport{97, 89}, Viewport{640, 31}}) {
+    stage.project_to(viewport);
+    ShadedVertices shaded;
+    std::vector<std::string> warnings;
+    ASSERT_FALSE(stage.run(knot, {}, layout, ExecutionOptions{}, shaded, warnings).failed());
+    ASSERT_GT(shaded.positions.size(), size_t{64}) << "more than one batch, so both workers shade";
+    ASSERT_EQ(shaded.clip_codes.size(), shaded.positions.size());
+    ASSERT_EQ(shaded.windows.size(), shaded.positions.size());
+    size_t inside = 0, outside = 0, wrong = 0;
+    std::string first_wrong;
+    for (uint32_t slot = 0; slot < shaded.positions.size(); ++slot) {
+      const glm::vec4& position = shaded.positions[slot];
+      const WindowVertex expected = viewport.to_window(position, /*fused=*/true);
+      const WindowVertex& got = shaded.windows[slot];
+      // The four floats bit for bit, then where the varyings are.
+      const bool same = shaded.clip_codes[slot] == clip_outcode(position) &&
+                        std::memcmp(&got, &expected, offsetof(WindowVertex, varyings)) == 0 &&
+                        got.varyings == shaded.varyings_of(slot);
+      if (!same && wrong++ == 0) {
+        first_wrong = "slot " + std::to_string(slot) + ": code " + std::to_string(shaded.clip_codes[slot]) +
+                      " window (" + std::to_string(got.x) + ", " + std::to_string(got.y) + ", " +
+                      std::to_string(got.z) + ", " + std::to_string(got.inverse_w) + "); expected code " +
+                      std::to_string(clip_outcode(position)) + " window (" + std::to_string(expected.x) + ", " +
+                      std::to_string(expected.y) + ", " + std::to_string(expected.z) + ", " +
+                      std::to_string(expected.inverse_w) + ")";
+      }
+      (shaded.clip_codes[slot] == 0 ? inside : outside) += 1;
+    }
+    EXPECT_EQ(wrong, 0u) << viewport.width << "x" << viewport.height << ", first " << first_wrong;
+    EXPECT_GT(inside, 0u);
+    EXPECT_GT(outside, 0u) << "some of the knot must lie outside the view volume";
+  }
+
+  // A stage that does not project leaves both empty.
+  VertexStage unprojected(pair.vertex, &pool);
+  ShadedVertices shaded;
+  std::vector<std::string> warnings;
+  ASSERT_FALSE(unprojected.run(knot, {}, layout, ExecutionOptions{}, shaded, warnings).failed());
+  EXPECT_FALSE(shaded.positions.empty());
+  EXPECT_TRUE(shaded.clip_codes.empty());
+  EXPECT_TRUE(shaded.windows.empty());
+}
+
 // A numbering keeps what each binding gives each distinct vertex, so that
 // the vertex stage's batches read them in slot order; each value must be
 // its binding's at the slot's geometry vertex, including a binding that

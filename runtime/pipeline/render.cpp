@@ -187,7 +187,16 @@ bool shaded_corners(const ShadedVertices& shaded, uint32_t count, const VertexId
   return true;
 }
 
-// Clips and sets up the geometry's triangles [first, end) into `list`.
+// Sets up one triangle into `list` as `source`; true when its facing culled it.
+bool set_up_one(const TriangleSetup& setup, const FaceState& faces, const WindowVertex& a, const WindowVertex& b,
+                const WindowVertex& c, uint32_t source, TriangleList& list) {
+  const SetupOutcome set_up = setup.setup(a, b, c, faces, list.next());
+  if (set_up == SetupOutcome::Drawn) list.keep(source);
+  return set_up == SetupOutcome::Culled;
+}
+
+// Clips and sets up the geometry's triangles [first, end) into `list`,
+// from the window positions and clip codes the vertex stage projected.
 void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
                       size_t end, int width, int height, size_t stripe_count, Clipper& clipper, TriangleList& list) {
   list.clear(stripe_count);
@@ -199,36 +208,49 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
   RenderStatistics counted;
   const bool indexed = !geometry.index.empty();
   for (size_t t = first; t < end; ++t) {
-    ClipVertex corners[3];
-    const auto vertex_id = [&](uint32_t k) {
-      return indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k);
-    };
-    if (!shaded_corners(shaded, 3, vertex_id, corners)) continue;
+    uint32_t slots[3];
+    bool shaded_all = true;
+    for (uint32_t k = 0; k < 3; ++k) {
+      slots[k] = shaded.slot_of(indexed ? geometry.index[t * 3 + k] : static_cast<uint32_t>(t * 3 + k));
+      shaded_all = shaded_all && slots[k] != kNotShaded;
+    }
+    if (!shaded_all) continue;
     ++counted.triangles_in;
+    const uint8_t* codes = shaded.clip_codes.data();
+    const uint32_t source = static_cast<uint32_t>(t);
 
+    // A triangle inside the view volume goes to setup as submitted, with
+    // the vertex shader's window positions.
+    if ((codes[slots[0]] | codes[slots[1]] | codes[slots[2]]) == 0) {
+      const std::vector<WindowVertex>& windows = shaded.windows;
+      if (set_up_one(setup, faces, windows[slots[0]], windows[slots[1]], windows[slots[2]], source, list)) {
+        ++counted.triangles_culled;
+      }
+      continue;
+    }
+    if ((codes[slots[0]] & codes[slots[1]] & codes[slots[2]]) != 0) continue;
+
+    ClipVertex corners[3];
+    for (int k = 0; k < 3; ++k) {
+      corners[k].position = shaded.positions[slots[k]];
+      corners[k].varyings = shaded.varyings_of(slots[k]);
+    }
     ClipVertex polygon[kMaxClipVertices];
     int count = 0;
     const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
     if (outcome == ClipOutcome::Outside) continue;
-    if (outcome == ClipOutcome::Clipped) ++counted.triangles_clipped;
+    ++counted.triangles_clipped;
 
     WindowVertex window[kMaxClipVertices];
     for (int k = 0; k < count; ++k) {
       window[k] = viewport.to_window(polygon[k].position, !polygon[k].generated);
       window[k].varyings = polygon[k].varyings;
     }
-    bool culled = false;
     // Mesa's draw clipper fans the polygon as (v[i-1], v[i], v[0]), which
-    // keeps GL's last-vertex provoking convention; an unclipped triangle
-    // goes to setup as submitted.
-    const bool unclipped = outcome == ClipOutcome::Inside;
+    // keeps GL's last-vertex provoking convention.
+    bool culled = false;
     for (int k = 2; k < count; ++k) {
-      const WindowVertex& a = unclipped ? window[0] : window[k - 1];
-      const WindowVertex& b = unclipped ? window[1] : window[k];
-      const WindowVertex& c = unclipped ? window[2] : window[0];
-      const SetupOutcome set_up = setup.setup(a, b, c, faces, list.next());
-      if (set_up == SetupOutcome::Culled) culled = true;
-      if (set_up == SetupOutcome::Drawn) list.keep(static_cast<uint32_t>(t));
+      culled = set_up_one(setup, faces, window[k - 1], window[k], window[0], source, list) || culled;
     }
     if (culled) ++counted.triangles_culled;
   }
@@ -517,6 +539,7 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   begin_mesh(draw, mesh, camera, vertex_execution, fragment_execution);
 
   RenderObserver* vertex_observer = options_.observers ? options_.observers(mesh_index, Stage::Vertex, 0) : nullptr;
+  draw.vertex_stage->project_to(Viewport{options_.width, options_.height});
   const ExecutionError error = draw.vertex_stage->run(*mesh.geometry, draw.vertex_uniforms, draw.layout,
                                                       vertex_execution, draw.shaded, warnings, vertex_observer,
                                                       mesh_index);

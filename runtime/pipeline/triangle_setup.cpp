@@ -43,32 +43,6 @@ int32_t snap_to_subpixel(float window_coordinate) {
   return static_cast<int32_t>(std::nearbyint(limited));
 }
 
-// Setup runs once per triangle; the x86-64-v3 clones round and fuse with
-// single instructions (roundss, vfmadd) instead of libm calls, with the
-// same results.
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-WindowVertex Viewport::to_window(const glm::vec4& clip, bool fused) const {
-  const float half_width = 0.5f * static_cast<float>(width);
-  const float half_height = 0.5f * static_cast<float>(height);
-  const float inverse_w = 1.0f / clip.w;
-  const float x = clip.x * inverse_w;
-  const float y = clip.y * inverse_w;
-  const float z = clip.z * inverse_w;
-  WindowVertex window;
-  // Mesa flips y for window-system framebuffers: scale -H/2, translate H/2.
-  if (fused) {
-    window.x = std::fma(x, half_width, half_width);
-    window.y = std::fma(y, -half_height, half_height);
-    window.z = std::fma(z, 0.5f, 0.5f);
-  } else {
-    window.x = x * half_width + half_width;
-    window.y = y * -half_height + half_height;
-    window.z = z * 0.5f + 0.5f;
-  }
-  window.inverse_w = inverse_w;
-  return window;
-}
-
 FaceState face_state(Side side, bool mirrored_world) {
   FaceState faces;
   faces.cull_back = side != Side::Double;
@@ -79,6 +53,9 @@ FaceState face_state(Side side, bool mirrored_world) {
 TriangleSetup::TriangleSetup(int width, int height, uint32_t varying_components)
     : width_(width), height_(height), components_(varying_components) {}
 
+// Setup runs once per triangle; the x86-64-v3 clones round and fuse with
+// single instructions (roundss, vfmadd) instead of libm calls, with the
+// same results.
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 SetupOutcome TriangleSetup::setup(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                   const FaceState& faces, SetupTriangle& triangle) const {

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "runtime/pipeline/clipper.h"
+#include "runtime/pipeline/viewport.h"
 #include "runtime/scene.h"
 
 namespace glint {
@@ -24,23 +25,6 @@ namespace glint {
 // 8 sub-pixel bits, as llvmpipe's FIXED_ORDER.
 constexpr int kSubpixelBits = 8;
 constexpr int64_t kSubpixelOne = int64_t{1} << kSubpixelBits;
-
-// A vertex after the viewport transform, in y-down window space.
-struct WindowVertex {
-  float x = 0, y = 0;     // y measured from the top of the framebuffer
-  float z = 0;            // window depth, depth range [0, 1]
-  float inverse_w = 1;    // 1 / w_clip
-  const float* varyings = nullptr;
-};
-
-// The viewport covering the whole framebuffer, depth range [0, 1].
-struct Viewport {
-  int width = 1, height = 1;
-  // x_w = (x_ndc + 1) W/2, y_w = (y_ndc + 1) H/2, z_w = (z_ndc + 1)/2, with y
-  // then counted from the top. `fused` selects a multiply-add as llvmpipe's
-  // vertex shader code emits (its clipper's C code does not fuse).
-  WindowVertex to_window(const glm::vec4& clip, bool fused) const;
-};
 
 // An edge function on the pixel grid: the pixel in column x, row y (y-down)
 // is inside when c - step_x * x + step_y * y > 0 (llvmpipe's lp_rast_plane).

@@ -133,6 +133,8 @@ ExecutionError VertexStage::run(const Geometry& geometry, const std::vector<Unif
 
   shaded.positions.assign(vertices_.size(), glm::vec4(0.0f));
   shaded.varyings.assign(vertices_.size() * layout.components, 0.0f);
+  shaded.clip_codes.resize(viewport_ ? vertices_.size() : 0);
+  shaded.windows.resize(viewport_ ? vertices_.size() : 0);
   if (vertices_.empty()) return {};
 
   if (program_.builtins.position == kNoRegister) {
@@ -335,6 +337,10 @@ void VertexStage::shade(size_t worker, size_t workers, const std::vector<Uniform
         float* destination = shaded.varyings.data() + first * layout.components + link.offset + c;
         for (int lane = 0; lane < count; ++lane) destination[static_cast<size_t>(lane) * layout.components] = lanes[lane].f;
       }
+    }
+    if (viewport_) {
+      viewport_->project(&shaded.positions[first], shaded.varyings_of(static_cast<uint32_t>(first)), layout.components,
+                         static_cast<size_t>(count), &shaded.clip_codes[first], &shaded.windows[first]);
     }
   }
 }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "interp/program.h"
 #include "interp/kept_list.h"
 #include "runtime/observer.h"
+#include "runtime/pipeline/viewport.h"
 #include "runtime/scene.h"
 #include "runtime/threejs/uniforms.h"
 
@@ -58,6 +60,10 @@ struct ShadedVertices {
   std::vector<float> varyings;       // layout.components floats per slot
   uint32_t components = 0;
   std::vector<uint32_t> slot_of_vertex;  // geometry vertex -> slot, or kNotShaded
+  // Per slot, from a stage that projects (VertexStage::project_to), else
+  // empty: the planes gl_Position lies outside of, and its window position.
+  std::vector<uint8_t> clip_codes;
+  std::vector<WindowVertex> windows;
 
   const float* varyings_of(uint32_t slot) const { return varyings.data() + static_cast<size_t>(slot) * components; }
   // The slot of geometry vertex `vertex`; kNotShaded for one not shaded or past the geometry.
@@ -132,6 +138,10 @@ class VertexStage {
   VertexStage(const Program& vertex, WorkerPool* pool, VertexNumberings* numberings = nullptr);
   ~VertexStage();
 
+  // Runs after each batch the viewport transform llvmpipe's vertex shader
+  // code ends with, into ShadedVertices::clip_codes and windows.
+  void project_to(const Viewport& viewport) { viewport_ = viewport; }
+
   ExecutionError run(const Geometry& geometry, const std::vector<UniformAssignment>& uniforms,
                      const VaryingLayout& layout, const ExecutionOptions& options, ShadedVertices& shaded,
                      std::vector<std::string>& warnings, RenderObserver* observer = nullptr, size_t mesh = 0);
@@ -150,6 +160,7 @@ class VertexStage {
 
   const Program& program_;
   WorkerPool* pool_;
+  std::optional<Viewport> viewport_;
   std::vector<std::unique_ptr<Executor>> executors_;  // one per worker, made on first use
   std::vector<uint32_t> vertices_;                     // slot -> geometry vertex
   std::vector<AttributeBinding> bindings_;
