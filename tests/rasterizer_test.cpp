@@ -188,14 +188,19 @@ TEST(Rasterizer, CoverageIsExactlyWhereAllEdgeFunctionsArePositive) {
   std::uniform_real_distribution<float> near_coordinate(-20.0f, 117.0f);
   std::uniform_real_distribution<float> far_coordinate(-3000.0f, 3000.0f);
   std::uniform_int_distribution<int> column(0, kWidth - 1), row(0, kHeight - 1);
+  // Triangles a few pixels wide, as a finely tessellated mesh makes them,
+  // whose rows are tested column by column rather than solved.
+  std::uniform_real_distribution<float> small_offset(-4.0f, 4.0f);
   TriangleSetup setup(kWidth, kHeight, 0);
-  int drawn = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
+  int drawn = 0, small_drawn = 0;
+  for (int trial = 0; trial < 4500; ++trial) {
     const bool far = trial % 5 == 0;
+    const bool small = trial % 3 == 1 && !far;
+    const float centre_x = near_coordinate(random), centre_y = near_coordinate(random);
     WindowVertex corners[3];
     for (WindowVertex& corner : corners) {
-      corner.x = far ? far_coordinate(random) : near_coordinate(random);
-      corner.y = far ? far_coordinate(random) : near_coordinate(random);
+      corner.x = small ? centre_x + small_offset(random) : far ? far_coordinate(random) : near_coordinate(random);
+      corner.y = small ? centre_y + small_offset(random) : far ? far_coordinate(random) : near_coordinate(random);
       corner.z = 0.5f;
       corner.inverse_w = 1.0f;
     }
@@ -204,6 +209,7 @@ TEST(Rasterizer, CoverageIsExactlyWhereAllEdgeFunctionsArePositive) {
     SetupTriangle triangle;
     if (setup.setup(corners[0], corners[1], corners[2], kNoCulling, triangle) != SetupOutcome::Drawn) continue;
     ++drawn;
+    small_drawn += small ? 1 : 0;
     int left = column(random), right = column(random), top = row(random), bottom = row(random);
     if (trial % 2 == 0) left = 0, right = kWidth - 1, top = 0, bottom = kHeight - 1;
     if (left > right) std::swap(left, right);
@@ -225,6 +231,7 @@ TEST(Rasterizer, CoverageIsExactlyWhereAllEdgeFunctionsArePositive) {
     EXPECT_EQ(covered, expected_total) << "trial " << trial;
   }
   EXPECT_GT(drawn, 1000);
+  EXPECT_GT(small_drawn, 300);
 }
 
 TEST(Setup, SnapRoundsToNearestEvenSubpixel) {

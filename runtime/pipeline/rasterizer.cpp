@@ -28,7 +28,24 @@ struct RowSpan {
   bool contains(int x) const { return x >= first && x <= last; }
 };
 
+// Columns tested one by one at most, where that costs less than the three
+// divisions of solving the edges.
+constexpr int kTestedColumns = 8;
+
 RowSpan row_span(const SetupTriangle& triangle, int row, int first_column, int last_column) {
+  if (last_column - first_column < kTestedColumns) {
+    // The same test pixel by pixel: a row of a triangle is one run of
+    // columns, so the first and last covered bound it.
+    unsigned covered = (1u << (last_column - first_column + 1)) - 1;
+    for (const EdgeFunction& edge : triangle.edges) {
+      const int64_t at_first = edge.c - edge.step_x * first_column + edge.step_y * row;
+      for (int k = 0; k <= last_column - first_column; ++k) {
+        if (at_first - edge.step_x * k <= 0) covered &= ~(1u << k);
+      }
+    }
+    if (covered == 0) return RowSpan{};
+    return RowSpan{first_column + std::countr_zero(covered), first_column + 31 - std::countl_zero(covered)};
+  }
   int64_t low = first_column, high = last_column;
   for (const EdgeFunction& edge : triangle.edges) {
     const int64_t at_zero = edge.c + edge.step_y * row;  // the edge's value at x = 0
