@@ -340,6 +340,24 @@ uint64_t rasterize(const SetupPrimitive& primitive, int height, const PixelRegio
   return rasterize_primitive(primitive, height, region, sink);
 }
 
+// A stripe's bin names primitives all over the lists, which a big mesh's
+// setup has long pushed out of the cache. While bin entry j is rasterized,
+// the primitive eight entries on is fetched, and the varying planes of the
+// one four on, whose primitive (which says where they are) has arrived.
+template <typename Primitive>
+void prefetch_ahead(const SetupList<Primitive>& list, const std::vector<uint32_t>& bin, size_t j) {
+  constexpr size_t kLine = 64;
+  if (j + 8 < bin.size()) {
+    const char* primitive = reinterpret_cast<const char*>(&list.primitives[bin[j + 8]]);
+    for (size_t at = 0; at < sizeof(Primitive); at += kLine) __builtin_prefetch(primitive + at);
+  }
+  if (j + 4 < bin.size()) {
+    const std::vector<PlaneEquation>& varyings = planes_of(list.primitives[bin[j + 4]]).varyings;
+    const char* planes = reinterpret_cast<const char*>(varyings.data());
+    for (size_t at = 0; at < varyings.size() * sizeof(PlaneEquation); at += kLine) __builtin_prefetch(planes + at);
+  }
+}
+
 // Rasterizes every set-up primitive into the stripes a band takes, a stripe
 // at a time, so that the stripe's depth and colour stay in cache; the
 // frame's first draw clears each stripe just before (`clear`, null
@@ -356,8 +374,11 @@ ExecutionError rasterize_band(const std::vector<SetupList<Primitive>>& lists, co
     const PixelRegion& stripe = stripes[taken];
     if (clear != nullptr) clear_stripe(frame, stripe, *clear);
     for (const SetupList<Primitive>& list : lists) {
-      for (uint32_t i : list.stripe_bins[taken]) {
+      const std::vector<uint32_t>& bin = list.stripe_bins[taken];
+      for (size_t j = 0; j < bin.size(); ++j) {
         if (fragments.error().failed()) break;
+        prefetch_ahead(list, bin, j);
+        const uint32_t i = bin[j];
         fragments.begin_triangle(planes_of(list.primitives[i]), list.sources[i], /*outlives_batch=*/true);
         rasterize(list.primitives[i], height, stripe, fragments);
       }
