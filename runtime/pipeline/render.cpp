@@ -30,6 +30,14 @@
 
 namespace glint {
 
+// The framebuffer cut into horizontal stripes of `rows` rows (the last may
+// have fewer), top to bottom.
+struct Stripes {
+  int rows = 1;
+  std::vector<PixelRegion> regions;
+  size_t of_row(int row) const { return static_cast<size_t>(row / rows); }
+};
+
 namespace {
 
 // 32 megapixels: about 700 MB of colour, depth and coverage.
@@ -92,15 +100,23 @@ void add_statistics(RenderStatistics& total, const RenderStatistics& part) {
   total.fragments_non_finite_colour += part.fragments_non_finite_colour;
 }
 
-// Rows per stripe of the framebuffer; even, so no 2×2 quad straddles two.
-// A stripe's colour and depth fit in a core's L2 cache at widths to ~2000.
-constexpr int kStripeRows = 16;
+// A stripe's colour, depth and coverage, at most: what stays in a core's L2
+// cache while the stripe is rasterized.
+constexpr size_t kStripeBytes = size_t{512} << 10;
+constexpr int kMinimumStripeRows = 16;
 
-// The framebuffer cut into horizontal stripes, top to bottom.
-std::vector<PixelRegion> framebuffer_stripes(int width, int height) {
-  std::vector<PixelRegion> stripes;
-  for (int first = 0; first < height; first += kStripeRows) {
-    stripes.push_back(PixelRegion{0, width - 1, first, std::min(height, first + kStripeRows) - 1});
+// As few stripes as keep `bands` busy to the end (two each, taken in
+// turn), since every stripe walks every setup list's bin and a triangle
+// crossing stripes is rasterized in each, but each small enough to stay in
+// the cache. Rows are even, so no 2×2 quad straddles two stripes.
+Stripes framebuffer_stripes(int width, int height, size_t bands, size_t bytes_per_pixel) {
+  const size_t row_bytes = static_cast<size_t>(width) * bytes_per_pixel;
+  const int cached_rows = static_cast<int>(std::min<size_t>(kStripeBytes / row_bytes, static_cast<size_t>(height)));
+  const int balanced_rows = static_cast<int>((static_cast<size_t>(height) + 2 * bands - 1) / (2 * bands));
+  Stripes stripes;
+  stripes.rows = std::max(kMinimumStripeRows, (std::min(cached_rows, balanced_rows) + 1) & ~1);
+  for (int first = 0; first < height; first += stripes.rows) {
+    stripes.regions.push_back(PixelRegion{0, width - 1, first, std::min(height, first + stripes.rows) - 1});
   }
   return stripes;
 }
@@ -129,12 +145,14 @@ struct alignas(64) SetupList {
   // For each stripe, the primitives that reach into it, so that a stripe
   // visits only its own and not every primitive's bounds.
   std::vector<std::vector<uint32_t>> stripe_bins;
+  const Stripes* stripes = nullptr;  // the framebuffer's, which the bins follow
   RenderStatistics counted;  // primitives in, clipped and culled
 
-  void clear(size_t stripe_count) {
+  void clear(const Stripes& framebuffer_stripes) {
     count = 0;
     counted = RenderStatistics{};
-    stripe_bins.resize(stripe_count);
+    stripes = &framebuffer_stripes;
+    stripe_bins.resize(framebuffer_stripes.regions.size());
     for (std::vector<uint32_t>& bin : stripe_bins) bin.clear();
   }
   // The storage for the next primitive, reused from an earlier frame when there is one.
@@ -148,8 +166,8 @@ struct alignas(64) SetupList {
   // Keeps the primitive next() gave, binned into the stripes its rows reach.
   void keep(uint32_t source) {
     const Primitive& kept = primitives[count];
-    for (int stripe = kept.first_row / kStripeRows; stripe <= kept.last_row / kStripeRows; ++stripe) {
-      stripe_bins[static_cast<size_t>(stripe)].push_back(static_cast<uint32_t>(count));
+    for (size_t stripe = stripes->of_row(kept.first_row); stripe <= stripes->of_row(kept.last_row); ++stripe) {
+      stripe_bins[stripe].push_back(static_cast<uint32_t>(count));
     }
     sources[count++] = source;
   }
@@ -198,8 +216,9 @@ bool set_up_one(const TriangleSetup& setup, const FaceState& faces, const Window
 // Clips and sets up the geometry's triangles [first, end) into `list`,
 // from the window positions and clip codes the vertex stage projected.
 void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const VaryingLayout& layout, size_t first,
-                      size_t end, int width, int height, size_t stripe_count, Clipper& clipper, TriangleList& list) {
-  list.clear(stripe_count);
+                      size_t end, int width, int height, const Stripes& stripes, Clipper& clipper,
+                      TriangleList& list) {
+  list.clear(stripes);
   const Geometry& geometry = *mesh.geometry;
   // three.js r92: frontFaceCW when matrixWorld.determinant() < 0.
   const FaceState faces = face_state(mesh.material->side, glm::determinant(mesh.world) < 0.0f);
@@ -269,9 +288,9 @@ struct PointOrLineDraw {
 };
 
 // Clips and sets up the points or lines [first, end) into `list`.
-void set_up_points_or_lines(const PointOrLineDraw& draw, size_t first, size_t end, size_t stripe_count,
+void set_up_points_or_lines(const PointOrLineDraw& draw, size_t first, size_t end, const Stripes& stripes,
                             Clipper& clipper, PointOrLineList& list) {
-  list.clear(stripe_count);
+  list.clear(stripes);
   const ShadedVertices& shaded = *draw.shaded;
   const Viewport viewport{draw.width, draw.height};
   RenderStatistics counted;
@@ -439,8 +458,10 @@ struct Renderer::MeshDraw {
 
 Renderer::Renderer(const RenderOptions& options) : options_(options) {
   check_size(options);
-  stripes_ = framebuffer_stripes(options.width, options.height);
-  bands_ = std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, stripes_.size());
+  const size_t threads = static_cast<size_t>(std::max(options.threads, 1));
+  const size_t bytes_per_pixel = sizeof(float) + sizeof(uint8_t) + (options.float_color ? 4 * sizeof(float) : 4);
+  stripes_ = std::make_unique<Stripes>(framebuffer_stripes(options.width, options.height, threads, bytes_per_pixel));
+  bands_ = std::clamp<size_t>(threads, 1, stripes_->regions.size());
   pool_ = std::make_unique<WorkerPool>(std::max(options.threads, 1));
   vertex_numberings_ = std::make_unique<VertexNumberings>();
   size_frame();
@@ -477,8 +498,8 @@ void Renderer::size_frame() {
 void Renderer::clear_frame() {
   if (!clear_pending_) return;
   auto clear_band = [&](size_t band) {
-    for (size_t stripe = band; stripe < stripes_.size(); stripe += bands_) {
-      clear_stripe(result_.frame, stripes_[stripe], background_);
+    for (size_t stripe = band; stripe < stripes_->regions.size(); stripe += bands_) {
+      clear_stripe(result_.frame, stripes_->regions[stripe], background_);
     }
   };
   pool_->run(bands_, clear_band);
@@ -580,11 +601,11 @@ ExecutionError Renderer::draw_triangles(const Mesh& mesh, size_t mesh_index, con
   const Geometry& geometry = *mesh.geometry;
   const size_t triangle_count = (geometry.index.empty() ? geometry.vertex_count : geometry.index.size()) / 3;
   set_up_in_chunks(triangle_count, *pool_, draw.setup_lists, [&](size_t first, size_t end, size_t worker, TriangleList& list) {
-    set_up_triangles(mesh, draw.shaded, draw.layout, first, end, options_.width, options_.height, stripes_.size(),
+    set_up_triangles(mesh, draw.shaded, draw.layout, first, end, options_.width, options_.height, *stripes_,
                      draw.clippers[worker], list);
   });
   const ExecutionError band_error =
-      rasterize_in_bands(*pool_, draw.setup_lists, stripes_, clear_pending_ ? &background_ : nullptr,
+      rasterize_in_bands(*pool_, draw.setup_lists, stripes_->regions, clear_pending_ ? &background_ : nullptr,
                          draw.fragment_stages, draw.statistics, draw.errors, result_);
   clear_pending_ = false;
   return band_error;
@@ -671,10 +692,10 @@ ExecutionError Renderer::draw_points_or_lines(const Mesh& mesh, size_t mesh_inde
   setup.height = height;
   set_up_in_chunks(vertices.size() / setup.per_primitive, *pool_, draw.point_or_line_lists,
                    [&](size_t first, size_t end, size_t worker, PointOrLineList& list) {
-                     set_up_points_or_lines(setup, first, end, stripes_.size(), draw.clippers[worker], list);
+                     set_up_points_or_lines(setup, first, end, *stripes_, draw.clippers[worker], list);
                    });
   const ExecutionError band_error =
-      rasterize_in_bands(*pool_, draw.point_or_line_lists, stripes_, clear_pending_ ? &background_ : nullptr,
+      rasterize_in_bands(*pool_, draw.point_or_line_lists, stripes_->regions, clear_pending_ ? &background_ : nullptr,
                          draw.point_or_line_stages, draw.statistics, draw.errors, result);
   clear_pending_ = false;
   return band_error;

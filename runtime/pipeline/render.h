@@ -50,6 +50,7 @@ struct RenderResult {
 class WorkerPool;          // runtime/worker_pool.h
 class VertexNumberings;    // runtime/pipeline/vertex_stage.h
 struct PixelRegion;        // runtime/rasterizer.h
+struct Stripes;            // the framebuffer's stripes (render.cpp)
 
 // Draws frame after frame into one framebuffer with the same threads, shader
 // executors and vertex buffers, so that a frame after the first allocates
@@ -88,8 +89,8 @@ class Renderer {
   std::unique_ptr<WorkerPool> pool_;
   // Shared by every pair's vertex stage: the numbering is the geometry's, not the program's.
   std::unique_ptr<VertexNumberings> vertex_numberings_;
-  std::vector<PixelRegion> stripes_;  // the framebuffer's stripes, top to bottom
-  size_t bands_ = 1;                  // threads rasterizing at once, each with its own fragment stage
+  std::unique_ptr<Stripes> stripes_;  // the framebuffer's stripes, top to bottom
+  size_t bands_ = 1;                   // threads rasterizing at once, each with its own fragment stage
   std::vector<std::vector<std::unique_ptr<MeshDraw>>> meshes_;  // per mesh, the program pairs drawn lately
   uint64_t draws_begun_ = 0;
   RenderResult result_;
