@@ -12,6 +12,7 @@
 #include <limits>
 #include <new>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -623,6 +624,68 @@ TEST(OutputMerge, ClampColorsIsClampUnitOfEveryLane) {
     }
     EXPECT_EQ(non_finite, expected_non_finite) << "count " << count;
     EXPECT_GT(expected_non_finite, 0u);
+  }
+}
+
+// write_colors stores a batch into an 8-bit frame in one pass, eight
+// pixels at once where they lie side by side in a row. Its bytes, coverage
+// and count of non-finite colours must be those of the float frame's path
+// (clamp_colors, then rgba8() of the stored floats), for runs within a row,
+// runs that wrap to the next row, a pixel written twice (the later stays)
+// and scattered pixels, and for every length of the last group.
+TEST(OutputMerge, WriteColorsGivesAnEightBitFrameTheFloatFramesBytes) {
+  constexpr int kWidth = 37, kHeight = 9;
+  const float specials[] = {0.0f, -0.0f, 1.0f, 0.5f, 0.499f, 1.0f / 255.0f, 0.5f / 255.0f, 1.5f / 255.0f,
+                            std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::denorm_min(),
+                            std::nextafter(1.0f, 0.0f), -2.0f, 3.0e38f, 0.25f, 0.75f};
+  constexpr int kSpecials = sizeof specials / sizeof specials[0];
+  std::mt19937 random(20261218);
+  std::uniform_real_distribution<float> unit(-0.1f, 1.1f);
+  std::vector<Scalar> channels[4];
+  for (int c = 0; c < 4; ++c) {
+    channels[c].resize(kBatchLanes);
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      channels[c][lane].f = lane % 3 == 0 ? specials[(lane * (c + 5) + c) % kSpecials] : unit(random);
+    }
+  }
+  const Scalar* const lanes[4] = {channels[0].data(), channels[1].data(), channels[2].data(), channels[3].data()};
+  std::uniform_int_distribution<int> column(0, kWidth - 1), row(0, kHeight - 1);
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    int32_t xs[kBatchLanes], ys[kBatchLanes];
+    for (int i = 0; i < kBatchLanes; ++i) {
+      const int along = pattern == 1 ? 30 + i : 3 + i;  // pattern 1 wraps to the next row mid-group
+      xs[i] = pattern == 3 ? column(random) : along % kWidth;
+      ys[i] = pattern == 3 ? row(random) : 1 + along / kWidth;
+    }
+    if (pattern == 2) xs[13] = xs[12], xs[40] = xs[41];  // the same pixel twice in a group
+    for (int count : {1, 7, 8, 9, 16, 17, 31, 63, 64}) {
+      Framebuffer floats, bytes;
+      for (Framebuffer* frame : {&floats, &bytes}) {
+        frame->width = kWidth;
+        frame->height = kHeight;
+        frame->depth.assign(kWidth * kHeight, 1.0f);
+        frame->covered.assign(kWidth * kHeight, 0);
+      }
+      bytes.color8.assign(kWidth * kHeight * 4, 7);
+      floats.color.assign(kWidth * kHeight * 4, 7.0f / 255.0f);
+      OutputMerge float_merge(floats, MergeState{}), byte_merge(bytes, MergeState{});
+      const uint64_t float_non_finite = float_merge.write_colors(count, lanes, xs, ys);
+      const uint64_t byte_non_finite = byte_merge.write_colors(count, lanes, xs, ys);
+      EXPECT_EQ(byte_non_finite, float_non_finite) << "pattern " << pattern << ", count " << count;
+      EXPECT_EQ(bytes.covered, floats.covered) << "pattern " << pattern << ", count " << count;
+      const std::vector<uint8_t> expected = floats.rgba8();
+      size_t wrong = 0, first_wrong = 0;
+      for (size_t at = 0; at < expected.size(); ++at) {
+        if (bytes.color8[at] != expected[at] && wrong++ == 0) first_wrong = at;
+      }
+      EXPECT_EQ(wrong, 0u) << "pattern " << pattern << ", count " << count << ": pixel " << first_wrong / 4
+                           << " channel " << first_wrong % 4 << " holds " << int{bytes.color8[first_wrong]}
+                           << ", the float frame " << int{expected[first_wrong]};
+      if (count == 64) {
+        EXPECT_GT(float_non_finite, 0u);
+      }
+    }
   }
 }
 

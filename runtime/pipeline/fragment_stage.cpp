@@ -447,10 +447,8 @@ void FragmentStage::flush_pixels() {
   }
   if (early_depth_ && discarded == 0 && color_register_ != kNoRegister && merge_.writes_plain_color()) {
     // The common case: every pixel is written, so the clamp runs over the
-    // whole batch four lanes at a time, then one store per pixel.
-    alignas(64) float clamped[4][kBatchLanes];
-    statistics_.fragments_non_finite_colour += OutputMerge::clamp_colors(count, color_lanes, clamped);
-    merge_.write_clamped_colors(count, pixel_x_, pixel_y_, clamped);
+    // whole batch several lanes at a time.
+    statistics_.fragments_non_finite_colour += merge_.write_colors(count, color_lanes, pixel_x_, pixel_y_);
     return;
   }
   for (int slot = 0; slot < count; ++slot) {

@@ -10,6 +10,9 @@
 #include <xmmintrin.h>
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace glint {
 
@@ -125,5 +128,76 @@ void OutputMerge::write_clamped_colors8(int count, const int32_t* xs, const int3
     std::memcpy(color + pixel * 4, bytes[i], 4);
   }
 }
+
+uint64_t OutputMerge::write_colors(int count, const Scalar* const channels[4], const int32_t* xs, const int32_t* ys) {
+#if defined(__x86_64__)
+  // Where the interpreter runs its AVX2 kernels, so that GLINT_KERNELS=baseline
+  // gives this path's baseline too, as a CPU without AVX2 would.
+  static const bool avx2 = std::strcmp(Executor::kernel_set(), "avx2") == 0 && __builtin_cpu_supports("popcnt");
+  if (avx2 && !frame_.keeps_float_color()) return write_colors8_avx2(count, channels, xs, ys);
+#endif
+  alignas(64) float clamped[4][kBatchLanes];
+  const uint64_t non_finite = clamp_colors(count, channels, clamped);
+  write_clamped_colors(count, xs, ys, clamped);
+  return non_finite;
+}
+
+#if defined(__x86_64__)
+// clamp_colors' clamp and unorm8_of_four's rounding, eight lanes at a time
+// and in the same operations, so the bytes are write_clamped_colors8's. A
+// pixel's four bytes are its channels shifted into one word; eight pixels
+// side by side in one row are stored at once, any others one by one in
+// lane order, so that of two fragments at one pixel the later stays.
+__attribute__((target("avx2,popcnt")))
+uint64_t OutputMerge::write_colors8_avx2(int count, const Scalar* const channels[4], const int32_t* xs,
+                                         const int32_t* ys) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), scale = _mm256_set1_ps(255.0f);
+  const __m256 shift = _mm256_set1_ps(8388608.0f);
+  const __m256 infinity = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256i lane_offsets = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  uint8_t* const covered = frame_.covered.data();
+  uint8_t* const color = frame_.color8.data();
+  const size_t width = static_cast<size_t>(frame_.width);
+  const int top = frame_.height - 1;
+  uint64_t non_finite = 0;
+  for (int slot = 0; slot < count; slot += 8) {
+    __m256 not_finite = zero;
+    __m256i words = _mm256_setzero_si256();
+    for (int c = 0; c < 4; ++c) {
+      const __m256 value = _mm256_loadu_ps(&channels[c][slot].f);
+      not_finite = _mm256_or_ps(not_finite, _mm256_cmp_ps(_mm256_and_ps(value, magnitude), infinity, _CMP_NLT_UQ));
+      const __m256 clamped = _mm256_and_ps(_mm256_min_ps(value, one), _mm256_cmp_ps(value, zero, _CMP_GE_OQ));
+      const __m256 unit = _mm256_min_ps(_mm256_max_ps(clamped, zero), one);
+      const __m256i byte = _mm256_cvttps_epi32(_mm256_sub_ps(_mm256_add_ps(_mm256_mul_ps(unit, scale), shift), shift));
+      words = _mm256_or_si256(words, _mm256_slli_epi32(byte, 8 * c));
+    }
+    const int in_batch = std::min(8, count - slot);
+    non_finite += static_cast<uint64_t>(
+        __builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(not_finite)) & ((1u << in_batch) - 1u)));
+    if (in_batch == 8) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(xs + slot));
+      const __m256i y = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ys + slot));
+      const __m256i in_row = _mm256_and_si256(
+          _mm256_cmpeq_epi32(x, _mm256_add_epi32(_mm256_set1_epi32(xs[slot]), lane_offsets)),
+          _mm256_cmpeq_epi32(y, _mm256_set1_epi32(ys[slot])));
+      if (_mm256_movemask_epi8(in_row) == -1) {
+        const size_t pixel = static_cast<size_t>(top - ys[slot]) * width + static_cast<size_t>(xs[slot]);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(color + pixel * 4), words);
+        std::memset(covered + pixel, 1, 8);
+        continue;
+      }
+    }
+    alignas(32) uint32_t pixels[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(pixels), words);
+    for (int i = 0; i < in_batch; ++i) {
+      const size_t pixel = static_cast<size_t>(top - ys[slot + i]) * width + static_cast<size_t>(xs[slot + i]);
+      covered[pixel] = 1;
+      std::memcpy(color + pixel * 4, &pixels[i], 4);
+    }
+  }
+  return non_finite;
+}
+#endif
 
 }  // namespace glint

@@ -63,10 +63,25 @@ class OutputMerge {
 
   // Whether write_color stores the clamped colour as it is (no blending, colour writes on).
   bool writes_plain_color() const { return state_.color_write && !state_.blend; }
-  // write_color for `count` pixels whose colours are already clamped, one
-  // component array per channel, when writes_plain_color(). The buffers'
-  // addresses are held in locals: a store to the coverage bytes could
-  // otherwise alias them and force a reload per pixel.
+  // write_color for the first `count` lanes of four channels, pixel i at
+  // (xs[i], ys[i]), when writes_plain_color(); returns clamp_colors' count
+  // of lanes holding NaN or ±Inf.
+  uint64_t write_colors(int count, const Scalar* const channels[4], const int32_t* xs, const int32_t* ys);
+
+  // The depth values of framebuffer row `row` (y-down, row 0 at the top).
+  float* depth_row(int row) { return frame_.depth.data() + static_cast<size_t>(row) * static_cast<size_t>(frame_.width); }
+
+  // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).
+  static float clamp_unit(float value) { return value >= 0.0f ? (value < 1.0f ? value : 1.0f) : 0.0f; }
+  // clamp_unit of the first `count` lanes of four channels, into one array
+  // per channel; returns how many of those lanes hold NaN or ±Inf in any
+  // channel, for RenderStatistics.
+  static uint64_t clamp_colors(int count, const Scalar* const channels[4], float (*clamped)[kBatchLanes]);
+
+ private:
+  // write_colors of colours already clamped, one component array per
+  // channel. The buffers' addresses are held in locals: a store to the
+  // coverage bytes could otherwise alias them and force a reload per pixel.
   void write_clamped_colors(int count, const int32_t* xs, const int32_t* ys, const float (*clamped)[kBatchLanes]) {
     if (!frame_.keeps_float_color()) {
       write_clamped_colors8(count, xs, ys, clamped);
@@ -84,22 +99,13 @@ class OutputMerge {
     }
   }
 
-  // The depth values of framebuffer row `row` (y-down, row 0 at the top).
-  float* depth_row(int row) { return frame_.depth.data() + static_cast<size_t>(row) * static_cast<size_t>(frame_.width); }
-
-  // NaN clamps to 0, as a UNORM conversion does (GL ES 2.0 §2.1.2).
-  static float clamp_unit(float value) { return value >= 0.0f ? (value < 1.0f ? value : 1.0f) : 0.0f; }
-  // clamp_unit of the first `count` lanes of four channels, into one array
-  // per channel; returns how many of those lanes hold NaN or ±Inf in any
-  // channel, for RenderStatistics.
-  static uint64_t clamp_colors(int count, const Scalar* const channels[4], float (*clamped)[kBatchLanes]);
-
- private:
   void blend(float destination[4], const float color[4]) const;
   // write_color into an 8-bit frame: the bytes rgba8() makes of the float
   // the float frame would hold, blended against the same stored value.
   void write_color8(uint8_t destination[4], const float color[4]) const;
   void write_clamped_colors8(int count, const int32_t* xs, const int32_t* ys, const float (*clamped)[kBatchLanes]);
+  // write_colors into an 8-bit frame with AVX2, clamping and storing in one pass.
+  uint64_t write_colors8_avx2(int count, const Scalar* const channels[4], const int32_t* xs, const int32_t* ys);
 
   size_t pixel_index(int x, int y) const {
     return static_cast<size_t>(frame_.height - 1 - y) * static_cast<size_t>(frame_.width) + static_cast<size_t>(x);
