@@ -104,15 +104,19 @@ void add_statistics(RenderStatistics& total, const RenderStatistics& part) {
 // cache while the stripe is rasterized.
 constexpr size_t kStripeBytes = size_t{512} << 10;
 constexpr int kMinimumStripeRows = 16;
+// Stripes per band: bands take them in turn, and with fewer a scene whose
+// pixels gather in one stripe (the shapes sample at 500x500) leaves a band idle.
+constexpr size_t kStripesPerBand = 4;
 
-// As few stripes as keep `bands` busy to the end (two each, taken in
-// turn), since every stripe walks every setup list's bin and a triangle
-// crossing stripes is rasterized in each, but each small enough to stay in
-// the cache. Rows are even, so no 2×2 quad straddles two stripes.
+// As few stripes as keep `bands` busy to the end, since every stripe walks
+// every setup list's bin and a triangle crossing stripes is rasterized in
+// each, but each small enough to stay in the cache. Rows are even, so no
+// 2×2 quad straddles two stripes.
 Stripes framebuffer_stripes(int width, int height, size_t bands, size_t bytes_per_pixel) {
   const size_t row_bytes = static_cast<size_t>(width) * bytes_per_pixel;
   const int cached_rows = static_cast<int>(std::min<size_t>(kStripeBytes / row_bytes, static_cast<size_t>(height)));
-  const int balanced_rows = static_cast<int>((static_cast<size_t>(height) + 2 * bands - 1) / (2 * bands));
+  const size_t stripe_count = kStripesPerBand * bands;
+  const int balanced_rows = static_cast<int>((static_cast<size_t>(height) + stripe_count - 1) / stripe_count);
   Stripes stripes;
   stripes.rows = std::max(kMinimumStripeRows, (std::min(cached_rows, balanced_rows) + 1) & ~1);
   for (int first = 0; first < height; first += stripes.rows) {
