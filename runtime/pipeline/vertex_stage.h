@@ -62,6 +62,8 @@ struct ShadedVertices {
   std::vector<uint32_t> slot_of_vertex;  // geometry vertex -> slot, or kNotShaded
   // Per slot, from a stage that projects (VertexStage::project_to), else
   // empty: the planes gl_Position lies outside of, and its window position.
+  // A window's varyings point into `varyings`: a copy of these vertices
+  // must be projected again, or its windows read the original's.
   std::vector<uint8_t> clip_codes;
   std::vector<WindowVertex> windows;
 
