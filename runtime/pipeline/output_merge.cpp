@@ -123,7 +123,7 @@ void OutputMerge::write_clamped_colors8(int count, const int32_t* xs, const int3
   const size_t width = static_cast<size_t>(frame_.width);
   const int top = frame_.height - 1;
   for (int i = 0; i < count; ++i) {
-    const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
+    const size_t pixel = pixel_at(width, top, xs[i], ys[i]);
     covered[pixel] = 1;
     std::memcpy(color + pixel * 4, bytes[i], 4);
   }
@@ -182,7 +182,7 @@ uint64_t OutputMerge::write_colors8_avx2(int count, const Scalar* const channels
           _mm256_cmpeq_epi32(x, _mm256_add_epi32(_mm256_set1_epi32(xs[slot]), lane_offsets)),
           _mm256_cmpeq_epi32(y, _mm256_set1_epi32(ys[slot])));
       if (_mm256_movemask_epi8(in_row) == -1) {
-        const size_t pixel = static_cast<size_t>(top - ys[slot]) * width + static_cast<size_t>(xs[slot]);
+        const size_t pixel = pixel_at(width, top, xs[slot], ys[slot]);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(color + pixel * 4), words);
         std::memset(covered + pixel, 1, 8);
         continue;
@@ -191,7 +191,7 @@ uint64_t OutputMerge::write_colors8_avx2(int count, const Scalar* const channels
     alignas(32) uint32_t pixels[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(pixels), words);
     for (int i = 0; i < in_batch; ++i) {
-      const size_t pixel = static_cast<size_t>(top - ys[slot + i]) * width + static_cast<size_t>(xs[slot + i]);
+      const size_t pixel = pixel_at(width, top, xs[slot + i], ys[slot + i]);
       covered[pixel] = 1;
       std::memcpy(color + pixel * 4, &pixels[i], 4);
     }

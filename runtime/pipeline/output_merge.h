@@ -92,7 +92,7 @@ class OutputMerge {
     const size_t width = static_cast<size_t>(frame_.width);
     const int top = frame_.height - 1;
     for (int i = 0; i < count; ++i) {
-      const size_t pixel = static_cast<size_t>(top - ys[i]) * width + static_cast<size_t>(xs[i]);
+      const size_t pixel = pixel_at(width, top, xs[i], ys[i]);
       const float rgba[4] = {clamped[0][i], clamped[1][i], clamped[2][i], clamped[3][i]};
       covered[pixel] = 1;
       std::memcpy(color + pixel * 4, rgba, sizeof rgba);
@@ -107,8 +107,14 @@ class OutputMerge {
   // write_colors into an 8-bit frame with AVX2, clamping and storing in one pass.
   uint64_t write_colors8_avx2(int count, const Scalar* const channels[4], const int32_t* xs, const int32_t* ys);
 
+  // The index of GL pixel (x, y) in a frame `width` pixels wide whose top
+  // row is GL row `top`. The batch writers pass the frame's size from
+  // locals, which a store to the coverage bytes cannot make them reload.
+  static size_t pixel_at(size_t width, int top, int x, int y) {
+    return static_cast<size_t>(top - y) * width + static_cast<size_t>(x);
+  }
   size_t pixel_index(int x, int y) const {
-    return static_cast<size_t>(frame_.height - 1 - y) * static_cast<size_t>(frame_.width) + static_cast<size_t>(x);
+    return pixel_at(static_cast<size_t>(frame_.width), frame_.height - 1, x, y);
   }
 
   Framebuffer& frame_;
