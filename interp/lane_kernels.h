@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "interp/executor.h"
+#include "interp/exponential_lanes.h"
 #include "interp/float_kernels.h"
 #include "interp/float_ops.h"
 #include "interp/op_writes.h"
@@ -221,24 +222,50 @@ inline void round_register_to_half(const LaneContext<Scalar>& context, uint32_t 
 // powf is called only where its value is kept: pow_special_cases gives
 // x <= 0 and NaN x their value itself, and an inactive lane is not stored.
 // (Half the lanes of a Phong highlight's pow(max(dot(V, R), 0.0), n) are 0.)
+// A float run takes powf's bits eight lanes at a time where
+// interp/exponential_lanes.h can.
 template <class Storage>
 inline void pow_lanes(const LaneContext<Storage>& context, const Instruction& instruction) {
   using Real = typename LaneContext<Storage>::Real;
   using Bits = typename LaneContext<Storage>::Bits;
   const Storage* x = context.lanes(instruction.a);
   const Storage* y = context.lanes(instruction.b);
-  alignas(64) Real power[kBatchLanes];
-  for (int lane = 0; lane < kBatchLanes; ++lane) {
-    const Real base = value_of<Real>(x[lane]);
-    const bool kept = base > Real(0) && context.active(lane);
-    power[lane] = kept ? std::pow(base, value_of<Real>(y[lane])) : Real(0);
+  alignas(64) Storage power[kBatchLanes];
+  if constexpr (std::is_same_v<Storage, Scalar>) {
+    uint64_t kept = 0;
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      kept |= static_cast<uint64_t>(x[lane].f > 0.0f && context.active(lane)) << lane;
+    }
+    exponential::pow_batch(x, y, power, kept);
+  } else {
+    for (int lane = 0; lane < kBatchLanes; ++lane) {
+      const Real base = value_of<Real>(x[lane]);
+      const bool kept = base > Real(0) && context.active(lane);
+      power[lane].f = kept ? std::pow(base, value_of<Real>(y[lane])) : Real(0);
+    }
   }
   alignas(64) Bits result[kBatchLanes];
   for (int lane = 0; lane < kBatchLanes; ++lane) {
-    const Real special = kernels::pow_special_cases(value_of<Real>(x[lane]), value_of<Real>(y[lane]), power[lane]);
+    const Real special = kernels::pow_special_cases(value_of<Real>(x[lane]), value_of<Real>(y[lane]), power[lane].f);
     result[lane] = bits_of<Bits>(special);
   }
   store_computed(context, instruction.dst, result);
+}
+
+// exp over a float run's batch: float_op<Op::Exp>, expf of the lane's
+// value with denormals flushed, eight lanes at a time where
+// interp/exponential_lanes.h can; an inactive lane is not stored.
+inline void exp_lanes(const LaneContext<Scalar>& context, const Instruction& instruction) {
+  const Scalar* a = context.lanes(instruction.a);
+  alignas(64) Scalar flushed[kBatchLanes];
+  uint64_t wanted = 0;
+  for (int lane = 0; lane < kBatchLanes; ++lane) {
+    flushed[lane].f = kernels::denormal_as_zero(a[lane].f);
+    wanted |= static_cast<uint64_t>(context.active(lane)) << lane;
+  }
+  alignas(64) Scalar result[kBatchLanes];
+  exponential::exp_batch(flushed, result, wanted);
+  store_computed(context, instruction.dst, &result[0].u);
 }
 
 // dot() of one lane over kComponents consecutive registers from a and from
@@ -340,6 +367,7 @@ template <Op kOp, class Storage>
   else if constexpr (kOp == Op::Select) map3<I, Bits, Bits>(cx, in, [](I a, Bits b, Bits c) { return a != 0 ? b : c; });
   // Float arithmetic, §8 functions and comparisons: one definition, interp/float_ops.h.
   else if constexpr (kOp == Op::Pow) pow_lanes(cx, in);
+  else if constexpr (kOp == Op::Exp && std::is_same_v<Storage, Scalar>) exp_lanes(cx, in);
   else if constexpr (op_group(kOp) == OpGroup::Float) map_float_op<kOp>(cx, in);
   // Integers.
   else if constexpr (kOp == Op::IntNegate) map1<I>(cx, in, [](I a) { return int_negate(a); });

@@ -27,7 +27,7 @@ namespace {
 // by lane in SSE2, and a frame takes 5 to 10% longer with the same bits.
 // So the frames cannot see it; the glint binary's disassembly can. Each
 // call out of an AVX2 copy must leave glint (libm, the allocator) or reach
-// one of the few members that are no lane kernel.
+// one of the few functions that are no lane kernel.
 TEST(InterpKernels, TheAvx2LoopCallsNoBaselineKernel) {
   using testing_support::run_command;
   const std::string binary = std::string(GLINT_BINARY_DIR) + "/glint";
@@ -52,14 +52,15 @@ TEST(InterpKernels, TheAvx2LoopCallsNoBaselineKernel) {
   }
   // One copy per float model, observed or not (clones may add more).
   EXPECT_GE(avx2_copies, 4) << "no AVX2 copy of the run loop was found in " << binary;
-  bool calls_powf = false;
+  bool calls_pow_batch = false;
   for (const auto& [target, count] : calls) {
-    if (target.rfind("powf", 0) == 0) calls_powf = true;
+    if (target.find("glint::exponential::pow_batch") != std::string::npos) calls_pow_batch = true;
     EXPECT_EQ(target.find("glint::lanes::"), std::string::npos) << count << " call(s) of " << target;
     EXPECT_EQ(target.find("glint::kernels::"), std::string::npos) << count << " call(s) of " << target;
   }
-  // pow() stays glibc's call; that it is seen shows the calls are read.
-  EXPECT_TRUE(calls_powf) << "the AVX2 loops' calls were not found";
+  // A float run's pow() calls interp/exponential_lanes.h, whose vector code
+  // has its own translation unit; that it is seen shows the calls are read.
+  EXPECT_TRUE(calls_pow_batch) << "the AVX2 loops' calls were not found";
 }
 
 // pow and the float ops that call libm compute only the lanes whose value
