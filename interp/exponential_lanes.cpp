@@ -71,6 +71,17 @@ const Tables& tables() {
 
 #define GLINT_AVX2 __attribute__((target("avx2,fma")))
 
+namespace avx2 {
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+using Doubles = __m256d;
+inline Doubles fused(Doubles a, Doubles b, Doubles c) { return _mm256_fmadd_pd(a, b, c); }
+inline Doubles product(Doubles a, Doubles b) { return _mm256_mul_pd(a, b); }
+inline Doubles splat(double value) { return _mm256_set1_pd(value); }
+#include "interp/exponential_steps.h"
+#pragma GCC pop_options
+}  // namespace avx2
+
 // A table read for four lanes. The masked gather starts from zero where the
 // plain one starts from an undefined register, which GCC 12 warns about.
 GLINT_AVX2 inline __m256i gather(const uint64_t* table, __m256i index) {
@@ -126,11 +137,7 @@ GLINT_AVX2 inline __m256d exp2_of(__m256d t, const uint64_t* fractions) {
   const __m256d r = _mm256_sub_pd(t, whole);
   const __m256i index = _mm256_and_si256(whole_bits, _mm256_set1_epi64x(kExp2TableSize - 1));
   const __m256i scale_bits = _mm256_add_epi64(gather(fractions, index), _mm256_slli_epi64(whole_bits, 47));
-  __m256d high = _mm256_fmadd_pd(r, _mm256_set1_pd(kExp2Polynomial[0]), _mm256_set1_pd(kExp2Polynomial[1]));
-  const __m256d r2 = _mm256_mul_pd(r, r);
-  const __m256d low = _mm256_fmadd_pd(r, _mm256_set1_pd(kExp2Polynomial[2]), _mm256_set1_pd(1.0));
-  high = _mm256_fmadd_pd(high, r2, low);
-  return _mm256_mul_pd(high, _mm256_castsi256_pd(scale_bits));
+  return avx2::scaled_exp2_polynomial(r, _mm256_castsi256_pd(scale_bits), kExp2Polynomial);
 }
 
 // Unsigned a > b for 32-bit lanes, which AVX2 compares only as signed.
@@ -173,14 +180,7 @@ GLINT_AVX2 uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const
 
     const __m256d r = _mm256_fmadd_pd(z, reciprocal, _mm256_set1_pd(-1.0));
     const __m256d whole = _mm256_add_pd(_mm256_cvtepi32_pd(k), log2_of_centre);
-    const __m256d high = _mm256_fmadd_pd(r, _mm256_set1_pd(kLog2Polynomial[0]), _mm256_set1_pd(kLog2Polynomial[1]));
-    const __m256d middle = _mm256_fmadd_pd(r, _mm256_set1_pd(kLog2Polynomial[2]), _mm256_set1_pd(kLog2Polynomial[3]));
-    const __m256d r2 = _mm256_mul_pd(r, r);
-    __m256d log2_x = _mm256_fmadd_pd(r, _mm256_set1_pd(kLog2Polynomial[4]), whole);
-    const __m256d r4 = _mm256_mul_pd(r2, r2);
-    log2_x = _mm256_fmadd_pd(r2, middle, log2_x);
-    log2_x = _mm256_fmadd_pd(high, r4, log2_x);
-    const __m256d exponent_of_result = _mm256_mul_pd(y_wide, log2_x);
+    const __m256d exponent_of_result = _mm256_mul_pd(y_wide, avx2::log2_of_reduced(r, whole));
 
     // Where |y log2(x)| may reach 126, powf checks for overflow and
     // underflow: at or below -150 it gives +0, from -149 up it takes the
@@ -220,13 +220,135 @@ GLINT_AVX2 uint32_t exp8(const Scalar* x, Scalar* result, const Tables& t) {
     const __m256d r = _mm256_fmsub_pd(factor, x_wide, whole);
     const __m256i index = _mm256_and_si256(whole_bits, _mm256_set1_epi64x(kExp2TableSize - 1));
     const __m256i scale_bits = _mm256_add_epi64(gather(t.exp2_fractions, index), _mm256_slli_epi64(whole_bits, 47));
-    __m256d high = _mm256_fmadd_pd(r, _mm256_set1_pd(kExpPolynomial[0]), _mm256_set1_pd(kExpPolynomial[1]));
-    const __m256d r2 = _mm256_mul_pd(r, r);
-    const __m256d low = _mm256_fmadd_pd(r, _mm256_set1_pd(kExpPolynomial[2]), _mm256_set1_pd(1.0));
-    high = _mm256_fmadd_pd(high, r2, low);
-    halves[half] = _mm256_cvtpd_ps(_mm256_mul_pd(high, _mm256_castsi256_pd(scale_bits)));
+    halves[half] =
+        _mm256_cvtpd_ps(avx2::scaled_exp2_polynomial(r, _mm256_castsi256_pd(scale_bits), kExpPolynomial));
   }
   _mm256_storeu_ps(&result[0].f, _mm256_set_m128(halves[1], halves[0]));
+  return outside;
+}
+
+#define GLINT_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
+
+namespace avx512 {
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma")
+using Doubles = __m512d;
+inline Doubles fused(Doubles a, Doubles b, Doubles c) { return _mm512_fmadd_pd(a, b, c); }
+inline Doubles product(Doubles a, Doubles b) { return _mm512_mul_pd(a, b); }
+inline Doubles splat(double value) { return _mm512_set1_pd(value); }
+#include "interp/exponential_steps.h"
+#pragma GCC pop_options
+}  // namespace avx512
+
+// The same steps with AVX-512: eight lanes in one register of doubles, and
+// each 16-entry table in two registers that one permute reads.
+struct WideTables {
+  __m512d reciprocals[2], log2_of_centres[2];
+  __m512i exp2_fractions[4];
+};
+
+GLINT_AVX512 inline WideTables wide_tables(const Tables& t) {
+  WideTables wide;
+  for (int half = 0; half < 2; ++half) {
+    wide.reciprocals[half] = _mm512_loadu_pd(kReciprocals + 8 * half);
+    wide.log2_of_centres[half] = _mm512_loadu_pd(t.log2_of_centres + 8 * half);
+  }
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    wide.exp2_fractions[quarter] = _mm512_loadu_si512(t.exp2_fractions + 8 * quarter);
+  }
+  return wide;
+}
+
+GLINT_AVX512 inline __m512d exp2_of(__m512d t, const WideTables& tables) {
+  const __m512d shift = _mm512_set1_pd(kExp2Shift);
+  __m512d whole = _mm512_add_pd(t, shift);
+  const __m512i whole_bits = _mm512_castpd_si512(whole);
+  whole = _mm512_sub_pd(whole, shift);
+  const __m512d r = _mm512_sub_pd(t, whole);
+  // Entries 0-15 or 16-31 by bit 4 of the index.
+  const __m512i low = _mm512_permutex2var_epi64(tables.exp2_fractions[0], whole_bits, tables.exp2_fractions[1]);
+  const __m512i high_entries =
+      _mm512_permutex2var_epi64(tables.exp2_fractions[2], whole_bits, tables.exp2_fractions[3]);
+  const __mmask8 upper = _mm512_test_epi64_mask(whole_bits, _mm512_set1_epi64(16));
+  const __m512i fraction = _mm512_mask_blend_epi64(upper, low, high_entries);
+  const __m512i scale_bits = _mm512_add_epi64(fraction, _mm512_slli_epi64(whole_bits, 47));
+  return avx512::scaled_exp2_polynomial(r, _mm512_castsi512_pd(scale_bits), kExp2Polynomial);
+}
+
+GLINT_AVX512 uint32_t pow8_avx512(const Scalar* x, const Scalar* y, Scalar* result, const WideTables& tables) {
+  const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
+  const __m256i y_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y));
+  const __mmask8 x_outside =
+      _mm256_cmpgt_epu32_mask(_mm256_sub_epi32(x_bits, _mm256_set1_epi32(0x00800000)), _mm256_set1_epi32(0x7effffff));
+  const __mmask8 y_outside =
+      _mm256_cmpgt_epu32_mask(_mm256_sub_epi32(_mm256_add_epi32(y_bits, y_bits), _mm256_set1_epi32(1)),
+                              _mm256_set1_epi32(static_cast<int>(0xfefffffeu)));
+  const __m256i offset = _mm256_sub_epi32(x_bits, _mm256_set1_epi32(static_cast<int>(kFirstSubinterval)));
+  const __m512i subinterval =
+      _mm512_cvtepu32_epi64(_mm256_and_si256(_mm256_srli_epi32(offset, 19), _mm256_set1_epi32(15)));
+  const __m256i exponent_bits = _mm256_and_si256(offset, _mm256_set1_epi32(static_cast<int>(0xff800000u)));
+  const __m512d z = _mm512_cvtps_pd(_mm256_castsi256_ps(_mm256_sub_epi32(x_bits, exponent_bits)));
+  const __m512d k = _mm512_cvtepi32_pd(_mm256_srai_epi32(exponent_bits, 23));
+  const __m512d y_wide = _mm512_cvtps_pd(_mm256_castsi256_ps(y_bits));
+  const __m512d reciprocal = _mm512_permutex2var_pd(tables.reciprocals[0], subinterval, tables.reciprocals[1]);
+  const __m512d log2_of_centre =
+      _mm512_permutex2var_pd(tables.log2_of_centres[0], subinterval, tables.log2_of_centres[1]);
+
+  const __m512d r = _mm512_fmadd_pd(z, reciprocal, _mm512_set1_pd(-1.0));
+  const __m512d whole = _mm512_add_pd(k, log2_of_centre);
+  const __m512d exponent_of_result = _mm512_mul_pd(y_wide, avx512::log2_of_reduced(r, whole));
+
+  const __m512i top =
+      _mm512_and_si512(_mm512_srli_epi64(_mm512_castpd_si512(exponent_of_result), 47), _mm512_set1_epi64(0xffff));
+  const __mmask8 large = _mm512_cmpgt_epi64_mask(top, _mm512_set1_epi64(0x80be));
+  const __mmask8 underflows = _mm512_cmp_pd_mask(exponent_of_result, _mm512_set1_pd(-150.0), _CMP_LE_OQ);
+  const __mmask8 subnormal = _mm512_cmp_pd_mask(exponent_of_result, _mm512_set1_pd(-149.0), _CMP_GE_OQ) &
+                             _mm512_cmp_pd_mask(exponent_of_result, _mm512_setzero_pd(), _CMP_LT_OQ);
+  const __mmask8 left = large & static_cast<__mmask8>(~(underflows | subnormal));
+  const __m512d power = _mm512_maskz_mov_pd(static_cast<__mmask8>(~underflows), exp2_of(exponent_of_result, tables));
+  _mm256_storeu_ps(&result[0].f, _mm512_cvtpd_ps(power));
+  return static_cast<uint32_t>(x_outside | y_outside | left);
+}
+
+GLINT_AVX512 uint32_t exp8_avx512(const Scalar* x, Scalar* result, const WideTables& tables) {
+  const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
+  const __mmask8 outside = _mm256_cmpgt_epi32_mask(
+      _mm256_and_si256(_mm256_srli_epi32(x_bits, 20), _mm256_set1_epi32(0x7ff)), _mm256_set1_epi32(0x42a));
+  const __m512d x_wide = _mm512_cvtps_pd(_mm256_castsi256_ps(x_bits));
+  const __m512d factor = _mm512_set1_pd(kThirtyTwoOverLn2);
+  const __m512d shift = _mm512_set1_pd(kExpShift);
+  __m512d whole = _mm512_fmadd_pd(factor, x_wide, shift);
+  const __m512i whole_bits = _mm512_castpd_si512(whole);
+  whole = _mm512_sub_pd(whole, shift);
+  const __m512d r = _mm512_fmsub_pd(factor, x_wide, whole);
+  const __m512i low = _mm512_permutex2var_epi64(tables.exp2_fractions[0], whole_bits, tables.exp2_fractions[1]);
+  const __m512i high_entries =
+      _mm512_permutex2var_epi64(tables.exp2_fractions[2], whole_bits, tables.exp2_fractions[3]);
+  const __mmask8 upper = _mm512_test_epi64_mask(whole_bits, _mm512_set1_epi64(16));
+  const __m512i scale_bits =
+      _mm512_add_epi64(_mm512_mask_blend_epi64(upper, low, high_entries), _mm512_slli_epi64(whole_bits, 47));
+  _mm256_storeu_ps(&result[0].f,
+                   _mm512_cvtpd_ps(avx512::scaled_exp2_polynomial(r, _mm512_castsi512_pd(scale_bits), kExpPolynomial)));
+  return static_cast<uint32_t>(outside);
+}
+
+GLINT_AVX512 uint64_t pow_vector_avx512(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
+  const WideTables wide = wide_tables(tables());
+  uint64_t outside = 0;
+  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
+    if ((wanted >> lane & 0xff) == 0) continue;
+    outside |= static_cast<uint64_t>(pow8_avx512(x + lane, y + lane, result + lane, wide)) << lane;
+  }
+  return outside;
+}
+
+GLINT_AVX512 uint64_t exp_vector_avx512(const Scalar* x, Scalar* result, uint64_t wanted) {
+  const WideTables wide = wide_tables(tables());
+  uint64_t outside = 0;
+  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
+    if ((wanted >> lane & 0xff) == 0) continue;
+    outside |= static_cast<uint64_t>(exp8_avx512(x + lane, result + lane, wide)) << lane;
+  }
   return outside;
 }
 
@@ -253,10 +375,17 @@ GLINT_AVX2 uint64_t exp_vector(const Scalar* x, Scalar* result, uint64_t wanted)
   return outside;
 }
 
+uint64_t pow_vector_of(VectorCode code, const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
+  return code == VectorCode::Avx512 ? pow_vector_avx512(x, y, result, wanted) : pow_vector(x, y, result, wanted);
+}
+uint64_t exp_vector_of(VectorCode code, const Scalar* x, Scalar* result, uint64_t wanted) {
+  return code == VectorCode::Avx512 ? exp_vector_avx512(x, result, wanted) : exp_vector(x, result, wanted);
+}
+
 // A few thousand lanes over the vector code's whole range, each compared
 // with libm's bits: every subinterval and table entry, exponents from
 // subnormal results to near overflow, shininess-like and fractional y.
-bool vector_code_agrees_with_libm() {
+bool agrees_with_libm(VectorCode code) {
   uint32_t state = 0x9e3779b9u;
   const auto next = [&state] {
     state ^= state << 13;
@@ -272,14 +401,14 @@ bool vector_code_agrees_with_libm() {
       y[lane].f =
           round % 2 == 0 ? static_cast<float>(next() % 4096) / 16.0f - 128.0f : static_cast<float>(next() % 200) + 0.5f;
     }
-    uint64_t outside = pow_vector(x, y, vector, ~0ull);
+    uint64_t outside = pow_vector_of(code, x, y, vector, ~0ull);
     for (int lane = 0; lane < kBatchLanes; ++lane) {
       if ((outside >> lane & 1) == 0 && std::bit_cast<uint32_t>(std::pow(x[lane].f, y[lane].f)) != vector[lane].u)
         return false;
     }
     for (int lane = 0; lane < kBatchLanes; ++lane)
       x[lane].f = static_cast<float>(static_cast<int32_t>(next())) * 0x1p-25f;
-    outside = exp_vector(x, vector, ~0ull);
+    outside = exp_vector_of(code, x, vector, ~0ull);
     for (int lane = 0; lane < kBatchLanes; ++lane) {
       if ((outside >> lane & 1) == 0 && std::bit_cast<uint32_t>(std::exp(x[lane].f)) != vector[lane].u) return false;
     }
@@ -287,16 +416,45 @@ bool vector_code_agrees_with_libm() {
   return true;
 }
 
+// The vector code a batch runs: AVX-512's where the CPU has it, else
+// AVX2's, each only where it agreed with libm; none runs for libm alone.
+struct Choice {
+  bool runs = false;
+  VectorCode code = VectorCode::Avx2;
+};
+
+const Choice& choice() {
+  static const Choice chosen = [] {
+    Choice c;
+    if (std::strcmp(Executor::kernel_set(), "avx2") != 0) return c;
+    if (cpu_runs(VectorCode::Avx512) && agrees_with_libm(VectorCode::Avx512)) return Choice{true, VectorCode::Avx512};
+    if (agrees_with_libm(VectorCode::Avx2)) return Choice{true, VectorCode::Avx2};
+    return c;
+  }();
+  return chosen;
+}
+
 }  // namespace
 
-bool vector_code_runs() {
-  static const bool runs = std::strcmp(Executor::kernel_set(), "avx2") == 0 && vector_code_agrees_with_libm();
-  return runs;
+bool cpu_runs(VectorCode code) {
+  if (code == VectorCode::Avx2) {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }
+  return cpu_runs(VectorCode::Avx2) && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
+}
+
+bool vector_code_runs() { return choice().runs; }
+
+const char* vector_code_name() {
+  if (!choice().runs) return "none (libm)";
+  return choice().code == VectorCode::Avx512 ? "avx512" : "avx2";
 }
 
 void pow_batch(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
   uint64_t by_libm = wanted;
-  if (vector_code_runs()) by_libm &= pow_vector(x, y, result, wanted);
+  const Choice& chosen = choice();
+  if (chosen.runs) by_libm &= pow_vector_of(chosen.code, x, y, result, wanted);
   for (; by_libm != 0; by_libm &= by_libm - 1) {
     const int lane = std::countr_zero(by_libm);
     result[lane].f = std::pow(x[lane].f, y[lane].f);
@@ -305,16 +463,19 @@ void pow_batch(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted
 
 void exp_batch(const Scalar* x, Scalar* result, uint64_t wanted) {
   uint64_t by_libm = wanted;
-  if (vector_code_runs()) by_libm &= exp_vector(x, result, wanted);
+  const Choice& chosen = choice();
+  if (chosen.runs) by_libm &= exp_vector_of(chosen.code, x, result, wanted);
   for (; by_libm != 0; by_libm &= by_libm - 1) {
     const int lane = std::countr_zero(by_libm);
     result[lane].f = std::exp(x[lane].f);
   }
 }
 
-uint64_t pow_batch_vector_only(const Scalar* x, const Scalar* y, Scalar* result) {
-  return pow_vector(x, y, result, ~0ull);
+uint64_t pow_batch_vector_only(VectorCode code, const Scalar* x, const Scalar* y, Scalar* result) {
+  return pow_vector_of(code, x, y, result, ~0ull);
 }
-uint64_t exp_batch_vector_only(const Scalar* x, Scalar* result) { return exp_vector(x, result, ~0ull); }
+uint64_t exp_batch_vector_only(VectorCode code, const Scalar* x, Scalar* result) {
+  return exp_vector_of(code, x, result, ~0ull);
+}
 
 }  // namespace glint::exponential

@@ -11,11 +11,20 @@
 
 namespace glint::exponential {
 
-// Whether the batch functions below run their vector code: the executor
-// runs its AVX2 kernels (interp/executor_run.cpp), and the vector code gave
-// libm's bits on every probe of a check made once per process. Otherwise
-// they call libm for every wanted lane.
+// The two vector codes: AVX2 and FMA, or AVX-512 (F, DQ and VL), which
+// holds eight lanes' doubles in one register.
+enum class VectorCode { Avx2, Avx512 };
+
+// Whether this CPU has what `code` needs.
+bool cpu_runs(VectorCode code);
+
+// Whether the batch functions below run vector code: the executor runs its
+// AVX2 kernels (interp/executor_run.cpp), and the vector code gave libm's
+// bits on every probe of a check made once per process (AVX-512's where the
+// CPU has it, else AVX2's). Otherwise they call libm for every wanted lane.
 bool vector_code_runs();
+// "avx512", "avx2" or "none (libm)", for glint --version.
+const char* vector_code_name();
 
 // result[lane] = powf(x[lane], y[lane]) for each lane whose bit is set in
 // `wanted`; the other lanes of result get unspecified values. Lanes outside
@@ -27,10 +36,10 @@ void pow_batch(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted
 // (where expf may overflow or underflow) or NaN call expf.
 void exp_batch(const Scalar* x, Scalar* result, uint64_t wanted);
 
-// The vector code alone, for the tests: it writes the lanes it computes
+// One vector code alone, for the tests: it writes the lanes it computes
 // and returns the mask of those it leaves to libm. Call only when
-// vector_code_runs() is true.
-uint64_t pow_batch_vector_only(const Scalar* x, const Scalar* y, Scalar* result);
-uint64_t exp_batch_vector_only(const Scalar* x, Scalar* result);
+// cpu_runs(code).
+uint64_t pow_batch_vector_only(VectorCode code, const Scalar* x, const Scalar* y, Scalar* result);
+uint64_t exp_batch_vector_only(VectorCode code, const Scalar* x, Scalar* result);
 
 }  // namespace glint::exponential

@@ -20,8 +20,18 @@ using exponential::exp_batch;
 using exponential::exp_batch_vector_only;
 using exponential::pow_batch;
 using exponential::pow_batch_vector_only;
+using exponential::VectorCode;
 
 bool cpu_runs_avx2_kernels() { return std::strcmp(Executor::kernel_set(), "avx2") == 0; }
+
+// The vector codes this CPU runs, each of which the tests compare.
+std::vector<VectorCode> codes_this_cpu_runs() {
+  std::vector<VectorCode> codes;
+  for (VectorCode code : {VectorCode::Avx2, VectorCode::Avx512}) {
+    if (exponential::cpu_runs(code)) codes.push_back(code);
+  }
+  return codes;
+}
 
 // Fills batches from a list of bit patterns and counts the lanes that the
 // vector code computed, each compared with libm's bits.
@@ -36,7 +46,7 @@ struct Comparison {
   }
 };
 
-Comparison compare_pow(const std::vector<uint32_t>& xs, const std::vector<uint32_t>& ys) {
+Comparison compare_pow(VectorCode code, const std::vector<uint32_t>& xs, const std::vector<uint32_t>& ys) {
   Comparison comparison;
   alignas(64) Scalar x[kBatchLanes], y[kBatchLanes], vector[kBatchLanes];
   for (size_t start = 0; start < xs.size(); start += kBatchLanes) {
@@ -44,7 +54,7 @@ Comparison compare_pow(const std::vector<uint32_t>& xs, const std::vector<uint32
       x[lane].u = xs[(start + lane) % xs.size()];
       y[lane].u = ys[(start + lane) % ys.size()];
     }
-    const uint64_t outside = pow_batch_vector_only(x, y, vector);
+    const uint64_t outside = pow_batch_vector_only(code, x, y, vector);
     for (int lane = 0; lane < kBatchLanes && start + lane < xs.size(); ++lane) {
       if ((outside >> lane & 1) != 0) continue;
       ++comparison.computed;
@@ -54,12 +64,12 @@ Comparison compare_pow(const std::vector<uint32_t>& xs, const std::vector<uint32
   return comparison;
 }
 
-Comparison compare_exp(const std::vector<uint32_t>& xs) {
+Comparison compare_exp(VectorCode code, const std::vector<uint32_t>& xs) {
   Comparison comparison;
   alignas(64) Scalar x[kBatchLanes], vector[kBatchLanes];
   for (size_t start = 0; start < xs.size(); start += kBatchLanes) {
     for (int lane = 0; lane < kBatchLanes; ++lane) x[lane].u = xs[(start + lane) % xs.size()];
-    const uint64_t outside = exp_batch_vector_only(x, vector);
+    const uint64_t outside = exp_batch_vector_only(code, x, vector);
     for (int lane = 0; lane < kBatchLanes && start + lane < xs.size(); ++lane) {
       if ((outside >> lane & 1) != 0) continue;
       ++comparison.computed;
@@ -80,60 +90,66 @@ Comparison compare_exp(const std::vector<uint32_t>& xs) {
 TEST(ExponentialLanes, PowHasLibmsBitsWhereverTheVectorCodeComputes) {
   if (!cpu_runs_avx2_kernels()) GTEST_SKIP() << "this CPU runs the baseline kernels, which call libm";
   ASSERT_TRUE(exponential::vector_code_runs()) << "the vector pow and exp disagreed with this machine's libm";
-  std::vector<uint32_t> near_one;
-  for (uint32_t bits = 0x3e000000; bits < 0x40000000; bits += 7) near_one.push_back(bits);
-  std::vector<uint32_t> everywhere;
-  for (uint32_t bits = 0x00800000; bits < 0x7f800000; bits += 4099) everywhere.push_back(bits);
-  std::vector<uint32_t> exponents;
-  for (float y : {1.0f, 2.0f,  2.2f,  1.0f / 2.2f, 5.0f, 8.0f,  16.0f, 32.0f,  64.0f,   128.0f,
-                  0.5f, 0.25f, -1.0f, -2.0f,       3.7f, -0.3f, 1e-3f, 100.0f, 1000.0f, 1e-30f}) {
-    exponents.push_back(std::bit_cast<uint32_t>(y));
-  }
-  for (uint32_t exponent : exponents) {
-    const std::vector<uint32_t> one_y = {exponent};
-    const Comparison dots = compare_pow(near_one, one_y);
-    EXPECT_SAME_BITS(dots);
-    // |log2 x| <= 3 here, so below 42 no |y log2 x| reaches the cut-off.
-    if (std::fabs(std::bit_cast<float>(exponent)) < 42.0f) {
-      EXPECT_EQ(dots.computed, near_one.size()) << std::bit_cast<float>(exponent);
+  for (VectorCode code : codes_this_cpu_runs()) {
+    SCOPED_TRACE(code == VectorCode::Avx512 ? "AVX-512" : "AVX2");
+    std::vector<uint32_t> near_one;
+    for (uint32_t bits = 0x3e000000; bits < 0x40000000; bits += 7) near_one.push_back(bits);
+    std::vector<uint32_t> everywhere;
+    for (uint32_t bits = 0x00800000; bits < 0x7f800000; bits += 4099) everywhere.push_back(bits);
+    std::vector<uint32_t> exponents;
+    for (float y : {1.0f, 2.0f,  2.2f,  1.0f / 2.2f, 5.0f, 8.0f,  16.0f, 32.0f,  64.0f,   128.0f,
+                    0.5f, 0.25f, -1.0f, -2.0f,       3.7f, -0.3f, 1e-3f, 100.0f, 1000.0f, 1e-30f}) {
+      exponents.push_back(std::bit_cast<uint32_t>(y));
     }
-    EXPECT_SAME_BITS(compare_pow(everywhere, one_y));
+    for (uint32_t exponent : exponents) {
+      const std::vector<uint32_t> one_y = {exponent};
+      const Comparison dots = compare_pow(code, near_one, one_y);
+      EXPECT_SAME_BITS(dots);
+      // |log2 x| <= 3 here, so below 42 no |y log2 x| reaches the cut-off.
+      if (std::fabs(std::bit_cast<float>(exponent)) < 42.0f) {
+        EXPECT_EQ(dots.computed, near_one.size()) << std::bit_cast<float>(exponent);
+      }
+      EXPECT_SAME_BITS(compare_pow(code, everywhere, one_y));
+    }
+    // A highlight's tiny bases under a high shininess underflow to 0 or a
+    // subnormal; the vector code computes those too.
+    std::vector<uint32_t> tiny;
+    for (uint32_t bits = 0x30000000; bits < 0x3c000000; bits += 101) tiny.push_back(bits);
+    for (float shininess : {4.0f, 10.0f, 32.0f, 100.0f}) {
+      const Comparison highlight = compare_pow(code, tiny, {std::bit_cast<uint32_t>(shininess)});
+      EXPECT_SAME_BITS(highlight);
+      EXPECT_GT(highlight.computed, tiny.size() * 99 / 100) << shininess;
+    }
+    // Both arguments spread wide: exponents near the edge of the range test
+    // its cut-off (|y log2 x| < 126).
+    std::vector<uint32_t> wide_y;
+    for (uint32_t bits = 0x00800000; bits < 0x7f800000; bits += 65521) wide_y.push_back(bits);
+    for (uint32_t bits = 0x80800000; bits < 0xff800000; bits += 65521) wide_y.push_back(bits);
+    const Comparison wide = compare_pow(code, everywhere, wide_y);
+    EXPECT_SAME_BITS(wide);
+    EXPECT_GT(wide.computed, 10000u);
   }
-  // A highlight's tiny bases under a high shininess underflow to 0 or a
-  // subnormal; the vector code computes those too.
-  std::vector<uint32_t> tiny;
-  for (uint32_t bits = 0x30000000; bits < 0x3c000000; bits += 101) tiny.push_back(bits);
-  for (float shininess : {4.0f, 10.0f, 32.0f, 100.0f}) {
-    const Comparison highlight = compare_pow(tiny, {std::bit_cast<uint32_t>(shininess)});
-    EXPECT_SAME_BITS(highlight);
-    EXPECT_GT(highlight.computed, tiny.size() * 99 / 100) << shininess;
-  }
-  // Both arguments spread wide: exponents near the edge of the range test
-  // its cut-off (|y log2 x| < 126).
-  std::vector<uint32_t> wide_y;
-  for (uint32_t bits = 0x00800000; bits < 0x7f800000; bits += 65521) wide_y.push_back(bits);
-  for (uint32_t bits = 0x80800000; bits < 0xff800000; bits += 65521) wide_y.push_back(bits);
-  const Comparison wide = compare_pow(everywhere, wide_y);
-  EXPECT_SAME_BITS(wide);
-  EXPECT_GT(wide.computed, 10000u);
 }
 
 // exp of a stride through every float, and of one float in 61 in [-1, 1].
 TEST(ExponentialLanes, ExpHasLibmsBitsWhereverTheVectorCodeComputes) {
   if (!cpu_runs_avx2_kernels()) GTEST_SKIP() << "this CPU runs the baseline kernels, which call libm";
-  std::vector<uint32_t> all;
-  for (uint64_t bits = 0; bits < 0x100000000ull; bits += 257) all.push_back(static_cast<uint32_t>(bits));
-  const Comparison spread = compare_exp(all);
-  EXPECT_SAME_BITS(spread);
-  EXPECT_GT(spread.computed, all.size() / 3);
-  std::vector<uint32_t> small;
-  for (uint32_t bits = 0; bits <= 0x3f800000; bits += 61) {
-    small.push_back(bits);
-    small.push_back(bits | 0x80000000u);
+  for (VectorCode code : codes_this_cpu_runs()) {
+    SCOPED_TRACE(code == VectorCode::Avx512 ? "AVX-512" : "AVX2");
+    std::vector<uint32_t> all;
+    for (uint64_t bits = 0; bits < 0x100000000ull; bits += 257) all.push_back(static_cast<uint32_t>(bits));
+    const Comparison spread = compare_exp(code, all);
+    EXPECT_SAME_BITS(spread);
+    EXPECT_GT(spread.computed, all.size() / 3);
+    std::vector<uint32_t> small;
+    for (uint32_t bits = 0; bits <= 0x3f800000; bits += 61) {
+      small.push_back(bits);
+      small.push_back(bits | 0x80000000u);
+    }
+    const Comparison near_zero = compare_exp(code, small);
+    EXPECT_SAME_BITS(near_zero);
+    EXPECT_EQ(near_zero.computed, small.size());
   }
-  const Comparison near_zero = compare_exp(small);
-  EXPECT_SAME_BITS(near_zero);
-  EXPECT_EQ(near_zero.computed, small.size());
 }
 
 // The batch functions give libm's bits in every wanted lane, the vector

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <memory>
 
+#include "interp/exponential_lanes.h"
 #include "runtime/threejs/uniforms.h"
 #include "runtime/pipeline/vertex_stage.h"
 
@@ -67,7 +68,8 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
 }
 
 std::string library_versions() {
-  const std::string glslang = std::string("interpreter kernels: ") + Executor::kernel_set() + "\nglslang " +
+  const std::string glslang = std::string("interpreter kernels: ") + Executor::kernel_set() +
+                              "\nvector pow and exp: " + exponential::vector_code_name() + "\nglslang " +
                               glslang_version() + "\n";
   const std::vector<std::string> names = reference_driver_names();
   if (std::find(names.begin(), names.end(), "llvmpipe") == names.end())
