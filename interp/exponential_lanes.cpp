@@ -229,6 +229,12 @@ GLINT_AVX2 uint32_t exp8(const Scalar* x, Scalar* result, const Tables& t) {
 
 #define GLINT_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
 
+// GCC 12's AVX-512 shifts and conversions start from an undefined register,
+// which they overwrite in full, and then warn that it may be used
+// uninitialized; the warning is off for the AVX-512 code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 namespace avx512 {
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma")
@@ -351,6 +357,8 @@ GLINT_AVX512 uint64_t exp_vector_avx512(const Scalar* x, Scalar* result, uint64_
   }
   return outside;
 }
+
+#pragma GCC diagnostic pop
 
 // Eight lanes none of which is wanted are skipped: a Phong highlight's
 // pow(max(dot(R, V), 0.0), n) wants none where its surface faces away.
