@@ -17,10 +17,22 @@
 namespace glint {
 namespace {
 
-// Counts how often each GL window pixel is covered, and checks each quad.
+// Counts how often each GL window pixel is covered, and checks each quad;
+// with `spans`, it takes rows' spans as the fragment stage does.
 class CountingSink : public QuadSink {
  public:
-  CountingSink(int width, int height) : width_(width), height_(height), hits_(width * height, 0) {}
+  CountingSink(int width, int height, bool spans = false)
+      : width_(width), height_(height), spans_(spans), hits_(width * height, 0) {}
+
+  bool takes_spans() const override { return spans_; }
+  void span(int row, int first_column, int last_column) override {
+    EXPECT_LE(first_column, last_column) << "an empty span was emitted";
+    const int y = height_ - 1 - row;
+    for (int x = first_column; x <= last_column; ++x) {
+      ASSERT_TRUE(x >= 0 && x < width_ && y >= 0 && y < height_) << "covered pixel outside: " << x << "," << y;
+      ++hits_[y * width_ + x];
+    }
+  }
 
   void quad(const Quad& quad) override {
     ++quads_;
@@ -42,6 +54,7 @@ class CountingSink : public QuadSink {
 
  private:
   int width_, height_;
+  bool spans_;
   std::vector<int> hits_;
   int quads_ = 0;
 };
@@ -215,20 +228,25 @@ TEST(Rasterizer, CoverageIsExactlyWhereAllEdgeFunctionsArePositive) {
     if (left > right) std::swap(left, right);
     if (top > bottom) std::swap(top, bottom);
     const PixelRegion region{left, right, top, bottom};
-    CountingSink sink(kWidth, kHeight);
-    const uint64_t covered = rasterize_triangle(triangle, kHeight, region, sink);
-    uint64_t expected_total = 0;
-    for (int y = 0; y < kHeight; ++y) {
-      for (int x = 0; x < kWidth; ++x) {
-        const int pixel_row = kHeight - 1 - y;
-        bool inside = x >= std::max(left, triangle.first_column) && x <= std::min(right, triangle.last_column) &&
-                      pixel_row >= std::max(top, triangle.first_row) && pixel_row <= std::min(bottom, triangle.last_row);
-        for (const EdgeFunction& edge : triangle.edges) inside = inside && edge.at(x, pixel_row) > 0;
-        expected_total += inside ? 1 : 0;
-        ASSERT_EQ(sink.hits(x, y), inside ? 1 : 0) << "trial " << trial << " pixel " << x << "," << y;
+    // As quads, and as the spans of rows the fragment stage takes.
+    for (const bool spans : {false, true}) {
+      CountingSink sink(kWidth, kHeight, spans);
+      const uint64_t covered = rasterize_triangle(triangle, kHeight, region, sink);
+      uint64_t expected_total = 0;
+      for (int y = 0; y < kHeight; ++y) {
+        for (int x = 0; x < kWidth; ++x) {
+          const int pixel_row = kHeight - 1 - y;
+          bool inside = x >= std::max(left, triangle.first_column) && x <= std::min(right, triangle.last_column) &&
+                        pixel_row >= std::max(top, triangle.first_row) &&
+                        pixel_row <= std::min(bottom, triangle.last_row);
+          for (const EdgeFunction& edge : triangle.edges) inside = inside && edge.at(x, pixel_row) > 0;
+          expected_total += inside ? 1 : 0;
+          ASSERT_EQ(sink.hits(x, y), inside ? 1 : 0)
+              << "trial " << trial << (spans ? " spans" : " quads") << " pixel " << x << "," << y;
+        }
       }
+      EXPECT_EQ(covered, expected_total) << "trial " << trial;
     }
-    EXPECT_EQ(covered, expected_total) << "trial " << trial;
   }
   EXPECT_GT(drawn, 1000);
   EXPECT_GT(small_drawn, 300);
