@@ -495,6 +495,60 @@ TEST(ChildSpawner, ChildrenOfASpawnerThatDiesAreStoppedAndCountAsLost) {
   }
 }
 
+namespace {
+
+// Whether `pid` ends (is gone, or a zombie no one has reaped) within five seconds.
+bool ends_soon(pid_t pid) {
+  for (int tries = 0; tries < 500; ++tries) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string field, command, state;
+    if (!(stat >> field >> command >> state) || state == "Z" || state == "X") return true;
+    ::usleep(10000);
+  }
+  return false;
+}
+
+}  // namespace
+
+// The spawner dies before the batch has heard of a child (here the batch
+// never asks again): the child, a student's endless loop, ends by itself.
+TEST(ChildSpawner, AChildWhoseSpawnerDiesEndsWithoutTheBatchStoppingIt) {
+  const std::string folder = fresh_folder("spawner_dies_alone");
+  const std::unique_ptr<glint::grade::ChildSpawner> spawner = test_spawner(folder);
+  const pid_t endless = spawner->start(test_request(folder, kFixtures + "/timeout/endless", "endless"));
+  ASSERT_GT(endless, 0);
+  ASSERT_TRUE(fs::exists("/proc/" + std::to_string(endless)));
+  ::kill(spawner->spawner_pid(), SIGKILL);
+  EXPECT_TRUE(ends_soon(endless)) << "the endless child runs on without its spawner";
+}
+
+// A batch that dies (a teacher's kill -9) closes its connection: the
+// spawner stops the children no one will read, and exits.
+TEST(ChildSpawner, ABatchThatDiesTakesTheSpawnerAndItsChildrenWithIt) {
+  const std::string folder = fresh_folder("batch_dies");
+  int pids[2];
+  ASSERT_EQ(::pipe(pids), 0);
+  const pid_t batch = ::fork();
+  if (batch == 0) {
+    ::close(pids[0]);
+    auto* spawner = test_spawner(folder).release();  // never destroyed: the batch dies
+    const pid_t found[2] = {spawner->spawner_pid(),
+                            spawner->start(test_request(folder, kFixtures + "/timeout/endless", "endless"))};
+    if (::write(pids[1], found, sizeof found) != static_cast<ssize_t>(sizeof found)) ::_exit(3);
+    ::_exit(0);
+  }
+  ::close(pids[1]);
+  pid_t found[2] = {-1, -1};
+  const ssize_t got = ::read(pids[0], found, sizeof found);
+  ::close(pids[0]);
+  ::waitpid(batch, nullptr, 0);
+  ASSERT_EQ(got, static_cast<ssize_t>(sizeof found));
+  ASSERT_GT(found[0], 0);
+  ASSERT_GT(found[1], 0);
+  EXPECT_TRUE(ends_soon(found[1])) << "the endless child runs on after its batch died";
+  EXPECT_TRUE(ends_soon(found[0])) << "the spawner runs on after its batch died";
+}
+
 TEST(ChildSpawner, ACheckTheSpawnerDiedInRunsAgainInsteadOfCountingAsACrash) {
   // The spawner is killed while the endless check runs; the check is run
   // again in an exec'd child, which the time limit stops, so the student

@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/syscall.h>
@@ -259,7 +260,13 @@ struct LiveChild {
 
 // The forked child: limits and descriptors as an exec'd child has them, then the grading.
 [[noreturn]] void run_child(const Assignment& assignment, const ChildRequest& request, int socket,
-                            const std::vector<LiveChild>& others) {
+                            const std::vector<LiveChild>& others, pid_t spawner) {
+  // A child whose spawner dies goes with it: the batch may not have learnt
+  // its pid yet, and no one else would stop it (a student's endless loop
+  // would run on, unwatched, to its step budget). The spawner has one
+  // thread, so the signal comes only when the spawner itself ends.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != spawner) ::_exit(2);
   ::close(socket);
   for (const LiveChild& other : others) ::close(other.exit_descriptor);
   enter_child_limits(request);
@@ -318,6 +325,11 @@ int serve_children(const std::string& assignment_path, int socket) {
     std::vector<std::string> reports;
     if (open && (descriptors[0].revents & (POLLIN | POLLHUP | POLLERR))) {
       open = read_available(socket, pending);
+      // The batch is gone (it closed the connection, or died): no one will
+      // read the children's results, so they are stopped, and reaped below.
+      if (!open) {
+        for (const LiveChild& child : children) stop_group(child.pid);
+      }
       for (const std::string& line : whole_lines(pending)) {
         ChildRequest request;
         try {
@@ -326,8 +338,9 @@ int serve_children(const std::string& assignment_path, int socket) {
           open = false;
           break;
         }
+        const pid_t spawner = ::getpid();
         const pid_t pid = ::fork();
-        if (pid == 0) run_child(assignment, request, socket, children);
+        if (pid == 0) run_child(assignment, request, socket, children, spawner);
         if (pid < 0) {
           reports.push_back(nlohmann::json{{"started", -1}}.dump());
           continue;
