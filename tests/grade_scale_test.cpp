@@ -549,6 +549,32 @@ TEST(ChildSpawner, ABatchThatDiesTakesTheSpawnerAndItsChildrenWithIt) {
   EXPECT_TRUE(ends_soon(found[0])) << "the spawner runs on after its batch died";
 }
 
+// Without a spawner the batch execs its children itself; a batch that dies
+// (a teacher's kill -9) takes those with it too.
+TEST(ChildSpawner, AnExecdChildEndsWithTheBatchThatStartedIt) {
+  const std::string folder = fresh_folder("batch_dies_exec");
+  const std::string command = "exec env GLINT_GRADE_CHILDREN=exec " +
+                              glint_command("grade " + timeout_assignment(folder, "check_seconds = 60") + " " +
+                                            kFixtures + "/timeout/endless -q --out " + folder + "/out") +
+                              " > " + folder + "/log 2>&1";
+  const pid_t batch = ::fork();
+  if (batch == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(batch, 0);
+  // Once the exec'd child is grading, the batch is killed.
+  std::vector<pid_t> children;
+  for (int tries = 0; tries < 1000 && children.empty(); ++tries) {
+    if (fs::exists(folder + "/out/.progress.jsonl")) children = processes_with({folder, "--child-progress"});
+    ::usleep(10000);
+  }
+  ::kill(batch, SIGKILL);
+  ::waitpid(batch, nullptr, 0);
+  ASSERT_EQ(children.size(), 1u) << read_text(folder + "/log");
+  EXPECT_TRUE(ends_soon(children[0])) << "the exec'd endless child runs on after its batch died";
+}
+
 TEST(ChildSpawner, ACheckTheSpawnerDiedInRunsAgainInsteadOfCountingAsACrash) {
   // The spawner is killed while the endless check runs; the check is run
   // again in an exec'd child, which the time limit stops, so the student

@@ -133,8 +133,14 @@ pid_t exec_child(const std::string& assignment_path, const ChildRequest& request
                                      std::to_string(request.start_index), "--child-images", request.image_folder,
                                      "--child-cache", request.cache_folder});
   const ExecLine line(std::move(arguments), environment);
+  const pid_t batch = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
+    // As a spawner's child does, this one goes with the batch if the batch
+    // dies (a teacher's kill -9). The signal comes when the forking thread
+    // ends; that thread waits for its children, so it outlives this one.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != batch) ::_exit(2);
     enter_child_limits(request);
     line.exec("/proc/self/exe");
   }
