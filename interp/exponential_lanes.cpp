@@ -16,8 +16,6 @@
 namespace glint::exponential {
 namespace {
 
-constexpr int kLanesPerStep = 8;
-
 // log2(x) for x = 2^k z: z's range is cut into 16 subintervals, and for each
 // log2(z) = log2(c) + log2(1 + r), where 1/c is the subinterval's
 // reciprocal below, near 1/its centre, and r = z/c - 1 is small. These
@@ -69,22 +67,37 @@ const Tables& tables() {
   return computed;
 }
 
-#define GLINT_AVX2 __attribute__((target("avx2,fma")))
+// The range of the vector code, the same for both codes. powf's fast path
+// takes x whose bits less the smallest normal's are at most
+// kNormalBitsSpan (a positive normal float), and y whose bits doubled, less
+// one, are at most kFiniteNonzeroDoubled (neither zero, infinite nor NaN).
+constexpr uint32_t kSmallestNormalBits = 0x00800000, kNormalBitsSpan = 0x7effffff;
+constexpr uint32_t kFiniteNonzeroDoubled = 0xfefffffe;
+// y log2(x) may reach 126 where its top 16 bits (below the sign) pass
+// those of 126.0: there powf checks for overflow and underflow. At or
+// below -150 it gives +0; from -149 up it takes the usual path to a
+// subnormal result. The rest (overflow, and the ulp below -149 that it
+// rounds apart) is left to powf.
+constexpr int64_t kLargeExponentTop = static_cast<int64_t>(std::bit_cast<uint64_t>(126.0) >> 47);
+constexpr double kZeroAtOrBelow = -150.0, kSubnormalFrom = -149.0;
+// expf's fast path: the top 12 bits of |x| at most these, |x| < 88.
+constexpr int32_t kExpLargeTop = 0x42a;
 
 namespace avx2 {
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 using Doubles = __m256d;
 inline Doubles fused(Doubles a, Doubles b, Doubles c) { return _mm256_fmadd_pd(a, b, c); }
+inline Doubles fused_subtract(Doubles a, Doubles b, Doubles c) { return _mm256_fmsub_pd(a, b, c); }
 inline Doubles product(Doubles a, Doubles b) { return _mm256_mul_pd(a, b); }
+inline Doubles sum(Doubles a, Doubles b) { return _mm256_add_pd(a, b); }
+inline Doubles difference(Doubles a, Doubles b) { return _mm256_sub_pd(a, b); }
 inline Doubles splat(double value) { return _mm256_set1_pd(value); }
 #include "interp/exponential_steps.h"
-#pragma GCC pop_options
-}  // namespace avx2
 
 // A table read for four lanes. The masked gather starts from zero where the
 // plain one starts from an undefined register, which GCC 12 warns about.
-GLINT_AVX2 inline __m256i gather(const uint64_t* table, __m256i index) {
+inline __m256i gather(const uint64_t* table, __m256i index) {
   return _mm256_mask_i64gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(table), index,
                                      _mm256_set1_epi64x(-1), 8);
 }
@@ -96,7 +109,7 @@ struct RegisterTable {
   __m256i quarters[4];
 };
 
-GLINT_AVX2 inline RegisterTable register_table(const double* table) {
+inline RegisterTable register_table(const double* table) {
   RegisterTable t;
   for (int quarter = 0; quarter < 4; ++quarter) {
     t.quarters[quarter] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(table + 4 * quarter));
@@ -110,7 +123,7 @@ struct RegisterIndex {
   __m256d bit2, bit3;
 };
 
-GLINT_AVX2 inline RegisterIndex register_index(__m128i index) {
+inline RegisterIndex register_index(__m128i index) {
   const __m256i wide = _mm256_cvtepu32_epi64(index);
   const __m256i low = _mm256_slli_epi64(_mm256_and_si256(wide, _mm256_set1_epi64x(3)), 1);
   RegisterIndex r;
@@ -120,7 +133,7 @@ GLINT_AVX2 inline RegisterIndex register_index(__m128i index) {
   return r;
 }
 
-GLINT_AVX2 inline __m256d look_up(const RegisterTable& t, const RegisterIndex& index) {
+inline __m256d look_up(const RegisterTable& t, const RegisterIndex& index) {
   const __m256d q0 = _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(t.quarters[0], index.dwords));
   const __m256d q1 = _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(t.quarters[1], index.dwords));
   const __m256d q2 = _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(t.quarters[2], index.dwords));
@@ -128,33 +141,28 @@ GLINT_AVX2 inline __m256d look_up(const RegisterTable& t, const RegisterIndex& i
   return _mm256_blendv_pd(_mm256_blendv_pd(q0, q1, index.bit2), _mm256_blendv_pd(q2, q3, index.bit2), index.bit3);
 }
 
-// 2^t for four doubles and the shared table, as powf's last step.
-GLINT_AVX2 inline __m256d exp2_of(__m256d t, const uint64_t* fractions) {
-  const __m256d shift = _mm256_set1_pd(kExp2Shift);
-  __m256d whole = _mm256_add_pd(t, shift);
-  const __m256i whole_bits = _mm256_castpd_si256(whole);
-  whole = _mm256_sub_pd(whole, shift);
-  const __m256d r = _mm256_sub_pd(t, whole);
-  const __m256i index = _mm256_and_si256(whole_bits, _mm256_set1_epi64x(kExp2TableSize - 1));
-  const __m256i scale_bits = _mm256_add_epi64(gather(fractions, index), _mm256_slli_epi64(whole_bits, 47));
-  return avx2::scaled_exp2_polynomial(r, _mm256_castsi256_pd(scale_bits), kExp2Polynomial);
+// 2^(j/32) for a reduction's j, with j's whole part added to its exponent.
+inline __m256d scale_of(const Exp2Reduction& reduced, const uint64_t* fractions) {
+  const __m256i shifted_bits = _mm256_castpd_si256(reduced.shifted);
+  const __m256i index = _mm256_and_si256(shifted_bits, _mm256_set1_epi64x(kExp2TableSize - 1));
+  return _mm256_castsi256_pd(_mm256_add_epi64(gather(fractions, index), _mm256_slli_epi64(shifted_bits, 47)));
 }
 
 // Unsigned a > b for 32-bit lanes, which AVX2 compares only as signed.
-GLINT_AVX2 inline __m256i above_unsigned(__m256i a, uint32_t b) {
+inline __m256i above_unsigned(__m256i a, uint32_t b) {
   const __m256i flip = _mm256_set1_epi32(static_cast<int>(0x80000000u));
   return _mm256_cmpgt_epi32(_mm256_xor_si256(a, flip), _mm256_set1_epi32(static_cast<int>(b ^ 0x80000000u)));
 }
 
 // powf for eight lanes; returns the lanes it leaves to libm.
-GLINT_AVX2 uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const Tables& t,
-                         const RegisterTable& reciprocals, const RegisterTable& log2_of_centres) {
+uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const Tables& t, const RegisterTable& reciprocals,
+              const RegisterTable& log2_of_centres) {
   const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
   const __m256i y_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y));
-  // x a positive normal float, and y neither zero, infinite nor NaN.
-  const __m256i x_outside = above_unsigned(_mm256_sub_epi32(x_bits, _mm256_set1_epi32(0x00800000)), 0x7effffff);
+  const __m256i x_outside =
+      above_unsigned(_mm256_sub_epi32(x_bits, _mm256_set1_epi32(kSmallestNormalBits)), kNormalBitsSpan);
   const __m256i y_outside =
-      above_unsigned(_mm256_sub_epi32(_mm256_add_epi32(y_bits, y_bits), _mm256_set1_epi32(1)), 0xfefffffe);
+      above_unsigned(_mm256_sub_epi32(_mm256_add_epi32(y_bits, y_bits), _mm256_set1_epi32(1)), kFiniteNonzeroDoubled);
   uint32_t outside =
       static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(x_outside, y_outside))));
 
@@ -175,26 +183,19 @@ GLINT_AVX2 uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const
     const __m256d y_wide =
         _mm256_cvtps_pd(half == 0 ? _mm256_castps256_ps128(y_floats) : _mm256_extractf128_ps(y_floats, 1));
     const RegisterIndex where = register_index(index);
-    const __m256d reciprocal = look_up(reciprocals, where);
-    const __m256d log2_of_centre = look_up(log2_of_centres, where);
+    const __m256d exponent_of_result = exponent_of_power(z, look_up(reciprocals, where), _mm256_cvtepi32_pd(k),
+                                                         look_up(log2_of_centres, where), y_wide);
 
-    const __m256d r = _mm256_fmadd_pd(z, reciprocal, _mm256_set1_pd(-1.0));
-    const __m256d whole = _mm256_add_pd(_mm256_cvtepi32_pd(k), log2_of_centre);
-    const __m256d exponent_of_result = _mm256_mul_pd(y_wide, avx2::log2_of_reduced(r, whole));
-
-    // Where |y log2(x)| may reach 126, powf checks for overflow and
-    // underflow: at or below -150 it gives +0, from -149 up it takes the
-    // usual path to a subnormal result. The rest (overflow, and the ulp
-    // below -149 that it rounds apart) is left to it.
     const __m256i top =
         _mm256_and_si256(_mm256_srli_epi64(_mm256_castpd_si256(exponent_of_result), 47), _mm256_set1_epi64x(0xffff));
-    const __m256d large = _mm256_castsi256_pd(_mm256_cmpgt_epi64(top, _mm256_set1_epi64x(0x80be)));
-    const __m256d underflows = _mm256_cmp_pd(exponent_of_result, _mm256_set1_pd(-150.0), _CMP_LE_OQ);
-    const __m256d subnormal = _mm256_and_pd(_mm256_cmp_pd(exponent_of_result, _mm256_set1_pd(-149.0), _CMP_GE_OQ),
+    const __m256d large = _mm256_castsi256_pd(_mm256_cmpgt_epi64(top, _mm256_set1_epi64x(kLargeExponentTop)));
+    const __m256d underflows = _mm256_cmp_pd(exponent_of_result, splat(kZeroAtOrBelow), _CMP_LE_OQ);
+    const __m256d subnormal = _mm256_and_pd(_mm256_cmp_pd(exponent_of_result, splat(kSubnormalFrom), _CMP_GE_OQ),
                                             _mm256_cmp_pd(exponent_of_result, _mm256_setzero_pd(), _CMP_LT_OQ));
     const __m256d left = _mm256_andnot_pd(_mm256_or_pd(underflows, subnormal), large);
     outside |= static_cast<uint32_t>(_mm256_movemask_pd(left)) << (4 * half);
-    const __m256d power = exp2_of(exponent_of_result, t.exp2_fractions);
+    const Exp2Reduction reduced = reduce_for_exp2(exponent_of_result);
+    const __m256d power = scaled_exp2_polynomial(reduced.r, scale_of(reduced, t.exp2_fractions), kExp2Polynomial);
     halves[half] = _mm256_cvtpd_ps(_mm256_andnot_pd(underflows, power));
   }
   _mm256_storeu_ps(&result[0].f, _mm256_set_m128(halves[1], halves[0]));
@@ -202,32 +203,37 @@ GLINT_AVX2 uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const
 }
 
 // expf for eight lanes; returns the lanes it leaves to libm.
-GLINT_AVX2 uint32_t exp8(const Scalar* x, Scalar* result, const Tables& t) {
+uint32_t exp8(const Scalar* x, Scalar* result, const Tables& t) {
   const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
   const __m256i top = _mm256_and_si256(_mm256_srli_epi32(x_bits, 20), _mm256_set1_epi32(0x7ff));
-  const uint32_t outside =
-      static_cast<uint32_t>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(top, _mm256_set1_epi32(0x42a)))));
+  const uint32_t outside = static_cast<uint32_t>(
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(top, _mm256_set1_epi32(kExpLargeTop)))));
   const __m256 x_floats = _mm256_castsi256_ps(x_bits);
-  const __m256d factor = _mm256_set1_pd(kThirtyTwoOverLn2);
-  const __m256d shift = _mm256_set1_pd(kExpShift);
   __m128 halves[2];
   for (int half = 0; half < 2; ++half) {
-    const __m256d x_wide =
-        _mm256_cvtps_pd(half == 0 ? _mm256_castps256_ps128(x_floats) : _mm256_extractf128_ps(x_floats, 1));
-    __m256d whole = _mm256_fmadd_pd(factor, x_wide, shift);
-    const __m256i whole_bits = _mm256_castpd_si256(whole);
-    whole = _mm256_sub_pd(whole, shift);
-    const __m256d r = _mm256_fmsub_pd(factor, x_wide, whole);
-    const __m256i index = _mm256_and_si256(whole_bits, _mm256_set1_epi64x(kExp2TableSize - 1));
-    const __m256i scale_bits = _mm256_add_epi64(gather(t.exp2_fractions, index), _mm256_slli_epi64(whole_bits, 47));
+    const Exp2Reduction reduced = reduce_for_exp(
+        _mm256_cvtps_pd(half == 0 ? _mm256_castps256_ps128(x_floats) : _mm256_extractf128_ps(x_floats, 1)));
     halves[half] =
-        _mm256_cvtpd_ps(avx2::scaled_exp2_polynomial(r, _mm256_castsi256_pd(scale_bits), kExpPolynomial));
+        _mm256_cvtpd_ps(scaled_exp2_polynomial(reduced.r, scale_of(reduced, t.exp2_fractions), kExpPolynomial));
   }
   _mm256_storeu_ps(&result[0].f, _mm256_set_m128(halves[1], halves[0]));
   return outside;
 }
 
-#define GLINT_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
+uint64_t pow_vector(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
+  const Tables& t = tables();
+  const RegisterTable reciprocals = register_table(kReciprocals), log2_of_centres = register_table(t.log2_of_centres);
+  return each_wanted_eight(
+      wanted, [&](int lane) { return pow8(x + lane, y + lane, result + lane, t, reciprocals, log2_of_centres); });
+}
+
+uint64_t exp_vector(const Scalar* x, Scalar* result, uint64_t wanted) {
+  const Tables& t = tables();
+  return each_wanted_eight(wanted, [&](int lane) { return exp8(x + lane, result + lane, t); });
+}
+
+#pragma GCC pop_options
+}  // namespace avx2
 
 // GCC 12's AVX-512 shifts and conversions start from an undefined register,
 // which they overwrite in full, and then warn that it may be used
@@ -235,25 +241,26 @@ GLINT_AVX2 uint32_t exp8(const Scalar* x, Scalar* result, const Tables& t) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+// The same steps with AVX-512: eight lanes in one register of doubles, and
+// each 16-entry table in two registers that one permute reads.
 namespace avx512 {
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx2,fma")
 using Doubles = __m512d;
 inline Doubles fused(Doubles a, Doubles b, Doubles c) { return _mm512_fmadd_pd(a, b, c); }
+inline Doubles fused_subtract(Doubles a, Doubles b, Doubles c) { return _mm512_fmsub_pd(a, b, c); }
 inline Doubles product(Doubles a, Doubles b) { return _mm512_mul_pd(a, b); }
+inline Doubles sum(Doubles a, Doubles b) { return _mm512_add_pd(a, b); }
+inline Doubles difference(Doubles a, Doubles b) { return _mm512_sub_pd(a, b); }
 inline Doubles splat(double value) { return _mm512_set1_pd(value); }
 #include "interp/exponential_steps.h"
-#pragma GCC pop_options
-}  // namespace avx512
 
-// The same steps with AVX-512: eight lanes in one register of doubles, and
-// each 16-entry table in two registers that one permute reads.
 struct WideTables {
   __m512d reciprocals[2], log2_of_centres[2];
   __m512i exp2_fractions[4];
 };
 
-GLINT_AVX512 inline WideTables wide_tables(const Tables& t) {
+inline WideTables wide_tables(const Tables& t) {
   WideTables wide;
   for (int half = 0; half < 2; ++half) {
     wide.reciprocals[half] = _mm512_loadu_pd(kReciprocals + 8 * half);
@@ -265,30 +272,25 @@ GLINT_AVX512 inline WideTables wide_tables(const Tables& t) {
   return wide;
 }
 
-GLINT_AVX512 inline __m512d exp2_of(__m512d t, const WideTables& tables) {
-  const __m512d shift = _mm512_set1_pd(kExp2Shift);
-  __m512d whole = _mm512_add_pd(t, shift);
-  const __m512i whole_bits = _mm512_castpd_si512(whole);
-  whole = _mm512_sub_pd(whole, shift);
-  const __m512d r = _mm512_sub_pd(t, whole);
-  // Entries 0-15 or 16-31 by bit 4 of the index.
-  const __m512i low = _mm512_permutex2var_epi64(tables.exp2_fractions[0], whole_bits, tables.exp2_fractions[1]);
-  const __m512i high_entries =
-      _mm512_permutex2var_epi64(tables.exp2_fractions[2], whole_bits, tables.exp2_fractions[3]);
-  const __mmask8 upper = _mm512_test_epi64_mask(whole_bits, _mm512_set1_epi64(16));
-  const __m512i fraction = _mm512_mask_blend_epi64(upper, low, high_entries);
-  const __m512i scale_bits = _mm512_add_epi64(fraction, _mm512_slli_epi64(whole_bits, 47));
-  return avx512::scaled_exp2_polynomial(r, _mm512_castsi512_pd(scale_bits), kExp2Polynomial);
+// 2^(j/32) for a reduction's j, with j's whole part added to its exponent:
+// entries 0-15 or 16-31 by bit 4 of the index.
+inline __m512d scale_of(const Exp2Reduction& reduced, const WideTables& tables) {
+  const __m512i shifted_bits = _mm512_castpd_si512(reduced.shifted);
+  const __m512i low = _mm512_permutex2var_epi64(tables.exp2_fractions[0], shifted_bits, tables.exp2_fractions[1]);
+  const __m512i high = _mm512_permutex2var_epi64(tables.exp2_fractions[2], shifted_bits, tables.exp2_fractions[3]);
+  const __mmask8 upper = _mm512_test_epi64_mask(shifted_bits, _mm512_set1_epi64(16));
+  return _mm512_castsi512_pd(
+      _mm512_add_epi64(_mm512_mask_blend_epi64(upper, low, high), _mm512_slli_epi64(shifted_bits, 47)));
 }
 
-GLINT_AVX512 uint32_t pow8_avx512(const Scalar* x, const Scalar* y, Scalar* result, const WideTables& tables) {
+uint32_t pow8(const Scalar* x, const Scalar* y, Scalar* result, const WideTables& tables) {
   const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
   const __m256i y_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y));
-  const __mmask8 x_outside =
-      _mm256_cmpgt_epu32_mask(_mm256_sub_epi32(x_bits, _mm256_set1_epi32(0x00800000)), _mm256_set1_epi32(0x7effffff));
+  const __mmask8 x_outside = _mm256_cmpgt_epu32_mask(_mm256_sub_epi32(x_bits, _mm256_set1_epi32(kSmallestNormalBits)),
+                                                     _mm256_set1_epi32(kNormalBitsSpan));
   const __mmask8 y_outside =
       _mm256_cmpgt_epu32_mask(_mm256_sub_epi32(_mm256_add_epi32(y_bits, y_bits), _mm256_set1_epi32(1)),
-                              _mm256_set1_epi32(static_cast<int>(0xfefffffeu)));
+                              _mm256_set1_epi32(static_cast<int>(kFiniteNonzeroDoubled)));
   const __m256i offset = _mm256_sub_epi32(x_bits, _mm256_set1_epi32(static_cast<int>(kFirstSubinterval)));
   const __m512i subinterval =
       _mm512_cvtepu32_epi64(_mm256_and_si256(_mm256_srli_epi32(offset, 19), _mm256_set1_epi32(15)));
@@ -296,98 +298,53 @@ GLINT_AVX512 uint32_t pow8_avx512(const Scalar* x, const Scalar* y, Scalar* resu
   const __m512d z = _mm512_cvtps_pd(_mm256_castsi256_ps(_mm256_sub_epi32(x_bits, exponent_bits)));
   const __m512d k = _mm512_cvtepi32_pd(_mm256_srai_epi32(exponent_bits, 23));
   const __m512d y_wide = _mm512_cvtps_pd(_mm256_castsi256_ps(y_bits));
-  const __m512d reciprocal = _mm512_permutex2var_pd(tables.reciprocals[0], subinterval, tables.reciprocals[1]);
-  const __m512d log2_of_centre =
-      _mm512_permutex2var_pd(tables.log2_of_centres[0], subinterval, tables.log2_of_centres[1]);
-
-  const __m512d r = _mm512_fmadd_pd(z, reciprocal, _mm512_set1_pd(-1.0));
-  const __m512d whole = _mm512_add_pd(k, log2_of_centre);
-  const __m512d exponent_of_result = _mm512_mul_pd(y_wide, avx512::log2_of_reduced(r, whole));
+  const __m512d exponent_of_result = exponent_of_power(
+      z, _mm512_permutex2var_pd(tables.reciprocals[0], subinterval, tables.reciprocals[1]), k,
+      _mm512_permutex2var_pd(tables.log2_of_centres[0], subinterval, tables.log2_of_centres[1]), y_wide);
 
   const __m512i top =
       _mm512_and_si512(_mm512_srli_epi64(_mm512_castpd_si512(exponent_of_result), 47), _mm512_set1_epi64(0xffff));
-  const __mmask8 large = _mm512_cmpgt_epi64_mask(top, _mm512_set1_epi64(0x80be));
-  const __mmask8 underflows = _mm512_cmp_pd_mask(exponent_of_result, _mm512_set1_pd(-150.0), _CMP_LE_OQ);
-  const __mmask8 subnormal = _mm512_cmp_pd_mask(exponent_of_result, _mm512_set1_pd(-149.0), _CMP_GE_OQ) &
+  const __mmask8 large = _mm512_cmpgt_epi64_mask(top, _mm512_set1_epi64(kLargeExponentTop));
+  const __mmask8 underflows = _mm512_cmp_pd_mask(exponent_of_result, splat(kZeroAtOrBelow), _CMP_LE_OQ);
+  const __mmask8 subnormal = _mm512_cmp_pd_mask(exponent_of_result, splat(kSubnormalFrom), _CMP_GE_OQ) &
                              _mm512_cmp_pd_mask(exponent_of_result, _mm512_setzero_pd(), _CMP_LT_OQ);
   const __mmask8 left = large & static_cast<__mmask8>(~(underflows | subnormal));
-  const __m512d power = _mm512_maskz_mov_pd(static_cast<__mmask8>(~underflows), exp2_of(exponent_of_result, tables));
-  _mm256_storeu_ps(&result[0].f, _mm512_cvtpd_ps(power));
+  const Exp2Reduction reduced = reduce_for_exp2(exponent_of_result);
+  const __m512d power = scaled_exp2_polynomial(reduced.r, scale_of(reduced, tables), kExp2Polynomial);
+  _mm256_storeu_ps(&result[0].f, _mm512_cvtpd_ps(_mm512_maskz_mov_pd(static_cast<__mmask8>(~underflows), power)));
   return static_cast<uint32_t>(x_outside | y_outside | left);
 }
 
-GLINT_AVX512 uint32_t exp8_avx512(const Scalar* x, Scalar* result, const WideTables& tables) {
+uint32_t exp8(const Scalar* x, Scalar* result, const WideTables& tables) {
   const __m256i x_bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x));
   const __mmask8 outside = _mm256_cmpgt_epi32_mask(
-      _mm256_and_si256(_mm256_srli_epi32(x_bits, 20), _mm256_set1_epi32(0x7ff)), _mm256_set1_epi32(0x42a));
-  const __m512d x_wide = _mm512_cvtps_pd(_mm256_castsi256_ps(x_bits));
-  const __m512d factor = _mm512_set1_pd(kThirtyTwoOverLn2);
-  const __m512d shift = _mm512_set1_pd(kExpShift);
-  __m512d whole = _mm512_fmadd_pd(factor, x_wide, shift);
-  const __m512i whole_bits = _mm512_castpd_si512(whole);
-  whole = _mm512_sub_pd(whole, shift);
-  const __m512d r = _mm512_fmsub_pd(factor, x_wide, whole);
-  const __m512i low = _mm512_permutex2var_epi64(tables.exp2_fractions[0], whole_bits, tables.exp2_fractions[1]);
-  const __m512i high_entries =
-      _mm512_permutex2var_epi64(tables.exp2_fractions[2], whole_bits, tables.exp2_fractions[3]);
-  const __mmask8 upper = _mm512_test_epi64_mask(whole_bits, _mm512_set1_epi64(16));
-  const __m512i scale_bits =
-      _mm512_add_epi64(_mm512_mask_blend_epi64(upper, low, high_entries), _mm512_slli_epi64(whole_bits, 47));
+      _mm256_and_si256(_mm256_srli_epi32(x_bits, 20), _mm256_set1_epi32(0x7ff)), _mm256_set1_epi32(kExpLargeTop));
+  const Exp2Reduction reduced = reduce_for_exp(_mm512_cvtps_pd(_mm256_castsi256_ps(x_bits)));
   _mm256_storeu_ps(&result[0].f,
-                   _mm512_cvtpd_ps(avx512::scaled_exp2_polynomial(r, _mm512_castsi512_pd(scale_bits), kExpPolynomial)));
+                   _mm512_cvtpd_ps(scaled_exp2_polynomial(reduced.r, scale_of(reduced, tables), kExpPolynomial)));
   return static_cast<uint32_t>(outside);
 }
 
-GLINT_AVX512 uint64_t pow_vector_avx512(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
+uint64_t pow_vector(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
   const WideTables wide = wide_tables(tables());
-  uint64_t outside = 0;
-  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
-    if ((wanted >> lane & 0xff) == 0) continue;
-    outside |= static_cast<uint64_t>(pow8_avx512(x + lane, y + lane, result + lane, wide)) << lane;
-  }
-  return outside;
+  return each_wanted_eight(wanted, [&](int lane) { return pow8(x + lane, y + lane, result + lane, wide); });
 }
 
-GLINT_AVX512 uint64_t exp_vector_avx512(const Scalar* x, Scalar* result, uint64_t wanted) {
+uint64_t exp_vector(const Scalar* x, Scalar* result, uint64_t wanted) {
   const WideTables wide = wide_tables(tables());
-  uint64_t outside = 0;
-  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
-    if ((wanted >> lane & 0xff) == 0) continue;
-    outside |= static_cast<uint64_t>(exp8_avx512(x + lane, result + lane, wide)) << lane;
-  }
-  return outside;
+  return each_wanted_eight(wanted, [&](int lane) { return exp8(x + lane, result + lane, wide); });
 }
+
+#pragma GCC pop_options
+}  // namespace avx512
 
 #pragma GCC diagnostic pop
 
-// Eight lanes none of which is wanted are skipped: a Phong highlight's
-// pow(max(dot(R, V), 0.0), n) wants none where its surface faces away.
-GLINT_AVX2 uint64_t pow_vector(const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
-  const Tables& t = tables();
-  const RegisterTable reciprocals = register_table(kReciprocals), log2_of_centres = register_table(t.log2_of_centres);
-  uint64_t outside = 0;
-  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
-    if ((wanted >> lane & 0xff) == 0) continue;
-    outside |= static_cast<uint64_t>(pow8(x + lane, y + lane, result + lane, t, reciprocals, log2_of_centres)) << lane;
-  }
-  return outside;
-}
-
-GLINT_AVX2 uint64_t exp_vector(const Scalar* x, Scalar* result, uint64_t wanted) {
-  const Tables& t = tables();
-  uint64_t outside = 0;
-  for (int lane = 0; lane < kBatchLanes; lane += kLanesPerStep) {
-    if ((wanted >> lane & 0xff) == 0) continue;
-    outside |= static_cast<uint64_t>(exp8(x + lane, result + lane, t)) << lane;
-  }
-  return outside;
-}
-
 uint64_t pow_vector_of(VectorCode code, const Scalar* x, const Scalar* y, Scalar* result, uint64_t wanted) {
-  return code == VectorCode::Avx512 ? pow_vector_avx512(x, y, result, wanted) : pow_vector(x, y, result, wanted);
+  return code == VectorCode::Avx512 ? avx512::pow_vector(x, y, result, wanted) : avx2::pow_vector(x, y, result, wanted);
 }
 uint64_t exp_vector_of(VectorCode code, const Scalar* x, Scalar* result, uint64_t wanted) {
-  return code == VectorCode::Avx512 ? exp_vector_avx512(x, result, wanted) : exp_vector(x, result, wanted);
+  return code == VectorCode::Avx512 ? avx512::exp_vector(x, result, wanted) : avx2::exp_vector(x, result, wanted);
 }
 
 // A few thousand lanes over the vector code's whole range, each compared
