@@ -105,8 +105,16 @@ class ExecLine {
 };
 
 // A grading child's own process group (so a stop reaches anything it
-// started), its limits, and stdin and stdout on /dev/null.
-void enter_child_limits(const ChildRequest& request) {
+// started), its limits, and stdin and stdout on /dev/null. It also goes
+// with `parent` (the batch, or the spawner that forked it) if that dies:
+// no one else would stop it, and a student's endless loop would run on,
+// unwatched, to its step budget. The signal comes when the forking thread
+// ends; the spawner has one thread, and the batch's loop waits for every
+// child it starts, so neither ends before its child. A parent that died
+// before the child asked is seen at once.
+void enter_child_limits(const ChildRequest& request, pid_t parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(2);
   ::setpgid(0, 0);
   rlimit limit{request.memory_bytes, request.memory_bytes};
   ::setrlimit(RLIMIT_AS, &limit);
@@ -136,12 +144,7 @@ pid_t exec_child(const std::string& assignment_path, const ChildRequest& request
   const pid_t batch = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
-    // As a spawner's child does, this one goes with the batch if the batch
-    // dies (a teacher's kill -9). The signal comes when the forking thread
-    // ends; that thread waits for its children, so it outlives this one.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != batch) ::_exit(2);
-    enter_child_limits(request);
+    enter_child_limits(request, batch);
     line.exec("/proc/self/exe");
   }
   // Set on both sides, so the group exists before a limit may stop it.
@@ -267,15 +270,9 @@ struct LiveChild {
 // The forked child: limits and descriptors as an exec'd child has them, then the grading.
 [[noreturn]] void run_child(const Assignment& assignment, const ChildRequest& request, int socket,
                             const std::vector<LiveChild>& others, pid_t spawner) {
-  // A child whose spawner dies goes with it: the batch may not have learnt
-  // its pid yet, and no one else would stop it (a student's endless loop
-  // would run on, unwatched, to its step budget). The spawner has one
-  // thread, so the signal comes only when the spawner itself ends.
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() != spawner) ::_exit(2);
   ::close(socket);
   for (const LiveChild& other : others) ::close(other.exit_descriptor);
-  enter_child_limits(request);
+  enter_child_limits(request, spawner);
   int code = 2;
   try {
     code = grade_in_child(assignment, request.paths, request.progress_file, request.start_index, request.image_folder,
