@@ -196,6 +196,14 @@ void set_up_in_chunks(size_t primitive_count, WorkerPool& pool, std::vector<Setu
   pool.run(std::min(chunks, pool.size()), setup_task);
 }
 
+// The clipper's corner for a shaded vertex.
+ClipVertex corner_at(const ShadedVertices& shaded, uint32_t slot) {
+  ClipVertex corner;
+  corner.position = shaded.positions[slot];
+  corner.varyings = shaded.varyings_of(slot);
+  return corner;
+}
+
 // The shaded corners of one primitive, vertex_id(k) being the geometry's
 // vertex of corner k; false when one of them was not shaded.
 template <typename VertexId>
@@ -203,8 +211,7 @@ bool shaded_corners(const ShadedVertices& shaded, uint32_t count, const VertexId
   for (uint32_t k = 0; k < count; ++k) {
     const uint32_t slot = shaded.slot_of(vertex_id(k));
     if (slot == kNotShaded) return false;
-    corners[k].position = shaded.positions[slot];
-    corners[k].varyings = shaded.varyings_of(slot);
+    corners[k] = corner_at(shaded, slot);
   }
   return true;
 }
@@ -253,11 +260,7 @@ void set_up_triangles(const Mesh& mesh, const ShadedVertices& shaded, const Vary
     }
     if ((codes[slots[0]] & codes[slots[1]] & codes[slots[2]]) != 0) continue;
 
-    ClipVertex corners[3];
-    for (int k = 0; k < 3; ++k) {
-      corners[k].position = shaded.positions[slots[k]];
-      corners[k].varyings = shaded.varyings_of(slots[k]);
-    }
+    ClipVertex corners[3] = {corner_at(shaded, slots[0]), corner_at(shaded, slots[1]), corner_at(shaded, slots[2])};
     ClipVertex polygon[kMaxClipVertices];
     int count = 0;
     const ClipOutcome outcome = clipper.clip_triangle(corners, polygon, count);
