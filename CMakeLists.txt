@@ -44,8 +44,25 @@ endfunction()
 
 # The layers, lowest first: interp ← frontend, interp ← runtime ← reference,
 # and tools over all of them; cli is the glint program over tools.
-glint_add_module(glint_interp interp)
+glint_add_module(glint_interp interp EXCLUDE native)
 target_compile_options(glint_interp PRIVATE -O3 -fno-math-errno)
+target_link_libraries(glint_interp PUBLIC ${CMAKE_DL_LIBS})
+
+# The machine-code compiler (interp/native/): a module of its own, the only
+# code that links LLVM, opened by interp/native_code.cpp when first needed.
+find_package(LLVM 14 CONFIG)
+if(LLVM_FOUND)
+  add_library(glint_native MODULE ${CMAKE_SOURCE_DIR}/interp/native/compiler.cpp)
+  target_include_directories(glint_native PRIVATE ${CMAKE_SOURCE_DIR})
+  target_include_directories(glint_native SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
+  target_compile_definitions(glint_native PRIVATE ${LLVM_DEFINITIONS})
+  target_link_libraries(glint_native PRIVATE LLVM)
+  set_target_properties(glint_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} PREFIX "lib"
+                        OUTPUT_NAME glint_native CXX_VISIBILITY_PRESET hidden)
+  target_compile_definitions(glint_interp PRIVATE GLINT_NATIVE_MODULE_DIR="${CMAKE_BINARY_DIR}")
+else()
+  message(WARNING "LLVM 14 not found: glint runs every shader in its executor, with no machine code")
+endif()
 
 glint_add_module(glint_frontend frontend)
 target_link_libraries(glint_frontend PUBLIC glint_interp PRIVATE glslang::glslang glslang::glslang-default-resource-limits)
@@ -98,6 +115,9 @@ add_custom_target(glint_commit
           -P ${CMAKE_SOURCE_DIR}/cli/glint_commit.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/glint_commit.h)
 add_dependencies(glint glint_commit)
+if(TARGET glint_native)
+  add_dependencies(glint glint_native)
+endif()
 target_include_directories(glint PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Tests: one tests/<module>_test.cpp per module, each its own ctest entry.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "interp/native_code.h"
 #include "interp/program.h"
 
 namespace glint {
@@ -65,6 +66,10 @@ struct ExecutionOptions {
   // Texture units the program's samplers read; a missing unit samples as (0, 0, 0, 1).
   TextureUnits textures;
   FloatModel float_model = FloatModel::Fp32;
+  // When a float run for outputs compiles the code's straight-line regions
+  // to machine code (interp/native_code.h). A one-off command would not
+  // win back the compiler's load; a benchmark's frames or a viewer's do.
+  native::CompilePolicy machine_code = native::CompilePolicy::AfterWarmUp;
 };
 
 // Why a run stopped early; empty `message` when it ran to the end.
@@ -151,6 +156,9 @@ class Executor {
   LaneMask discarded() const { return discarded_; }
   // Instructions dispatched by the last run.
   uint64_t steps() const { return steps_; }
+  // Regions of the elided code a float run for outputs runs as machine code
+  // (interp/native_code.h); 0 until it has compiled or found them.
+  size_t compiled_regions() const { return compiled_ != nullptr ? compiled_->region_count() : 0; }
 
  private:
   static constexpr uint32_t kNoPc = 0xffffffffu;
@@ -187,6 +195,7 @@ class Executor {
 
   // Checks `code` and links its control structure into `links`; sizes frames_.
   void check_code(const Instruction* code, uint32_t size, std::vector<ControlLink>& links);
+  void find_compiled_code(LaneMask lanes_present, const ExecutionOptions& options);
   ExecutionError start_run(LaneMask lanes_present, const ExecutionOptions& options, ExecutionObserver* observer,
                            bool elided);
   const Code& running_code() const { return running_elided_ ? elided_ : whole_; }
@@ -228,6 +237,12 @@ class Executor {
   Code elided_;
   bool elided_built_ = false;
   bool running_elided_ = false;
+  // The elided code's compiled regions (interp/native_code.h), run in place
+  // of their ops by a float run for outputs; asked for until found or compiled.
+  std::shared_ptr<const native::CompiledCode> compiled_;
+  bool compile_asked_ = false;
+  uint64_t lanes_before_compiling_ = native::kWarmUpLanes;
+  const native::CompiledCode* running_compiled_ = nullptr;
   std::vector<Frame> frames_;  // sized to the deepest nesting, so run() never allocates
   size_t frame_count_ = 0;
   LaneMask present_ = 0;

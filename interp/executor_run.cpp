@@ -50,7 +50,28 @@ ExecutionError Executor::run_for_outputs(LaneMask lanes_present, const Execution
     check_code(elided_.instructions, elided_.size, elided_.links);
     elided_built_ = true;
   }
-  return start_run(lanes_present, options, nullptr, true);
+  if (options.float_model == FloatModel::Fp32 && !compile_asked_) find_compiled_code(lanes_present, options);
+  running_compiled_ = options.float_model == FloatModel::Fp32 ? compiled_.get() : nullptr;
+  const ExecutionError error = start_run(lanes_present, options, nullptr, true);
+  running_compiled_ = nullptr;
+  return error;
+}
+
+// Another executor of the same code may have compiled it already; this one
+// compiles it itself once it has run it long enough (or at once, by policy).
+void Executor::find_compiled_code(LaneMask lanes_present, const ExecutionOptions& options) {
+  const native::CompilePolicy policy = native::compile_policy(options.machine_code);
+  if (policy == native::CompilePolicy::Off) {
+    compile_asked_ = true;
+    return;
+  }
+  const uint64_t lanes = static_cast<uint64_t>(__builtin_popcountll(lanes_present));
+  const bool first_look = lanes_before_compiling_ == native::kWarmUpLanes;
+  lanes_before_compiling_ = lanes >= lanes_before_compiling_ ? 0 : lanes_before_compiling_ - lanes;
+  const bool compile = policy == native::CompilePolicy::Now || lanes_before_compiling_ == 0;
+  if (!first_look && !compile) return;
+  compiled_ = native::compiled_code_for(elided_.instructions, elided_.size, elided_.steps.data(), compile);
+  compile_asked_ = compile || compiled_ != nullptr;
 }
 
 ExecutionError Executor::start_run(LaneMask lanes_present, const ExecutionOptions& options,
@@ -255,8 +276,22 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
   lanes::LaneContext<Storage> context{registers, active_bits_, true, options.derivatives};
   auto where_true = [&](uint32_t reg) { return lanes_where_true(context.lanes(reg)); };
 
+  // Compiled regions run only in a float run for outputs, which no one observes.
+  constexpr bool kMayRunCompiled = !kObserve && kModel == FloatModel::Fp32;
+  const native::CompiledCode* const compiled = kMayRunCompiled ? running_compiled_ : nullptr;
+
   uint32_t pc = 0;
   while (pc < end) {
+    if constexpr (kMayRunCompiled) {
+      // A region the budget cannot cover runs op by op, to stop where run() would.
+      const native::CompiledRegion* region = compiled != nullptr ? compiled->region_at(pc) : nullptr;
+      if (region != nullptr && steps + region->steps <= budget) {
+        region->function(&registers[0].u, active_bits_, all_active_ ? 1 : 0);
+        steps += region->steps;
+        pc = region->end_pc;
+        continue;
+      }
+    }
     // An elided instruction counts the dropped ones before it, and the
     // budget runs out on the same original instruction as in the whole code.
     const uint64_t before = steps;

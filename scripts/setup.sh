@@ -13,6 +13,7 @@ packages=(
   glslang-dev glslang-tools libglm-dev nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libgtest-dev
   libosmesa6-dev libtomlplusplus-dev libbenchmark-dev libreadline-dev libcpp-httplib-dev
   libegl-dev libegl-mesa0 libgbm-dev
+  llvm-14-dev  # interp/native/: the machine code for a shader's straight-line regions
   unzip  # the tests unpack the zip glint grade package writes
   valgrind  # lowering_memcheck: a walk of a shared parse must never touch a pool glslang freed
   ccache  # grade_package builds glint again from its package; the objects of this build serve it

@@ -332,6 +332,9 @@ TEST(Renderer, AFrameAfterTheFirstAllocatesNoBuffers) {
   const std::vector<MeshPrograms> programs(scene.meshes.size(), MeshPrograms{&lit.vertex, &lit.fragment});
   RenderOptions options;
   options.threads = 2;
+  // Machine code is compiled once, in the first frame here (by default, in
+  // whichever frame ends the warm-up), and never again.
+  options.execution.machine_code = native::CompilePolicy::Now;
   const auto allocations_of = [&](Renderer& renderer, uint64_t& calls) {
     counted_bytes = 0;
     counted_allocations = 0;

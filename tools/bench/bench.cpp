@@ -93,6 +93,8 @@ InterpreterTiming time_frames(const BenchOptions& bench, const LoadedScene& load
   // Into an 8-bit image, as glint render draws and as the driver's RGBA8 target holds it.
   RenderOptions render = render_options(bench, loaded, options);
   render.float_color = false;
+  // The timed frames are those of a long session, which compiles at its start.
+  render.execution.machine_code = native::CompilePolicy::Now;
   InterpreterTiming timing = time_interpreter(loaded, render, bench.frames);
   if (timing.last.error.failed()) throw ShaderFailure(format_execution_error(timing.last.error, loaded));
   return timing;

@@ -40,7 +40,9 @@ const std::vector<BenchColumn>& bench_columns() {
       {"interp_ms", "interpreter frame",
        "glint's Renderer drawing the loaded scene into an RGBA8 image, as glint render does (clear, vertex and "
        "fragment shading, rasterization, depth test and blending), median of the timed frames after one untimed "
-       "frame; loading, compiling and thread start are outside"},
+       "frame; loading, compiling and thread start are outside. Its straight-line shader code runs as machine code "
+       "compiled in the untimed frame (glint --version says by what), as it does in any run long enough to pay "
+       "for the compiler; GLINT_MACHINE_CODE=off times the executor alone"},
       {"llvmpipe_ms", "llvmpipe frame",
        "Mesa llvmpipe through OSMesa timed as an application draws: clear, the draw calls and glFinish only; "
        "shader compile and link, buffer and uniform upload and one untimed frame come before, read-back after, "

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "interp/exponential_lanes.h"
+#include "interp/native_code.h"
 #include "runtime/threejs/uniforms.h"
 #include "runtime/pipeline/vertex_stage.h"
 
@@ -69,7 +70,8 @@ ReferenceInput make_reference_input(const LoadedScene& loaded, int width, int he
 
 std::string library_versions() {
   const std::string glslang = std::string("interpreter kernels: ") + Executor::kernel_set() +
-                              "\nvector pow and exp: " + exponential::vector_code_name() + "\nglslang " +
+                              "\nvector pow and exp: " + exponential::vector_code_name() +
+                              "\nmachine code: " + native::native_code_status() + "\nglslang " +
                               glslang_version() + "\n";
   const std::vector<std::string> names = reference_driver_names();
   if (std::find(names.begin(), names.end(), "llvmpipe") == names.end())

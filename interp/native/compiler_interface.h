@@ -1,0 +1,66 @@
+// What the executor and the machine-code compiler (interp/native/compiler.cpp,
+// built as the module libglint_native.so) pass each other. The module links
+// LLVM, whose shared library takes about 50 ms to load, so glint opens it with
+// dlopen only when a program has run long enough to pay for it
+// (interp/native_code.h); these plain types are all that crosses.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "interp/program.h"
+
+namespace glint::native {
+
+// Instructions [first_pc, end_pc) of a code: straight-line data ops that
+// compiled_region_supports() accepts, between control ops.
+struct RegionSpan {
+  uint32_t first_pc = 0;
+  uint32_t end_pc = 0;
+};
+
+// Runs one region over a batch's 64 lanes of the 32-bit register file
+// (register r's lanes at registers + r * 64), as the executor would op by op:
+// where all_active is 0, only lanes whose active_bits are ~0u are stored.
+using RegionFunction = void (*)(uint32_t* registers, const uint32_t* active_bits, int32_t all_active);
+
+// Compiles each span of `code` to a RegionFunction, in `functions`. Returns
+// 0, or 1 with a one-line reason in `message`. Thread-safe.
+using CompileRegions = int (*)(const Instruction* code, const RegionSpan* spans, size_t span_count,
+                               RegionFunction* functions, char* message, size_t message_size);
+// A line for glint --version: the compiler and the CPU it targets.
+using DescribeCompiler = const char* (*)();
+
+inline constexpr const char* kCompileRegionsSymbol = "glint_native_compile_regions";
+inline constexpr const char* kDescribeCompilerSymbol = "glint_native_describe";
+inline constexpr const char* kModuleFileName = "libglint_native.so";
+
+// The data ops a region may hold: those whose every lane reads only its own
+// lane of its sources, computed by a formula compiler.cpp spells as
+// interp/float_kernels.h does. Ops that call libm or the pow and exp kernels
+// (interp/exponential_lanes.h), read other lanes (derivatives) or other
+// registers by index, sample textures, or divide integers stay with the
+// executor, as do control ops. Statements and nops are skipped over.
+constexpr bool compiled_region_supports(Op op) {
+  switch (op) {
+    case Op::Nop: case Op::Statement:
+    case Op::Move: case Op::Select:
+    case Op::FloatNegate: case Op::FloatAdd: case Op::FloatSubtract: case Op::FloatMultiply: case Op::FloatDivide:
+    case Op::Radians: case Op::Degrees: case Op::Sqrt: case Op::InverseSqrt: case Op::Abs: case Op::Sign:
+    case Op::Floor: case Op::Ceil: case Op::Fract: case Op::Mod: case Op::Min: case Op::Max: case Op::Clamp:
+    case Op::Mix: case Op::Step: case Op::Smoothstep:
+    case Op::FloatLess: case Op::FloatLessEqual: case Op::FloatGreater: case Op::FloatGreaterEqual:
+    case Op::FloatEqual: case Op::FloatNotEqual:
+    case Op::IntNegate: case Op::IntAdd: case Op::IntSubtract: case Op::IntMultiply:
+    case Op::IntLess: case Op::IntLessEqual: case Op::IntGreater: case Op::IntGreaterEqual:
+    case Op::IntEqual: case Op::IntNotEqual:
+    case Op::BoolAnd: case Op::BoolOr: case Op::BoolXor: case Op::BoolNot:
+    case Op::IntToFloat: case Op::FloatToInt: case Op::BoolToFloat: case Op::FloatToBool: case Op::IntToBool:
+    case Op::Dot: case Op::Normalize: case Op::MultiplyAdd: case Op::MultiplySubtract: case Op::SubtractProduct:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace glint::native

@@ -1,0 +1,194 @@
+#include "interp/native_code.h"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string_view>
+#include <unordered_map>
+
+namespace glint::native {
+namespace {
+
+// A region replaces this many dispatches or more; a shorter one saves
+// less than the call costs.
+constexpr int kMinimumRegionOps = 3;
+
+// The opened module's two functions, or why there are none.
+struct Module {
+  CompileRegions compile = nullptr;
+  DescribeCompiler describe = nullptr;
+  std::string failure;
+};
+
+std::string folder_of_this_program() {
+  char path[4096];
+  const ssize_t length = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (length <= 0) return {};
+  std::string_view whole(path, static_cast<size_t>(length));
+  const size_t slash = whole.rfind('/');
+  return slash == std::string_view::npos ? std::string() : std::string(whole.substr(0, slash));
+}
+
+// Next to the program first (build/glint, build/*_test), then the build
+// folder this was compiled in.
+const Module& module() {
+  static const Module opened = [] {
+    Module result;
+    std::vector<std::string> candidates = {folder_of_this_program() + "/" + kModuleFileName};
+#ifdef GLINT_NATIVE_MODULE_DIR
+    candidates.push_back(std::string(GLINT_NATIVE_MODULE_DIR) + "/" + kModuleFileName);
+#endif
+    std::string errors;
+    for (const std::string& candidate : candidates) {
+      void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (handle == nullptr) {
+        const char* error = dlerror();
+        errors += std::string(errors.empty() ? "" : "; ") + (error != nullptr ? error : candidate);
+        continue;
+      }
+      result.compile = reinterpret_cast<CompileRegions>(dlsym(handle, kCompileRegionsSymbol));
+      result.describe = reinterpret_cast<DescribeCompiler>(dlsym(handle, kDescribeCompilerSymbol));
+      if (result.compile != nullptr && result.describe != nullptr) return result;
+      result.compile = nullptr;
+      errors += "; " + candidate + " lacks the compiler's functions";
+    }
+    result.failure = std::string(kModuleFileName) + " could not be opened: " + errors;
+    return result;
+  }();
+  return opened;
+}
+
+// What makes two codes compile to the same functions: every field a
+// region's formula reads, and the step counts the budget charges.
+bool same_instruction(const Instruction& x, const Instruction& y) {
+  return x.op == y.op && x.dst == y.dst && x.a == y.a && x.b == y.b && x.c == y.c && x.d == y.d && x.imm == y.imm;
+}
+
+uint64_t hash_code(const Instruction* code, uint32_t size, const uint32_t* steps) {
+  uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](uint64_t value) { hash = (hash ^ value) * 1099511628211ull; };
+  for (uint32_t pc = 0; pc < size; ++pc) {
+    const Instruction& in = code[pc];
+    mix(static_cast<uint64_t>(in.op));
+    mix(in.dst);
+    mix(in.a);
+    mix(in.b);
+    mix(in.c);
+    mix(in.d);
+    mix(static_cast<uint32_t>(in.imm));
+    mix(steps[pc]);
+  }
+  return hash;
+}
+
+struct CacheEntry {
+  std::vector<Instruction> code;
+  std::vector<uint32_t> steps;
+  std::shared_ptr<const CompiledCode> compiled;  // null: compiling failed, or nothing to compile
+};
+
+std::mutex cache_mutex;
+std::unordered_map<uint64_t, std::vector<CacheEntry>> cache;
+std::string last_failure;  // guarded by cache_mutex
+
+std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t size, const uint32_t* steps) {
+  const std::vector<RegionSpan> spans = find_regions(code, size);
+  if (spans.empty()) return nullptr;
+  const Module& opened = module();
+  if (opened.compile == nullptr) return nullptr;
+  std::vector<RegionFunction> functions(spans.size(), nullptr);
+  char message[512] = {};
+  if (opened.compile(code, spans.data(), spans.size(), functions.data(), message, sizeof message) != 0) {
+    last_failure = message;
+    return nullptr;
+  }
+  std::vector<int32_t> region_at_pc(size, -1);
+  std::vector<CompiledRegion> regions;
+  for (size_t i = 0; i < spans.size(); ++i) {
+    uint64_t region_steps = 0;
+    for (uint32_t pc = spans[i].first_pc; pc < spans[i].end_pc; ++pc) region_steps += steps[pc];
+    region_at_pc[spans[i].first_pc] = static_cast<int32_t>(i);
+    regions.push_back(CompiledRegion{spans[i].end_pc, region_steps, functions[i]});
+  }
+  return std::make_shared<const CompiledCode>(std::move(region_at_pc), std::move(regions));
+}
+
+}  // namespace
+
+std::vector<RegionSpan> find_regions(const Instruction* code, uint32_t size) {
+  std::vector<RegionSpan> spans;
+  uint32_t pc = 0;
+  while (pc < size) {
+    if (!compiled_region_supports(code[pc].op)) {
+      ++pc;
+      continue;
+    }
+    const uint32_t first = pc;
+    int data_ops = 0;
+    for (; pc < size && compiled_region_supports(code[pc].op); ++pc) {
+      data_ops += code[pc].op != Op::Nop && code[pc].op != Op::Statement;
+    }
+    if (data_ops >= kMinimumRegionOps) spans.push_back(RegionSpan{first, pc});
+  }
+  return spans;
+}
+
+namespace {
+
+// What GLINT_KERNELS and GLINT_MACHINE_CODE ask, read once; none when unset.
+std::optional<CompilePolicy> environment_policy() {
+  static const std::optional<CompilePolicy> policy = []() -> std::optional<CompilePolicy> {
+    const char* kernels = std::getenv("GLINT_KERNELS");
+    if (kernels != nullptr && std::string_view(kernels) == "baseline") return CompilePolicy::Off;
+    const char* chosen = std::getenv("GLINT_MACHINE_CODE");
+    if (chosen == nullptr) return std::nullopt;
+    const std::string_view value(chosen);
+    if (value == "off") return CompilePolicy::Off;
+    if (value == "now") return CompilePolicy::Now;
+    if (value == "auto") return CompilePolicy::AfterWarmUp;
+    return std::nullopt;
+  }();
+  return policy;
+}
+
+}  // namespace
+
+CompilePolicy compile_policy(CompilePolicy asked) { return environment_policy().value_or(asked); }
+
+std::shared_ptr<const CompiledCode> compiled_code_for(const Instruction* code, uint32_t size, const uint32_t* steps,
+                                                      bool compile_if_new) {
+  const uint64_t hash = hash_code(code, size, steps);
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  std::vector<CacheEntry>& bucket = cache[hash];
+  for (const CacheEntry& entry : bucket) {
+    if (entry.code.size() != size) continue;
+    bool same = true;
+    for (uint32_t pc = 0; pc < size && same; ++pc) same = same_instruction(entry.code[pc], code[pc]) && entry.steps[pc] == steps[pc];
+    if (same) return entry.compiled;
+  }
+  if (!compile_if_new) return nullptr;
+  CacheEntry entry{std::vector<Instruction>(code, code + size), std::vector<uint32_t>(steps, steps + size),
+                   compile(code, size, steps)};
+  bucket.push_back(entry);
+  return entry.compiled;
+}
+
+std::string native_code_status() {
+  const std::optional<CompilePolicy> asked = environment_policy();
+  if (asked == CompilePolicy::Off) return "off (GLINT_MACHINE_CODE=off or GLINT_KERNELS=baseline)";
+  const Module& opened = module();
+  if (opened.compile == nullptr) return "none: " + opened.failure;
+  std::string status = opened.describe();
+  if (asked == CompilePolicy::Now) status += ", at a program's first run (GLINT_MACHINE_CODE=now)";
+  else if (asked == CompilePolicy::AfterWarmUp) status += ", once a program has run 2^20 lanes (GLINT_MACHINE_CODE=auto)";
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  if (!last_failure.empty()) status += "; a program did not compile: " + last_failure;
+  return status;
+}
+
+}  // namespace glint::native

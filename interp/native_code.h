@@ -1,0 +1,72 @@
+// Machine code for the straight-line regions of a run for outputs: the runs
+// of data ops between control ops, each compiled to one function that keeps
+// its values in vector registers (interp/native/compiler.cpp), so that the
+// executor dispatches once per region instead of once per op. Results have
+// the executor's bits: each op is compiled from the formula its kernel
+// computes, and tests/native_code_test.cpp holds every shader case to it.
+//
+// The compiler is a module, libglint_native.so next to the glint program,
+// opened only when first needed, because LLVM takes ~50 ms to load: a short
+// command never pays it. Without the module, or with GLINT_MACHINE_CODE=off
+// or GLINT_KERNELS=baseline, everything runs in the executor.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "interp/native/compiler_interface.h"
+#include "interp/program.h"
+
+namespace glint::native {
+
+struct CompiledRegion {
+  uint32_t end_pc = 0;     // the first instruction after the region
+  uint64_t steps = 0;      // the program's instructions it stands for, for the step budget
+  RegionFunction function = nullptr;
+};
+
+// A code's compiled regions, by the pc each starts at.
+class CompiledCode {
+ public:
+  CompiledCode(std::vector<int32_t> region_at_pc, std::vector<CompiledRegion> regions)
+      : region_at_pc_(std::move(region_at_pc)), regions_(std::move(regions)) {}
+  const CompiledRegion* region_at(uint32_t pc) const {
+    const int32_t index = region_at_pc_[pc];
+    return index < 0 ? nullptr : &regions_[static_cast<size_t>(index)];
+  }
+  size_t region_count() const { return regions_.size(); }
+
+ private:
+  std::vector<int32_t> region_at_pc_;
+  std::vector<CompiledRegion> regions_;
+};
+
+// The regions a code would compile to: maximal runs of ops that
+// compiled_region_supports(), each with enough data ops to be worth a call.
+std::vector<RegionSpan> find_regions(const Instruction* code, uint32_t size);
+
+// When an executor compiles a code: never, once it has run the code for
+// kWarmUpLanes lanes, or on its first run. The caller asks for one
+// (ExecutionOptions::machine_code); GLINT_MACHINE_CODE=off, auto or now
+// overrides it, and GLINT_KERNELS=baseline means off.
+enum class CompilePolicy : uint8_t { Off, AfterWarmUp, Now };
+CompilePolicy compile_policy(CompilePolicy asked);
+// About a 1000x1000 frame's fragments: fewer do not repay the module's load.
+constexpr uint64_t kWarmUpLanes = uint64_t{1} << 20;
+
+// The compiled regions of `code` (steps[pc] = the program's instructions
+// code[pc] stands for), compiling them if `compile`, else only if some
+// executor already did. Every executor of the same code shares one copy:
+// the cache holds each code whole and compares it whole, so a different
+// program can never be handed another's functions. Null when the code has
+// no region, or nothing could compile (native_code_status() says why).
+std::shared_ptr<const CompiledCode> compiled_code_for(const Instruction* code, uint32_t size, const uint32_t* steps,
+                                                      bool compile);
+
+// A line for glint --version: the compiler, or why there is none, and
+// what the environment asks.
+std::string native_code_status();
+
+}  // namespace glint::native
