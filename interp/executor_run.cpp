@@ -70,7 +70,7 @@ void Executor::find_compiled_code(LaneMask lanes_present, const ExecutionOptions
   lanes_before_compiling_ = lanes >= lanes_before_compiling_ ? 0 : lanes_before_compiling_ - lanes;
   const bool compile = policy == native::CompilePolicy::Now || lanes_before_compiling_ == 0;
   if (!first_look && !compile) return;
-  compiled_ = native::compiled_code_for(elided_.instructions, elided_.size, elided_.steps.data(), compile);
+  compiled_ = native::compiled_code_for(program_, elided_.instructions, elided_.size, elided_.steps.data(), compile);
   compile_asked_ = compile || compiled_ != nullptr;
 }
 

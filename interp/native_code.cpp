@@ -8,8 +8,11 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string_view>
 #include <unordered_map>
+
+#include "interp/op_writes.h"
 
 namespace glint::native {
 namespace {
@@ -51,11 +54,17 @@ const Module& module() {
         errors += std::string(errors.empty() ? "" : "; ") + (error != nullptr ? error : candidate);
         continue;
       }
+      const auto fingerprint = reinterpret_cast<InterfaceFingerprint>(dlsym(handle, kInterfaceFingerprintSymbol));
+      if (fingerprint == nullptr || fingerprint() != interface_fingerprint()) {
+        errors += std::string(errors.empty() ? "" : "; ") + candidate + " was built from other sources than glint";
+        dlclose(handle);
+        continue;
+      }
       result.compile = reinterpret_cast<CompileRegions>(dlsym(handle, kCompileRegionsSymbol));
       result.describe = reinterpret_cast<DescribeCompiler>(dlsym(handle, kDescribeCompilerSymbol));
       if (result.compile != nullptr && result.describe != nullptr) return result;
       result.compile = nullptr;
-      errors += "; " + candidate + " lacks the compiler's functions";
+      errors += std::string(errors.empty() ? "" : "; ") + candidate + " lacks the compiler's functions";
     }
     result.failure = std::string(kModuleFileName) + " could not be opened: " + errors;
     return result;
@@ -86,9 +95,37 @@ uint64_t hash_code(const Instruction* code, uint32_t size, const uint32_t* steps
   return hash;
 }
 
+// A code's regions with the registers each leaves unstored, which the
+// compiled functions depend on as much as on the code.
+struct PlannedRegions {
+  std::vector<RegionSpan> spans;
+  std::vector<std::vector<uint32_t>> unstored;  // per span; spans point into these
+
+  bool operator==(const PlannedRegions& other) const {
+    if (spans.size() != other.spans.size() || unstored != other.unstored) return false;
+    for (size_t i = 0; i < spans.size(); ++i) {
+      if (spans[i].first_pc != other.spans[i].first_pc || spans[i].end_pc != other.spans[i].end_pc) return false;
+    }
+    return true;
+  }
+};
+
+PlannedRegions plan_regions(const Program& program, const Instruction* code, uint32_t size) {
+  PlannedRegions plan;
+  plan.spans = find_regions(code, size);
+  const std::vector<RegisterUse> uses = register_uses(program, std::vector<Instruction>(code, code + size));
+  for (const RegionSpan& span : plan.spans) plan.unstored.push_back(unstored_registers(uses, code, span));
+  for (size_t i = 0; i < plan.spans.size(); ++i) {
+    plan.spans[i].unstored = plan.unstored[i].data();
+    plan.spans[i].unstored_count = static_cast<uint32_t>(plan.unstored[i].size());
+  }
+  return plan;
+}
+
 struct CacheEntry {
   std::vector<Instruction> code;
   std::vector<uint32_t> steps;
+  PlannedRegions plan;
   std::shared_ptr<const CompiledCode> compiled;  // null: compiling failed, or nothing to compile
 };
 
@@ -96,8 +133,9 @@ std::mutex cache_mutex;
 std::unordered_map<uint64_t, std::vector<CacheEntry>> cache;
 std::string last_failure;  // guarded by cache_mutex
 
-std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t size, const uint32_t* steps) {
-  const std::vector<RegionSpan> spans = find_regions(code, size);
+std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t size, const uint32_t* steps,
+                                            const PlannedRegions& plan) {
+  const std::vector<RegionSpan>& spans = plan.spans;
   if (spans.empty()) return nullptr;
   const Module& opened = module();
   if (opened.compile == nullptr) return nullptr;
@@ -158,24 +196,53 @@ std::optional<CompilePolicy> environment_policy() {
 
 }  // namespace
 
+std::vector<uint32_t> unstored_registers(const std::vector<RegisterUse>& uses, const Instruction* code,
+                                         const RegionSpan& span) {
+  std::set<uint32_t> written;
+  std::vector<uint32_t> read_after_write(uses.size(), 0);
+  std::vector<bool> read_before_write(uses.size(), false);
+  for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
+    const Instruction& instruction = code[pc];
+    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+    for (int k = 0; k < op_source_count(instruction.op); ++k) {
+      if (sources[k] >= uses.size()) continue;
+      if (written.count(sources[k]) != 0) ++read_after_write[sources[k]];
+      else read_before_write[sources[k]] = true;
+    }
+    registers_written(instruction).for_each([&](uint32_t reg) { written.insert(reg); });
+  }
+  std::vector<uint32_t> unstored;
+  for (uint32_t reg : written) {
+    if (reg >= uses.size()) continue;
+    const RegisterUse& use = uses[reg];
+    if (!use.output && !use.ranged && !read_before_write[reg] && read_after_write[reg] == use.reads) {
+      unstored.push_back(reg);
+    }
+  }
+  return unstored;
+}
+
 CompilePolicy compile_policy(CompilePolicy asked) { return environment_policy().value_or(asked); }
 
-std::shared_ptr<const CompiledCode> compiled_code_for(const Instruction* code, uint32_t size, const uint32_t* steps,
-                                                      bool compile_if_new) {
+std::shared_ptr<const CompiledCode> compiled_code_for(const Program& program, const Instruction* code, uint32_t size,
+                                                      const uint32_t* steps, bool compile_if_new) {
   const uint64_t hash = hash_code(code, size, steps);
+  PlannedRegions plan = plan_regions(program, code, size);
   std::lock_guard<std::mutex> lock(cache_mutex);
   std::vector<CacheEntry>& bucket = cache[hash];
   for (const CacheEntry& entry : bucket) {
-    if (entry.code.size() != size) continue;
+    if (entry.code.size() != size || !(entry.plan == plan)) continue;
     bool same = true;
-    for (uint32_t pc = 0; pc < size && same; ++pc) same = same_instruction(entry.code[pc], code[pc]) && entry.steps[pc] == steps[pc];
+    for (uint32_t pc = 0; pc < size && same; ++pc) {
+      same = same_instruction(entry.code[pc], code[pc]) && entry.steps[pc] == steps[pc];
+    }
     if (same) return entry.compiled;
   }
   if (!compile_if_new) return nullptr;
-  CacheEntry entry{std::vector<Instruction>(code, code + size), std::vector<uint32_t>(steps, steps + size),
-                   compile(code, size, steps)};
-  bucket.push_back(entry);
-  return entry.compiled;
+  std::shared_ptr<const CompiledCode> compiled = compile(code, size, steps, plan);
+  bucket.push_back(CacheEntry{std::vector<Instruction>(code, code + size), std::vector<uint32_t>(steps, steps + size),
+                              std::move(plan), compiled});
+  return compiled;
 }
 
 std::string native_code_status() {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "interp/copy_elision.h"
 #include "interp/native/compiler_interface.h"
 #include "interp/program.h"
 
@@ -47,6 +48,12 @@ class CompiledCode {
 // compiled_region_supports(), each with enough data ops to be worth a call.
 std::vector<RegionSpan> find_regions(const Instruction* code, uint32_t size);
 
+// Of the registers `span` writes, those a run for outputs never reads after
+// it: no output, not reached through a range, read only by the region's
+// own ops after it wrote them (uses are register_uses() of the whole code).
+std::vector<uint32_t> unstored_registers(const std::vector<RegisterUse>& uses, const Instruction* code,
+                                         const RegionSpan& span);
+
 // When an executor compiles a code: never, once it has run the code for
 // kWarmUpLanes lanes, or on its first run. The caller asks for one
 // (ExecutionOptions::machine_code); GLINT_MACHINE_CODE=off, auto or now
@@ -56,14 +63,16 @@ CompilePolicy compile_policy(CompilePolicy asked);
 // About a 1000x1000 frame's fragments: fewer do not repay the module's load.
 constexpr uint64_t kWarmUpLanes = uint64_t{1} << 20;
 
-// The compiled regions of `code` (steps[pc] = the program's instructions
-// code[pc] stands for), compiling them if `compile`, else only if some
-// executor already did. Every executor of the same code shares one copy:
-// the cache holds each code whole and compares it whole, so a different
-// program can never be handed another's functions. Null when the code has
-// no region, or nothing could compile (native_code_status() says why).
-std::shared_ptr<const CompiledCode> compiled_code_for(const Instruction* code, uint32_t size, const uint32_t* steps,
-                                                      bool compile);
+// The compiled regions of `code`, a run for outputs' code of `program`
+// (steps[pc] = the program's instructions code[pc] stands for), compiling
+// them if `compile`, else only if some executor already did. Every
+// executor of the same code shares one copy: the cache holds each code
+// whole, with the registers its regions leave unstored, and compares them
+// whole, so a different program can never be handed another's functions.
+// Null when the code has no region, or nothing could compile
+// (native_code_status() says why).
+std::shared_ptr<const CompiledCode> compiled_code_for(const Program& program, const Instruction* code, uint32_t size,
+                                                      const uint32_t* steps, bool compile);
 
 // A line for glint --version: the compiler, or why there is none, and
 // what the environment asks.

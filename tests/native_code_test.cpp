@@ -204,8 +204,8 @@ TEST(NativeCode, EachCodeGetsItsOwnFunctionsAndTheSameCodeSharesThem) {
   const Program& phong = lecture_phong_fragment();
   ElidedCode elided = elide_copies(phong);
   const uint32_t size = static_cast<uint32_t>(elided.code.size());
-  auto first = native::compiled_code_for(elided.code.data(), size, elided.steps.data(), true);
-  auto again = native::compiled_code_for(elided.code.data(), size, elided.steps.data(), false);
+  auto first = native::compiled_code_for(phong, elided.code.data(), size, elided.steps.data(), true);
+  auto again = native::compiled_code_for(phong, elided.code.data(), size, elided.steps.data(), false);
   ASSERT_NE(first, nullptr);
   EXPECT_EQ(first, again);
   // One register renamed in the middle of the code: another program, other functions.
@@ -214,14 +214,14 @@ TEST(NativeCode, EachCodeGetsItsOwnFunctionsAndTheSameCodeSharesThem) {
   ASSERT_FALSE(spans.empty());
   Instruction& edited = changed[spans.back().end_pc - 1];
   edited.a = edited.a == 0 ? 1 : edited.a - 1;
-  EXPECT_EQ(native::compiled_code_for(changed.data(), size, elided.steps.data(), false), nullptr);
-  auto other = native::compiled_code_for(changed.data(), size, elided.steps.data(), true);
+  EXPECT_EQ(native::compiled_code_for(phong, changed.data(), size, elided.steps.data(), false), nullptr);
+  auto other = native::compiled_code_for(phong, changed.data(), size, elided.steps.data(), true);
   ASSERT_NE(other, nullptr);
   EXPECT_NE(other, first);
   // The same code with other step counts charges the budget otherwise: not shared either.
   std::vector<uint32_t> steps = elided.steps;
   steps[spans.front().first_pc] += 1;
-  EXPECT_EQ(native::compiled_code_for(elided.code.data(), size, steps.data(), false), nullptr);
+  EXPECT_EQ(native::compiled_code_for(phong, elided.code.data(), size, steps.data(), false), nullptr);
 }
 
 // With every budget from a few steps to past the end, the compiled run

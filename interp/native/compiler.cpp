@@ -52,9 +52,9 @@ class RegionEmitter {
   }
 
   void emit(const Instruction& in);
-  // Stores every register the region wrote; `keep` (null when every lane is
-  // active) says which lanes take the new value.
-  void store_written(llvm::Value* keep);
+  // Stores every register the region wrote but those of `span.unstored`;
+  // `keep` (null when every lane is active) says which lanes take the new value.
+  void store_written(llvm::Value* keep, const RegionSpan& span);
 
  private:
   llvm::Value* address(uint32_t reg) {
@@ -239,8 +239,10 @@ void RegionEmitter::emit(const Instruction& in) {
   }
 }
 
-void RegionEmitter::store_written(llvm::Value* keep) {
+void RegionEmitter::store_written(llvm::Value* keep, const RegionSpan& span) {
+  const std::set<uint32_t> unstored(span.unstored, span.unstored + span.unstored_count);
   for (uint32_t reg : written_) {
+    if (unstored.count(reg) != 0) continue;
     llvm::Value* value = values_[reg];
     llvm::Value* target = address(reg);
     if (keep != nullptr) {
@@ -288,7 +290,7 @@ void emit_region_function(llvm::Module& module, const std::string& name, const I
           vector, builder.CreateBitCast(element, llvm::PointerType::getUnqual(vector)), llvm::MaybeAlign(4));
       keep = builder.CreateICmpNE(bits, llvm::Constant::getNullValue(vector));
     }
-    emitter.store_written(keep);
+    emitter.store_written(keep, span);
     llvm::Value* next = builder.CreateAdd(chunk, builder.getInt64(1));
     chunk->addIncoming(next, builder.GetInsertBlock());
     builder.CreateCondBr(builder.CreateICmpULT(next, builder.getInt64(kChunks)), loops[masked], exit);
@@ -383,6 +385,10 @@ extern "C" __attribute__((visibility("default"))) int glint_native_compile_regio
     functions[i] = reinterpret_cast<RegionFunction>(symbol->getAddress());
   }
   return 0;
+}
+
+extern "C" __attribute__((visibility("default"))) uint64_t glint_native_interface_fingerprint() {
+  return glint::native::interface_fingerprint();
 }
 
 extern "C" __attribute__((visibility("default"))) const char* glint_native_describe() {

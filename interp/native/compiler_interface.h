@@ -17,6 +17,10 @@ namespace glint::native {
 struct RegionSpan {
   uint32_t first_pc = 0;
   uint32_t end_pc = 0;
+  // Registers the region writes that no one reads after it: their values
+  // stay in vector registers and are never stored.
+  const uint32_t* unstored = nullptr;
+  uint32_t unstored_count = 0;
 };
 
 // Runs one region over a batch's 64 lanes of the 32-bit register file
@@ -31,6 +35,25 @@ using CompileRegions = int (*)(const Instruction* code, const RegionSpan* spans,
 // A line for glint --version: the compiler and the CPU it targets.
 using DescribeCompiler = const char* (*)();
 
+// What both sides were built with: the op table and the layout of these
+// types. The loader opens a module only if its fingerprint is the
+// executor's, so a module left from other sources is never run.
+constexpr uint64_t interface_fingerprint() {
+  uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](uint64_t value) { hash = (hash ^ value) * 1099511628211ull; };
+  for (const op_table::OpFacts& facts : op_table::kOpFacts) {
+    for (const char* c = facts.mnemonic; *c != 0; ++c) mix(static_cast<uint64_t>(*c));
+    mix(static_cast<uint64_t>(facts.source_count));
+    mix(static_cast<uint64_t>(facts.writes));
+  }
+  mix(sizeof(Instruction));
+  mix(sizeof(RegionSpan));
+  mix(3);  // the version of these functions' signatures
+  return hash;
+}
+using InterfaceFingerprint = uint64_t (*)();
+
+inline constexpr const char* kInterfaceFingerprintSymbol = "glint_native_interface_fingerprint";
 inline constexpr const char* kCompileRegionsSymbol = "glint_native_compile_regions";
 inline constexpr const char* kDescribeCompilerSymbol = "glint_native_describe";
 inline constexpr const char* kModuleFileName = "libglint_native.so";
