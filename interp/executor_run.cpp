@@ -283,11 +283,10 @@ __attribute__((always_inline)) inline ExecutionError Executor::run_code(const Ex
   uint32_t pc = 0;
   while (pc < end) {
     if constexpr (kMayRunCompiled) {
-      // A region the budget cannot cover runs op by op, to stop where run() would.
+      // A region the budget may not cover runs op by op, to stop where run() would.
       const native::CompiledRegion* region = compiled != nullptr ? compiled->region_at(pc) : nullptr;
       if (region != nullptr && steps + region->steps <= budget) {
-        region->function(&registers[0].u, active_bits_, all_active_ ? 1 : 0);
-        steps += region->steps;
+        steps += region->function(&registers[0].u, active_, all_active_ ? 1 : 0);
         pc = region->end_pc;
         continue;
       }

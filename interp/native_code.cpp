@@ -17,8 +17,11 @@
 namespace glint::native {
 namespace {
 
-// A region replaces this many dispatches or more; a shorter one saves
-// less than the call costs.
+// A region computes with this many ops or more (an if, else or endif
+// counts, as the masks it saves); with fewer it saves less than its call
+// costs. Moves do not count: a region copies a register as the executor
+// does (the lecture's Gouraud fragment shader, four moves, drew 10% slower
+// as a region).
 constexpr int kMinimumRegionOps = 3;
 
 // The opened module's two functions, or why there are none.
@@ -141,7 +144,7 @@ std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t si
   if (opened.compile == nullptr) return nullptr;
   std::vector<RegionFunction> functions(spans.size(), nullptr);
   char message[512] = {};
-  if (opened.compile(code, spans.data(), spans.size(), functions.data(), message, sizeof message) != 0) {
+  if (opened.compile(code, steps, spans.data(), spans.size(), functions.data(), message, sizeof message) != 0) {
     last_failure = message;
     return nullptr;
   }
@@ -158,22 +161,66 @@ std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t si
 
 }  // namespace
 
+// A region starts anywhere and grows while its ops are supported and every
+// else and endif in it closes an if it opened; it ends after its last
+// point outside every if. Scanning goes on after what stopped it: past an
+// op the executor runs, or inside the if left open.
 std::vector<RegionSpan> find_regions(const Instruction* code, uint32_t size) {
   std::vector<RegionSpan> spans;
   uint32_t pc = 0;
   while (pc < size) {
-    if (!compiled_region_supports(code[pc].op)) {
-      ++pc;
-      continue;
-    }
     const uint32_t first = pc;
-    int data_ops = 0;
-    for (; pc < size && compiled_region_supports(code[pc].op); ++pc) {
-      data_ops += code[pc].op != Op::Nop && code[pc].op != Op::Statement;
+    int depth = 0, counted = 0, counted_when_closed = 0;
+    uint32_t closed_end = pc;
+    for (; pc < size; ++pc) {
+      const Op op = code[pc].op;
+      if (!compiled_region_supports(op)) break;
+      if ((op == Op::Else || op == Op::EndIf) && depth == 0) break;
+      depth += op == Op::IfBegin ? 1 : op == Op::EndIf ? -1 : 0;
+      counted += op != Op::Nop && op != Op::Statement && op != Op::Move;
+      if (depth == 0) {
+        closed_end = pc + 1;
+        counted_when_closed = counted;
+      }
     }
-    if (data_ops >= kMinimumRegionOps) spans.push_back(RegionSpan{first, pc});
+    if (counted_when_closed >= kMinimumRegionOps) spans.push_back(RegionSpan{first, closed_end});
+    pc = depth > 0 ? closed_end + 1 : pc + 1;
   }
   return spans;
+}
+
+std::vector<uint32_t> unstored_registers(const std::vector<RegisterUse>& uses, const Instruction* code,
+                                         const RegionSpan& span) {
+  // A write inside an if does not reach the lanes that skipped it, which
+  // read on what the register held before: only writes outside every if
+  // make later reads the region's own.
+  std::set<uint32_t> written, written_for_every_lane;
+  std::vector<uint32_t> read_after_write(uses.size(), 0);
+  std::vector<bool> read_before_write(uses.size(), false);
+  int depth = 0;
+  for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
+    const Instruction& instruction = code[pc];
+    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
+    for (int k = 0; k < op_source_count(instruction.op); ++k) {
+      if (sources[k] >= uses.size()) continue;
+      if (written_for_every_lane.count(sources[k]) != 0) ++read_after_write[sources[k]];
+      else read_before_write[sources[k]] = true;
+    }
+    registers_written(instruction).for_each([&](uint32_t reg) {
+      written.insert(reg);
+      if (depth == 0) written_for_every_lane.insert(reg);
+    });
+    depth += instruction.op == Op::IfBegin ? 1 : instruction.op == Op::EndIf ? -1 : 0;
+  }
+  std::vector<uint32_t> unstored;
+  for (uint32_t reg : written) {
+    if (reg >= uses.size()) continue;
+    const RegisterUse& use = uses[reg];
+    if (!use.output && !use.ranged && !read_before_write[reg] && read_after_write[reg] == use.reads) {
+      unstored.push_back(reg);
+    }
+  }
+  return unstored;
 }
 
 namespace {
@@ -195,32 +242,6 @@ std::optional<CompilePolicy> environment_policy() {
 }
 
 }  // namespace
-
-std::vector<uint32_t> unstored_registers(const std::vector<RegisterUse>& uses, const Instruction* code,
-                                         const RegionSpan& span) {
-  std::set<uint32_t> written;
-  std::vector<uint32_t> read_after_write(uses.size(), 0);
-  std::vector<bool> read_before_write(uses.size(), false);
-  for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
-    const Instruction& instruction = code[pc];
-    const uint32_t sources[] = {instruction.a, instruction.b, instruction.c, instruction.d};
-    for (int k = 0; k < op_source_count(instruction.op); ++k) {
-      if (sources[k] >= uses.size()) continue;
-      if (written.count(sources[k]) != 0) ++read_after_write[sources[k]];
-      else read_before_write[sources[k]] = true;
-    }
-    registers_written(instruction).for_each([&](uint32_t reg) { written.insert(reg); });
-  }
-  std::vector<uint32_t> unstored;
-  for (uint32_t reg : written) {
-    if (reg >= uses.size()) continue;
-    const RegisterUse& use = uses[reg];
-    if (!use.output && !use.ranged && !read_before_write[reg] && read_after_write[reg] == use.reads) {
-      unstored.push_back(reg);
-    }
-  }
-  return unstored;
-}
 
 CompilePolicy compile_policy(CompilePolicy asked) { return environment_policy().value_or(asked); }
 

@@ -24,7 +24,7 @@ namespace glint::native {
 
 struct CompiledRegion {
   uint32_t end_pc = 0;     // the first instruction after the region
-  uint64_t steps = 0;      // the program's instructions it stands for, for the step budget
+  uint64_t steps = 0;      // the most the function can count (every branch taken), for the step budget
   RegionFunction function = nullptr;
 };
 

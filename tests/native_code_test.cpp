@@ -6,6 +6,7 @@
 // code its own functions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -44,11 +45,18 @@ struct NamedProgram {
 // shaders with three.js's prelude: both stages of each.
 std::vector<NamedProgram> programs_to_compare() {
   std::vector<NamedProgram> programs;
+  // A shader case may be one that must fail to compile; a page's shaders must not.
   auto add = [&programs](const std::string& name, const ShaderPair& pair, bool raw) {
     MaterialOptions options;
     options.raw = raw;
+    options.vertex_colors = !raw;  // the pages' vertex shaders read three.js's color attribute
     CompiledPair compiled = compile_pair(pair, options);
-    if (!compiled.ok()) return;
+    if (!compiled.ok()) {
+      std::string diagnostics;
+      for (const Diagnostic& diagnostic : compiled.diagnostics) diagnostics += format_diagnostic(diagnostic) + "\n";
+      EXPECT_TRUE(raw) << name << " does not compile:\n" << diagnostics;
+      return;
+    }
     programs.push_back({name + " (vertex)", compiled.vertex});
     programs.push_back({name + " (fragment)", compiled.fragment});
   };
@@ -159,45 +167,73 @@ TEST(NativeCode, TheCompilerModuleLoadsAndSaysWhatItIs) {
 TEST(NativeCode, EveryShaderRunsToTheExecutorsBits) {
   const std::vector<NamedProgram> programs = programs_to_compare();
   ASSERT_GT(programs.size(), 100u);
-  size_t with_regions = 0;
+  size_t fragment_programs = 0, with_regions = 0;
   for (size_t i = 0; i < programs.size(); ++i) {
     const Program& program = programs[i].program;
     Executor probe(program);
     probe.run_for_outputs(LaneMask{1}, options_with(native::CompilePolicy::Now, 200000));
-    with_regions += probe.compiled_regions() != 0;
+    if (program.stage == Stage::Fragment) {
+      ++fragment_programs;
+      with_regions += probe.compiled_regions() != 0;
+    }
     for (uint32_t seed = 0; seed < 3; ++seed) expect_same_runs(programs[i], static_cast<uint32_t>(i * 17 + seed));
   }
-  // Most shaders have a straight run worth compiling; if none did, this test would compare nothing.
-  EXPECT_GT(with_regions, programs.size() / 2);
+  // Most fragment shaders have a region worth compiling (the trivial vertex
+  // shader, moves only, has none); if none did, this test would compare nothing.
+  EXPECT_GT(with_regions, fragment_programs / 2);
   EXPECT_EQ(native::native_code_status().find("did not compile"), std::string::npos) << native::native_code_status();
 }
 
 // The lecture's Phong fragment shader, compiled through the pipeline's code.
 const Program& lecture_phong_fragment() {
-  static const CompiledPair compiled = compile_pair(
-      load_page(std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag"), {});
+  static const CompiledPair compiled = [] {
+    MaterialOptions with_colors;
+    with_colors.vertex_colors = true;
+    return compile_pair(
+        load_page(std::string(GLINT_SOURCE_DIR) + "/samples/w06_task2_phong.html#phong.vert,phong_phong.frag"),
+        with_colors);
+  }();
+  EXPECT_TRUE(compiled.ok());
   return compiled.fragment;
 }
 
-TEST(NativeCode, RegionsHoldOnlyDataOpsTheCompilerSpells) {
-  const Program& program = lecture_phong_fragment();
-  const ElidedCode elided = elide_copies(program);
-  const std::vector<native::RegionSpan> spans =
-      native::find_regions(elided.code.data(), static_cast<uint32_t>(elided.code.size()));
-  ASSERT_FALSE(spans.empty());
-  uint32_t previous_end = 0;
-  for (const native::RegionSpan& span : spans) {
-    EXPECT_GE(span.first_pc, previous_end);
-    EXPECT_LT(span.first_pc, span.end_pc);
-    for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
-      EXPECT_TRUE(native::compiled_region_supports(elided.code[pc].op)) << op_mnemonic(elided.code[pc].op);
+// Regions of the lecture's Toon shader, whose bands are an if-else chain,
+// and of Cook-Torrance, whose if holds exp and pow, which stay outside.
+TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
+  const std::string reference = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/reference.html#phong.vert,";
+  size_t regions_with_ifs = 0;
+  for (const std::string& fragment : {"toon.frag", "cook_torrance.frag"}) {
+    MaterialOptions with_colors;
+    with_colors.vertex_colors = true;  // the assignment's vertex shader reads three.js's color attribute
+    const CompiledPair compiled = compile_pair(load_page(reference + fragment), with_colors);
+    std::string diagnostics;
+    for (const Diagnostic& diagnostic : compiled.diagnostics) diagnostics += format_diagnostic(diagnostic) + "\n";
+    ASSERT_TRUE(compiled.ok()) << fragment << "\n" << diagnostics;
+    const ElidedCode elided = elide_copies(compiled.fragment);
+    const std::vector<native::RegionSpan> spans =
+        native::find_regions(elided.code.data(), static_cast<uint32_t>(elided.code.size()));
+    ASSERT_FALSE(spans.empty()) << fragment;
+    uint32_t previous_end = 0;
+    for (const native::RegionSpan& span : spans) {
+      EXPECT_GE(span.first_pc, previous_end);
+      EXPECT_LT(span.first_pc, span.end_pc);
+      int depth = 0;
+      for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
+        const Op op = elided.code[pc].op;
+        EXPECT_TRUE(native::compiled_region_supports(op)) << fragment << ": " << op_mnemonic(op);
+        if (op == Op::IfBegin) ++depth;
+        if (op == Op::Else || op == Op::EndIf) EXPECT_GT(depth, 0) << fragment << ": an else or endif of an outer if";
+        if (op == Op::EndIf) --depth;
+      }
+      EXPECT_EQ(depth, 0) << fragment << ": an if left open at pc " << span.end_pc;
+      regions_with_ifs += elided.code[span.first_pc].op == Op::IfBegin || depth != 0 ||
+                          std::any_of(elided.code.begin() + span.first_pc, elided.code.begin() + span.end_pc,
+                                      [](const Instruction& in) { return in.op == Op::IfBegin; });
+      previous_end = span.end_pc;
     }
-    // A region ends at an op it cannot hold, or at the code's end.
-    if (span.end_pc < elided.code.size()) {
-      EXPECT_FALSE(native::compiled_region_supports(elided.code[span.end_pc].op));
-    }
-    previous_end = span.end_pc;
   }
+  // Toon's whole band chain is one region.
+  EXPECT_GE(regions_with_ifs, 1u);
 }
 
 TEST(NativeCode, EachCodeGetsItsOwnFunctionsAndTheSameCodeSharesThem) {

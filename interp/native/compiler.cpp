@@ -45,8 +45,16 @@ constexpr unsigned kChunks = kLanes / kWidth;
 // and which of them it wrote.
 class RegionEmitter {
  public:
-  RegionEmitter(llvm::IRBuilder<>& builder, llvm::Value* registers, llvm::Value* lane_offset)
-      : builder_(builder), registers_(registers), lane_offset_(lane_offset) {
+  // `active` is the chunk's mask of lanes the region runs for; each if's
+  // branches set `branch_taken[k]` (i32 on the stack) where a lane took
+  // branch k, counted in the order the region opens them.
+  RegionEmitter(llvm::IRBuilder<>& builder, llvm::Value* registers, llvm::Value* lane_offset, llvm::Value* active,
+                const std::vector<llvm::Value*>& branch_taken)
+      : builder_(builder),
+        registers_(registers),
+        lane_offset_(lane_offset),
+        active_(active),
+        branch_taken_(branch_taken) {
     int_vector_ = llvm::FixedVectorType::get(builder.getInt32Ty(), kWidth);
     float_vector_ = llvm::FixedVectorType::get(builder.getFloatTy(), kWidth);
   }
@@ -129,20 +137,103 @@ class RegionEmitter {
     return sum;
   }
 
+  // An open if: the lanes on each side, and the registers' values before it
+  // and at the end of its then-branch.
+  struct OpenIf {
+    llvm::Value* entry = nullptr;
+    llvm::Value* then_lanes = nullptr;
+    llvm::Value* else_lanes = nullptr;
+    std::map<uint32_t, llvm::Value*> before;
+    std::map<uint32_t, llvm::Value*> after_then;
+    bool in_else = false;
+  };
+  void begin_if(uint32_t condition);
+  void begin_else();
+  void end_if();
+  // branch_taken[branch] |= (some lane of `lanes` is set).
+  void note_taken(int branch, llvm::Value* lanes) {
+    llvm::Value* any = builder_.CreateICmpNE(builder_.CreateBitCast(lanes, builder_.getIntNTy(kWidth)),
+                                             builder_.getIntN(kWidth, 0));
+    llvm::Value* flag = branch_taken_[static_cast<size_t>(branch)];
+    llvm::Value* taken = builder_.CreateLoad(builder_.getInt32Ty(), flag);
+    builder_.CreateStore(builder_.CreateOr(taken, builder_.CreateZExt(any, builder_.getInt32Ty())), flag);
+  }
+
   llvm::IRBuilder<>& builder_;
   llvm::Value* registers_;
   llvm::Value* lane_offset_;
+  llvm::Value* active_;
+  const std::vector<llvm::Value*>& branch_taken_;
+  std::vector<OpenIf> open_ifs_;
+  int next_branch_ = 0;
   llvm::FixedVectorType* int_vector_;
   llvm::FixedVectorType* float_vector_;
   std::map<uint32_t, llvm::Value*> values_;
   std::set<uint32_t> written_;
 };
 
+// The then-branch runs on entry & condition, the else-branch on entry &
+// !condition (the executor's held and remaining lanes). Each branch
+// computes every lane; end_if keeps, per lane, the value of the branch the
+// lane took, or the value from before the if where that branch left the
+// register alone, so a lane that took neither keeps its own.
+void RegionEmitter::begin_if(uint32_t condition) {
+  OpenIf opened;
+  opened.entry = active_;
+  llvm::Value* truth_of = truth(bits(condition));
+  opened.then_lanes = builder_.CreateAnd(active_, truth_of);
+  opened.else_lanes = builder_.CreateAnd(active_, builder_.CreateNot(truth_of));
+  opened.before = values_;
+  note_taken(next_branch_++, opened.then_lanes);
+  active_ = opened.then_lanes;
+  open_ifs_.push_back(std::move(opened));
+}
+
+void RegionEmitter::begin_else() {
+  OpenIf& open = open_ifs_.back();
+  open.after_then = values_;
+  open.in_else = true;
+  values_ = open.before;
+  note_taken(next_branch_++, open.else_lanes);
+  active_ = open.else_lanes;
+}
+
+void RegionEmitter::end_if() {
+  OpenIf open = std::move(open_ifs_.back());
+  open_ifs_.pop_back();
+  const std::map<uint32_t, llvm::Value*> after_else = open.in_else ? values_ : open.before;
+  const std::map<uint32_t, llvm::Value*> after_then = open.in_else ? open.after_then : values_;
+  values_ = open.before;
+  // A register neither branch wrote before the if still holds, in memory, its value from before the region.
+  auto value_in = [&](const std::map<uint32_t, llvm::Value*>& branch, uint32_t reg) {
+    auto found = branch.find(reg);
+    return found != branch.end() ? found->second : bits(reg);
+  };
+  std::set<uint32_t> changed;
+  for (const auto& [reg, value] : after_then) {
+    auto was = open.before.find(reg);
+    if (was == open.before.end() || was->second != value) changed.insert(reg);
+  }
+  for (const auto& [reg, value] : after_else) {
+    auto was = open.before.find(reg);
+    if (was == open.before.end() || was->second != value) changed.insert(reg);
+  }
+  for (uint32_t reg : changed) {
+    llvm::Value* then_value = value_in(after_then, reg);
+    llvm::Value* else_value = value_in(after_else, reg);
+    values_[reg] = then_value == else_value ? then_value : select(open.then_lanes, then_value, else_value);
+  }
+  active_ = open.entry;
+}
+
 void RegionEmitter::emit(const Instruction& in) {
   const uint32_t dst = in.dst;
   switch (in.op) {
     case Op::Nop:
     case Op::Statement: return;
+    case Op::IfBegin: begin_if(in.a); return;
+    case Op::Else: begin_else(); return;
+    case Op::EndIf: end_if(); return;
     case Op::Move: write_bits(dst, bits(in.a)); return;
     case Op::Select: write_bits(dst, select(truth(bits(in.a)), bits(in.b), bits(in.c))); return;
     case Op::FloatNegate: write_real(dst, builder_.CreateFNeg(real(in.a))); return;
@@ -253,25 +344,62 @@ void RegionEmitter::store_written(llvm::Value* keep, const RegionSpan& span) {
   }
 }
 
-// void region(i32* registers, i32* active_bits, i32 all_active): the body
-// runs in one of two loops over the chunks, unmasked or blending.
-void emit_region_function(llvm::Module& module, const std::string& name, const Instruction* code, RegionSpan span) {
+// The steps a region counts: `always` wherever it runs, and branch k's
+// only when some lane took it; branches numbered as the region opens them.
+struct RegionSteps {
+  uint64_t always = 0;
+  std::vector<uint64_t> branch;
+};
+
+// An if and its else are counted where the if is: the executor reaches
+// the else or the endif whether or not a lane took the then-branch.
+RegionSteps count_steps(const Instruction* code, const uint32_t* steps, RegionSpan span) {
+  RegionSteps counted;
+  std::vector<int> open;  // the innermost branch last; none at the top
+  auto count = [&](uint64_t value) {
+    if (open.empty()) counted.always += value;
+    else counted.branch[static_cast<size_t>(open.back())] += value;
+  };
+  for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
+    const Op op = code[pc].op;
+    if (op == Op::Else || op == Op::EndIf) open.pop_back();
+    count(steps[pc]);
+    if (op == Op::IfBegin || op == Op::Else) {
+      open.push_back(static_cast<int>(counted.branch.size()));
+      counted.branch.push_back(0);
+    }
+  }
+  return counted;
+}
+
+// u64 region(i32* registers, u64 active_lanes, i32 all_active): the body
+// runs in one of two loops over the chunks, storing every lane or
+// blending by active_lanes, and the function returns the steps counted.
+void emit_region_function(llvm::Module& module, const std::string& name, const Instruction* code,
+                          const uint32_t* steps, RegionSpan span) {
   llvm::LLVMContext& context = module.getContext();
   llvm::IRBuilder<> builder(context);
   llvm::Type* int_pointer = llvm::PointerType::getUnqual(builder.getInt32Ty());
-  llvm::FunctionType* type =
-      llvm::FunctionType::get(builder.getVoidTy(), {int_pointer, int_pointer, builder.getInt32Ty()}, false);
+  llvm::FunctionType* type = llvm::FunctionType::get(
+      builder.getInt64Ty(), {int_pointer, builder.getInt64Ty(), builder.getInt32Ty()}, false);
   llvm::Function* function = llvm::Function::Create(type, llvm::Function::ExternalLinkage, name, module);
   function->addFnAttr("denormal-fp-math", "preserve-sign,preserve-sign");
   function->addFnAttr("denormal-fp-math-f32", "preserve-sign,preserve-sign");
   function->addFnAttr(llvm::Attribute::NoUnwind);
   llvm::Value* registers = function->getArg(0);
-  llvm::Value* active_bits = function->getArg(1);
+  llvm::Value* active_lanes = function->getArg(1);
   llvm::Value* all_active = function->getArg(2);
+  const RegionSteps counted = count_steps(code, steps, span);
 
   llvm::BasicBlock* entry = llvm::BasicBlock::Create(context, "entry", function);
   llvm::BasicBlock* exit = llvm::BasicBlock::Create(context, "exit", function);
   builder.SetInsertPoint(entry);
+  std::vector<llvm::Value*> branch_taken;
+  for (size_t branch = 0; branch < counted.branch.size(); ++branch) {
+    llvm::Value* flag = builder.CreateAlloca(builder.getInt32Ty());
+    builder.CreateStore(builder.getInt32(0), flag);
+    branch_taken.push_back(flag);
+  }
   llvm::BasicBlock* loops[2] = {llvm::BasicBlock::Create(context, "unmasked", function),
                                 llvm::BasicBlock::Create(context, "masked", function)};
   builder.CreateCondBr(builder.CreateICmpNE(all_active, builder.getInt32(0)), loops[0], loops[1]);
@@ -280,23 +408,26 @@ void emit_region_function(llvm::Module& module, const std::string& name, const I
     llvm::PHINode* chunk = builder.CreatePHI(builder.getInt64Ty(), 2);
     chunk->addIncoming(builder.getInt64(0), entry);
     llvm::Value* lane_offset = builder.CreateMul(chunk, builder.getInt64(kWidth));
-    RegionEmitter emitter(builder, registers, lane_offset);
+    // This chunk's eight bits of active_lanes, one per lane.
+    llvm::Value* chunk_bits = builder.CreateTrunc(builder.CreateLShr(active_lanes, lane_offset), builder.getIntNTy(kWidth));
+    llvm::Value* active = builder.CreateBitCast(chunk_bits, llvm::FixedVectorType::get(builder.getInt1Ty(), kWidth));
+    RegionEmitter emitter(builder, registers, lane_offset, active, branch_taken);
     for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) emitter.emit(code[pc]);
-    llvm::Value* keep = nullptr;
-    if (masked != 0) {
-      llvm::Type* vector = llvm::FixedVectorType::get(builder.getInt32Ty(), kWidth);
-      llvm::Value* element = builder.CreateInBoundsGEP(builder.getInt32Ty(), active_bits, lane_offset);
-      llvm::Value* bits = builder.CreateAlignedLoad(
-          vector, builder.CreateBitCast(element, llvm::PointerType::getUnqual(vector)), llvm::MaybeAlign(4));
-      keep = builder.CreateICmpNE(bits, llvm::Constant::getNullValue(vector));
-    }
-    emitter.store_written(keep, span);
+    emitter.store_written(masked != 0 ? active : nullptr, span);
     llvm::Value* next = builder.CreateAdd(chunk, builder.getInt64(1));
     chunk->addIncoming(next, builder.GetInsertBlock());
     builder.CreateCondBr(builder.CreateICmpULT(next, builder.getInt64(kChunks)), loops[masked], exit);
   }
   builder.SetInsertPoint(exit);
-  builder.CreateRetVoid();
+  llvm::Value* total = builder.getInt64(counted.always);
+  for (size_t branch = 0; branch < counted.branch.size(); ++branch) {
+    if (counted.branch[branch] == 0) continue;
+    llvm::Value* taken = builder.CreateLoad(builder.getInt32Ty(), branch_taken[branch]);
+    llvm::Value* steps_if_taken = builder.CreateMul(builder.CreateZExt(taken, builder.getInt64Ty()),
+                                                    builder.getInt64(counted.branch[branch]));
+    total = builder.CreateAdd(total, steps_if_taken);
+  }
+  builder.CreateRet(total);
 }
 
 // One JIT for the process: compiled code lives as long as the process, as
@@ -352,7 +483,7 @@ void write_message(char* message, size_t size, const std::string& text) {
 }  // namespace glint::native
 
 extern "C" __attribute__((visibility("default"))) int glint_native_compile_regions(
-    const glint::Instruction* code, const glint::native::RegionSpan* spans, size_t span_count,
+    const glint::Instruction* code, const uint32_t* steps, const glint::native::RegionSpan* spans, size_t span_count,
     glint::native::RegionFunction* functions, char* message, size_t message_size) {
   using namespace glint::native;
   std::lock_guard<std::mutex> lock(compile_mutex());
@@ -365,7 +496,7 @@ extern "C" __attribute__((visibility("default"))) int glint_native_compile_regio
   const std::string prefix = "glint_region_" + std::to_string(jit.next_module++) + "_";
   auto module = std::make_unique<llvm::Module>(prefix, *context);
   module->setDataLayout(jit.jit->getDataLayout());
-  for (size_t i = 0; i < span_count; ++i) emit_region_function(*module, prefix + std::to_string(i), code, spans[i]);
+  for (size_t i = 0; i < span_count; ++i) emit_region_function(*module, prefix + std::to_string(i), code, steps, spans[i]);
   std::string problems;
   llvm::raw_string_ostream stream(problems);
   if (llvm::verifyModule(*module, &stream)) {

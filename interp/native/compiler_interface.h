@@ -12,8 +12,8 @@
 
 namespace glint::native {
 
-// Instructions [first_pc, end_pc) of a code: straight-line data ops that
-// compiled_region_supports() accepts, between control ops.
+// Instructions [first_pc, end_pc) of a code: ops that
+// compiled_region_supports() accepts, with every if they open closed.
 struct RegionSpan {
   uint32_t first_pc = 0;
   uint32_t end_pc = 0;
@@ -24,14 +24,17 @@ struct RegionSpan {
 };
 
 // Runs one region over a batch's 64 lanes of the 32-bit register file
-// (register r's lanes at registers + r * 64), as the executor would op by op:
-// where all_active is 0, only lanes whose active_bits are ~0u are stored.
-using RegionFunction = void (*)(uint32_t* registers, const uint32_t* active_bits, int32_t all_active);
+// (register r's lanes at registers + r * 64), as the executor would op by
+// op, for the lanes set in active_lanes: where all_active is 0, only those
+// are stored. Returns the steps the executor would have counted, in which
+// an if's branch counts only when some active lane took it.
+using RegionFunction = uint64_t (*)(uint32_t* registers, uint64_t active_lanes, int32_t all_active);
 
-// Compiles each span of `code` to a RegionFunction, in `functions`. Returns
-// 0, or 1 with a one-line reason in `message`. Thread-safe.
-using CompileRegions = int (*)(const Instruction* code, const RegionSpan* spans, size_t span_count,
-                               RegionFunction* functions, char* message, size_t message_size);
+// Compiles each span of `code` to a RegionFunction, in `functions`;
+// steps[pc] is what code[pc] counts. Returns 0, or 1 with a one-line
+// reason in `message`. Thread-safe.
+using CompileRegions = int (*)(const Instruction* code, const uint32_t* steps, const RegionSpan* spans,
+                               size_t span_count, RegionFunction* functions, char* message, size_t message_size);
 // A line for glint --version: the compiler and the CPU it targets.
 using DescribeCompiler = const char* (*)();
 
@@ -48,7 +51,7 @@ constexpr uint64_t interface_fingerprint() {
   }
   mix(sizeof(Instruction));
   mix(sizeof(RegionSpan));
-  mix(3);  // the version of these functions' signatures
+  mix(4);  // the version of these functions' signatures
   return hash;
 }
 using InterfaceFingerprint = uint64_t (*)();
@@ -58,15 +61,18 @@ inline constexpr const char* kCompileRegionsSymbol = "glint_native_compile_regio
 inline constexpr const char* kDescribeCompilerSymbol = "glint_native_describe";
 inline constexpr const char* kModuleFileName = "libglint_native.so";
 
-// The data ops a region may hold: those whose every lane reads only its own
+// The ops a region may hold: data ops whose every lane reads only its own
 // lane of its sources, computed by a formula compiler.cpp spells as
-// interp/float_kernels.h does. Ops that call libm or the pow and exp kernels
-// (interp/exponential_lanes.h), read other lanes (derivatives) or other
-// registers by index, sample textures, or divide integers stay with the
-// executor, as do control ops. Statements and nops are skipped over.
+// interp/float_kernels.h does, and ifs. Ops that call libm or the pow and
+// exp kernels (interp/exponential_lanes.h), read other lanes (derivatives)
+// or other registers by index, sample textures, or divide integers stay
+// with the executor, as do the other control ops. An if (with its else)
+// runs predicated: each branch on every lane, its results kept where the
+// lane took it, as the executor's lane masks keep them; a region holds
+// whole ifs only. Statements and nops are skipped over.
 constexpr bool compiled_region_supports(Op op) {
   switch (op) {
-    case Op::Nop: case Op::Statement:
+    case Op::Nop: case Op::Statement: case Op::IfBegin: case Op::Else: case Op::EndIf:
     case Op::Move: case Op::Select:
     case Op::FloatNegate: case Op::FloatAdd: case Op::FloatSubtract: case Op::FloatMultiply: case Op::FloatDivide:
     case Op::Radians: case Op::Degrees: case Op::Sqrt: case Op::InverseSqrt: case Op::Abs: case Op::Sign:
