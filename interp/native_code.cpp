@@ -47,7 +47,8 @@ const Module& module() {
     Module result;
     std::vector<std::string> candidates = {folder_of_this_program() + "/" + kModuleFileName};
 #ifdef GLINT_NATIVE_MODULE_DIR
-    candidates.push_back(std::string(GLINT_NATIVE_MODULE_DIR) + "/" + kModuleFileName);
+    const std::string built = std::string(GLINT_NATIVE_MODULE_DIR) + "/" + kModuleFileName;
+    if (built != candidates.front()) candidates.push_back(built);
 #endif
     std::string errors;
     for (const std::string& candidate : candidates) {
@@ -273,7 +274,7 @@ std::string native_code_status() {
   if (opened.compile == nullptr) return "none: " + opened.failure;
   std::string status = opened.describe();
   if (asked == CompilePolicy::Now) status += ", at a program's first run (GLINT_MACHINE_CODE=now)";
-  else if (asked == CompilePolicy::AfterWarmUp) status += ", once a program has run 2^20 lanes (GLINT_MACHINE_CODE=auto)";
+  else status += ", once a program has run 2^20 lanes (GLINT_MACHINE_CODE=off or now to change)";
   std::lock_guard<std::mutex> lock(cache_mutex);
   if (!last_failure.empty()) status += "; a program did not compile: " + last_failure;
   return status;
