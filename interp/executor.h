@@ -241,6 +241,7 @@ class Executor {
   // of their ops by a float run for outputs; asked for until found or compiled.
   std::shared_ptr<const native::CompiledCode> compiled_;
   bool compile_asked_ = false;
+  bool looked_for_compiled_ = false;  // in the cache, once, on the first run
   uint64_t lanes_before_compiling_ = native::kWarmUpLanes;
   const native::CompiledCode* running_compiled_ = nullptr;
   std::vector<Frame> frames_;  // sized to the deepest nesting, so run() never allocates

@@ -66,10 +66,10 @@ void Executor::find_compiled_code(LaneMask lanes_present, const ExecutionOptions
     return;
   }
   const uint64_t lanes = static_cast<uint64_t>(__builtin_popcountll(lanes_present));
-  const bool first_look = lanes_before_compiling_ == native::kWarmUpLanes;
   lanes_before_compiling_ = lanes >= lanes_before_compiling_ ? 0 : lanes_before_compiling_ - lanes;
   const bool compile = policy == native::CompilePolicy::Now || lanes_before_compiling_ == 0;
-  if (!first_look && !compile) return;
+  if (looked_for_compiled_ && !compile) return;
+  looked_for_compiled_ = true;
   compiled_ = native::compiled_code_for(program_, elided_.instructions, elided_.size, elided_.steps.data(), compile);
   compile_asked_ = compile || compiled_ != nullptr;
 }

@@ -36,6 +36,13 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
+ShaderSource source(const std::string& file, const std::string& text) {
+  ShaderSource made;
+  made.file = file;
+  made.text = text;
+  return made;
+}
+
 struct NamedProgram {
   std::string name;
   Program program;
@@ -63,11 +70,11 @@ std::vector<NamedProgram> programs_to_compare() {
   for (const auto& entry : fs::directory_iterator(fs::path(GLINT_SOURCE_DIR) / "tests" / "shader_cases")) {
     if (entry.path().extension() != ".frag") continue;
     ShaderPair pair;
-    pair.vertex = {"trivial.vert", kTrivialVertex};
-    pair.fragment = {entry.path().filename().string(), read_text(entry.path())};
+    pair.vertex = source("trivial.vert", kTrivialVertex);
+    pair.fragment = source(entry.path().filename().string(), read_text(entry.path()));
     fs::path vertex = entry.path();
     vertex.replace_extension(".vert");
-    if (fs::exists(vertex)) pair.vertex = {vertex.filename().string(), read_text(vertex)};
+    if (fs::exists(vertex)) pair.vertex = source(vertex.filename().string(), read_text(vertex));
     add(entry.path().filename().string(), pair, true);
   }
   const std::string samples = std::string(GLINT_SOURCE_DIR) + "/samples/";
@@ -202,7 +209,7 @@ const Program& lecture_phong_fragment() {
 TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
   const std::string reference = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/reference.html#phong.vert,";
   size_t regions_with_ifs = 0;
-  for (const std::string& fragment : {"toon.frag", "cook_torrance.frag"}) {
+  for (const char* fragment : {"toon.frag", "cook_torrance.frag"}) {
     MaterialOptions with_colors;
     with_colors.vertex_colors = true;  // the assignment's vertex shader reads three.js's color attribute
     const CompiledPair compiled = compile_pair(load_page(reference + fragment), with_colors);
@@ -222,7 +229,9 @@ TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
         const Op op = elided.code[pc].op;
         EXPECT_TRUE(native::compiled_region_supports(op)) << fragment << ": " << op_mnemonic(op);
         if (op == Op::IfBegin) ++depth;
-        if (op == Op::Else || op == Op::EndIf) EXPECT_GT(depth, 0) << fragment << ": an else or endif of an outer if";
+        if (op == Op::Else || op == Op::EndIf) {
+          EXPECT_GT(depth, 0) << fragment << ": an else or endif of an outer if";
+        }
         if (op == Op::EndIf) --depth;
       }
       EXPECT_EQ(depth, 0) << fragment << ": an if left open at pc " << span.end_pc;
@@ -277,10 +286,10 @@ TEST(NativeCode, TheStepBudgetRunsOutWhereTheExecutorsDoes) {
 // A short run compiles nothing unless asked: the module's load is not paid.
 TEST(NativeCode, AfterWarmUpCompilesOnlyOnceEnoughLanesRan) {
   ShaderPair pair;
-  pair.vertex = {"warm.vert", "attribute vec4 p; varying vec3 v; void main() { v = p.xyz; gl_Position = p; }"};
-  pair.fragment = {"warm.frag",
-                   "precision mediump float; uniform vec3 u; varying vec3 v;\n"
-                   "void main() { vec3 x = v * u + v; gl_FragColor = vec4(x * x - v * 0.25, 1.0); }"};
+  pair.vertex = source("warm.vert", "attribute vec4 p; varying vec3 v; void main() { v = p.xyz; gl_Position = p; }");
+  pair.fragment = source("warm.frag",
+                         "precision mediump float; uniform vec3 u; varying vec3 v;\n"
+                         "void main() { vec3 x = v * u + v; gl_FragColor = vec4(x * x - v * 0.25, 1.0); }");
   MaterialOptions raw;
   raw.raw = true;
   const CompiledPair compiled = compile_pair(pair, raw);
