@@ -163,29 +163,38 @@ std::shared_ptr<const CompiledCode> compile(const Instruction* code, uint32_t si
 }  // namespace
 
 // A region starts anywhere and grows while its ops are supported and every
-// else and endif in it closes an if it opened; it ends after its last
-// point outside every if. Scanning goes on after what stopped it: past an
-// op the executor runs, or inside the if left open.
+// else, endif and endcall in it closes what it opened; it ends after its
+// last point outside all of them. A return must be its call's last op
+// outside the call's ifs, so that every lane that entered the call goes on
+// at its endcall. Scanning goes on after what stopped it: past an op the
+// executor runs, or inside the construct left open.
 std::vector<RegionSpan> find_regions(const Instruction* code, uint32_t size) {
   std::vector<RegionSpan> spans;
   uint32_t pc = 0;
   while (pc < size) {
     const uint32_t first = pc;
-    int depth = 0, counted = 0, counted_when_closed = 0;
+    std::vector<Op> open;  // IfBegin or CallBegin, innermost last
+    int counted = 0, counted_when_closed = 0;
     uint32_t closed_end = pc;
     for (; pc < size; ++pc) {
       const Op op = code[pc].op;
       if (!compiled_region_supports(op)) break;
-      if ((op == Op::Else || op == Op::EndIf) && depth == 0) break;
-      depth += op == Op::IfBegin ? 1 : op == Op::EndIf ? -1 : 0;
+      const bool closes = op == Op::Else || op == Op::EndIf || op == Op::CallEnd;
+      if (closes && open.empty()) break;
+      if (op == Op::Return &&
+          (open.empty() || open.back() != Op::CallBegin || pc + 1 >= size || code[pc + 1].op != Op::CallEnd)) {
+        break;
+      }
+      if (op == Op::EndIf || op == Op::CallEnd) open.pop_back();
+      if (op == Op::IfBegin || op == Op::CallBegin) open.push_back(op);
       counted += op != Op::Nop && op != Op::Statement && op != Op::Move;
-      if (depth == 0) {
+      if (open.empty()) {
         closed_end = pc + 1;
         counted_when_closed = counted;
       }
     }
     if (counted_when_closed >= kMinimumRegionOps) spans.push_back(RegionSpan{first, closed_end});
-    pc = depth > 0 ? closed_end + 1 : pc + 1;
+    pc = !open.empty() ? closed_end + 1 : pc + 1;
   }
   return spans;
 }

@@ -204,8 +204,9 @@ const Program& lecture_phong_fragment() {
   return compiled.fragment;
 }
 
-// Regions of the lecture's Toon shader, whose bands are an if-else chain,
-// and of Cook-Torrance, whose if holds exp and pow, which stay outside.
+// Regions of the assignment's Toon shader, whose bands are an if-else chain
+// in a function, and of Cook-Torrance, whose if holds exp and pow, which
+// stay outside.
 TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
   const std::string reference = std::string(GLINT_SOURCE_DIR) + "/samples/assignments/w06/reference.html#phong.vert,";
   size_t regions_with_ifs = 0;
@@ -224,7 +225,7 @@ TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
     for (const native::RegionSpan& span : spans) {
       EXPECT_GE(span.first_pc, previous_end);
       EXPECT_LT(span.first_pc, span.end_pc);
-      int depth = 0;
+      int depth = 0, calls = 0;
       for (uint32_t pc = span.first_pc; pc < span.end_pc; ++pc) {
         const Op op = elided.code[pc].op;
         EXPECT_TRUE(native::compiled_region_supports(op)) << fragment << ": " << op_mnemonic(op);
@@ -233,15 +234,29 @@ TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
           EXPECT_GT(depth, 0) << fragment << ": an else or endif of an outer if";
         }
         if (op == Op::EndIf) --depth;
+        if (op == Op::CallBegin) ++calls;
+        if (op == Op::Return) {
+          EXPECT_EQ(elided.code[pc + 1].op, Op::CallEnd) << fragment << ": a return before its call's end";
+        }
+        if (op == Op::CallEnd) {
+          EXPECT_GT(calls, 0) << fragment << ": the end of an outer call";
+          --calls;
+        }
       }
       EXPECT_EQ(depth, 0) << fragment << ": an if left open at pc " << span.end_pc;
+      EXPECT_EQ(calls, 0) << fragment << ": a call left open at pc " << span.end_pc;
       regions_with_ifs += elided.code[span.first_pc].op == Op::IfBegin || depth != 0 ||
                           std::any_of(elided.code.begin() + span.first_pc, elided.code.begin() + span.end_pc,
                                       [](const Instruction& in) { return in.op == Op::IfBegin; });
       previous_end = span.end_pc;
     }
+    // Toon's shader, its call and its band chain included, is one region.
+    if (std::string(fragment) == "toon.frag") {
+      ASSERT_EQ(spans.size(), 1u);
+      EXPECT_EQ(spans[0].first_pc, 0u);
+      EXPECT_EQ(spans[0].end_pc, elided.code.size());
+    }
   }
-  // Toon's whole band chain is one region.
   EXPECT_GE(regions_with_ifs, 1u);
 }
 

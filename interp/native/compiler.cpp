@@ -234,6 +234,11 @@ void RegionEmitter::emit(const Instruction& in) {
     case Op::IfBegin: begin_if(in.a); return;
     case Op::Else: begin_else(); return;
     case Op::EndIf: end_if(); return;
+    // A whole call whose one return stands just before its endcall leaves
+    // every lane where it was (find_regions admits no other).
+    case Op::CallBegin:
+    case Op::Return:
+    case Op::CallEnd: return;
     case Op::Move: write_bits(dst, bits(in.a)); return;
     case Op::Select: write_bits(dst, select(truth(bits(in.a)), bits(in.b), bits(in.c))); return;
     case Op::FloatNegate: write_real(dst, builder_.CreateFNeg(real(in.a))); return;

@@ -51,7 +51,7 @@ constexpr uint64_t interface_fingerprint() {
   }
   mix(sizeof(Instruction));
   mix(sizeof(RegionSpan));
-  mix(4);  // the version of these functions' signatures
+  mix(5);  // the version of these functions' signatures
   return hash;
 }
 using InterfaceFingerprint = uint64_t (*)();
@@ -69,10 +69,14 @@ inline constexpr const char* kModuleFileName = "libglint_native.so";
 // with the executor, as do the other control ops. An if (with its else)
 // runs predicated: each branch on every lane, its results kept where the
 // lane took it, as the executor's lane masks keep them; a region holds
-// whole ifs only. Statements and nops are skipped over.
+// whole ifs only. An inlined call is whole too, and its return only the
+// one just before its endcall, outside every if of the call, which hands
+// every lane straight back (find_regions checks where returns stand).
+// Statements and nops are skipped over.
 constexpr bool compiled_region_supports(Op op) {
   switch (op) {
     case Op::Nop: case Op::Statement: case Op::IfBegin: case Op::Else: case Op::EndIf:
+    case Op::CallBegin: case Op::Return: case Op::CallEnd:
     case Op::Move: case Op::Select:
     case Op::FloatNegate: case Op::FloatAdd: case Op::FloatSubtract: case Op::FloatMultiply: case Op::FloatDivide:
     case Op::Radians: case Op::Degrees: case Op::Sqrt: case Op::InverseSqrt: case Op::Abs: case Op::Sign:
