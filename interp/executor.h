@@ -66,8 +66,8 @@ struct ExecutionOptions {
   // Texture units the program's samplers read; a missing unit samples as (0, 0, 0, 1).
   TextureUnits textures;
   FloatModel float_model = FloatModel::Fp32;
-  // When a float run for outputs compiles the code's straight-line regions
-  // to machine code (interp/native_code.h). A one-off command would not
+  // When a float run for outputs compiles the code's regions (data ops,
+  // ifs, simple calls) to machine code (interp/native_code.h). A one-off command would not
   // win back the compiler's load; a benchmark's frames or a viewer's do.
   native::CompilePolicy machine_code = native::CompilePolicy::AfterWarmUp;
 };

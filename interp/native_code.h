@@ -1,9 +1,11 @@
-// Machine code for the straight-line regions of a run for outputs: the runs
-// of data ops between control ops, each compiled to one function that keeps
-// its values in vector registers (interp/native/compiler.cpp), so that the
-// executor dispatches once per region instead of once per op. Results have
-// the executor's bits: each op is compiled from the formula its kernel
-// computes, and tests/native_code_test.cpp holds every shader case to it.
+// Machine code for the regions of a run for outputs: runs of data ops with
+// the whole ifs and simple inlined calls among them (compiler_interface.h
+// says which), each compiled to one function that keeps its values in
+// vector registers (interp/native/compiler.cpp), so that the executor
+// dispatches once per region instead of once per op. Results have the
+// executor's bits, a NaN's sign and payload aside: each op is compiled from
+// the formula its kernel computes, and tests/native_code_test.cpp holds
+// every shader case to it.
 //
 // The compiler is a module, libglint_native.so next to the glint program,
 // opened only when first needed, because LLVM takes ~50 ms to load: a short

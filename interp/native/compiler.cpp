@@ -1,5 +1,5 @@
-// The machine-code compiler: turns a straight-line region of a program's
-// code into one function that walks the batch eight lanes at a time and
+// The machine-code compiler: turns a region of a program's code (its data
+// ops, ifs run predicated, whole simple calls) into one function that walks the batch eight lanes at a time and
 // keeps every value in vector registers, where the executor would load and
 // store each op's 64 lanes. Built alone as libglint_native.so, the only part
 // of glint that links LLVM (interp/native/compiler_interface.h says why).
