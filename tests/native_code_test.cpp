@@ -20,6 +20,7 @@
 #include "interp/native_code.h"
 #include "runtime/pipeline/render.h"
 #include "tools/scene/scene_input.h"
+#include "tests/test_support.h"
 
 namespace glint {
 namespace {
@@ -59,9 +60,7 @@ std::vector<NamedProgram> programs_to_compare() {
     options.vertex_colors = !raw;  // the pages' vertex shaders read three.js's color attribute
     CompiledPair compiled = compile_pair(pair, options);
     if (!compiled.ok()) {
-      std::string diagnostics;
-      for (const Diagnostic& diagnostic : compiled.diagnostics) diagnostics += format_diagnostic(diagnostic) + "\n";
-      EXPECT_TRUE(raw) << name << " does not compile:\n" << diagnostics;
+      EXPECT_TRUE(raw) << name << " does not compile:\n" << testing_support::diagnostics_text(compiled);
       return;
     }
     programs.push_back({name + " (vertex)", compiled.vertex});
@@ -214,9 +213,7 @@ TEST(NativeCode, RegionsHoldWholeIfsAndOnlyOpsTheCompilerSpells) {
     MaterialOptions with_colors;
     with_colors.vertex_colors = true;  // the assignment's vertex shader reads three.js's color attribute
     const CompiledPair compiled = compile_pair(load_page(reference + fragment), with_colors);
-    std::string diagnostics;
-    for (const Diagnostic& diagnostic : compiled.diagnostics) diagnostics += format_diagnostic(diagnostic) + "\n";
-    ASSERT_TRUE(compiled.ok()) << fragment << "\n" << diagnostics;
+    ASSERT_TRUE(compiled.ok()) << fragment << "\n" << testing_support::diagnostics_text(compiled);
     const ElidedCode elided = elide_copies(compiled.fragment);
     const std::vector<native::RegionSpan> spans =
         native::find_regions(elided.code.data(), static_cast<uint32_t>(elided.code.size()));
@@ -300,14 +297,11 @@ TEST(NativeCode, TheStepBudgetRunsOutWhereTheExecutorsDoes) {
 
 // A short run compiles nothing unless asked: the module's load is not paid.
 TEST(NativeCode, AfterWarmUpCompilesOnlyOnceEnoughLanesRan) {
-  ShaderPair pair;
-  pair.vertex = source("warm.vert", "attribute vec4 p; varying vec3 v; void main() { v = p.xyz; gl_Position = p; }");
-  pair.fragment = source("warm.frag",
-                         "precision mediump float; uniform vec3 u; varying vec3 v;\n"
-                         "void main() { vec3 x = v * u + v; gl_FragColor = vec4(x * x - v * 0.25, 1.0); }");
-  MaterialOptions raw;
-  raw.raw = true;
-  const CompiledPair compiled = compile_pair(pair, raw);
+  const CompiledPair compiled = testing_support::compile_sources(
+      "attribute vec4 p; varying vec3 v; void main() { v = p.xyz; gl_Position = p; }",
+      "precision mediump float; uniform vec3 u; varying vec3 v;\n"
+      "void main() { vec3 x = v * u + v; gl_FragColor = vec4(x * x - v * 0.25, 1.0); }",
+      /*raw=*/true);
   ASSERT_TRUE(compiled.ok());
   const Program& program = compiled.fragment;
   const ElidedCode elided = elide_copies(program);
